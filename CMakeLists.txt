@@ -3,7 +3,8 @@ project(railcosim VERSION 0.1.0 LANGUAGES CXX)
 
 # railcosim: discrete-event co-simulator of high-speed-train consensus control over GSM-R/RBC.
 # Libraries, one per folder, dependencies pointing one way:
-#   railcosim_core <- railcosim_net <- railcosim_trains <- railcosim_sim <- tools (railcosim, benches)
+#   railcosim_core <- railcosim_net <- railcosim_trains <- railcosim_synthesis <- railcosim_scenarios
+#   <- railcosim_outputs <- tools (railcosim, benches)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -41,7 +42,9 @@ include(cmake/FindNS3.cmake)
 add_subdirectory(core)
 add_subdirectory(net)
 add_subdirectory(trains)
-add_subdirectory(sim)
+add_subdirectory(synthesis)
+add_subdirectory(scenarios)
+add_subdirectory(outputs)
 add_subdirectory(tools)
 
 if(RAILCOSIM_BUILD_TESTS)

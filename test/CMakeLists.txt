@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One test program per library folder; every test/<folder>/*.cpp belongs to it.
-foreach(area core net trains sim)
+foreach(area core net trains synthesis scenarios outputs)
   file(GLOB AREA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(AREA_TESTS)
     add_executable(test_${area} ${AREA_TESTS})
@@ -13,8 +13,10 @@ foreach(area core net trains sim)
   endif()
 endforeach()
 # Area folders may add extra test programs (e.g. ns-3 comparisons) in their own CMake fragment.
-foreach(area core net trains sim)
+foreach(area core net trains synthesis scenarios outputs)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/extra.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/extra.cmake)
   endif()
 endforeach()
+# The layering rule of README's layout table: no #include points up a layer.
+add_test(NAME includes_point_down_the_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check-layers.sh)

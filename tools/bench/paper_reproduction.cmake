@@ -2,4 +2,4 @@
 # figures of docs/paper-reproduction.md as a Markdown table (owned by the trains engineer;
 # included from tools/bench/CMakeLists.txt). Run: build/<dir>/tools/bench/paper_reproduction
 add_executable(paper_reproduction ${CMAKE_CURRENT_SOURCE_DIR}/paper_reproduction.cpp)
-target_link_libraries(paper_reproduction PRIVATE railcosim_trains railcosim_warnings)
+target_link_libraries(paper_reproduction PRIVATE railcosim_synthesis railcosim_warnings)

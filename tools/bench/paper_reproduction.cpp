@@ -11,7 +11,7 @@
 #include "net/gsmr_network.h"
 #include "net/ideal_network.h"
 #include "trains/fleet.h"
-#include "trains/gain_synthesis.h"
+#include "synthesis/gain_synthesis.h"
 
 using namespace railcosim;
 
@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
 
   std::vector<GainChoice> gains;
   {
-    const trains::SynthesisResult syn = trains::synthesize(trains::paper_example());
+    const synthesis::SynthesisResult syn = synthesis::synthesize(synthesis::paper_example());
     trains::ControlGains g;
     if (syn.feasible) {
       g.k = {syn.K(0, 0), syn.K(0, 1)};

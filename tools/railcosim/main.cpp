@@ -1,4 +1,4 @@
-// railcosim — the command line. Maps options onto sim::RunOptions; all work is in railcosim_sim.
+// railcosim — the command line. Maps options onto scenarios::RunOptions; all work is in the libraries.
 //
 // EXIT STATUS
 //   0  success
@@ -13,13 +13,13 @@
 #include <string>
 
 #include "core/scheduler.h"
-#include "sim/output_writer.h"
-#include "sim/report.h"
-#include "sim/run.h"
-#include "sim/scenario_loader.h"
-#include "sim/simulation.h"
-#include "sim/validation_error.h"
-#include "trains/gain_synthesis.h"
+#include "outputs/output_writer.h"
+#include "outputs/report.h"
+#include "outputs/run.h"
+#include "scenarios/scenario_loader.h"
+#include "scenarios/simulation.h"
+#include "scenarios/validation_error.h"
+#include "synthesis/gain_synthesis.h"
 
 namespace {
 
@@ -30,7 +30,7 @@ const char* const kExitCodes =
     "3 output folder exists (use --force).";
 
 int do_validate(const std::string& path) {
-  const auto s = railcosim::sim::load_scenario(path);
+  const auto s = railcosim::scenarios::load_scenario(path);
   std::cout << path << ": ok (" << s.followers.size() << " followers, " << s.simulation.duration_s << " s, "
             << s.attacks.size() << " attack interval(s), " << s.timeline.size() << " timeline action(s))\n";
   return kOk;
@@ -47,15 +47,15 @@ void print_matrix(const char* name, const Eigen::MatrixXd& m) {
 
 int do_gains(const std::string& path) {
   using namespace railcosim;
-  const sim::Scenario s = sim::load_scenario(path);
-  const trains::GainProblem problem = sim::make_gain_problem(s);
-  std::cout << "== Theorem 2, LMIs (51)-(52) as printed\n" << trains::theorem2(problem).to_text() << "\n";
+  const scenarios::Scenario s = scenarios::load_scenario(path);
+  const synthesis::GainProblem problem = scenarios::make_gain_problem(s);
+  std::cout << "== Theorem 2, LMIs (51)-(52) as printed\n" << synthesis::theorem2(problem).to_text() << "\n";
   Eigen::MatrixXd L(2, 1), K(1, 2);
   L << s.gains.l[0], s.gains.l[1];
   K << s.gains.k[0], s.gains.k[1];
   if (s.gains.synthesize) {
     std::cout << "== synthesis (gains: synthesize)\n";
-    const trains::SynthesisResult r = trains::synthesize(problem);
+    const synthesis::SynthesisResult r = synthesis::synthesize(problem);
     std::cout << r.to_text() << "\n";
     if (!r.feasible) return kRunFailed;
     L = r.L;
@@ -64,13 +64,13 @@ int do_gains(const std::string& path) {
   std::cout << "== gains the run uses\n";
   print_matrix("L", L);
   print_matrix("K", K);
-  std::cout << "\n== check against Theorem 1\n" << trains::verify(problem, L, K).to_text() << "\n";
+  std::cout << "\n== check against Theorem 1\n" << synthesis::verify(problem, L, K).to_text() << "\n";
   return kOk;
 }
 
-int do_run(const std::string& path, railcosim::sim::RunOptions options) {
+int do_run(const std::string& path, railcosim::scenarios::RunOptions options) {
   using namespace railcosim;
-  const sim::Scenario s = sim::load_scenario(path);
+  const scenarios::Scenario s = scenarios::load_scenario(path);
   if (s.simulation.duration_s >= 10.0) {
     options.progress_interval_s = s.simulation.duration_s / 20.0;
     // Progress only for runs that take a while (more than a second of wall time).
@@ -83,7 +83,7 @@ int do_run(const std::string& path, railcosim::sim::RunOptions options) {
       std::fflush(stderr);
     };
   }
-  const sim::RunResult r = sim::run_scenario(s, options);
+  const outputs::RunResult r = outputs::run_scenario(s, options);
   std::cout << "results: " << r.out_dir << "/ (summary.json, timeseries.csv, packets.csv, events.csv)\n";
   if (r.diverged) std::cout << "warning: the run diverged (see diverged_at_s in summary.json)\n";
   if (!r.report_html.empty()) std::cout << "report:  " << r.report_html << "\n";
@@ -91,7 +91,7 @@ int do_run(const std::string& path, railcosim::sim::RunOptions options) {
 }
 
 int do_report(const std::string& dir) {
-  railcosim::sim::write_report(dir);
+  railcosim::outputs::write_report(dir);
   std::cout << "report:  " << dir << "/report.html (and report.md)\n";
   return kOk;
 }
@@ -143,16 +143,16 @@ int main(int argc, char** argv) {
     if (*validate) return do_validate(scenario);
     if (*gains) return do_gains(scenario);
     if (*report) return do_report(report_dir);
-    railcosim::sim::RunOptions options;
+    railcosim::scenarios::RunOptions options;
     options.out_dir = out_dir;
     options.force = force;
     options.write_report = !no_report;
     if (*seed_opt) options.seed = seed;
     return do_run(scenario, options);
-  } catch (const railcosim::sim::ValidationError& e) {
+  } catch (const railcosim::scenarios::ValidationError& e) {
     std::cerr << e.what() << "\n";
     return kInvalid;
-  } catch (const railcosim::sim::OutputExistsError& e) {
+  } catch (const railcosim::outputs::OutputExistsError& e) {
     std::cerr << "railcosim: " << e.what() << "\n";
     return kOutputExists;
   } catch (const railcosim::core::EventError& e) {

@@ -1,0 +1,24 @@
+#pragma once
+// What a caller (the CLI, a test, a campaign) asks of one run. The library never parses argv:
+// tools/railcosim maps its options onto this struct.
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+namespace railcosim::scenarios {
+
+struct RunOptions {
+  std::string out_dir;                 // required: the folder the results go to
+  bool force = false;                  // replace an existing out_dir
+  std::optional<std::uint64_t> seed;   // overrides simulation.seed
+  bool write_report = true;            // also write report.html and report.md
+  // Called every progress_interval_s of simulated time (0: never) with (now, duration) [s].
+  std::function<void(double, double)> progress;
+  double progress_interval_s = 0.0;
+  // Fault injection for tests: the run throws at this simulated time (checks that a failed run
+  // leaves nothing behind).
+  std::optional<double> fail_at_s;
+};
+
+}  // namespace railcosim::scenarios

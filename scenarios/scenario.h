@@ -1,0 +1,202 @@
+#pragma once
+// The typed form of a scenario file: plain values, no behaviour. scenarios/scenario_loader.h fills it
+// from YAML (strictly: every key below is documented in docs/scenarios.md with unit, default and
+// example); scenarios/simulation.h turns it into one run. Units are SI unless a name says otherwise
+// (mass in tonnes, gradient in per mille, forces in N, power in kW).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace railcosim::scenarios {
+
+struct SimulationSettings {
+  double duration_s = 0.0;          // required
+  double sampling_period_s = 0.001;  // h
+  std::uint64_t seed = 1;
+  double divergence_limit_m = 0.0;  // 0 = trains.spacing / 2 (trains::FleetConfig::divergence_limit)
+};
+
+// Rolling-stock parameters (defaults: CRH380BL, docs/sources.md sections 1-2; trains/train_model.h).
+struct VehicleParams {
+  double mass_t = 977.3;
+  double davis_c0_n = 7200.0;
+  double davis_c1_n_per_mps = 192.6;
+  double davis_c2_n_per_mps2 = 11.599;
+  double max_traction_force_n = 600e3;
+  double max_traction_power_kw = 18400.0;
+  double max_braking_decel_mps2 = 0.7;
+  double max_braking_power_kw = 0.0;  // 0 = no power limit on braking
+};
+
+struct TrainSpec {
+  std::string name;  // "leader", "train1", ...
+  double position_m = 0.0;
+  double velocity_mps = 0.0;
+  VehicleParams vehicle;
+};
+
+struct LineSection {
+  double from_m = 0.0;
+  double to_m = 0.0;
+  double gradient_permille = 0.0;  // positive uphill
+  double curve_radius_m = 0.0;     // 0 = straight
+  double tunnel_length_m = 0.0;    // 0 = open air
+};
+
+struct LeaderPhase {
+  enum class Kind { cruise, traction, coast, braking };
+  Kind kind = Kind::cruise;
+  double duration_s = 0.0;
+  double accel_mps2 = 0.0;  // signed: traction > 0, coast <= 0, braking < 0, cruise 0
+};
+
+struct LeaderProfile {
+  // Empty: cruise at the initial speed (the paper's x0' = A x0). A speed table in the file is
+  // turned into phases of constant acceleration between its rows.
+  std::vector<LeaderPhase> phases;
+};
+
+struct Gust {
+  enum class Model { harmonic, one_minus_cos };
+  std::uint32_t train = 1;  // follower index 1..N
+  Model model = Model::harmonic;
+  // harmonic (eq. 6): d' = [[0, χ], [-χ, 0]] d, d(0) = initial_state
+  double frequency_rad_s = 1.0;
+  std::vector<double> initial_state{0.0, 0.0};
+  // one_minus_cos (eq. 5): G(t) = ϖ/2 (1 - cos(2π (t - t0)/(tf - t0))) on [t0, tf], a force
+  // resisting motion (head wind; negative = tail wind)
+  double amplitude_n = 0.0;
+  double start_s = 0.0;
+  double end_s = 0.0;
+};
+
+struct TopologySpec {
+  enum class Kind { chain, star, explicit_adjacency };
+  Kind kind = Kind::chain;
+  std::vector<std::vector<int>> adjacency;  // explicit: N rows of N+1 entries (column 0 = leader)
+};
+
+struct ControllerParams {
+  std::string disturbance_observer = "local";           // local | literal | none
+  std::string leader_acceleration = "feedforward";      // feedforward | unknown_input
+  std::vector<double> c{1.0, 1.0};                          // C (1x2)
+  std::vector<std::vector<double>> d{{0, 0}, {-0.6, -0.6}};  // D (2x2)
+  std::vector<std::vector<double>> e{{0, 0}, {-0.3, -0.3}};  // E (2x2)
+  std::vector<double> f{-0.6, -0.6};                        // F (1x2), D = B F
+};
+
+struct AmetsParams {
+  std::vector<double> weights{0.85, 0.1, 0.05};  // ω_1..ω_m, sum 1
+  double rho_min = 0.05;                         // ϱ_i
+  double rho_max = 0.3;                          // ϱ_M
+  double gamma = 0.1;                            // γ
+  bool fixed_threshold = false;                  // Table 2: ϱ = (ϱ_i + ϱ_M)/2
+  double attack_period_s = 0.04;                 // ϑ, trigger period while β = 1
+};
+
+struct LmiParams {  // Theorem 2 and condition (31)
+  double x1 = 1.0, x2 = 21.0, h1 = 10.0, h2 = 1.65;
+  double epsilon = 0.25, varphi = 0.001, lambda = 5.0, sigma = 0.005;
+  double rho1 = 1.0, rho2 = 1.0;  // ρ1, ρ2 of (30), not given in the paper
+};
+
+struct GainsSpec {
+  bool synthesize = false;
+  // Defaults: trains::ControlGains. The paper's printed K = [-864.8314 -767.2462] does not make
+  // A - BK Hurwitz under u = -K x̂ (see `railcosim gains`).
+  std::vector<double> l{2.0, 2.0};   // observer gain L (2x1)
+  std::vector<double> k{0.25, 1.0};  // controller gain K (1x2)
+};
+
+struct DetectorParams {
+  bool enabled = true;
+  double alpha = 2.0;
+  double epsilon = 0.1;
+  double period_s = 0.05;  // τ_I
+  double guard_s = 0.0;
+  // Same default as trains::FleetConfig: relay on the fixed τ_I grid whether triggering or not.
+  // The paper's policy ("when_not_triggering") raises false alarms in an event-triggered fleet
+  // (docs/model.md §4, "Where the paper's 0 % false-positive claim holds").
+  std::string relay = "always";
+};
+
+// The GSM-R / RBC layout and QoS (net/gsmr_network.h). model "ideal" is the paper's instant,
+// lossless network (GsmrConfig::ideal()); attacks still deny elements.
+struct NetworkSpec {
+  std::string model = "ideal";     // ideal | gsmr
+  std::string preset = "realistic";  // gsmr: realistic | ideal, the starting point of the keys below
+  std::optional<double> radio_rate_bps;
+  std::optional<double> radio_delay_s;
+  std::optional<std::uint32_t> radio_queue_capacity;
+  std::optional<double> core_latency_s;
+  std::optional<double> rbc_processing_s;
+  std::optional<std::uint32_t> rbc_queue_capacity;
+  std::optional<double> loss_probability;  // Bernoulli, per radio hop (uplink and downlink)
+  // Cells: "single" (one cell covers every train), "interleaved" (N+2 cells, every train covered
+  // by two) or explicit lists of covered trains (0 = leader).
+  std::string cell_layout = "single";
+  std::vector<std::vector<std::uint32_t>> cells;
+  std::vector<std::uint32_t> core_links;  // RBC of each core link; empty: one per RBC
+  std::vector<std::uint32_t> rbc_of;      // RBC of each train 0..N; empty: all RBC 0
+};
+
+struct AttackSpec {
+  std::string target;  // a network element: "radio:3", "cell:1", "core:0", "relay:2->3"
+  double start_s = 0.0;
+  double end_s = 0.0;
+  double loss_probability = 1.0;  // 1 = denial; < 1 = jamming (messages lost with this probability)
+};
+
+struct TimelineAction {
+  enum class Kind { leader_brake, attack_start, attack_end, gust, link_fail, link_recover, set };
+  Kind kind = Kind::leader_brake;
+  double at_s = 0.0;
+  double speed_mps = 0.0;      // leader_brake: target speed
+  double decel_mps2 = 0.0;     // leader_brake
+  std::string target;          // attack_*, link_*: element name
+  std::uint32_t train = 0;     // gust
+  double amplitude_n = 0.0;    // gust
+  double duration_s = 0.0;     // gust
+  std::string parameter;       // set: one of the settable parameters (docs/scenarios.md)
+  double value = 0.0;          // set: a number (rho_min, rho_max, gamma, attack_period)
+  std::string word;            // set amets.threshold: adaptive | fixed
+  std::vector<double> values;  // set amets.weights
+  std::string value_text;      // set: the value as written (events.csv)
+};
+
+struct OutputSpec {
+  double record_period_s = 0.1;
+  bool timeseries = true;
+  bool packets = true;
+  bool events = true;
+};
+
+struct Scenario {
+  std::string file;                  // path the scenario was read from
+  std::vector<std::string> sources;  // every file read, base first (the `base:` chain)
+  std::string sha256;                // SHA-256 of the bytes of `sources`, concatenated in order
+  std::string name;
+  std::string description;
+  SimulationSettings simulation;
+  double spacing_m = 8000.0;  // s in eq. (4)
+  std::string train_mode = "ideal";  // ideal (eq. 3) | realistic (force limits, resistances)
+  TrainSpec leader;
+  std::vector<TrainSpec> followers;
+  std::vector<LineSection> line;
+  LeaderProfile leader_profile;
+  std::vector<Gust> gusts;
+  TopologySpec topology;
+  ControllerParams controller;
+  AmetsParams amets;
+  LmiParams lmi;
+  GainsSpec gains;
+  DetectorParams detector;
+  NetworkSpec network;
+  std::vector<AttackSpec> attacks;   // from `attacks` and timeline attack_start/attack_end
+  std::vector<AttackSpec> failures;  // from timeline link_fail/link_recover
+  std::vector<TimelineAction> timeline;
+  OutputSpec outputs;
+};
+
+}  // namespace railcosim::scenarios

@@ -1,0 +1,721 @@
+#include "scenarios/scenario_loader.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "net/topology.h"
+#include "scenarios/network_elements.h"
+#include "scenarios/sha256.h"
+#include "scenarios/yaml_reader.h"
+
+namespace railcosim::scenarios {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Resolves `base:` recursively. `stack` holds the files being read (cycle detection).
+YamlNode resolve(YamlNode tree, const std::string& file, std::vector<std::string>& stack,
+                 std::vector<std::string>* sources, std::string* bytes) {
+  if (tree.kind == YamlNode::Kind::null) {
+    fail(SourceMark{file, 1, 1}, "the scenario is empty", "expected a mapping with at least 'simulation' and 'trains'");
+  }
+  YamlNode merged;
+  bool has_base = false;
+  if (tree.kind == YamlNode::Kind::map) {
+    if (const YamlNode* base = tree.find("base")) {
+      has_base = true;
+      const std::string rel = read_string(*base, "base");
+      fs::path base_path = fs::path(rel).is_absolute() ? fs::path(rel) : fs::path(file).parent_path() / rel;
+      base_path = base_path.lexically_normal();
+      std::error_code ec;
+      const std::string canonical = fs::weakly_canonical(base_path, ec).string();
+      if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
+        fail(base->mark, "base '" + rel + "' leads back to a file already being read (a cycle)",
+             "expected a chain of base files that ends");
+      }
+      if (!fs::is_regular_file(base_path)) {
+        fail(base->mark, "base file '" + rel + "' does not exist (looked for " + base_path.string() + ")",
+             "expected a path relative to this file's folder");
+      }
+      stack.push_back(canonical);
+      YamlNode base_tree = parse_yaml_file(base_path.string());
+      merged = resolve(std::move(base_tree), base_path.string(), stack, sources, bytes);
+      stack.pop_back();
+    }
+  }
+  if (sources) sources->push_back(file);
+  if (bytes) *bytes += read_bytes(file);
+  if (!has_base) return tree;
+  tree.erase("base");
+  return merge_yaml(std::move(merged), tree);
+}
+
+// ---- sections ---------------------------------------------------------------------------------
+
+VehicleParams read_vehicle(const YamlNode& node, const std::string& path, VehicleParams v) {
+  Fields f(node, path, {"mass", "davis", "max_traction_force", "max_traction_power", "max_braking_decel",
+                        "max_braking_power"});
+  v.mass_t = f.number("mass", Range::positive(), "t", v.mass_t);
+  if (const YamlNode* d = f.get("davis")) {
+    Fields davis(*d, f.path_of("davis"), {"c0", "c1", "c2"});
+    v.davis_c0_n = davis.number("c0", Range::non_negative(), "N", v.davis_c0_n);
+    v.davis_c1_n_per_mps = davis.number("c1", Range::non_negative(), "N/(m/s)", v.davis_c1_n_per_mps);
+    v.davis_c2_n_per_mps2 = davis.number("c2", Range::non_negative(), "N/(m/s)^2", v.davis_c2_n_per_mps2);
+  }
+  v.max_traction_force_n = f.number("max_traction_force", Range::positive(), "N", v.max_traction_force_n);
+  v.max_traction_power_kw = f.number("max_traction_power", Range::positive(), "kW", v.max_traction_power_kw);
+  v.max_braking_decel_mps2 = f.number("max_braking_decel", Range::open_closed(0.0, 5.0), "m/s^2", v.max_braking_decel_mps2);
+  v.max_braking_power_kw = f.number("max_braking_power", Range::non_negative(), "kW, 0 = unlimited", v.max_braking_power_kw);
+  return v;
+}
+
+TrainSpec read_train(const YamlNode& node, const std::string& path, const std::string& name,
+                     const VehicleParams& common) {
+  Fields f(node, path, {"position", "velocity", "vehicle"});
+  TrainSpec t;
+  t.name = name;
+  t.position_m = f.required_number("position", Range::any(), "m");
+  t.velocity_mps = f.required_number("velocity", Range::closed(0.0, 150.0), "m/s");
+  t.vehicle = f.has("vehicle") ? read_vehicle(*f.get("vehicle"), f.path_of("vehicle"), common) : common;
+  return t;
+}
+
+void read_trains(const YamlNode& node, Scenario& s) {
+  Fields f(node, "trains", {"mode", "spacing", "vehicle", "leader", "followers"});
+  s.train_mode = f.choice("mode", {"ideal", "realistic"}, s.train_mode);
+  s.spacing_m = f.number("spacing", Range::positive(), "m", s.spacing_m);
+  VehicleParams common;
+  if (const YamlNode* v = f.get("vehicle")) common = read_vehicle(*v, "trains.vehicle", common);
+  s.leader = read_train(f.require("leader", "a mapping with position and velocity"), "trains.leader", "leader", common);
+  const YamlNode& followers = f.require("followers", "a list of followers, each with position and velocity");
+  const auto& items = read_list(followers, "trains.followers");
+  if (items.empty() || items.size() > 64) {
+    fail(followers.mark, "trains.followers has " + std::to_string(items.size()) + " entries",
+         "expected 1 to 64 followers");
+  }
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    s.followers.push_back(read_train(items[i], "trains.followers[" + std::to_string(i) + "]",
+                                     node_name(static_cast<std::uint32_t>(i + 1)), common));
+  }
+}
+
+void read_simulation(const YamlNode& node, Scenario& s) {
+  Fields f(node, "simulation", {"duration", "sampling_period", "seed", "divergence_limit"});
+  s.simulation.duration_s = f.required_number("duration", Range::open_closed(0.0, 1e7), "s");
+  s.simulation.sampling_period_s = f.number("sampling_period", Range::open_closed(0.0, 10.0), "s",
+                                            s.simulation.sampling_period_s);
+  if (s.simulation.sampling_period_s > s.simulation.duration_s) {
+    fail(f.get("sampling_period")->mark, "simulation.sampling_period is longer than the run",
+         "expected a sampling period <= simulation.duration");
+  }
+  if (s.simulation.sampling_period_s < 1e-6) {
+    fail(f.get("sampling_period")->mark, "simulation.sampling_period is below 1 microsecond",
+         "expected a sampling period >= 1e-6 s");
+  }
+  s.simulation.divergence_limit_m =
+      f.number("divergence_limit", Range::positive(), "m, default trains.spacing / 2", s.simulation.divergence_limit_m);
+  s.simulation.seed = static_cast<std::uint64_t>(
+      f.integer("seed", 0, std::numeric_limits<std::int64_t>::max(), static_cast<std::int64_t>(s.simulation.seed)));
+}
+
+void read_line(const YamlNode& node, Scenario& s) {
+  const auto& items = read_list(node, "line");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = "line[" + std::to_string(i) + "]";
+    Fields e(items[i], path, {"from", "to", "gradient", "curve_radius", "tunnel_length"});
+    LineSection sec;
+    sec.from_m = e.required_number("from", Range::any(), "m");
+    sec.to_m = e.required_number("to", Range::any(), "m");
+    if (!(sec.to_m > sec.from_m)) fail(e.get("to")->mark, path + ".to is not after .from", "expected to > from (m)");
+    if (!s.line.empty() && sec.from_m < s.line.back().to_m) {
+      fail(e.get("from")->mark, path + " overlaps the previous section",
+           "expected sections sorted by position and not overlapping (from >= previous to)");
+    }
+    sec.gradient_permille = e.number("gradient", Range::closed(-50.0, 50.0), "per mille, positive uphill", 0.0);
+    sec.curve_radius_m = e.number("curve_radius", Range::closed(0.0, 1e6), "m, 0 = straight", 0.0);
+    if (sec.curve_radius_m > 0.0 && sec.curve_radius_m < 100.0) {
+      fail(e.get("curve_radius")->mark, path + ".curve_radius is below 100 m", "expected 0 (straight) or a radius >= 100 m");
+    }
+    sec.tunnel_length_m = e.number("tunnel_length", Range::closed(0.0, 1e5), "m, 0 = open air", 0.0);
+    s.line.push_back(sec);
+  }
+}
+
+void read_leader_profile(const YamlNode& node, Scenario& s) {
+  Fields f(node, "leader_profile", {"phases", "speed_table"});
+  if (f.has("phases") && f.has("speed_table")) {
+    fail(f.key_mark("speed_table"), "leader_profile has both phases and speed_table",
+         "expected exactly one of them");
+  }
+  if (const YamlNode* phases = f.get("phases")) {
+    const auto& items = read_list(*phases, "leader_profile.phases");
+    double v = s.leader.velocity_mps;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string path = "leader_profile.phases[" + std::to_string(i) + "]";
+      const YamlNode* kind_node = items[i].kind == YamlNode::Kind::map ? items[i].find("phase") : nullptr;
+      const std::string kind =
+          kind_node ? read_choice(*kind_node, path + ".phase", {"cruise", "traction", "coast", "braking"}) : "";
+      std::vector<std::string> allowed{"phase", "duration"};
+      if (kind != "cruise") allowed.push_back("accel");
+      Fields e(items[i], path, allowed);
+      e.require("phase", "one of: cruise, traction, coast, braking");
+      LeaderPhase p;
+      p.duration_s = e.required_number("duration", Range::positive(), "s");
+      if (kind == "cruise") p.kind = LeaderPhase::Kind::cruise;
+      if (kind == "traction") {
+        p.kind = LeaderPhase::Kind::traction;
+        p.accel_mps2 = e.required_number("accel", Range::open_closed(0.0, 2.0), "m/s^2");
+      }
+      if (kind == "coast") {
+        p.kind = LeaderPhase::Kind::coast;
+        p.accel_mps2 = e.required_number("accel", Range::closed(-0.5, 0.0), "m/s^2");
+      }
+      if (kind == "braking") {
+        p.kind = LeaderPhase::Kind::braking;
+        p.accel_mps2 = e.required_number("accel", Range{-2.0, 0.0, false, true}, "m/s^2");
+      }
+      v += p.accel_mps2 * p.duration_s;
+      if (v < -1e-9) {
+        fail(items[i].mark, path + " would make the leader's speed negative (" + std::to_string(v) + " m/s)",
+             "expected a shorter phase or a smaller deceleration");
+      }
+      s.leader_profile.phases.push_back(p);
+    }
+  }
+  if (const YamlNode* table = f.get("speed_table")) {
+    const auto& rows = read_list(*table, "leader_profile.speed_table");
+    double t_prev = 0.0;
+    double v_prev = s.leader.velocity_mps;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const std::string path = "leader_profile.speed_table[" + std::to_string(i) + "]";
+      const auto tv = read_numbers(rows[i], path, 2, Range::non_negative(), "[t s, v m/s]");
+      if (i == 0 && (tv[0] != 0.0 || std::abs(tv[1] - s.leader.velocity_mps) > 1e-9)) {
+        fail(rows[i].mark, path + " is not [0, trains.leader.velocity]",
+             "expected the table to start at t = 0 with the leader's initial velocity");
+      }
+      if (i == 0) continue;
+      if (!(tv[0] > t_prev)) fail(rows[i].mark, path + " does not come after the previous row", "expected strictly increasing times");
+      LeaderPhase p;
+      p.duration_s = tv[0] - t_prev;
+      p.accel_mps2 = (tv[1] - v_prev) / p.duration_s;
+      p.kind = p.accel_mps2 > 0 ? LeaderPhase::Kind::traction
+               : p.accel_mps2 < 0 ? LeaderPhase::Kind::braking
+                                  : LeaderPhase::Kind::cruise;
+      s.leader_profile.phases.push_back(p);
+      t_prev = tv[0];
+      v_prev = tv[1];
+    }
+  }
+}
+
+std::uint32_t read_train_index(const YamlNode& node, const std::string& path, const Scenario& s) {
+  return static_cast<std::uint32_t>(read_integer(node, path, 1, static_cast<std::int64_t>(s.followers.size())));
+}
+
+void read_gusts(const YamlNode& node, Scenario& s) {
+  const auto& items = read_list(node, "gusts");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = "gusts[" + std::to_string(i) + "]";
+    const YamlNode* model_node = items[i].kind == YamlNode::Kind::map ? items[i].find("model") : nullptr;
+    const std::string model = model_node ? read_choice(*model_node, path + ".model", {"harmonic", "one_minus_cos"}) : "harmonic";
+    Fields e(items[i], path,
+             model == "harmonic" ? std::vector<std::string>{"train", "model", "frequency", "state"}
+                                 : std::vector<std::string>{"train", "model", "amplitude", "start", "end"});
+    Gust g;
+    g.train = read_train_index(e.require("train", "a follower index 1..N"), path + ".train", s);
+    if (model == "harmonic") {
+      for (const Gust& other : s.gusts) {
+        if (other.model == Gust::Model::harmonic && other.train == g.train) {
+          fail(e.get("train")->mark, "train " + std::to_string(g.train) + " already has a harmonic gust",
+               "expected at most one harmonic gust per train (its disturbance observer is built for one frequency)");
+        }
+      }
+      g.model = Gust::Model::harmonic;
+      g.frequency_rad_s = e.required_number("frequency", Range::positive(), "rad/s");
+      g.initial_state = read_numbers(e.require("state", "the initial disturbance state d(0), two numbers"),
+                                     path + ".state", 2, Range::any());
+    } else {
+      g.model = Gust::Model::one_minus_cos;
+      g.amplitude_n = e.required_number("amplitude", Range::closed(-1e7, 1e7), "N");
+      g.start_s = e.required_number("start", Range::non_negative(), "s");
+      g.end_s = e.required_number("end", Range::non_negative(), "s");
+      if (!(g.end_s > g.start_s)) fail(e.get("end")->mark, path + ".end is not after .start", "expected end > start (s)");
+    }
+    s.gusts.push_back(g);
+  }
+}
+
+void read_topology(const YamlNode& node, Scenario& s) {
+  if (node.kind == YamlNode::Kind::scalar) {
+    const std::string kind = read_choice(node, "topology", {"chain", "star", "all-listen-to-leader"});
+    s.topology.kind = kind == "chain" ? TopologySpec::Kind::chain : TopologySpec::Kind::star;
+    return;
+  }
+  Fields f(node, "topology", {"adjacency"});
+  const std::size_t n = s.followers.size();
+  const YamlNode& adj = f.require("adjacency", "N rows of N+1 entries 0/1 (column 0 = the leader)");
+  const auto& rows = read_list(adj, "topology.adjacency");
+  if (rows.size() != n) {
+    fail(adj.mark, "topology.adjacency has " + std::to_string(rows.size()) + " rows",
+         "expected one row per follower (" + std::to_string(n) + ")");
+  }
+  s.topology.kind = TopologySpec::Kind::explicit_adjacency;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string path = "topology.adjacency[" + std::to_string(i) + "]";
+    const auto& cells = read_list(rows[i], path);
+    if (cells.size() != n + 1) {
+      fail(rows[i].mark, path + " has " + std::to_string(cells.size()) + " entries",
+           "expected " + std::to_string(n + 1) + " entries (leader column, then followers 1.." + std::to_string(n) + ")");
+    }
+    std::vector<int> row;
+    for (std::size_t j = 0; j < cells.size(); ++j) {
+      row.push_back(static_cast<int>(read_integer(cells[j], path + "[" + std::to_string(j) + "]", 0, 1)));
+    }
+    if (row[i + 1] != 0) {
+      fail(cells[i + 1].mark, "follower " + std::to_string(i + 1) + " listens to itself", "expected 0 on the diagonal");
+    }
+    s.topology.adjacency.push_back(row);
+  }
+  const std::string unreachable = net::Topology(s.topology.adjacency).unreachable_followers();
+  if (!unreachable.empty()) {
+    fail(adj.mark, "in this topology the leader cannot reach follower(s) " + unreachable,
+         "expected every follower to have a path from the leader (a 1 in column 0 or in the column of a reachable follower)");
+  }
+}
+
+void read_controller(const YamlNode& node, Scenario& s) {
+  Fields f(node, "controller", {"disturbance_observer", "leader_acceleration", "C", "D", "E", "F"});
+  auto& c = s.controller;
+  c.disturbance_observer = f.choice("disturbance_observer", {"local", "literal", "none"}, c.disturbance_observer);
+  c.leader_acceleration = f.choice("leader_acceleration", {"feedforward", "unknown_input"}, c.leader_acceleration);
+  if (const YamlNode* v = f.get("C")) c.c = read_numbers(*v, "controller.C", 2, Range::any());
+  if (const YamlNode* v = f.get("D")) c.d = read_matrix(*v, "controller.D", 2, 2);
+  if (const YamlNode* v = f.get("E")) c.e = read_matrix(*v, "controller.E", 2, 2);
+  if (const YamlNode* v = f.get("F")) c.f = read_numbers(*v, "controller.F", 2, Range::any());
+}
+
+void read_amets(const YamlNode& node, Scenario& s) {
+  Fields f(node, "amets", {"weights", "rho_min", "rho_max", "gamma", "threshold", "attack_period"});
+  auto& a = s.amets;
+  if (const YamlNode* w = f.get("weights")) {
+    a.weights = read_numbers(*w, "amets.weights", 0, Range::positive());
+    double sum = 0.0;
+    for (double x : a.weights) sum += x;
+    if (std::abs(sum - 1.0) > 1e-9) {
+      fail(w->mark, "amets.weights sum to " + std::to_string(sum), "expected positive weights that sum to 1");
+    }
+    if (a.weights.size() > 16) fail(w->mark, "amets.weights has more than 16 entries", "expected a memory of 1 to 16 samples");
+  }
+  a.rho_min = f.number("rho_min", Range::open_closed(0.0, 1.0), "", a.rho_min);
+  a.rho_max = f.number("rho_max", Range::open_closed(0.0, 1.0), "", a.rho_max);
+  if (a.rho_min > a.rho_max) {
+    fail(f.has("rho_min") ? f.get("rho_min")->mark : f.get("rho_max")->mark, "amets.rho_min is above amets.rho_max",
+         "expected 0 < rho_min <= rho_max <= 1");
+  }
+  a.gamma = f.number("gamma", Range::positive(), "", a.gamma);
+  a.fixed_threshold = f.choice("threshold", {"adaptive", "fixed"}, a.fixed_threshold ? "fixed" : "adaptive") == "fixed";
+  a.attack_period_s = f.number("attack_period", Range::positive(), "s", a.attack_period_s);
+}
+
+void read_lmi(const YamlNode& node, Scenario& s) {
+  Fields f(node, "lmi", {"X1", "X2", "H1", "H2", "epsilon", "varphi", "Lambda", "sigma", "rho1", "rho2"});
+  auto& l = s.lmi;
+  l.x1 = f.number("X1", Range::positive(), "", l.x1);
+  l.x2 = f.number("X2", Range::positive(), "", l.x2);
+  l.h1 = f.number("H1", Range::positive(), "", l.h1);
+  l.h2 = f.number("H2", Range::positive(), "", l.h2);
+  l.epsilon = f.number("epsilon", Range::positive(), "", l.epsilon);
+  l.varphi = f.number("varphi", Range::positive(), "", l.varphi);
+  l.lambda = f.number("Lambda", Range::positive(), "", l.lambda);
+  l.sigma = f.number("sigma", Range::positive(), "", l.sigma);
+  l.rho1 = f.number("rho1", Range::positive(), "", l.rho1);
+  l.rho2 = f.number("rho2", Range::positive(), "", l.rho2);
+  if (!(l.sigma < l.epsilon)) {
+    fail(f.has("sigma") ? f.get("sigma")->mark : node.mark, "lmi.sigma is not below lmi.epsilon",
+         "expected 0 < sigma < epsilon (condition (31))");
+  }
+}
+
+void read_gains(const YamlNode& node, Scenario& s) {
+  if (node.kind == YamlNode::Kind::scalar) {
+    read_choice(node, "gains", {"synthesize"});
+    s.gains.synthesize = true;
+    return;
+  }
+  Fields f(node, "gains", {"L", "K"});
+  s.gains.synthesize = false;
+  s.gains.l = read_numbers(f.require("L", "the observer gain L, two numbers"), "gains.L", 2, Range::any());
+  s.gains.k = read_numbers(f.require("K", "the controller gain K, two numbers"), "gains.K", 2, Range::any());
+}
+
+void read_detector(const YamlNode& node, Scenario& s) {
+  Fields f(node, "detector", {"enabled", "alpha", "epsilon", "period", "guard", "relay"});
+  auto& d = s.detector;
+  d.enabled = f.boolean("enabled", d.enabled);
+  d.alpha = f.number("alpha", Range::above(1.0), "", d.alpha);
+  d.epsilon = f.number("epsilon", Range::positive(), "", d.epsilon);
+  d.period_s = f.number("period", Range::positive(), "s", d.period_s);
+  d.guard_s = f.number("guard", Range::non_negative(), "s", s.simulation.sampling_period_s);
+  if (d.guard_s < s.simulation.sampling_period_s) {
+    fail(f.get("guard")->mark, "detector.guard is shorter than simulation.sampling_period",
+         "expected guard >= sampling_period (a value delivered at t is seen at the next sampling instant)");
+  }
+  d.relay = f.choice("relay", {"when_not_triggering", "always", "on_change", "piggyback"}, d.relay);
+}
+
+void read_network(const YamlNode& node, Scenario& s) {
+  const YamlNode* model_node = node.kind == YamlNode::Kind::map ? node.find("model") : nullptr;
+  const std::string model = model_node ? read_choice(*model_node, "network.model", {"ideal", "gsmr"}) : "ideal";
+  Fields f(node, "network",
+           model == "ideal" ? std::vector<std::string>{"model"}
+                            : std::vector<std::string>{"model", "preset", "radio_rate", "radio_delay",
+                                                       "radio_queue_capacity", "core_latency", "rbc_processing",
+                                                       "rbc_queue_capacity", "loss", "cells", "core_links", "rbc_of"});
+  auto& n = s.network;
+  n.model = model;
+  if (model != "gsmr") return;
+  const auto nodes = static_cast<std::int64_t>(s.followers.size() + 1);
+  n.preset = f.choice("preset", {"realistic", "ideal"}, n.preset);
+  if (f.has("radio_rate")) n.radio_rate_bps = f.number("radio_rate", Range::non_negative(), "bit/s, 0 = unlimited", 0);
+  if (f.has("radio_delay")) n.radio_delay_s = f.number("radio_delay", Range::closed(0, 60), "s", 0);
+  if (f.has("radio_queue_capacity")) {
+    n.radio_queue_capacity = static_cast<std::uint32_t>(f.integer("radio_queue_capacity", 1, 1000000, 0));
+  }
+  if (f.has("core_latency")) n.core_latency_s = f.number("core_latency", Range::closed(0, 60), "s", 0);
+  if (f.has("rbc_processing")) n.rbc_processing_s = f.number("rbc_processing", Range::closed(0, 60), "s", 0);
+  if (f.has("rbc_queue_capacity")) {
+    n.rbc_queue_capacity = static_cast<std::uint32_t>(f.integer("rbc_queue_capacity", 1, 1000000, 0));
+  }
+  if (f.has("loss")) n.loss_probability = f.number("loss", Range{0.0, 1.0, false, true}, "probability per radio hop", 0);
+  std::uint32_t rbcs = 1;
+  if (const YamlNode* r = f.get("rbc_of")) {
+    const auto& items = read_list(*r, "network.rbc_of");
+    if (static_cast<std::int64_t>(items.size()) != nodes) {
+      fail(r->mark, "network.rbc_of has " + std::to_string(items.size()) + " entries",
+           "expected one RBC index per train, leader first (" + std::to_string(nodes) + ")");
+    }
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      n.rbc_of.push_back(static_cast<std::uint32_t>(read_integer(items[i], "network.rbc_of[" + std::to_string(i) + "]", 0, 15)));
+      rbcs = std::max(rbcs, n.rbc_of.back() + 1);
+    }
+  }
+  if (const YamlNode* c = f.get("core_links")) {
+    const auto& items = read_list(*c, "network.core_links");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      n.core_links.push_back(static_cast<std::uint32_t>(
+          read_integer(items[i], "network.core_links[" + std::to_string(i) + "]", 0, rbcs - 1)));
+    }
+    for (std::uint32_t r = 0; r < rbcs; ++r) {
+      if (std::find(n.core_links.begin(), n.core_links.end(), r) == n.core_links.end()) {
+        fail(c->mark, "RBC " + std::to_string(r) + " has no core link", "expected at least one core link per RBC used in network.rbc_of");
+      }
+    }
+  }
+  if (const YamlNode* c = f.get("cells")) {
+    if (c->kind == YamlNode::Kind::scalar) {
+      n.cell_layout = read_choice(*c, "network.cells", {"single", "interleaved"});
+    } else {
+      n.cell_layout = "explicit";
+      const auto& items = read_list(*c, "network.cells");
+      std::vector<bool> covered(static_cast<std::size_t>(nodes), false);
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        const std::string path = "network.cells[" + std::to_string(i) + "]";
+        std::vector<std::uint32_t> covers;
+        for (std::size_t k = 0; k < read_list(items[i], path).size(); ++k) {
+          covers.push_back(static_cast<std::uint32_t>(read_integer(items[i].items[k], path + "[" + std::to_string(k) + "]", 0, nodes - 1)));
+          covered[covers.back()] = true;
+        }
+        n.cells.push_back(covers);
+      }
+      for (std::size_t t = 0; t < covered.size(); ++t) {
+        if (!covered[t]) {
+          fail(c->mark, "no cell covers train " + std::to_string(t) + (t == 0 ? " (the leader)" : ""),
+               "expected every train 0.." + std::to_string(nodes - 1) + " in at least one cell's list");
+        }
+      }
+    }
+  }
+}
+
+std::string read_target(const YamlNode& node, const std::string& path, const std::vector<std::string>& elements) {
+  const std::string target = read_string(node, path);
+  if (std::find(elements.begin(), elements.end(), target) != elements.end()) return target;
+  const std::string hint = did_you_mean(target, elements);
+  fail(node.mark, path + " '" + target + "' does not exist in this scenario",
+       hint.empty() ? "expected one of: " + join(elements) : "did you mean '" + hint + "'? expected one of: " + join(elements));
+}
+
+void read_attacks(const YamlNode& node, Scenario& s, const std::vector<std::string>& elements) {
+  const auto& items = read_list(node, "attacks");
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = "attacks[" + std::to_string(i) + "]";
+    Fields e(items[i], path, {"target", "start", "end", "loss_probability"});
+    AttackSpec a;
+    a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements);
+    a.start_s = e.required_number("start", Range::non_negative(), "s");
+    a.end_s = e.required_number("end", Range::non_negative(), "s");
+    if (!(a.end_s > a.start_s)) fail(e.get("end")->mark, path + ".end is not after .start", "expected end > start (s)");
+    a.loss_probability = e.number("loss_probability", Range::open_closed(0.0, 1.0), "", a.loss_probability);
+    s.attacks.push_back(a);
+  }
+}
+
+// The parameters a timeline `set` may change during a run (trains::Fleet::set_amets). Everything
+// else is built into the models at the start (gains, observers, h, τ_I, the network) and is
+// rejected here.
+const std::vector<std::string> kSettable = {"amets.rho_min", "amets.rho_max", "amets.gamma",
+                                            "amets.weights", "amets.threshold", "amets.attack_period"};
+
+std::string number_text(double v) {  // shortest text that reads back as v
+  char buf[64];
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, end) : std::string("nan");
+}
+
+// Reads the value of a `set` into `a` and applies it to `current` (the AMETS parameters in force
+// from then on), checking the same cross-conditions as the amets section.
+void read_set_value(const YamlNode& node, const std::string& path, const Scenario& s, TimelineAction& a,
+                    AmetsParams& current) {
+  const std::string& p = a.parameter;
+  if (p == "amets.threshold") {
+    a.word = read_choice(node, path, {"adaptive", "fixed"});
+    a.value_text = a.word;
+    current.fixed_threshold = a.word == "fixed";
+    return;
+  }
+  if (p == "amets.weights") {
+    a.values = read_numbers(node, path, 0, Range::positive());
+    double sum = 0.0;
+    for (double x : a.values) sum += x;
+    if (std::abs(sum - 1.0) > 1e-9) fail(node.mark, path + " sums to " + std::to_string(sum), "expected positive weights that sum to 1");
+    if (a.values.size() > 16) fail(node.mark, path + " has more than 16 entries", "expected a memory of 1 to 16 samples");
+    for (double x : a.values) a.value_text += (a.value_text.empty() ? "" : " ") + number_text(x);
+    current.weights = a.values;
+    return;
+  }
+  if (p == "amets.rho_min" || p == "amets.rho_max") {
+    a.value = read_number(node, path, Range::open_closed(0.0, 1.0));
+    (p == "amets.rho_min" ? current.rho_min : current.rho_max) = a.value;
+    if (current.rho_min > current.rho_max) {
+      fail(node.mark, "after this set amets.rho_min (" + number_text(current.rho_min) + ") is above amets.rho_max (" +
+                          number_text(current.rho_max) + ")",
+           "expected 0 < rho_min <= rho_max <= 1 at every instant");
+    }
+  } else if (p == "amets.gamma") {
+    a.value = read_number(node, path, Range::positive());
+    current.gamma = a.value;
+  } else {  // amets.attack_period
+    a.value = read_number(node, path, Range::positive(), "s");
+    if (a.value < s.simulation.sampling_period_s) {
+      fail(node.mark, path + " is shorter than simulation.sampling_period", "expected attack_period >= sampling_period (s)");
+    }
+    if (s.detector.enabled && !(a.value < s.detector.period_s)) {
+      fail(node.mark, path + " is not below detector.period", "expected attack_period < period (the paper's vartheta < tau_I)");
+    }
+    current.attack_period_s = a.value;
+  }
+  a.value_text = number_text(a.value);
+}
+
+void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::string>& elements) {
+  const auto& items = read_list(node, "timeline");
+  std::map<std::string, std::size_t> open_attacks;   // target -> index into s.attacks
+  std::map<std::string, std::size_t> open_failures;  // target -> index into s.failures
+  double last_at = 0.0;
+  AmetsParams current = s.amets;  // in force after the `set` actions read so far
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string path = "timeline[" + std::to_string(i) + "]";
+    const YamlNode* action_node = items[i].kind == YamlNode::Kind::map ? items[i].find("action") : nullptr;
+    const std::vector<std::string> actions{"leader_brake", "attack_start", "attack_end", "gust",
+                                           "link_fail", "link_recover", "set"};
+    const std::string action = action_node ? read_choice(*action_node, path + ".action", actions) : "";
+    std::vector<std::string> allowed{"at", "action"};
+    if (action == "leader_brake") allowed.insert(allowed.end(), {"speed", "decel"});
+    if (action == "attack_start" || action == "attack_end" || action == "link_fail" || action == "link_recover") {
+      allowed.push_back("target");
+    }
+    if (action == "gust") allowed.insert(allowed.end(), {"train", "amplitude", "duration"});
+    if (action == "set") allowed.insert(allowed.end(), {"parameter", "value"});
+    Fields e(items[i], path, allowed);
+    e.require("action", "one of: " + join(actions));
+    TimelineAction a;
+    a.at_s = e.required_number("at", Range::non_negative(), "s");
+    if (a.at_s < last_at) fail(e.get("at")->mark, path + ".at is before the previous action", "expected actions in time order");
+    if (a.at_s > s.simulation.duration_s) {
+      fail(e.get("at")->mark, path + ".at is after the end of the run", "expected a time <= simulation.duration");
+    }
+    last_at = a.at_s;
+    if (action == "leader_brake") {
+      a.kind = TimelineAction::Kind::leader_brake;
+      a.speed_mps = e.required_number("speed", Range::non_negative(), "m/s");
+      a.decel_mps2 = e.required_number("decel", Range::open_closed(0.0, 2.0), "m/s^2");
+    } else if (action == "attack_start" || action == "attack_end" || action == "link_fail" || action == "link_recover") {
+      a.kind = action == "attack_start" ? TimelineAction::Kind::attack_start
+               : action == "attack_end" ? TimelineAction::Kind::attack_end
+               : action == "link_fail"  ? TimelineAction::Kind::link_fail
+                                        : TimelineAction::Kind::link_recover;
+      a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements);
+      // attack_start/attack_end and link_fail/link_recover open and close a window on a target;
+      // the two pairs differ only in the list they fill and in their wording.
+      const bool attack = a.kind == TimelineAction::Kind::attack_start || a.kind == TimelineAction::Kind::attack_end;
+      const bool opens = a.kind == TimelineAction::Kind::attack_start || a.kind == TimelineAction::Kind::link_fail;
+      auto& open = attack ? open_attacks : open_failures;
+      std::vector<AttackSpec>& windows = attack ? s.attacks : s.failures;
+      const std::string opener = attack ? "an attack_start" : "a link_fail";
+      const std::string closer = attack ? "attack_end" : "link_recover";
+      if (opens) {
+        if (open.count(a.target) != 0) {
+          fail(e.get("target")->mark,
+               attack ? "an attack on '" + a.target + "' is already running" : "'" + a.target + "' has already failed",
+               "expected " + closer + " before a new " + opener.substr(opener.find(' ') + 1));
+        }
+        AttackSpec spec;
+        spec.target = a.target;
+        spec.start_s = a.at_s;
+        spec.end_s = s.simulation.duration_s;
+        open[a.target] = windows.size();
+        windows.push_back(spec);
+      } else {
+        auto it = open.find(a.target);
+        if (it == open.end()) {
+          fail(e.get("target")->mark, closer + " on '" + a.target + "' without " + opener,
+               "expected " + opener + " on the same target before");
+        }
+        windows[it->second].end_s = a.at_s;
+        open.erase(it);
+      }
+    } else if (action == "gust") {
+      a.kind = TimelineAction::Kind::gust;
+      a.train = read_train_index(e.require("train", "a follower index 1..N"), path + ".train", s);
+      a.amplitude_n = e.required_number("amplitude", Range::closed(-1e7, 1e7), "N");
+      a.duration_s = e.required_number("duration", Range::positive(), "s");
+      Gust g;
+      g.train = a.train;
+      g.model = Gust::Model::one_minus_cos;
+      g.amplitude_n = a.amplitude_n;
+      g.start_s = a.at_s;
+      g.end_s = a.at_s + a.duration_s;
+      s.gusts.push_back(g);
+    } else if (action == "set") {
+      a.kind = TimelineAction::Kind::set;
+      a.parameter = read_choice(e.require("parameter", "one of: " + join(kSettable)), path + ".parameter", kSettable);
+      read_set_value(e.require("value", "the new value of " + a.parameter), path + ".value", s, a, current);
+    }
+    s.timeline.push_back(a);
+  }
+}
+
+void read_outputs(const YamlNode& node, Scenario& s) {
+  Fields f(node, "outputs", {"record_period", "files"});
+  s.outputs.record_period_s = f.number("record_period", Range::positive(), "s", s.outputs.record_period_s);
+  const double ratio = s.outputs.record_period_s / s.simulation.sampling_period_s;
+  if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 1.0 - 1e-9) {
+    fail(f.get("record_period")->mark, "outputs.record_period is not a whole multiple of simulation.sampling_period",
+         "expected k * sampling_period with k >= 1");
+  }
+  if (const YamlNode* files = f.get("files")) {
+    s.outputs.timeseries = s.outputs.packets = s.outputs.events = false;
+    const auto& items = read_list(*files, "outputs.files");
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string name = read_choice(items[i], "outputs.files[" + std::to_string(i) + "]",
+                                           {"timeseries", "packets", "events"});
+      (name == "timeseries" ? s.outputs.timeseries : name == "packets" ? s.outputs.packets : s.outputs.events) = true;
+    }
+  }
+}
+
+}  // namespace
+
+Scenario scenario_from_tree(const YamlNode& root) {
+  Fields top(root, "", {"name", "description", "simulation", "trains", "line", "leader_profile", "gusts", "topology",
+                        "controller", "amets", "lmi", "gains", "detector", "network", "attacks", "timeline", "outputs"});
+  Scenario s;
+  s.file = root.mark.file;
+  s.name = top.string("name", "");
+  s.description = top.string("description", "");
+  read_simulation(top.require("simulation", "a mapping with at least 'duration'"), s);
+  read_trains(top.require("trains", "a mapping with 'leader' and 'followers'"), s);
+  if (const YamlNode* n = top.get("line")) read_line(*n, s);
+  if (const YamlNode* n = top.get("leader_profile")) read_leader_profile(*n, s);
+  if (const YamlNode* n = top.get("gusts")) read_gusts(*n, s);
+  if (const YamlNode* n = top.get("topology")) {
+    read_topology(*n, s);
+  }
+  if (const YamlNode* n = top.get("controller")) read_controller(*n, s);
+  if (const YamlNode* n = top.get("amets")) read_amets(*n, s);
+  if (const YamlNode* n = top.get("lmi")) read_lmi(*n, s);
+  if (const YamlNode* n = top.get("gains")) read_gains(*n, s);
+  s.detector.guard_s = s.simulation.sampling_period_s;
+  if (const YamlNode* n = top.get("detector")) read_detector(*n, s);
+  if (s.detector.enabled && !(s.amets.attack_period_s < s.detector.period_s)) {
+    const YamlNode* at = top.get("amets") && top.get("amets")->find("attack_period") ? top.get("amets")->find("attack_period") : nullptr;
+    fail(at ? at->mark : (top.get("detector") ? top.get("detector")->mark : root.mark),
+         "amets.attack_period is not below detector.period", "expected attack_period < period (the paper's vartheta < tau_I)");
+  }
+  if (const YamlNode* n = top.get("network")) read_network(*n, s);
+  const std::vector<std::string> elements = network_elements(s);
+  if (const YamlNode* n = top.get("attacks")) read_attacks(*n, s, elements);
+  if (const YamlNode* n = top.get("timeline")) read_timeline(*n, s, elements);
+  if (const YamlNode* n = top.get("outputs")) {
+    read_outputs(*n, s);
+  } else {
+    const double ratio = s.outputs.record_period_s / s.simulation.sampling_period_s;
+    if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 1.0 - 1e-9) s.outputs.record_period_s = s.simulation.sampling_period_s;
+  }
+  for (std::size_t i = 0; i < s.attacks.size(); ++i) {
+    if (s.attacks[i].start_s > s.simulation.duration_s) {
+      const YamlNode* list = top.get("attacks");
+      fail(list && i < list->items.size() ? list->items[i].mark : root.mark,
+           "attacks[" + std::to_string(i) + "] starts after the end of the run", "expected start <= simulation.duration");
+    }
+  }
+  return s;
+}
+
+YamlNode load_scenario_tree(const std::string& path, std::vector<std::string>* sources) {
+  std::vector<std::string> stack;
+  std::error_code ec;
+  stack.push_back(fs::weakly_canonical(fs::path(path), ec).string());
+  return resolve(parse_yaml_file(path), path, stack, sources, nullptr);
+}
+
+Scenario load_scenario(const std::string& path) {
+  std::vector<std::string> stack;
+  std::error_code ec;
+  stack.push_back(fs::weakly_canonical(fs::path(path), ec).string());
+  std::vector<std::string> sources;
+  std::string bytes;
+  const YamlNode tree = resolve(parse_yaml_file(path), path, stack, &sources, &bytes);
+  Scenario s = scenario_from_tree(tree);
+  s.file = path;
+  s.sources = sources;
+  s.sha256 = sha256_hex(bytes);
+  return s;
+}
+
+Scenario load_scenario_text(const std::string& text, const std::string& file) {
+  std::vector<std::string> stack{file};
+  std::vector<std::string> sources;
+  std::string bytes;
+  YamlNode tree = parse_yaml(text, file);
+  // The text itself is not on disk: hash it, then the bases it names.
+  YamlNode merged = resolve(std::move(tree), file, stack, nullptr, nullptr);
+  Scenario s = scenario_from_tree(merged);
+  s.file = file;
+  s.sha256 = sha256_hex(text);
+  return s;
+}
+
+}  // namespace railcosim::scenarios

@@ -1,0 +1,27 @@
+#pragma once
+// Strict loading of a scenario file into a Scenario, before anything runs.
+//   * `base: other.yaml` (relative to the file that names it) inherits every key of the other file;
+//     the file's own keys override it, mappings merge key by key, lists are replaced whole.
+//   * Every problem is a ValidationError "file:line:col: error: what; expected" pointing into the
+//     file that holds the bad text: YAML syntax, duplicate keys, unknown keys (did you mean ...),
+//     missing required keys, wrong types, non-finite or out-of-range numbers, a topology in which a
+//     follower cannot be reached from the leader, an attack or timeline action on a target that
+//     does not exist, inconsistent times.
+#include <string>
+
+#include "scenarios/scenario.h"
+#include "scenarios/yaml_tree.h"
+
+namespace railcosim::scenarios {
+
+// Reads `path` and its base chain. Throws ValidationError.
+Scenario load_scenario(const std::string& path);
+// The same from text (tests); `file` names it in messages and anchors relative `base:` paths.
+Scenario load_scenario_text(const std::string& text, const std::string& file);
+
+// The merged tree of `path` and its base chain (`base` removed), plus the files read in order.
+YamlNode load_scenario_tree(const std::string& path, std::vector<std::string>* sources = nullptr);
+// Typed reading and cross-checks of a merged tree.
+Scenario scenario_from_tree(const YamlNode& root);
+
+}  // namespace railcosim::scenarios

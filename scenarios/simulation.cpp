@@ -1,0 +1,340 @@
+#include "scenarios/simulation.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "scenarios/network_elements.h"
+
+namespace railcosim::scenarios {
+namespace {
+
+core::Time seconds(double s) { return core::Time::from_seconds(s); }
+
+trains::Vec2 vec2(const std::vector<double>& v) { return {v.at(0), v.at(1)}; }
+trains::Mat2 mat2(const std::vector<std::vector<double>>& m) {
+  return {{{m.at(0).at(0), m.at(0).at(1)}, {m.at(1).at(0), m.at(1).at(1)}}};
+}
+
+trains::TrainParams train_params(const VehicleParams& v) {
+  trains::TrainParams p;
+  p.mass = v.mass_t * 1000.0;
+  p.davis = {v.davis_c0_n, v.davis_c1_n_per_mps, v.davis_c2_n_per_mps2};
+  p.davis_model = p.davis;
+  p.limits.max_traction_force = v.max_traction_force_n;
+  p.limits.max_traction_power = v.max_traction_power_kw * 1000.0;
+  p.limits.max_braking_decel = v.max_braking_decel_mps2;
+  p.limits.max_braking_power = v.max_braking_power_kw * 1000.0;
+  return p;
+}
+
+trains::LeaderPhaseKind phase_kind(LeaderPhase::Kind k) {
+  switch (k) {
+    case LeaderPhase::Kind::cruise: return trains::LeaderPhaseKind::cruise;
+    case LeaderPhase::Kind::traction: return trains::LeaderPhaseKind::traction;
+    case LeaderPhase::Kind::coast: return trains::LeaderPhaseKind::coast;
+    case LeaderPhase::Kind::braking: return trains::LeaderPhaseKind::braking;
+  }
+  return trains::LeaderPhaseKind::cruise;
+}
+
+// The leader starts braking at `at` with `decel` until `speed`, then cruises: the profile is cut
+// at `at` and the rest replaced.
+void apply_leader_brake(trains::LeaderProfile& profile, double at, double speed, double decel) {
+  const double v = profile.at(at).velocity;
+  std::vector<trains::LeaderPhase> kept;
+  double start = 0.0;
+  for (const auto& ph : profile.phases) {
+    if (start >= at) break;
+    trains::LeaderPhase p = ph;
+    p.duration = std::min(ph.duration, at - start);
+    kept.push_back(p);
+    start += ph.duration;
+  }
+  if (start < at) kept.push_back({trains::LeaderPhaseKind::cruise, at - start, 0.0});
+  if (v > speed) kept.push_back({trains::LeaderPhaseKind::braking, (v - speed) / decel, -decel});
+  profile.phases = kept;
+}
+
+trains::AmetsParams amets_params(const AmetsParams& a, const ControllerParams& controller) {
+  trains::AmetsParams c;
+  c.weights = a.weights;
+  c.rho_min = a.rho_min;
+  c.rho_max = a.rho_max;
+  c.gamma = a.gamma;
+  c.law = a.fixed_threshold ? trains::ThresholdLaw::fixed : trains::ThresholdLaw::adaptive;
+  c.fixed_threshold = 0.5 * (a.rho_min + a.rho_max);
+  c.c = vec2(controller.c);
+  return c;
+}
+
+// Applies one timeline `set` to the scenario-level AMETS parameters.
+void apply_set(AmetsParams& a, const TimelineAction& action) {
+  const std::string& p = action.parameter;
+  if (p == "amets.rho_min") a.rho_min = action.value;
+  if (p == "amets.rho_max") a.rho_max = action.value;
+  if (p == "amets.gamma") a.gamma = action.value;
+  if (p == "amets.attack_period") a.attack_period_s = action.value;
+  if (p == "amets.weights") a.weights = action.values;
+  if (p == "amets.threshold") a.fixed_threshold = action.word == "fixed";
+}
+
+net::RelayPolicy relay_policy(const std::string& s) {
+  if (s == "always") return net::RelayPolicy::always;
+  if (s == "on_change") return net::RelayPolicy::on_change;
+  if (s == "piggyback") return net::RelayPolicy::piggyback;
+  return net::RelayPolicy::when_not_triggering;
+}
+
+std::uint32_t parse_index(const std::string& text, const std::string& name) {
+  std::size_t used = 0;
+  unsigned long v = 0;
+  try {
+    v = std::stoul(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) throw std::invalid_argument("unknown network element '" + name + "'");
+  return static_cast<std::uint32_t>(v);
+}
+
+}  // namespace
+
+synthesis::GainProblem make_gain_problem(const Scenario& s) {
+  synthesis::GainProblem p = synthesis::paper_example();
+  const std::size_t n = s.followers.size();
+  p.A = Eigen::MatrixXd{{0.0, 1.0}, {0.0, 0.0}};
+  p.B = Eigen::MatrixXd{{0.0}, {1.0}};
+  p.C = Eigen::MatrixXd{{s.controller.c[0], s.controller.c[1]}};
+  const auto& d = s.controller.d;
+  const auto& e = s.controller.e;
+  p.D = Eigen::MatrixXd{{d[0][0], d[0][1]}, {d[1][0], d[1][1]}};
+  p.E = Eigen::MatrixXd{{e[0][0], e[0][1]}, {e[1][0], e[1][1]}};
+  p.F = Eigen::MatrixXd{{s.controller.f[0], s.controller.f[1]}};
+  const std::vector<double> lbar = scenario_topology(s).leader_laplacian();
+  p.laplacian = Eigen::MatrixXd(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      p.laplacian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = lbar[i * n + j];
+    }
+  }
+  p.gust_frequencies = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(n));
+  for (const Gust& g : s.gusts) {
+    if (g.model == Gust::Model::harmonic) p.gust_frequencies(g.train - 1) = g.frequency_rad_s;
+  }
+  p.X1 = s.lmi.x1;
+  p.X2 = s.lmi.x2;
+  p.H1 = s.lmi.h1;
+  p.H2 = s.lmi.h2;
+  p.epsilon = s.lmi.epsilon;
+  p.phi = s.lmi.varphi;
+  p.rho_M = s.amets.rho_max;
+  p.Lambda = s.lmi.lambda;
+  p.sigma = s.lmi.sigma;
+  p.rho1 = s.lmi.rho1;
+  p.rho2 = s.lmi.rho2;
+  p.vartheta = s.amets.attack_period_s;
+  return p;
+}
+
+trains::FleetConfig make_fleet_config(const Scenario& s) {
+  trains::FleetConfig c;
+  c.topology = scenario_topology(s);
+  for (const TrainSpec& t : s.followers) {
+    trains::FollowerConfig f;
+    f.train = train_params(t.vehicle);
+    f.initial_position = t.position_m;
+    f.initial_velocity = t.velocity_mps;
+    c.followers.push_back(f);
+  }
+  for (const Gust& g : s.gusts) {
+    trains::FollowerConfig& f = c.followers.at(g.train - 1);
+    if (g.model == Gust::Model::harmonic) {
+      f.harmonic.chi = g.frequency_rad_s;
+      f.harmonic.d0[0] = g.initial_state[0];
+      f.harmonic.d0[1] = g.initial_state[1];
+    } else {
+      f.cosine_gusts.push_back(trains::CosineGust{g.amplitude_n, g.start_s, g.end_s});
+    }
+  }
+  c.leader.initial_position = s.leader.position_m;
+  c.leader.initial_velocity = s.leader.velocity_mps;
+  for (const LeaderPhase& p : s.leader_profile.phases) {
+    c.leader.phases.push_back({phase_kind(p.kind), p.duration_s, p.accel_mps2});
+  }
+  AmetsParams amets = s.amets;  // in force after each timeline `set`
+  for (const TimelineAction& a : s.timeline) {
+    if (a.kind == TimelineAction::Kind::leader_brake) apply_leader_brake(c.leader, a.at_s, a.speed_mps, a.decel_mps2);
+    if (a.kind == TimelineAction::Kind::set) {
+      apply_set(amets, a);
+      c.amets_changes.push_back(
+          {seconds(a.at_s), amets_params(amets, s.controller), seconds(amets.attack_period_s)});
+    }
+  }
+  c.spacing = s.spacing_m;
+  c.divergence_limit = s.simulation.divergence_limit_m;  // 0: half the spacing
+  for (const LineSection& l : s.line) {
+    c.line.segments.push_back({l.from_m, l.to_m, l.gradient_permille, l.curve_radius_m, l.tunnel_length_m});
+  }
+  c.mode = s.train_mode == "realistic" ? trains::TrainMode::realistic : trains::TrainMode::ideal;
+  c.gains.k = vec2(s.gains.k);
+  c.gains.l = vec2(s.gains.l);
+  c.gains.f = vec2(s.controller.f);
+  c.gains.d = mat2(s.controller.d);
+  c.gains.e = mat2(s.controller.e);
+  c.gains.c = vec2(s.controller.c);
+  c.dob = s.controller.disturbance_observer == "none"      ? trains::DobMode::none
+          : s.controller.disturbance_observer == "literal" ? trains::DobMode::literal
+                                                           : trains::DobMode::local;
+  c.leader_acceleration = s.controller.leader_acceleration == "unknown_input"
+                              ? trains::LeaderAcceleration::unknown_input
+                              : trains::LeaderAcceleration::feedforward;
+  c.amets = amets_params(s.amets, s.controller);
+  c.sampling_period = seconds(s.simulation.sampling_period_s);
+  c.hybrid_period = seconds(s.amets.attack_period_s);
+  c.detector = s.detector.enabled;
+  c.identification.alpha = s.detector.alpha;
+  c.identification.epsilon = s.detector.epsilon;
+  c.identification.tau_i = seconds(s.detector.period_s);
+  c.identification.guard = seconds(s.detector.guard_s);
+  c.identification.policy = relay_policy(s.detector.relay);
+  c.record_period = seconds(s.outputs.record_period_s);
+  c.duration = seconds(s.simulation.duration_s);
+  return c;
+}
+
+net::GsmrConfig make_network_config(const Scenario& s) {
+  const NetworkSpec& n = s.network;
+  if (n.model == "ideal") return net::GsmrConfig::ideal();
+  net::GsmrConfig c = n.preset == "ideal" ? net::GsmrConfig::ideal() : net::GsmrConfig::realistic();
+  if (n.radio_rate_bps) c.radio_rate_bps = static_cast<std::uint64_t>(std::llround(*n.radio_rate_bps));
+  if (n.radio_delay_s) c.radio_delay = seconds(*n.radio_delay_s);
+  if (n.radio_queue_capacity) c.radio_queue_capacity = *n.radio_queue_capacity;
+  if (n.core_latency_s) c.core_latency = seconds(*n.core_latency_s);
+  if (n.rbc_processing_s) c.rbc_processing = seconds(*n.rbc_processing_s);
+  if (n.rbc_queue_capacity) c.rbc_queue_capacity = *n.rbc_queue_capacity;
+  if (n.loss_probability) {
+    c.uplink.bernoulli_loss = *n.loss_probability;
+    c.downlink.bernoulli_loss = *n.loss_probability;
+  }
+  const std::size_t nodes = s.followers.size() + 1;
+  if (n.cell_layout == "interleaved") c.cells = net::GsmrConfig::interleaved_cells(nodes);
+  if (n.cell_layout == "single") c.cells = net::GsmrConfig::single_cell(nodes);
+  if (n.cell_layout == "explicit") {
+    c.cells.clear();
+    for (const auto& covers : n.cells) c.cells.push_back(net::CellConfig{std::vector<net::NodeId>(covers.begin(), covers.end())});
+  }
+  for (std::uint32_t rbc : n.core_links) c.core_links.push_back(net::CoreLinkConfig{rbc});
+  c.rbc_of = n.rbc_of;
+  return c;
+}
+
+net::AttackTarget parse_target(const std::string& name) {
+  const auto colon = name.find(':');
+  if (colon == std::string::npos) throw std::invalid_argument("unknown network element '" + name + "'");
+  const std::string kind = name.substr(0, colon);
+  const std::string rest = name.substr(colon + 1);
+  if (kind == "radio") return net::AttackTarget::radio(parse_index(rest, name));
+  if (kind == "cell") return net::AttackTarget::cell(parse_index(rest, name));
+  if (kind == "core") return net::AttackTarget::core_link(parse_index(rest, name));
+  if (kind == "relay") {
+    const auto arrow = rest.find("->");
+    if (arrow == std::string::npos) throw std::invalid_argument("unknown network element '" + name + "'");
+    return net::AttackTarget::relay(parse_index(rest.substr(0, arrow), name), parse_index(rest.substr(arrow + 2), name));
+  }
+  throw std::invalid_argument("unknown network element '" + name + "'");
+}
+
+std::vector<Interval> make_intervals(const Scenario& s) {
+  std::vector<Interval> out;
+  for (const AttackSpec& a : s.attacks) {
+    out.push_back({net::AttackWindow{parse_target(a.target), seconds(a.start_s), seconds(a.end_s), a.loss_probability},
+                   a.target, false});
+  }
+  for (const AttackSpec& a : s.failures) {
+    if (!(a.end_s > a.start_s)) continue;
+    // A link failure is not an attack: it belongs to the baseline against which the network
+    // classifies every attack interval (net/gsmr_network.h, CLASSIFICATION).
+    net::AttackWindow window{parse_target(a.target), seconds(a.start_s), seconds(a.end_s), 1.0};
+    window.failure = true;
+    out.push_back({window, a.target, true});
+  }
+  std::stable_sort(out.begin(), out.end(), [](const Interval& x, const Interval& y) { return x.window.start < y.window.start; });
+  return out;
+}
+
+struct Simulation::Impl {
+  Impl(const Scenario& s, std::uint64_t seed_value)
+      : scenario(s),
+        seed(seed_value),
+        ctx(seed_value),
+        intervals(make_intervals(s)),
+        fleet_config(make_fleet_config(s)),
+        network(ctx.scheduler, ctx.random, fleet_config.topology, make_network_config(s)),
+        log(s.followers.size()) {
+    network.set_packet_log(&log);
+    std::vector<net::AttackWindow> windows;
+    for (const Interval& i : intervals) windows.push_back(i.window);
+    if (!windows.empty()) network.schedule_attacks(windows);
+    fleet = std::make_unique<trains::Fleet>(ctx, network, fleet_config);
+  }
+
+  Scenario scenario;
+  std::uint64_t seed;
+  core::SimContext ctx;
+  std::vector<Interval> intervals;
+  trains::FleetConfig fleet_config;
+  net::GsmrNetwork network;
+  net::PacketLog log;
+  std::unique_ptr<trains::Fleet> fleet;
+  trains::FleetSummary summary;
+  double wall_time_s = 0.0;
+};
+
+Simulation::Simulation(const Scenario& scenario, std::uint64_t seed) {
+  Scenario s = scenario;
+  if (s.gains.synthesize) {
+    const synthesis::SynthesisResult r = synthesis::synthesize(make_gain_problem(s));
+    if (!r.feasible) throw std::runtime_error("gain synthesis failed: " + r.message);
+    s.gains.k = {r.K(0, 0), r.K(0, 1)};
+    s.gains.l = {r.L(0, 0), r.L(1, 0)};
+  }
+  impl_ = std::make_unique<Impl>(s, seed);
+}
+
+Simulation::~Simulation() = default;
+
+void Simulation::run(const RunOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  core::Scheduler& scheduler = impl_->ctx.scheduler;
+  const core::Time start = scheduler.now();
+  const core::Time end = start + impl_->fleet_config.duration;
+  if (options.fail_at_s) {
+    scheduler.schedule_at(start + seconds(*options.fail_at_s),
+                          [] { throw std::runtime_error("fault injected by RunOptions::fail_at_s"); },
+                          "injected fault");
+  }
+  const core::Time chunk = options.progress_interval_s > 0 ? seconds(options.progress_interval_s) : end - start;
+  for (core::Time t = start; t < end;) {
+    t = std::min(end, t + chunk);
+    scheduler.run_until(t);
+    if (options.progress && options.progress_interval_s > 0) {
+      options.progress((t - start).seconds(), impl_->fleet_config.duration.seconds());
+    }
+  }
+  impl_->summary = impl_->fleet->summary();
+  impl_->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+}
+
+const Scenario& Simulation::scenario() const { return impl_->scenario; }
+std::uint64_t Simulation::seed() const { return impl_->seed; }
+const core::Recorder& Simulation::recorder() const { return impl_->ctx.recorder; }
+const trains::FleetConfig& Simulation::fleet_config() const { return impl_->fleet_config; }
+const trains::FleetSummary& Simulation::summary() const { return impl_->summary; }
+const net::PacketLog& Simulation::packet_log() const { return impl_->log; }
+const std::vector<Interval>& Simulation::intervals() const { return impl_->intervals; }
+const std::vector<net::AttackRow>& Simulation::attack_rows() const { return impl_->network.attacks(); }
+double Simulation::wall_time_s() const { return impl_->wall_time_s; }
+
+}  // namespace railcosim::scenarios

@@ -1,0 +1,67 @@
+#pragma once
+// One run assembled from a Scenario: the GSM-R/RBC network (net::GsmrNetwork, in its ideal
+// configuration for network.model: ideal) with the scenario's attack and failure windows, the
+// packet log, and the closed-loop trains::Fleet with its AMETS, observers and detector, on one
+// core::SimContext. No I/O here: outputs/output_writer.h writes the results.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/sim_context.h"
+#include "net/attack.h"
+#include "net/gsmr_network.h"
+#include "net/packet_log.h"
+#include "scenarios/run_options.h"
+#include "scenarios/scenario.h"
+#include "trains/fleet.h"
+#include "synthesis/gain_synthesis.h"
+
+namespace railcosim::scenarios {
+
+// The pieces, exposed so that tests and `railcosim gains` see exactly what a run uses.
+synthesis::GainProblem make_gain_problem(const Scenario& scenario);
+// The fleet configuration; `gains` replaces scenario.gains (after synthesis).
+trains::FleetConfig make_fleet_config(const Scenario& scenario);
+net::GsmrConfig make_network_config(const Scenario& scenario);
+// "radio:3" -> AttackTarget::radio(3), ... Throws std::invalid_argument for an unknown name.
+net::AttackTarget parse_target(const std::string& name);
+
+// A denial window and where it came from.
+struct Interval {
+  net::AttackWindow window;
+  std::string target;   // as written in the scenario
+  bool failure = false; // timeline link_fail/link_recover (not an attack)
+};
+std::vector<Interval> make_intervals(const Scenario& scenario);
+
+class Simulation {
+ public:
+  // Builds everything (synthesising the gains first if the scenario asks for it). Throws
+  // std::runtime_error / std::invalid_argument if the models reject the configuration.
+  Simulation(const Scenario& scenario, std::uint64_t seed);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Runs to the end (progress and fault injection from `options`). Throws core::EventError if an
+  // event handler fails.
+  void run(const RunOptions& options);
+
+  const Scenario& scenario() const;
+  std::uint64_t seed() const;
+  const core::Recorder& recorder() const;
+  const trains::FleetConfig& fleet_config() const;
+  const trains::FleetSummary& summary() const;  // after run()
+  const net::PacketLog& packet_log() const;
+  const std::vector<Interval>& intervals() const;
+  // The network's rows for the intervals (classification, cut-off trains), same order.
+  const std::vector<net::AttackRow>& attack_rows() const;
+  double wall_time_s() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace railcosim::scenarios

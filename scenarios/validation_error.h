@@ -1,0 +1,34 @@
+#pragma once
+// The one kind of error a user sees for bad input: a position in a scenario file and a single line
+//   file:line:col: error: what is wrong; what is expected
+// Lines and columns are 1-based. Thrown by the loader before anything runs; the CLI prints what()
+// and exits with status 2.
+#include <stdexcept>
+#include <string>
+
+namespace railcosim::scenarios {
+
+struct SourceMark {
+  std::string file;
+  int line = 0;    // 1-based; 0 when unknown
+  int column = 0;  // 1-based; 0 when unknown
+};
+
+class ValidationError : public std::runtime_error {
+ public:
+  ValidationError(SourceMark where, std::string problem, std::string expected);
+  const SourceMark& where() const { return where_; }
+  const std::string& problem() const { return problem_; }
+  const std::string& expected() const { return expected_; }
+
+ private:
+  SourceMark where_;
+  std::string problem_;
+  std::string expected_;
+};
+
+// "file:line:col: error: problem; expected" (the text of ValidationError::what()).
+std::string format_validation_message(const SourceMark& where, const std::string& problem,
+                                      const std::string& expected);
+
+}  // namespace railcosim::scenarios

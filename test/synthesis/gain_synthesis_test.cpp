@@ -1,0 +1,181 @@
+// Gain synthesis and verification on the paper's section-4 example.
+#include "synthesis/gain_synthesis.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace rt = railcosim::synthesis;
+using Mat = Eigen::MatrixXd;
+
+namespace {
+
+const rt::EigenCheck* find_check(const rt::VerifyResult& v, const std::string& prefix) {
+  for (const auto& e : v.eigen_checks)
+    if (e.name.rfind(prefix, 0) == 0) return &e;
+  return nullptr;
+}
+
+const rt::ConditionReport* find_condition(const std::vector<rt::ConditionReport>& cs, const std::string& name) {
+  for (const auto& c : cs)
+    if (c.name.rfind(name, 0) == 0) return &c;
+  return nullptr;
+}
+
+double max_real_eig(const Mat& m) {
+  Eigen::EigenSolver<Mat> es(m, false);
+  return es.eigenvalues().real().maxCoeff();
+}
+
+// One synthesis per test process (each test runs in its own process under ctest).
+const rt::SynthesisResult& synthesized() {
+  static const rt::SynthesisResult r = rt::synthesize(rt::paper_example());
+  return r;
+}
+
+}  // namespace
+
+TEST(GainSynthesis, LaplacianEigenvaluesAreTheComputedOnesNotThePrintedLambdaMax) {
+  const Eigen::VectorXd lam = rt::laplacian_eigenvalues(rt::paper_example());
+  ASSERT_EQ(lam.size(), 3);
+  EXPECT_NEAR(lam(0), 0.19806, 1e-5);
+  EXPECT_NEAR(lam(1), 1.55496, 1e-5);
+  EXPECT_NEAR(lam(2), 3.24698, 1e-5);  // the paper prints 3.2407
+}
+
+TEST(GainSynthesis, Theorem2ReportsInfeasibleOnPaperExampleWithStructuralReason) {
+  const auto p = rt::paper_example();
+  const auto r = rt::theorem2(p);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_TRUE(r.structural_obstruction);
+  const double lmax = 3.246979603717467;
+  EXPECT_NEAR(r.gamma2_11_lower_bound, p.X2 * p.rho_M * lmax * lmax, 1e-9);
+  // The margin cannot exceed −Γ̆₂(1,1) < −X₂ϱ_Mλmax²: far from feasible.
+  EXPECT_LT(r.margin, -60.0);
+  EXPECT_GT(r.gamma2_11_at_solution, r.gamma2_11_lower_bound * (1.0 - 1e-6));  // p11 >= 0 up to solver accuracy
+  EXPECT_NE(r.reason.find("(1,1)"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("first column of A"), std::string::npos) << r.reason;
+  EXPECT_FALSE(r.to_text().empty());
+}
+
+TEST(GainSynthesis, Theorem2Gamma2EntryIsPositiveForEveryP2AndZ) {
+  // Direct numerical confirmation of the algebra, independent of the solver.
+  const auto p = rt::paper_example();
+  const double lmax = rt::laplacian_eigenvalues(p).maxCoeff();
+  std::mt19937 gen(7);
+  std::normal_distribution<double> nd(0.0, 100.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Mat R(2, 2);
+    R << nd(gen), nd(gen), nd(gen), nd(gen);
+    const Mat P2 = R * R.transpose() + 1e-9 * Mat::Identity(2, 2);
+    Mat Z(1, 2);
+    Z << nd(gen), nd(gen);
+    const Mat BZ = p.B * Z;
+    const Mat g2 = p.A.transpose() * P2 + P2 * p.A - BZ - BZ.transpose() +
+                   p.X2 * p.rho_M * lmax * lmax * p.C.transpose() * p.C + p.epsilon * P2;
+    EXPECT_NEAR(g2(0, 0), p.X2 * p.rho_M * lmax * lmax + p.epsilon * P2(0, 0), 1e-9 * (1 + P2(0, 0)));
+    EXPECT_GT(g2(0, 0), 0.0);
+  }
+}
+
+TEST(GainSynthesis, VerifyRejectsPaperPrintedGains) {
+  const auto v = rt::verify(rt::paper_example(), rt::paper_printed_L(), rt::paper_printed_K());
+  EXPECT_FALSE(v.gains_accepted);
+  const auto* abk = find_check(v, "A - BK");
+  ASSERT_NE(abk, nullptr);
+  EXPECT_FALSE(abk->hurwitz);
+  for (const auto& e : v.eigen_checks) {
+    if (e.name.rfind("A - lambda*L*C", 0) == 0) {
+      EXPECT_FALSE(e.hurwitz) << e.name;
+    }
+  }
+  const auto* joint = find_condition(v.gain_conditions, "(29)+(30)");
+  ASSERT_NE(joint, nullptr);
+  EXPECT_FALSE(joint->holds);
+  EXPECT_NE(v.summary.find("REJECTED"), std::string::npos);
+}
+
+TEST(GainSynthesis, VerifyRejectsPrintedGainsUnderEitherSign) {
+  const auto p = rt::paper_example();
+  // Flipping K's sign stabilises A − BK (with |K| in the hundreds), but the observer stays unstable
+  // whichever sign L is given: for C = [1 1] it needs l1 + l2 > 0 and l2 > 0.
+  for (const double sl : {1.0, -1.0}) {
+    const auto v = rt::verify(p, sl * rt::paper_printed_L(), -rt::paper_printed_K());
+    EXPECT_FALSE(v.gains_accepted);
+    EXPECT_TRUE(find_check(v, "A - BK")->hurwitz);
+    EXPECT_FALSE(find_check(v, "A - lambda*L*C")->hurwitz);
+  }
+}
+
+TEST(GainSynthesis, VerifyReportsDataConditionsOfTheorem1) {
+  const auto v = rt::verify(rt::paper_example(), rt::paper_printed_L(), rt::paper_printed_K());
+  const auto* c27 = find_condition(v.data_conditions, "(27)");
+  const auto* c28 = find_condition(v.data_conditions, "(28)");
+  const auto* c31 = find_condition(v.data_conditions, "(31)");
+  ASSERT_TRUE(c27 && c28 && c31);
+  EXPECT_TRUE(c27->holds);   // G = diag(3, 5, 6)
+  EXPECT_FALSE(c28->holds);  // ED is not symmetric: sym(mu) is indefinite
+  EXPECT_TRUE(c31->holds);
+  EXPECT_NEAR(c31->margin, (0.25 - 0.005) / ((0.25 + 5.0) * 0.04), 1e-12);
+}
+
+TEST(GainSynthesis, SynthesisIsFeasibleAndVerifyAcceptsTheSynthesizedGains) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  const auto v = rt::verify(s.certified, s.L, s.K);
+  EXPECT_TRUE(v.gains_accepted) << v.to_text();
+  const auto* joint = find_condition(v.gain_conditions, "(29)+(30)");
+  ASSERT_NE(joint, nullptr);
+  EXPECT_GT(joint->margin, 0.0);
+  const auto* c29 = find_condition(v.gain_conditions, "(29) per mode");
+  ASSERT_NE(c29, nullptr);
+  EXPECT_TRUE(c29->holds);
+  // The certificate really is one: re-check P1, P2 positive definite.
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat>(v.P1).eigenvalues().minCoeff(), 0.0);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat>(v.P2).eigenvalues().minCoeff(), 0.0);
+  EXPECT_FALSE(s.to_text().empty());
+}
+
+TEST(GainSynthesis, SynthesizedClosedLoopIsHurwitz) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  const auto p = rt::paper_example();
+  EXPECT_LT(max_real_eig(p.A - p.B * s.K), 0.0);
+  for (const double lam : {0.19806, 1.55496, 3.24698}) EXPECT_LT(max_real_eig(p.A - lam * s.L * p.C), 0.0);
+  for (int i = 0; i < 3; ++i) EXPECT_LT(max_real_eig(p.A - p.laplacian(i, i) * s.L * p.C), 0.0);
+  // Stacked closed loop (ξ, e_x): ξ' = (I⊗(A−BK))ξ + (I⊗BK)e_x, e_x' = (I⊗A − L̄⊗LC)e_x.
+  const Mat I3 = Mat::Identity(3, 3);
+  auto kron = [](const Mat& a, const Mat& b) {
+    Mat r(a.rows() * b.rows(), a.cols() * b.cols());
+    for (int i = 0; i < a.rows(); ++i)
+      for (int j = 0; j < a.cols(); ++j) r.block(i * b.rows(), j * b.cols(), b.rows(), b.cols()) = a(i, j) * b;
+    return r;
+  };
+  Mat big = Mat::Zero(12, 12);
+  big.topLeftCorner(6, 6) = kron(I3, p.A - p.B * s.K);
+  big.topRightCorner(6, 6) = kron(I3, p.B * s.K);
+  big.bottomRightCorner(6, 6) = kron(I3, p.A) - kron(p.laplacian, s.L * p.C);
+  EXPECT_LT(max_real_eig(big), 0.0);
+}
+
+TEST(GainSynthesis, SynthesizedControllerDemandsPhysicallySensibleAcceleration) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  const rt::SynthesisOptions o;
+  EXPECT_LE(s.peak_accel_bound, o.accel_max + 1e-12);
+  // 10 m/s velocity error -> O(1) m/s², not hundreds.
+  Eigen::Vector2d xi(0.0, 10.0);
+  EXPECT_LT(std::abs((s.K * xi)(0)), 2.0 * o.accel_max);
+  EXPECT_GT(s.K(0, 0), 0.0);
+  EXPECT_GT(s.K(0, 1), 0.0);
+}
+
+TEST(GainSynthesis, SynthesisReportsMaxCertifiedRhoBelowThePapersValue) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  EXPECT_GT(s.max_certified_rho_M, 0.0);
+  EXPECT_GE(s.max_certified_rho_M, s.certified.rho_M);
+  EXPECT_LT(s.max_certified_rho_M, s.paper_rho_M);
+  // The paper's printed scalars cannot certify these gains either.
+  EXPECT_FALSE(rt::verify(rt::paper_example(), s.L, s.K).gains_accepted);
+}
