@@ -211,6 +211,7 @@ struct Fleet::Impl {
   std::optional<AmetsChange> staged;
   std::vector<core::EventId> change_events;
   net::PacketLog own_log;
+  FollowerModelCache model_cache;  // linear parts shared by followers with equal inputs
   net::PacketLog* log = nullptr;
   std::vector<Agent> agents;
   core::Time start;
@@ -629,11 +630,11 @@ Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig con
     spec.line = &config_.line;
     spec.offset = static_cast<double>(ag.id) * cf.spacing;
     spec.cosine_gusts = fc.cosine_gusts;
-    ag.model = std::make_unique<FollowerModel>(spec, im.h, cf.max_substep);
+    ag.model = std::make_unique<FollowerModel>(spec, im.h, cf.max_substep, &im.model_cache);
     if (cf.detector && cf.attack_observer == AttackObserver::open_loop) {
       FollowerModelSpec cut = spec;
       cut.gains.l = {0.0, 0.0};
-      ag.model_cut = std::make_unique<FollowerModel>(cut, im.h, cf.max_substep);
+      ag.model_cut = std::make_unique<FollowerModel>(cut, im.h, cf.max_substep, &im.model_cache);
     }
     const FollowerLayout& ly = ag.model->layout();
     ag.z = Eigen::VectorXd::Zero(ly.size());

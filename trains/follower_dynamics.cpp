@@ -1,6 +1,7 @@
 #include "trains/follower_dynamics.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <stdexcept>
 #include <unsupported/Eigen/MatrixFunctions>
@@ -28,92 +29,144 @@ Eigen::Matrix2d to_eigen(const Mat2& a) {
 
 }  // namespace
 
-FollowerModel::FollowerModel(FollowerModelSpec spec, double step, double max_substep)
-    : spec_(std::move(spec)) {
-  if (!(step > 0.0)) throw std::invalid_argument("FollowerModel: the step must be > 0 s");
-  if (spec_.mode == TrainMode::realistic && spec_.line == nullptr) {
-    throw std::invalid_argument("FollowerModel: the realistic mode needs a line profile");
-  }
-  layout_.n_neighbours = spec_.n_neighbours;
-  const int n = layout_.size();
-  const FollowerLayout& ly = layout_;
+namespace {
 
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+// Every input of the linear part, as bit patterns (equal keys give identical parts).
+std::vector<std::uint64_t> linear_key(const FollowerModelSpec& spec, bool linear, double step,
+                                      double max_substep) {
+  const ControlGains& g = spec.gains;
+  std::vector<std::uint64_t> key = {
+      bits(g.k[0]), bits(g.k[1]), bits(g.l[0]), bits(g.l[1]), bits(g.f[0]), bits(g.f[1]),
+      bits(g.c[0]), bits(g.c[1]), bits(spec.chi), bits(spec.degree), bits(step),
+      static_cast<std::uint64_t>(spec.dob), static_cast<std::uint64_t>(spec.n_neighbours),
+      spec.feedforward ? 1u : 0u, linear ? 1u : 0u, linear ? 0u : bits(max_substep)};
+  for (const Mat2* m : {&g.d, &g.e}) {
+    for (const auto& row : *m) {
+      for (double v : row) key.push_back(bits(v));
+    }
+  }
+  return key;
+}
+
+FollowerLinearPart build_linear_part(const FollowerModelSpec& spec, const FollowerLayout& ly,
+                                     bool linear, double step, double max_substep) {
+  FollowerLinearPart p;
+  const int n = ly.size();
   Eigen::Matrix2d a;
   a << 0.0, 1.0, 0.0, 0.0;
   const Eigen::Vector2d b(0.0, 1.0);
-  const Eigen::RowVector2d k(spec_.gains.k[0], spec_.gains.k[1]);
-  const Eigen::RowVector2d f(spec_.gains.f[0], spec_.gains.f[1]);
-  const Eigen::Vector2d l(spec_.gains.l[0], spec_.gains.l[1]);
-  const Eigen::RowVector2d c(spec_.gains.c[0], spec_.gains.c[1]);
-  const Eigen::Matrix2d d = to_eigen(spec_.gains.d);
-  const Eigen::Matrix2d e = to_eigen(spec_.gains.e);
+  const Eigen::RowVector2d k(spec.gains.k[0], spec.gains.k[1]);
+  const Eigen::RowVector2d f(spec.gains.f[0], spec.gains.f[1]);
+  const Eigen::Vector2d l(spec.gains.l[0], spec.gains.l[1]);
+  const Eigen::RowVector2d c(spec.gains.c[0], spec.gains.c[1]);
+  const Eigen::Matrix2d d = to_eigen(spec.gains.d);
+  const Eigen::Matrix2d e = to_eigen(spec.gains.e);
   Eigen::Matrix2d chi;
-  chi << 0.0, spec_.chi, -spec_.chi, 0.0;
+  chi << 0.0, spec.chi, -spec.chi, 0.0;
 
-  // d̂ = dhat_ z.
-  dhat_ = Eigen::MatrixXd::Zero(2, n);
-  if (spec_.dob == DobMode::local) {
-    dhat_.block(0, ly.eta, 2, 2) = Eigen::Matrix2d::Identity();
-    dhat_.block(0, ly.x, 2, 2) = e;
-  } else if (spec_.dob == DobMode::literal) {
-    dhat_.block(0, ly.eta, 2, 2) = Eigen::Matrix2d::Identity();
-    dhat_.block(0, ly.psi(), 2, 2) = e;
+  // d̂ = dhat z.
+  p.dhat = Eigen::MatrixXd::Zero(2, n);
+  if (spec.dob == DobMode::local) {
+    p.dhat.block(0, ly.eta, 2, 2) = Eigen::Matrix2d::Identity();
+    p.dhat.block(0, ly.x, 2, 2) = e;
+  } else if (spec.dob == DobMode::literal) {
+    p.dhat.block(0, ly.eta, 2, 2) = Eigen::Matrix2d::Identity();
+    p.dhat.block(0, ly.psi(), 2, 2) = e;
   }
   // u = -K x̂ - F d̂ + â_0.
-  u_row_ = Eigen::RowVectorXd::Zero(n);
-  u_row_.segment(ly.xhat, 2) = -k;
-  u_row_ -= f * dhat_;
-  Eigen::RowVectorXd ufb = u_row_;
-  if (spec_.feedforward) u_row_(ly.a0()) += 1.0;
+  p.u_row = Eigen::RowVectorXd::Zero(n);
+  p.u_row.segment(ly.xhat, 2) = -k;
+  p.u_row -= f * p.dhat;
+  Eigen::RowVectorXd ufb = p.u_row;
+  if (spec.feedforward) p.u_row(ly.a0()) += 1.0;
   // θ̂ = deg x̂ - Σ_j x̂_j.
   Eigen::MatrixXd theta_hat = Eigen::MatrixXd::Zero(2, n);
-  theta_hat.block(0, ly.xhat, 2, 2) = spec_.degree * Eigen::Matrix2d::Identity();
+  theta_hat.block(0, ly.xhat, 2, 2) = spec.degree * Eigen::Matrix2d::Identity();
   for (int j = 0; j < ly.n_neighbours; ++j) {
     theta_hat.block(0, ly.neighbour(j), 2, 2) = -Eigen::Matrix2d::Identity();
   }
   Eigen::MatrixXd theta_mem = Eigen::MatrixXd::Zero(2, n);
   theta_mem.block(0, ly.theta_mem(), 2, 2) = Eigen::Matrix2d::Identity();
 
-  m_ = Eigen::MatrixXd::Zero(n, n);
+  Eigen::MatrixXd& m = p.m;
+  m = Eigen::MatrixXd::Zero(n, n);
   // Plant (7).
-  m_.block(ly.x, ly.x, 2, 2) += a;
-  m_.block(ly.x, 0, 2, n) += b * u_row_;
-  m_.block(ly.x, ly.d, 2, 2) += d;
+  m.block(ly.x, ly.x, 2, 2) += a;
+  m.block(ly.x, 0, 2, n) += b * p.u_row;
+  m.block(ly.x, ly.d, 2, 2) += d;
   // Gust (6).
-  m_.block(ly.d, ly.d, 2, 2) = chi;
+  m.block(ly.d, ly.d, 2, 2) = chi;
   // Observer (15), corrected.
-  m_.block(ly.xhat, ly.xhat, 2, 2) += a;
-  m_.block(ly.xhat, 0, 2, n) += b * ufb + d * dhat_ + l * c * (theta_mem - theta_hat);
+  m.block(ly.xhat, ly.xhat, 2, 2) += a;
+  m.block(ly.xhat, 0, 2, n) += b * ufb + d * p.dhat + l * c * (theta_mem - theta_hat);
   // Disturbance observer.
-  if (spec_.dob == DobMode::local) {
-    m_.block(ly.eta, ly.eta, 2, 2) += chi;
-    m_.block(ly.eta, ly.x, 2, 2) += chi * e - e * a;
-    m_.block(ly.eta, 0, 2, n) += -(e * b) * u_row_ - e * d * dhat_;
-  } else if (spec_.dob == DobMode::literal) {
-    m_.block(ly.eta, ly.eta, 2, 2) += chi;
-    m_.block(ly.eta, ly.psi(), 2, 2) += chi * e - e * a;
-    m_.block(ly.eta, 0, 2, n) += (e * b * k) * theta_hat;
+  if (spec.dob == DobMode::local) {
+    m.block(ly.eta, ly.eta, 2, 2) += chi;
+    m.block(ly.eta, ly.x, 2, 2) += chi * e - e * a;
+    m.block(ly.eta, 0, 2, n) += -(e * b) * p.u_row - e * d * p.dhat;
+  } else if (spec.dob == DobMode::literal) {
+    m.block(ly.eta, ly.eta, 2, 2) += chi;
+    m.block(ly.eta, ly.psi(), 2, 2) += chi * e - e * a;
+    m.block(ly.eta, 0, 2, n) += (e * b * k) * theta_hat;
   }
   // Neighbours' estimates, predicted with their nominal closed loop.
   for (int j = 0; j < ly.n_neighbours; ++j) {
-    m_.block(ly.neighbour(j), ly.neighbour(j), 2, 2) = a - b * k;
+    m.block(ly.neighbour(j), ly.neighbour(j), 2, 2) = a - b * k;
   }
 
-  b_r_ = Eigen::VectorXd::Zero(n);
-  b_r_.segment(ly.x, 2) = b;
-  b_r_.segment(ly.xhat, 2) = b;
-  if (spec_.dob == DobMode::local) b_r_.segment(ly.eta, 2) = -(e * b);
-  b_p_ = Eigen::VectorXd::Zero(n);
-  b_p_.segment(ly.x, 2) = b;
+  p.b_r = Eigen::VectorXd::Zero(n);
+  p.b_r.segment(ly.x, 2) = b;
+  p.b_r.segment(ly.xhat, 2) = b;
+  if (spec.dob == DobMode::local) p.b_r.segment(ly.eta, 2) = -(e * b);
+  p.b_p = Eigen::VectorXd::Zero(n);
+  p.b_p.segment(ly.x, 2) = b;
 
+  p.e_step = matrix_exponential(m * step);
+  if (!linear) {
+    p.substeps = std::max(1, static_cast<int>(std::ceil(step / max_substep - 1e-9)));
+    const double dt = step / p.substeps;
+    p.e_sub = matrix_exponential(m * dt);
+    p.e_half = matrix_exponential(m * (0.5 * dt));
+  }
+  return p;
+}
+
+}  // namespace
+
+std::shared_ptr<const FollowerLinearPart> FollowerModelCache::find(
+    const std::vector<std::uint64_t>& key) const {
+  const auto it = parts_.find(key);
+  return it == parts_.end() ? nullptr : it->second;
+}
+
+void FollowerModelCache::insert(std::vector<std::uint64_t> key,
+                                std::shared_ptr<const FollowerLinearPart> part) {
+  parts_.emplace(std::move(key), std::move(part));
+}
+
+FollowerModel::FollowerModel(FollowerModelSpec spec, double step, double max_substep,
+                             FollowerModelCache* cache)
+    : spec_(std::move(spec)) {
+  if (!(step > 0.0)) throw std::invalid_argument("FollowerModel: the step must be > 0 s");
+  if (spec_.mode == TrainMode::realistic && spec_.line == nullptr) {
+    throw std::invalid_argument("FollowerModel: the realistic mode needs a line profile");
+  }
+  layout_.n_neighbours = spec_.n_neighbours;
   linear_ = spec_.mode == TrainMode::ideal && spec_.cosine_gusts.empty();
   step_ = step;
-  e_step_ = matrix_exponential(m_ * step);
-  if (!linear_) {
-    substeps_ = std::max(1, static_cast<int>(std::ceil(step / max_substep - 1e-9)));
-    const double dt = step / substeps_;
-    e_sub_ = matrix_exponential(m_ * dt);
-    e_half_ = matrix_exponential(m_ * (0.5 * dt));
+  if (cache == nullptr) {
+    lin_ = std::make_shared<const FollowerLinearPart>(
+        build_linear_part(spec_, layout_, linear_, step, max_substep));
+    return;
+  }
+  std::vector<std::uint64_t> key = linear_key(spec_, linear_, step, max_substep);
+  lin_ = cache->find(key);
+  if (lin_ == nullptr) {
+    lin_ = std::make_shared<const FollowerLinearPart>(
+        build_linear_part(spec_, layout_, linear_, step, max_substep));
+    cache->insert(std::move(key), lin_);
   }
 }
 
@@ -150,29 +203,30 @@ Eigen::VectorXd FollowerModel::residual(const Eigen::VectorXd& z, double t) cons
               spec_.train.resistance(*spec_.line, s, v)) /
              spec_.train.mass;
   }
-  return b_r_ * r + b_p_ * extra;
+  return lin_->b_r * r + lin_->b_p * extra;
 }
 
 Eigen::VectorXd FollowerModel::derivative(const Eigen::VectorXd& z, double t) const {
-  Eigen::VectorXd dz = m_ * z;
+  Eigen::VectorXd dz = lin_->m * z;
   if (!linear_) dz += residual(z, t);
   return dz;
 }
 
 void FollowerModel::step(Eigen::VectorXd& z, double t) const {
   if (linear_) {
-    z = e_step_ * z;
+    z = lin_->e_step * z;
     return;
   }
-  const double dt = step_ / substeps_;
-  for (int s = 0; s < substeps_; ++s) {
+  const FollowerLinearPart& p = *lin_;
+  const double dt = step_ / p.substeps;
+  for (int s = 0; s < p.substeps; ++s) {
     const double t0 = t + dt * s;
     const Eigen::VectorXd g1 = residual(z, t0);
-    const Eigen::VectorXd ez_half = e_half_ * z;
-    const Eigen::VectorXd g2 = residual(ez_half + (0.5 * dt) * (e_half_ * g1), t0 + 0.5 * dt);
+    const Eigen::VectorXd ez_half = p.e_half * z;
+    const Eigen::VectorXd g2 = residual(ez_half + (0.5 * dt) * (p.e_half * g1), t0 + 0.5 * dt);
     const Eigen::VectorXd g3 = residual(ez_half + (0.5 * dt) * g2, t0 + 0.5 * dt);
-    const Eigen::VectorXd g4 = residual(e_sub_ * z + dt * (e_half_ * g3), t0 + dt);
-    z = e_sub_ * z + (dt / 6.0) * (e_sub_ * g1 + 2.0 * (e_half_ * (g2 + g3)) + g4);
+    const Eigen::VectorXd g4 = residual(p.e_sub * z + dt * (p.e_half * g3), t0 + dt);
+    z = p.e_sub * z + (dt / 6.0) * (p.e_sub * g1 + 2.0 * (p.e_half * (g2 + g3)) + g4);
   }
 }
 

@@ -27,6 +27,9 @@
 // a Lawson (integrating-factor) RK4 with fixed sub-steps: exact for the linear part, 4th order
 // for g (docs/model.md §2, "Numerics").
 #include <Eigen/Dense>
+#include <cstdint>
+#include <map>
+#include <memory>
 #include <vector>
 
 #include "trains/amets.h"
@@ -78,18 +81,49 @@ struct FollowerModelSpec {
   std::vector<CosineGust> cosine_gusts;
 };
 
+// The linear part of a follower's model (M, e^{M h}, the output rows): everything that depends
+// only on the gains, the DOB, χ, deg_i, the number of neighbours, feed-forward and the step.
+// Followers with equal such inputs share one (a chain's middle followers all do): a 17-state
+// model holds four 17x17 matrices, 9 KiB, which would be most of a train's memory at 10^4 trains.
+struct FollowerLinearPart {
+  Eigen::MatrixXd m;
+  Eigen::RowVectorXd u_row;
+  Eigen::MatrixXd dhat;  // 2 x n: d̂ = dhat z
+  Eigen::VectorXd b_r;   // where the saturation residual enters
+  Eigen::VectorXd b_p;   // where an extra plant acceleration enters
+  int substeps = 1;
+  Eigen::MatrixXd e_step;  // e^{M step}
+  Eigen::MatrixXd e_sub;   // e^{M dt} (nonlinear models only)
+  Eigen::MatrixXd e_half;  // e^{M dt/2} (nonlinear models only)
+};
+
+// Shares linear parts between the followers of one fleet, keyed by the bit patterns of their
+// inputs (so a shared part is exactly the one a follower would have computed alone). Not
+// thread-safe: one cache per fleet.
+class FollowerModelCache {
+ public:
+  std::shared_ptr<const FollowerLinearPart> find(const std::vector<std::uint64_t>& key) const;
+  void insert(std::vector<std::uint64_t> key, std::shared_ptr<const FollowerLinearPart> part);
+  std::size_t size() const { return parts_.size(); }
+
+ private:
+  std::map<std::vector<std::uint64_t>, std::shared_ptr<const FollowerLinearPart>> parts_;
+};
+
 class FollowerModel {
  public:
-  FollowerModel(FollowerModelSpec spec, double step, double max_substep);
+  // With a cache, the linear part is taken from it when an equal one was built before.
+  FollowerModel(FollowerModelSpec spec, double step, double max_substep,
+                FollowerModelCache* cache = nullptr);
 
   const FollowerLayout& layout() const { return layout_; }
-  const Eigen::MatrixXd& system_matrix() const { return m_; }
+  const Eigen::MatrixXd& system_matrix() const { return lin_->m; }
   bool linear() const { return linear_; }
-  int substeps() const { return substeps_; }
+  int substeps() const { return lin_->substeps; }
 
   // u = -K x̂ - F d̂ (+ â_0): the controller's demand (linear in z).
-  double demand(const Eigen::VectorXd& z) const { return u_row_.dot(z); }
-  Eigen::Vector2d disturbance_estimate(const Eigen::VectorXd& z) const { return dhat_ * z; }
+  double demand(const Eigen::VectorXd& z) const { return lin_->u_row.dot(z); }
+  Eigen::Vector2d disturbance_estimate(const Eigen::VectorXd& z) const { return lin_->dhat * z; }
   // The applied acceleration (F - F̂_R)/m after the force limits (= demand in ideal mode) and
   // the force F itself (ideal mode: m u + F̂_R).
   double applied(const Eigen::VectorXd& z, double* force = nullptr) const;
@@ -106,17 +140,9 @@ class FollowerModel {
 
   FollowerModelSpec spec_;
   FollowerLayout layout_;
-  Eigen::MatrixXd m_;
-  Eigen::RowVectorXd u_row_;
-  Eigen::MatrixXd dhat_;     // 2 x n: d̂ = dhat_ z
-  Eigen::VectorXd b_r_;      // where the saturation residual enters
-  Eigen::VectorXd b_p_;      // where an extra plant acceleration enters
   bool linear_ = true;
   double step_ = 0.0;
-  int substeps_ = 1;
-  Eigen::MatrixXd e_step_;   // e^{M step}
-  Eigen::MatrixXd e_sub_;    // e^{M dt}
-  Eigen::MatrixXd e_half_;   // e^{M dt/2}
+  std::shared_ptr<const FollowerLinearPart> lin_;
 };
 
 // e^{M} by Eigen's scaling-and-squaring Padé approximant (unsupported/MatrixFunctions).

@@ -91,5 +91,34 @@ TEST(FollowerDynamics, LawsonRk4MatchesAFineRk4ReferenceInTheRealisticForceLimit
   EXPECT_LT((lawson - rk4).lpNorm<Eigen::Infinity>(), 1e-6 * lawson.lpNorm<Eigen::Infinity>());
 }
 
+TEST(FollowerDynamics, FollowersWithEqualLinearInputsShareOnePartAndStepExactlyAsAlone) {
+  FollowerModelCache cache;
+  FollowerModelSpec a = spec_for(2.3);
+  a.offset = 8000.0;
+  FollowerModelSpec b = spec_for(2.3);
+  b.offset = 16000.0;  // the offset does not enter the linear part
+  const FollowerModel alone(a, 0.01, 1e-3);
+  const FollowerModel first(a, 0.01, 1e-3, &cache);
+  const FollowerModel second(b, 0.01, 1e-3, &cache);
+  EXPECT_EQ(cache.size(), 1u);
+  EXPECT_EQ(&first.system_matrix(), &second.system_matrix());
+  Eigen::VectorXd z1 = initial_state(alone, a.gains.e);
+  Eigen::VectorXd z2 = z1;
+  for (int k = 0; k < 100; ++k) {
+    alone.step(z1, 0.01 * k);
+    second.step(z2, 0.01 * k);
+  }
+  for (Eigen::Index i = 0; i < z1.size(); ++i) EXPECT_EQ(z1(i), z2(i)) << i;
+  // Any input of the linear part that differs gives a part of its own.
+  FollowerModelSpec c = spec_for(3.1);
+  const FollowerModel third(c, 0.01, 1e-3, &cache);
+  FollowerModelSpec d = spec_for(2.3);
+  d.gains.l[0] = 2.5;
+  const FollowerModel fourth(d, 0.01, 1e-3, &cache);
+  const FollowerModel fifth(a, 0.02, 1e-3, &cache);
+  EXPECT_EQ(cache.size(), 4u);
+  EXPECT_NE(&third.system_matrix(), &first.system_matrix());
+}
+
 }  // namespace
 }  // namespace railcosim::trains
