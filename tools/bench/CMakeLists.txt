@@ -24,3 +24,8 @@ add_custom_target(bench
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/paper_reproduction.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/paper_reproduction.cmake)
 endif()
+
+# scale_benchmark: a chain of N followers (default N = 1000, 3000, 10000), one child process per
+# N so that peak RSS is per run; JSON lines with set-up time, run time and peak RSS.
+add_executable(scale_benchmark scale_benchmark.cpp)
+target_link_libraries(scale_benchmark PRIVATE railcosim_scenarios railcosim_warnings)

@@ -1,0 +1,154 @@
+// Scale benchmark: a chain of N followers behind one leader (the paper's topology generalised),
+// ideal network, no attack. For each N it runs one child process (so that peak RSS is that run's
+// alone) which loads the scenario, builds the simulation (set-up), runs it, and prints one JSON
+// line:
+//   {"bench":"scale","trains":N+1,"followers":N,"sim_s":S,"setup_s":..,"wall_s":..,"peak_rss_kib":..}
+// setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself.
+//
+// USE
+//   scale_benchmark                                  # N = 1000, 3000, 10000; 10 s simulated
+//   scale_benchmark --followers 1000,10000 --duration 60 --sampling-period 0.1 --record-period 10
+//   scale_benchmark --write-scenario 1000 ... > chain-1000.yaml   # the scenario file, for
+//                                                                 # `railcosim run` (memory)
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "scenarios/scenario_loader.h"
+#include "scenarios/simulation.h"
+
+namespace {
+
+using namespace railcosim;
+
+struct Options {
+  std::vector<long> followers{1000, 3000, 10000};
+  double duration_s = 10.0;
+  double sampling_period_s = 0.1;
+  double record_period_s = 10.0;
+  long one = -1;    // child mode: run this N and print its line
+  long write = -1;  // print the scenario for this N and exit
+};
+
+// A chain of n followers 8 km apart, all at 60-70 m/s, harmonic gusts on every follower.
+std::string chain_scenario(long n, const Options& o) {
+  std::ostringstream y;
+  y << "name: chain-" << n << "\n"
+    << "description: scale benchmark, a chain of " << n << " followers, ideal network, no attack\n"
+    << "simulation: {duration: " << o.duration_s << ", sampling_period: " << o.sampling_period_s
+    << ", seed: 1}\n"
+    << "trains:\n  spacing: 8000\n  leader: {position: " << 8000.0 * static_cast<double>(n)
+    << ", velocity: 60}\n  followers:\n";
+  for (long i = 1; i <= n; ++i) {
+    y << "    - {position: " << 8000.0 * static_cast<double>(n - i) << ", velocity: " << 60 + (i % 3) * 5
+      << "}\n";
+  }
+  y << "topology: chain\n"
+    << "gusts:\n";
+  for (long i = 1; i <= n; ++i) {
+    y << "  - {train: " << i << ", model: harmonic, frequency: 2.3, state: [1, 0.5]}\n";
+  }
+  // ϑ and τ_I scaled with h as in scenarios/what-if/realistic-gsmr-compensated.yaml.
+  y << "amets: {attack_period: " << 2.5 * o.sampling_period_s << "}\n"
+    << "detector: {period: " << 5.0 * o.sampling_period_s << "}\n"
+    << "network: {model: ideal}\n"
+    << "outputs: {record_period: " << o.record_period_s << "}\n";
+  return y.str();
+}
+
+long peak_rss_kib() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+int run_one(long n, const Options& o) {
+  using clock = std::chrono::steady_clock;
+  const std::string text = chain_scenario(n, o);
+  const auto t0 = clock::now();
+  const scenarios::Scenario s = scenarios::load_scenario_text(text, "chain-" + std::to_string(n) + ".yaml");
+  scenarios::Simulation sim(s, s.simulation.seed);
+  const auto t1 = clock::now();
+  sim.run(scenarios::RunOptions{});
+  const auto t2 = clock::now();
+  const double setup = std::chrono::duration<double>(t1 - t0).count();
+  const double wall = std::chrono::duration<double>(t2 - t1).count();
+  std::printf(
+      "{\"bench\":\"scale\",\"trains\":%ld,\"followers\":%ld,\"sim_s\":%g,\"sampling_period_s\":%g,"
+      "\"setup_s\":%.4f,\"wall_s\":%.4f,\"peak_rss_kib\":%ld,\"diverged\":%s}\n",
+      n + 1, n, o.duration_s, o.sampling_period_s, setup, wall, peak_rss_kib(),
+      sim.summary().diverged ? "true" : "false");
+  return 0;
+}
+
+std::vector<long> parse_list(const char* text) {
+  std::vector<long> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) out.push_back(std::stol(item));
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "scale_benchmark: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if (a == "--followers") o.followers = parse_list(value());
+    else if (a == "--duration") o.duration_s = std::atof(value());
+    else if (a == "--sampling-period") o.sampling_period_s = std::atof(value());
+    else if (a == "--record-period") o.record_period_s = std::atof(value());
+    else if (a == "--one") o.one = std::atol(value());
+    else if (a == "--write-scenario") o.write = std::atol(value());
+    else {
+      std::fprintf(stderr, "scale_benchmark: unknown option %s (see the top of scale_benchmark.cpp)\n", a.c_str());
+      return 2;
+    }
+  }
+  try {
+    if (o.write > 0) {
+      std::cout << chain_scenario(o.write, o);
+      return 0;
+    }
+    if (o.one > 0) return run_one(o.one, o);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "scale_benchmark: %s\n", e.what());
+    return 1;
+  }
+  // One child per N: peak RSS is per process.
+  int status_all = 0;
+  for (long n : o.followers) {
+    std::fflush(stdout);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const std::string ns = std::to_string(n);
+      std::vector<std::string> args = {argv[0], "--one", ns, "--duration", std::to_string(o.duration_s),
+                                       "--sampling-period", std::to_string(o.sampling_period_s),
+                                       "--record-period", std::to_string(o.record_period_s)};
+      std::vector<char*> cargs;
+      for (std::string& s : args) cargs.push_back(s.data());
+      cargs.push_back(nullptr);
+      execv("/proc/self/exe", cargs.data());
+      _exit(127);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) status_all = 1;
+  }
+  return status_all;
+}
