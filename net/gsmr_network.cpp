@@ -107,7 +107,6 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
       throw std::invalid_argument("gsmr: no cell covers train " + std::to_string(n) +
                                   "; every train needs at least one cell");
     }
-    listeners_.push_back(topology_.listeners_of(static_cast<NodeId>(n)));
     up_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay, config_.radio_queue_capacity);
     down_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay,
                             config_.radio_queue_capacity);
@@ -124,7 +123,7 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
   radio_.resize(nodes_);
   cell_.resize(config_.cells.size());
   core_.resize(config_.core_links.size());
-  relay_.resize(nodes_ * nodes_);
+  relay_.resize(topology_.edges());
 }
 
 void GsmrNetwork::register_links() {
@@ -147,9 +146,12 @@ void GsmrNetwork::register_links() {
     rbc_link_.push_back(static_cast<std::int32_t>(log.add_link("rbc:" + std::to_string(r))));
   }
   for (std::size_t j = 0; j < nodes_; ++j) {
-    for (NodeId i : listeners_[j]) {
-      relay_[j * nodes_ + i].link = static_cast<std::int32_t>(
-          log.add_link("relay:" + std::to_string(j) + "->" + std::to_string(i)));
+    const auto source = static_cast<NodeId>(j);
+    const std::size_t first = topology_.listener_edges_begin(source);
+    const auto listeners = topology_.listeners(source);
+    for (std::size_t k = 0; k < listeners.size(); ++k) {
+      relay_[first + k].link = static_cast<std::int32_t>(
+          log.add_link("relay:" + std::to_string(j) + "->" + std::to_string(listeners[k])));
     }
   }
 }
@@ -199,7 +201,7 @@ std::uint64_t GsmrNetwork::broadcast(Message message) {
   message.id = next_id_++;
   message.sent_at = scheduler_.now();
   if (message.size_bytes == 0) message.size_bytes = config_.sizes.bytes(message.kind);
-  const auto& listeners = listeners_[message.source];
+  const auto listeners = topology_.listeners(message.source);
   if (listeners.empty()) return message.id;
   const std::uint32_t f = new_flight();
   Flight& fl = flights_[f];
@@ -365,7 +367,8 @@ void GsmrNetwork::uplink_exit(std::uint32_t f) {
 
 void GsmrNetwork::rbc_exit(std::uint32_t f) {
   const NodeId source = flights_[f].message.source;
-  const auto& listeners = listeners_[source];
+  const auto listeners = topology_.listeners(source);
+  const std::size_t first_edge = topology_.listener_edges_begin(source);
   link_pass(rbc_link_.empty() ? kNoLink : rbc_link_[rbc_of(source)], flights_[f].rows);
   const core::Time now = scheduler_.now();
   for (std::size_t k = 0; k < listeners.size(); ++k) {
@@ -377,7 +380,7 @@ void GsmrNetwork::rbc_exit(std::uint32_t f) {
     down.destination = dest;
     down.first_row = flights_[f].first_row + k;
     down.rows = 1;
-    const Element& relay = relay_[source * nodes_ + dest];
+    const Element& relay = relay_[first_edge + k];
     link_enter(relay.link, 1);
     if (relay.denied > 0) {
       drop(d, DropCause::attack, relay.link, relay.attack);
@@ -409,6 +412,10 @@ void GsmrNetwork::downlink_exit(std::uint32_t f) {
 }
 
 GsmrNetwork::Element& GsmrNetwork::element(const AttackTarget& t) {
+  if (t.kind == TargetKind::relay && t.a < nodes_ && t.b < nodes_ &&
+      !topology_.edge_index(t.a, t.b)) {
+    return off_edge_relays_[{t.a, t.b}];
+  }
   return const_cast<Element&>(static_cast<const GsmrNetwork*>(this)->element(t));
 }
 
@@ -424,7 +431,11 @@ const GsmrNetwork::Element& GsmrNetwork::element(const AttackTarget& t) const {
       if (t.a < core_.size()) return core_[t.a];
       break;
     case TargetKind::relay:
-      if (t.a < nodes_ && t.b < nodes_) return relay_[t.a * nodes_ + t.b];
+      if (t.a < nodes_ && t.b < nodes_) {
+        if (const auto e = topology_.edge_index(t.a, t.b)) return relay_[*e];
+        const auto off = off_edge_relays_.find({t.a, t.b});
+        return off != off_edge_relays_.end() ? off->second : idle_relay_;
+      }
       break;
   }
   throw std::out_of_range("gsmr: no element " + to_string(t) + " in this network");
@@ -454,8 +465,7 @@ std::size_t GsmrNetwork::schedule_attacks(const std::vector<AttackWindow>& windo
     row.loss_probability = w.loss_probability;
     row.classification = w.loss_probability < 1.0 ? AttackClass::jamming : AttackClass::maintenance;
     attacks_.push_back(row);
-    judgements_.push_back(Judgement{std::vector<bool>(nodes_, false),
-                                    std::vector<core::Time>(nodes_, core::Time::zero())});
+    judgements_.emplace_back();  // sized at the onset
     if (w.loss_probability < 1.0) element(w.target).jam_windows.push_back(a);
     attack_log_index_.push_back(
         packet_log_ != nullptr ? static_cast<std::int32_t>(packet_log_->add_attack(row)) : kNoAttack);
@@ -473,6 +483,8 @@ void GsmrNetwork::onset(std::size_t a) {
   if (w.failure) ++el.failed;
   el.attack = attack_log_index_[a];
   reach_dirty_ = true;
+  judgements_[a] = Judgement{std::vector<bool>(nodes_, false),
+                             std::vector<core::Time>(nodes_, core::Time::zero())};
   active_denials_.push_back(a);
   reclassify();
 }
@@ -487,6 +499,7 @@ void GsmrNetwork::finish(std::size_t a) {
   for (std::size_t i = 1; i < nodes_; ++i) close_interval(a, static_cast<NodeId>(i));
   active_denials_.erase(std::find(active_denials_.begin(), active_denials_.end(), a));
   publish(a);
+  judgements_[a] = Judgement{};  // nothing cuts any more; free the per-node state
   reclassify();
 }
 
@@ -578,8 +591,11 @@ std::vector<bool> GsmrNetwork::reach(const Down& down) const {
   while (!frontier.empty()) {
     const NodeId j = frontier.back();
     frontier.pop_back();
-    for (NodeId i : listeners_[j]) {
-      if (!reached[i] && ok[i] && !down(relay_[j * nodes_ + i])) {
+    const auto listeners = topology_.listeners(j);
+    const Element* relays = relay_.data() + topology_.listener_edges_begin(j);
+    for (std::size_t k = 0; k < listeners.size(); ++k) {
+      const NodeId i = listeners[k];
+      if (!reached[i] && ok[i] && !down(relays[k])) {
         reached[i] = true;
         frontier.push_back(i);
       }
@@ -588,10 +604,12 @@ std::vector<bool> GsmrNetwork::reach(const Down& down) const {
   return reached;
 }
 
-std::vector<bool> GsmrNetwork::reachable() const {
-  if (!reach_dirty_) return reach_cache_;
-  reach_cache_ = reach([](const Element& el) { return el.denied > 0; });
-  reach_dirty_ = false;
+// The ground truth under every active denial; recomputed only after a link-state change.
+const std::vector<bool>& GsmrNetwork::reachable() const {
+  if (reach_dirty_) {
+    reach_cache_ = reach([](const Element& el) { return el.denied > 0; });
+    reach_dirty_ = false;
+  }
   return reach_cache_;
 }
 
@@ -601,7 +619,7 @@ bool GsmrNetwork::reaches_leader(NodeId follower) const {
 }
 
 std::vector<NodeId> GsmrNetwork::cut_off_followers() const {
-  const std::vector<bool> r = reachable();
+  const std::vector<bool>& r = reachable();
   std::vector<NodeId> out;
   for (std::size_t i = 1; i < nodes_; ++i) {
     if (!r[i]) out.push_back(static_cast<NodeId>(i));

@@ -59,8 +59,15 @@
 // Phase::link_state (schedule_attacks). A stage of zero duration is passed through within the
 // same event, and the final delivery is always its own Phase::delivery event, so the ideal
 // configuration reproduces IdealNetwork event for event.
+//
+// COST. Set-up and memory are O(N + E + cells' coverage) (E = topology edges): one relay element
+// per edge j -> i, indexed by the topology's edge index. reaches_leader() and cut_off_followers()
+// read a reachability cache, rebuilt by one O(N + E) search after a link-state change;
+// reclassification costs O(active denial windows * (N + E)) per link-state change.
 #include <cstdint>
 #include <functional>
+#include <map>
+#include <utility>
 #include <optional>
 #include <string>
 #include <vector>
@@ -153,7 +160,8 @@ class GsmrNetwork final : public DeliveryModel {
   // Intervals scheduled so far, with their classification so far (final once they ended).
   const std::vector<AttackRow>& attacks() const { return attacks_; }
   bool denied(const AttackTarget& target) const;
-  // Followers currently cut off from the leader's information (ground truth).
+  // Followers currently cut off from the leader's information (ground truth). O(1) per
+  // reaches_leader() and O(N) here, after one O(N + E) search per link-state change.
   std::vector<NodeId> cut_off_followers() const;
 
   // Delivery time j -> i with empty queues and no impairments (the formula in the header).
@@ -170,7 +178,8 @@ class GsmrNetwork final : public DeliveryModel {
     std::int32_t link = kNoLink;      // log link index
     std::vector<std::size_t> jam_windows;  // indices into windows_ of jamming windows on it
   };
-  // Classification state of one window (see CLASSIFICATION).
+  // Classification state of one window (see CLASSIFICATION); sized per node while the window is
+  // active, empty before its onset and after its end.
   struct Judgement {
     std::vector<bool> cutting;      // per node: cut off by this window alone right now
     std::vector<core::Time> since;  // start of the current cut-off interval
@@ -205,13 +214,15 @@ class GsmrNetwork final : public DeliveryModel {
   void rbc_exit(std::uint32_t f);
   void downlink_start(std::uint32_t f);
   void downlink_exit(std::uint32_t f);
+  // Relay targets j -> i that are no topology edge are valid but carry no traffic: their elements
+  // live in off_edge_relays_ (created when first attacked; idle_relay_ until then).
   Element& element(const AttackTarget& target);
   const Element& element(const AttackTarget& target) const;
   void onset(std::size_t attack);
   void finish(std::size_t attack);
   template <class Down>
   std::vector<bool> reach(const Down& down) const;
-  std::vector<bool> reachable() const;
+  const std::vector<bool>& reachable() const;
   void reclassify();
   void close_interval(std::size_t a, NodeId i);
   void publish(std::size_t a);
@@ -222,13 +233,15 @@ class GsmrNetwork final : public DeliveryModel {
   GsmrConfig config_;
   std::size_t nodes_;
   std::vector<Receiver> receivers_;
-  std::vector<std::vector<NodeId>> listeners_;
   std::vector<std::vector<std::uint32_t>> cells_of_;      // per node, in cell order
   std::vector<std::vector<std::uint32_t>> core_links_of_;  // per RBC
   std::vector<FifoLink> up_fifo_, down_fifo_, rbc_fifo_;
   std::vector<ChannelState> up_channel_, down_channel_;
   core::RandomStream jam_stream_;
-  std::vector<Element> radio_, cell_, core_, relay_;
+  std::vector<Element> radio_, cell_, core_;
+  std::vector<Element> relay_;  // per topology edge (Topology::edge_index)
+  std::map<std::pair<NodeId, NodeId>, Element> off_edge_relays_;
+  Element idle_relay_;  // never denied: what an unattacked off-edge relay reads as
   std::vector<std::int32_t> up_link_, down_link_, rbc_link_;
   bool links_registered_ = false;
   std::vector<AttackWindow> windows_;

@@ -20,7 +20,7 @@ void IdealNetwork::attach(NodeId node, Receiver receiver) {
 std::uint64_t IdealNetwork::broadcast(Message message) {
   message.id = next_id_++;
   message.sent_at = scheduler_.now();
-  for (NodeId listener : topology_.listeners_of(message.source)) {
+  for (NodeId listener : topology_.listeners(message.source)) {
     Message copy = message;
     copy.destination = listener;
     const std::size_t row = packet_log_ != nullptr ? packet_log_->open_copy(copy, listener) : 0;
