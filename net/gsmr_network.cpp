@@ -92,6 +92,10 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
     }
   }
   cells_of_.resize(nodes_);
+  up_fifo_.reserve(nodes_);
+  down_fifo_.reserve(nodes_);
+  up_channel_.reserve(nodes_);
+  down_channel_.reserve(nodes_);
   for (std::size_t c = 0; c < config_.cells.size(); ++c) {
     for (NodeId n : config_.cells[c].covers) {
       if (n >= nodes_) {

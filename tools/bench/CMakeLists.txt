@@ -21,6 +21,11 @@ add_custom_target(bench
   USES_TERMINAL
   COMMENT "hold model benchmark (quick); run hold_benchmark --repeat 3 for the full medians")
 
+# network_setup_benchmark: set-up and one tick of the GSM-R network on chains of 10^3..10^4
+# followers (issue 8, item 6). Run: build/<dir>/tools/bench/network_setup_benchmark [--repeat 3]
+add_executable(network_setup_benchmark network_setup_benchmark.cpp)
+target_link_libraries(network_setup_benchmark PRIVATE railcosim_net railcosim_warnings)
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/paper_reproduction.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/paper_reproduction.cmake)
 endif()
