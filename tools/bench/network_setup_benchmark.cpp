@@ -5,7 +5,8 @@
 //   cmake --build build/ci -j2 --target network_setup_benchmark
 //   build/ci/tools/bench/network_setup_benchmark                 # N = 1e3, 3e3, 1e4, medians of 3
 // Options: --followers 1000,3000,10000  --repeat N (default 3; repetitions are interleaved)
-//   --wall (wall-clock seconds instead of the thread's CPU time).
+//   --wall (wall-clock seconds instead of the thread's CPU time). One untimed warm-up pass over
+//   all sizes runs first (a fresh heap's page faults otherwise dominate the first repetition).
 //
 // WHAT IS TIMED, on a chain of N followers with GsmrConfig::ideal():
 //   setup: Topology::chain(N) + GsmrNetwork construction + one Topology::hops_from_leader();
@@ -138,6 +139,7 @@ int main_impl(int argc, char** argv) {
       usage(("unknown option " + a).c_str());
     }
   }
+  for (std::size_t n : sizes) (void)run(n, clock);  // warm-up, not reported
   std::vector<std::vector<Sample>> samples(sizes.size());
   for (int r = 0; r < repeat; ++r) {
     for (std::size_t s = 0; s < sizes.size(); ++s) {
