@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace railcosim::net {
 
@@ -59,6 +60,16 @@ Topology::Topology(std::size_t followers, const std::vector<Edge>& edges) {
     }
   }
   index_listeners();
+}
+
+Topology::Topology(Topology&& other) noexcept { *this = std::move(other); }
+
+Topology& Topology::operator=(Topology&& other) noexcept {
+  source_begin_.swap(other.source_begin_);
+  sources_.swap(other.sources_);
+  listener_begin_.swap(other.listener_begin_);
+  listeners_.swap(other.listeners_);
+  return *this;
 }
 
 void Topology::index_listeners() {

@@ -28,6 +28,12 @@ class Topology {
   };
 
   Topology() = default;
+  Topology(const Topology&) = default;
+  Topology& operator=(const Topology&) = default;
+  // A moved-from Topology is left valid (no followers after move construction), as the dense
+  // matrix used to be, so followers() never underflows.
+  Topology(Topology&& other) noexcept;
+  Topology& operator=(Topology&& other) noexcept;
   // followers N; adjacency[i-1][j] for i in 1..N, j in 0..N (column 0 is the leader). Dense rows,
   // as written in a scenario's YAML; O(N^2) to read by nature, stored sparse.
   explicit Topology(std::vector<std::vector<int>> adjacency);

@@ -8,6 +8,7 @@
 #include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "net/topology.h"
@@ -77,6 +78,19 @@ TEST(Topology, EmptyTopologiesHaveOnlyTheLeader) {
     EXPECT_EQ(t.unreachable_followers(), "");
     EXPECT_TRUE(t.leader_laplacian().empty());
   }
+}
+
+TEST(Topology, MovedFromTopologyIsEmptyAndValid) {
+  Topology a = Topology::chain(3);
+  const Topology b = std::move(a);
+  EXPECT_EQ(b.followers(), 3u);
+  EXPECT_EQ(ids(b.listeners(2)), (Ids{1, 3}));
+  EXPECT_EQ(a.followers(), 0u);  // NOLINT(bugprone-use-after-move): the documented state
+  EXPECT_TRUE(a.listeners(0).empty());
+  Topology c = Topology::star(2);
+  c = b;
+  EXPECT_EQ(ids(c.sources(1)), (Ids{0, 2}));
+  EXPECT_EQ(b.followers(), 3u);
 }
 
 // 1 hears the leader, 2 hears 1, 3 hears 1 and 2, 4 hears 5, 5 hears 4: {4, 5} is an island.
