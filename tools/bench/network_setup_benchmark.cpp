@@ -11,8 +11,10 @@
 // WHAT IS TIMED, on a chain of N followers with GsmrConfig::ideal():
 //   setup: Topology::chain(N) + GsmrNetwork construction + one Topology::hops_from_leader();
 //   tick:  N reaches_leader() queries + one broadcast from each of the N + 1 trains, run to
-//          completion (the first tick on the network: it includes the one reachability search).
-// Every delivery is counted; the program aborts unless each of the E copies arrived once.
+//          completion. The second tick on the network is timed: the first (untimed) one grows the
+//          flight pool and the scheduler's storage and runs the one reachability search, whose
+//          page faults made the timing depend on what the allocator had returned to the system.
+// Every delivery is counted; the program aborts unless each of the E copies arrived once per tick.
 //
 // OUTPUT. One JSON object per line on stdout, medians over the repetitions:
 //   {"bench":"network_setup","followers":1000,"setup_s":0.0012,"tick_s":0.0009}
@@ -73,23 +75,30 @@ Sample run(std::size_t followers, const Clock& clock) {
   for (net::NodeId n = 0; n <= followers; ++n) {
     network.attach(n, [&delivered](const net::Message&) { ++delivered; });
   }
-  const double t1 = clock.now();
-  std::size_t reached = 0;
-  for (net::NodeId i = 1; i <= followers; ++i) reached += network.reaches_leader(i) ? 1 : 0;
-  for (net::NodeId j = 0; j <= followers; ++j) {
-    net::Message m;
-    m.kind = net::MessageKind::state_sample;
-    m.source = j;
-    network.broadcast(m);
-  }
-  scheduler.run();
-  out.tick_s = clock.now() - t1;
-  if (reached != followers || delivered != network.topology().edges()) {
-    std::fprintf(stderr, "network_setup_benchmark: %zu of %zu reach the leader, %llu of %zu copies\n",
-                 reached, followers, static_cast<unsigned long long>(delivered),
-                 network.topology().edges());
-    std::abort();
-  }
+  const auto tick = [&] {
+    delivered = 0;
+    const double t1 = clock.now();
+    std::size_t reached = 0;
+    for (net::NodeId i = 1; i <= followers; ++i) reached += network.reaches_leader(i) ? 1 : 0;
+    for (net::NodeId j = 0; j <= followers; ++j) {
+      net::Message m;
+      m.kind = net::MessageKind::state_sample;
+      m.source = j;
+      network.broadcast(m);
+    }
+    scheduler.run();
+    const double seconds = clock.now() - t1;
+    if (reached != followers || delivered != network.topology().edges()) {
+      std::fprintf(stderr,
+                   "network_setup_benchmark: %zu of %zu reach the leader, %llu of %zu copies\n",
+                   reached, followers, static_cast<unsigned long long>(delivered),
+                   network.topology().edges());
+      std::abort();
+    }
+    return seconds;
+  };
+  (void)tick();  // warm-up tick, not reported
+  out.tick_s = tick();
   return out;
 }
 
