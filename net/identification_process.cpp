@@ -10,12 +10,11 @@ IdentificationProcess::IdentificationProcess(core::Scheduler& scheduler, Deliver
       network_(network),
       params_(params),
       triggering_(std::move(triggering)),
-      log_(log) {
+      log_(log),
+      start_(start) {
   params_.validate();
   const std::size_t n = topology.followers();
-  for (std::size_t i = 1; i <= n; ++i) {
-    detectors_.emplace_back(static_cast<NodeId>(i), params_, start);
-  }
+  for (std::size_t i = 1; i <= n; ++i) nodes_.emplace_back(static_cast<NodeId>(i), params_, start);
   deadline_events_.resize(n);
   for (std::size_t node = 0; node <= n; ++node) {
     const auto id = static_cast<NodeId>(node);
@@ -35,96 +34,69 @@ IdentificationProcess::~IdentificationProcess() {
   sampling_.reset();
   for (core::EventId id : deadline_events_) scheduler_.cancel(id);
   scheduler_.cancel(evaluate_event_);
-  for (std::size_t node = 0; node <= detectors_.size(); ++node) {
+  for (std::size_t node = 0; node <= nodes_.size(); ++node) {
     network_.attach(static_cast<NodeId>(node), DeliveryModel::Receiver{});
   }
 }
 
 void IdentificationProcess::receive(NodeId i, const Message& m) {
   if (i == kLeader) return;
-  IdentificationDetector& d = detectors_[i - 1];
-  if (m.kind == MessageKind::identification && m.payload_size >= 1) {
-    d.on_signal(scheduler_.now(), m.payload[0]);
-  } else if (m.kind == MessageKind::state_sample && m.payload_size == Message::kMaxPayload) {
-    d.on_signal(scheduler_.now(), m.payload[kPiggybackSlot]);
+  nodes_[i - 1].receive(scheduler_.now(), m);
+}
+
+bool IdentificationProcess::relay(IdentificationNode& node, core::Time t, bool triggering,
+                                  bool log_suppressed) {
+  const std::optional<Identification> r = node.relay(t, triggering);
+  if (r) {
+    const std::uint64_t id = network_.broadcast(Message::make(node.train(), t, *r, params_.size_bytes));
+    if (log_ != nullptr) log_->record_sample(t, node.train(), MessageKind::identification, true, id);
+  } else if (log_suppressed && log_ != nullptr) {
+    log_->record_sample(t, node.train(), MessageKind::identification, false);
   }
+  return r.has_value();
 }
 
 void IdentificationProcess::relay_tick(core::Time t) {
-  Message lead;
-  lead.kind = MessageKind::identification;
-  lead.source = kLeader;
-  lead.sampled_at = t;
-  lead.size_bytes = params_.size_bytes;
-  lead.payload_size = 1;
-  lead.payload[0] = identification_signal(params_, t);
-  const std::uint64_t id = network_.broadcast(lead);
+  const std::uint64_t id = network_.broadcast(
+      Message::make(kLeader, t, leader_emission(params_, start_, t), params_.size_bytes));
   if (log_ != nullptr) log_->record_sample(t, kLeader, MessageKind::identification, true, id);
   if (params_.policy == RelayPolicy::on_change) return;  // relayed from sample_tick
-  for (IdentificationDetector& d : detectors_) {
-    const bool trig = triggering_(d.train(), t);
-    const bool relay = d.should_relay(t, trig);
-    const std::uint64_t mid = relay ? relay_best(d, t) : 0;
-    if (log_ != nullptr) log_->record_sample(t, d.train(), MessageKind::identification, relay, mid);
-  }
-}
-
-std::uint64_t IdentificationProcess::relay_best(IdentificationDetector& d, core::Time t) {
-  Message m;
-  m.kind = MessageKind::identification;
-  m.source = d.train();
-  m.sampled_at = t;
-  m.size_bytes = params_.size_bytes;
-  m.payload_size = 1;
-  m.payload[0] = d.best();
-  const std::uint64_t id = network_.broadcast(m);
-  d.mark_relayed(t);
-  return id;
+  for (IdentificationNode& node : nodes_) relay(node, t, triggering_(node.train(), t), true);
 }
 
 void IdentificationProcess::sample_tick(core::Time t) {
-  for (IdentificationDetector& d : detectors_) {
-    const bool trig = triggering_(d.train(), t);
+  for (IdentificationNode& node : nodes_) {
+    const bool trig = triggering_(node.train(), t);
     std::uint64_t mid = 0;
     if (trig) {
-      Message m;
-      m.kind = MessageKind::state_sample;
-      m.source = d.train();
-      m.sampled_at = t;
-      if (d.piggyback()) {
-        m.payload_size = Message::kMaxPayload;
-        m.payload[kPiggybackSlot] = d.best();
-      }
-      mid = network_.broadcast(m);
-      if (d.piggyback()) d.mark_relayed(t);
+      StateSample s;
+      s.identification = node.piggyback(t);
+      mid = network_.broadcast(Message::make(node.train(), t, s));
     }
-    if (log_ != nullptr) log_->record_sample(t, d.train(), MessageKind::state_sample, trig, mid);
-    if (params_.policy == RelayPolicy::on_change && d.should_relay(t, trig)) {
-      const std::uint64_t id = relay_best(d, t);
-      if (log_ != nullptr) log_->record_sample(t, d.train(), MessageKind::identification, true, id);
-    }
+    if (log_ != nullptr) log_->record_sample(t, node.train(), MessageKind::state_sample, trig, mid);
+    if (params_.policy == RelayPolicy::on_change) relay(node, t, trig, false);
   }
   // Evaluations run after the deliveries this instant's sends cause (same phase, later sequence).
   evaluate_event_ = scheduler_.schedule_at(
       t,
       [this, t] {
-        for (IdentificationDetector& d : detectors_) evaluate(d.train(), t);
+        for (IdentificationNode& node : nodes_) evaluate(node.train(), t);
       },
       "identification evaluate");
 }
 
 void IdentificationProcess::evaluate(NodeId i, core::Time t) {
-  detectors_[i - 1].evaluate(t, !network_.reaches_leader(i));
+  nodes_[i - 1].evaluate(t, !network_.reaches_leader(i));
 }
 
 void IdentificationProcess::arm(NodeId i) {
-  const core::Time when = std::max(detectors_[i - 1].deadline(), scheduler_.now());
+  const core::Time when = std::max(nodes_[i - 1].detector().deadline(), scheduler_.now());
   deadline_events_[i - 1] = scheduler_.schedule_at(
       when,
       [this, i] {
         evaluate(i, scheduler_.now());
         // Re-arm at the next deadline (later if an increase arrived, else one window on).
-        IdentificationDetector& d = detectors_[i - 1];
+        const IdentificationDetector& d = nodes_[i - 1].detector();
         if (d.deadline() <= scheduler_.now()) {
           deadline_events_[i - 1] = scheduler_.schedule_at(
               scheduler_.now() + params_.detection_window(), [this, i] { arm(i); },
@@ -138,8 +110,8 @@ void IdentificationProcess::arm(NodeId i) {
 
 DetectorCounts IdentificationProcess::counts() const {
   DetectorCounts sum;
-  for (const IdentificationDetector& d : detectors_) {
-    const DetectorCounts& c = d.counts();
+  for (const IdentificationNode& node : nodes_) {
+    const DetectorCounts& c = node.detector().counts();
     sum.evaluations += c.evaluations;
     sum.true_positive += c.true_positive;
     sum.false_positive += c.false_positive;

@@ -1,5 +1,7 @@
 #include "net/message.h"
 
+#include <utility>
+
 namespace railcosim::net {
 
 const char* to_string(MessageKind kind) {
@@ -9,6 +11,27 @@ const char* to_string(MessageKind kind) {
     case MessageKind::identification: return "identification";
   }
   return "unknown";
+}
+
+MessageKind kind_of(const MessageBody& body) {
+  struct Visitor {
+    MessageKind operator()(const StateSample&) const { return MessageKind::state_sample; }
+    MessageKind operator()(const LeaderState&) const { return MessageKind::state_sample; }
+    MessageKind operator()(const Estimate&) const { return MessageKind::estimate; }
+    MessageKind operator()(const Identification&) const { return MessageKind::identification; }
+  };
+  return std::visit(Visitor{}, body);
+}
+
+Message Message::make(NodeId source, core::Time sampled_at, MessageBody body,
+                      std::uint32_t size_bytes) {
+  Message m;
+  m.kind = kind_of(body);
+  m.source = source;
+  m.size_bytes = size_bytes;
+  m.sampled_at = sampled_at;
+  m.body = std::move(body);
+  return m;
 }
 
 }  // namespace railcosim::net

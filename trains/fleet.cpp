@@ -4,8 +4,10 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include "core/periodic_process.h"
+#include "net/identification_node.h"
 
 namespace railcosim::trains {
 
@@ -130,49 +132,6 @@ void FleetConfig::validate() const {
 
 namespace {
 
-struct NeighbourSample {
-  bool valid = false;
-  core::Time at;
-  double pos = 0.0, vel = 0.0, acc = 0.0;
-};
-
-struct PendingEstimate {
-  bool pending = false;
-  core::Time at;
-  double x0 = 0.0, x1 = 0.0;
-};
-
-struct Agent {
-  net::NodeId id = 0;
-  std::unique_ptr<FollowerModel> model;
-  std::unique_ptr<FollowerModel> model_cut;  // AttackObserver::open_loop, used while β_i = 1
-  Eigen::VectorXd z;
-  std::vector<net::NodeId> sources;  // N_i plus 0 if a_i0 = 1
-  std::vector<NeighbourSample> latest;
-  std::vector<int> slot_of_source;   // estimate slot of each source (-1 for the leader)
-  std::vector<PendingEstimate> pending;
-  std::vector<core::Time> applied_at;
-  double degree = 0.0;
-  double a0 = 0.0;
-  double a0_stamp = -1.0;
-  TriggerMemory memory;
-  std::optional<net::IdentificationDetector> detector;
-  bool beta = false;
-  bool hello = false;
-  bool started = false;
-  bool any_sent = false;
-  core::Time last_sent;
-  double threshold = 0.0;
-  // Statistics.
-  FollowerSummary s;
-  double iet_sum = 0.0;
-  std::uint64_t iet_n = 0;
-  bool truth_prev = false;
-  std::vector<CutOffInterval> cut_off_intervals;
-  bool awaiting_detection = false;
-  core::Time cut_onset;
-};
-
 // Relays between the leader and `follower` (1 for a_i0 = 1); a large number when unreachable.
 int hops_from_leader(const net::Topology& topology, net::NodeId follower) {
   const std::size_t n = topology.followers();
@@ -191,6 +150,80 @@ int hops_from_leader(const net::Topology& topology, net::NodeId follower) {
   }
   return dist[follower] < 0 ? static_cast<int>(n) : dist[follower];
 }
+
+}  // namespace
+
+AgentParams agent_params(const FleetConfig& cf, net::NodeId follower, core::Time start) {
+  const std::size_t n = cf.followers.size();
+  const std::size_t i = follower - 1;
+  const FollowerConfig& fc = cf.followers.at(i);
+  AgentParams p;
+  p.id = follower;
+  p.sources = cf.topology.sources_of(follower);
+  p.model.gains = cf.gains;
+  p.model.gains.c = cf.amets.c;
+  p.model.dob = cf.dob;
+  p.model.chi = fc.harmonic.chi;
+  p.model.degree = cf.topology.leader_laplacian()[i * n + i];
+  p.model.feedforward = cf.leader_acceleration == LeaderAcceleration::feedforward;
+  p.model.mode = cf.mode;
+  p.model.train = fc.train;
+  p.model.line = &cf.line;
+  p.model.offset = static_cast<double>(follower) * cf.spacing;
+  p.model.cosine_gusts = fc.cosine_gusts;
+  p.start = start;
+  p.sampling_period = cf.sampling_period;
+  p.max_substep = cf.max_substep;
+  p.initial_position = fc.initial_position;
+  p.initial_velocity = fc.initial_velocity;
+  p.initial_disturbance = {fc.harmonic.d0[0], fc.harmonic.d0[1]};
+  p.memory = cf.amets.memory();
+  if (cf.detector) {
+    p.identification = cf.identification;
+    const int hops = hops_from_leader(cf.topology, follower);
+    p.detector_armed_from = start + cf.identification.tau_i * std::max(0, hops - 1);
+    p.open_loop_under_attack = cf.attack_observer == AttackObserver::open_loop;
+  }
+  return p;
+}
+
+namespace {
+
+// The messages of one sampling instant, broadcast in the order they were queued (which fixes
+// the message ids), and the packet-log rows of the instant, recorded in their own order.
+class Outbox {
+ public:
+  void send(net::Message m) { sends_.push_back(std::move(m)); }
+  std::size_t last() const { return sends_.size() - 1; }
+  void log_sent(net::NodeId source, net::MessageKind kind, std::size_t send) {
+    rows_.push_back({source, kind, static_cast<std::ptrdiff_t>(send)});
+  }
+  void log_suppressed(net::NodeId source, net::MessageKind kind) { rows_.push_back({source, kind, -1}); }
+
+  void flush(core::Time t, net::DeliveryModel& network, net::PacketLog& log) {
+    ids_.resize(sends_.size());
+    for (std::size_t i = 0; i < sends_.size(); ++i) ids_[i] = network.broadcast(std::move(sends_[i]));
+    for (const Row& r : rows_) {
+      if (r.send < 0) {
+        log.record_sample(t, r.source, r.kind, false);
+      } else {
+        log.record_sample(t, r.source, r.kind, true, ids_[static_cast<std::size_t>(r.send)]);
+      }
+    }
+    sends_.clear();
+    rows_.clear();
+  }
+
+ private:
+  struct Row {
+    net::NodeId source;
+    net::MessageKind kind;
+    std::ptrdiff_t send;  // index into sends_, -1: suppressed
+  };
+  std::vector<net::Message> sends_;
+  std::vector<Row> rows_;
+  std::vector<std::uint64_t> ids_;
+};
 
 }  // namespace
 
@@ -213,10 +246,8 @@ struct Fleet::Impl {
   net::PacketLog own_log;
   net::PacketLog* log = nullptr;
   std::vector<Agent> agents;
+  Outbox outbox;
   core::Time start;
-  double h = 0.0;
-  Eigen::Matrix2d closed_loop;     // A - B K
-  Eigen::Matrix2d closed_loop_h;   // e^{(A - BK) h}
   bool ff = true;
   // Leader.
   bool leader_any = false;
@@ -233,88 +264,15 @@ struct Fleet::Impl {
   std::unique_ptr<core::PeriodicProcess> sampler;
   std::unique_ptr<core::PeriodicProcess> recorder;
 
-  core::RecordTable& series() { return *series_table; }
-  core::RecordTable& events() { return *events_table; }
-
   void event(core::Time t, net::NodeId train, const char* kind, double a, double b) {
-    core::RecordTable& ev = events();
+    core::RecordTable& ev = *events_table;
     ev.append({core::Cell::of_time(t), core::Cell::of_int(train), ev.symbol(kind),
                core::Cell::of_real(a), core::Cell::of_real(b)});
   }
 
-  std::uint64_t send_state(Agent& ag, core::Time t) {
-    net::Message m;
-    m.kind = net::MessageKind::state_sample;
-    m.source = ag.id;
-    m.sampled_at = t;
-    m.payload_size = 5;
-    m.payload[0] = ag.z(0);
-    m.payload[1] = ag.z(1);
-    m.payload[2] = ff ? ag.a0 : 0.0;
-    m.payload[3] = ag.a0_stamp;
-    m.payload[4] = (ag.detector && ag.detector->piggyback()) ? ag.detector->best() : 0.0;
-    const std::uint64_t id = network.broadcast(m);
-    net::Message e;
-    e.kind = net::MessageKind::estimate;
-    e.source = ag.id;
-    e.sampled_at = t;
-    e.payload_size = 2;
-    e.payload[0] = ag.z(FollowerLayout::xhat);
-    e.payload[1] = ag.z(FollowerLayout::xhat + 1);
-    const std::uint64_t eid = network.broadcast(e);
-    log->record_sample(t, ag.id, net::MessageKind::estimate, true, eid);
-    ++ag.s.estimates_sent;
-    if (ag.any_sent) {
-      const double iet = (t - ag.last_sent).seconds();
-      ag.s.min_inter_event = ag.iet_n == 0 ? iet : std::min(ag.s.min_inter_event, iet);
-      ag.iet_sum += iet;
-      ++ag.iet_n;
-    }
-    ag.any_sent = true;
-    ag.last_sent = t;
-    ++ag.s.sent;
-    return id;
-  }
-
-  void receive(Agent& ag, const net::Message& m) {
-    const core::Time now = ctx.now();
-    switch (m.kind) {
-      case net::MessageKind::state_sample: {
-        for (std::size_t k = 0; k < ag.sources.size(); ++k) {
-          if (ag.sources[k] != m.source) continue;
-          NeighbourSample& ns = ag.latest[k];
-          if (ns.valid && m.sampled_at < ns.at) break;  // reordered: keep the newer one
-          ns = {true, m.sampled_at, m.payload[0], m.payload[1], m.payload[2]};
-          break;
-        }
-        if (ff && m.payload[3] > ag.a0_stamp) {
-          ag.a0 = m.payload[2];
-          ag.a0_stamp = m.payload[3];
-        }
-        if (ag.detector && ag.detector->piggyback() && m.payload[4] > 0.0) {
-          ag.detector->on_signal(now, m.payload[4]);
-        }
-        break;
-      }
-      case net::MessageKind::estimate: {
-        for (std::size_t k = 0; k < ag.sources.size(); ++k) {
-          if (ag.sources[k] != m.source || ag.slot_of_source[k] < 0) continue;
-          PendingEstimate& p = ag.pending[ag.slot_of_source[k]];
-          if (p.pending && m.sampled_at < p.at) break;
-          if (m.sampled_at < ag.applied_at[ag.slot_of_source[k]]) break;
-          p = {true, m.sampled_at, m.payload[0], m.payload[1]};
-          break;
-        }
-        break;
-      }
-      case net::MessageKind::identification:
-        if (ag.detector) ag.detector->on_signal(now, m.payload[0]);
-        break;
-    }
-  }
-
-  void leader_step(core::Time t) {
-    const LeaderKinematics k = cfg.leader.at((t - start).seconds());
+  // The leader's state [S0, v0, a0], if its receivers' prediction would be off by more than
+  // the tolerances or the heartbeat has elapsed.
+  void leader_step(core::Time t, const LeaderKinematics& k) {
     const double acc = ff ? k.acceleration : 0.0;
     bool send = !leader_any;
     if (!send) {
@@ -326,18 +284,8 @@ struct Fleet::Impl {
              t - leader_at >= cfg.leader_heartbeat || acc != leader_acc;
     }
     if (!send) return;
-    net::Message m;
-    m.kind = net::MessageKind::state_sample;
-    m.source = net::kLeader;
-    m.sampled_at = t;
-    m.payload_size = 5;
-    m.payload[0] = k.position;
-    m.payload[1] = k.velocity;
-    m.payload[2] = acc;
-    m.payload[3] = (t - start).seconds();
-    m.payload[4] = 0.0;
-    const std::uint64_t id = network.broadcast(m);
-    log->record_sample(t, net::kLeader, net::MessageKind::state_sample, true, id);
+    outbox.send(net::Message::make(net::kLeader, t, net::LeaderState{k.position, k.velocity, acc}));
+    outbox.log_sent(net::kLeader, net::MessageKind::state_sample, outbox.last());
     leader_any = true;
     leader_at = t;
     leader_pos = k.position;
@@ -346,134 +294,44 @@ struct Fleet::Impl {
     ++leader_sent;
   }
 
-  Vec2 theta_of(const Agent& ag, core::Time t) const {
-    Vec2 th{ag.degree * ag.z(0), ag.degree * ag.z(1)};
-    for (const NeighbourSample& ns : ag.latest) {
-      const double tau = (t - ns.at).seconds();
-      th[0] -= ns.pos + ns.vel * tau + 0.5 * ns.acc * tau * tau;
-      th[1] -= ns.vel + ns.acc * tau;
+  // Routes one follower's decision: its messages to the outbox, its events to the record.
+  void route(const Agent& ag, const Decision& d, core::Time t) {
+    if (d.beta_change) {
+      event(t, ag.id(), d.beta_change->beta ? "beta_set" : "beta_clear",
+            d.beta_change->truly_cut_off ? 1.0 : 0.0, d.beta_change->best);
     }
-    return th;
-  }
-
-  void follower_decide(Agent& ag, core::Time t) {
-    const FollowerLayout& ly = ag.model->layout();
-    if (!ag.hello) {
-      const std::uint64_t id = send_state(ag, t);
-      log->record_sample(t, ag.id, net::MessageKind::state_sample, true, id);
-      event(t, ag.id, "hello", 0.0, 0.0);
-      ag.hello = true;
+    if (d.action == Decision::Action::none) return;
+    if (d.action == Decision::Action::suppressed) {
+      outbox.log_suppressed(ag.id(), net::MessageKind::state_sample);
       return;
     }
-    for (const NeighbourSample& ns : ag.latest) {
-      if (!ns.valid) return;  // not yet heard every source: nothing to compare with
-    }
-    const Vec2 theta = theta_of(ag, t);
-    if (ag.detector) {
-      const bool truth = !network.reaches_leader(ag.id);
-      const bool was = ag.beta;
-      ag.beta = ag.detector->evaluate(t, truth);
-      if (truth != ag.truth_prev) {
-        if (truth) {
-          ag.cut_off_intervals.push_back({t - start, core::Time::zero(), true});
-        } else {
-          ag.cut_off_intervals.back().end = t - start;
-          ag.cut_off_intervals.back().open = false;
-        }
-      }
-      if (truth && !ag.truth_prev) {
-        ++ag.s.cut_offs;
-        ag.cut_onset = t;
-        ag.awaiting_detection = true;
-      }
-      if (ag.awaiting_detection && ag.beta) {
-        ag.s.max_detection_delay = std::max(ag.s.max_detection_delay, (t - ag.cut_onset).seconds());
-        ag.awaiting_detection = false;
-      }
-      if (!truth && ag.truth_prev && ag.awaiting_detection) {
-        ++ag.s.missed_detections;
-        ag.awaiting_detection = false;
-      }
-      ag.truth_prev = truth;
-      if (ag.beta != was) {
-        ++ag.s.beta_changes;
-        if (ag.beta && !truth) ++ag.s.false_alarms;
-        event(t, ag.id, ag.beta ? "beta_set" : "beta_clear", truth ? 1.0 : 0.0,
-              ag.detector->best());
-      }
-    }
-    ++ag.s.samples;
-    bool fire = false;
-    bool attempt = false;
-    double hval = 0.0;
-    if (!ag.started) {
-      fire = true;
-      ag.threshold = trigger_threshold(amets, theta);
-    } else if (ag.beta) {
-      fire = t - ag.last_sent >= hybrid_period;
-      attempt = fire;
-      ag.threshold = trigger_threshold(amets, theta);
+    outbox.send(net::Message::make(ag.id(), t, d.sample));
+    const std::size_t sample = outbox.last();
+    outbox.send(net::Message::make(ag.id(), t, d.estimate));
+    outbox.log_sent(ag.id(), net::MessageKind::estimate, outbox.last());
+    outbox.log_sent(ag.id(), net::MessageKind::state_sample, sample);
+    if (d.action == Decision::Action::hello) {
+      event(t, ag.id(), "hello", 0.0, 0.0);
     } else {
-      const TriggerEvaluation ev = evaluate_trigger(amets, ag.memory, theta);
-      fire = ev.fire;
-      hval = ev.h;
-      ag.threshold = ev.threshold;
-    }
-    if (!fire) {
-      ++ag.s.suppressed;
-      log->record_sample(t, ag.id, net::MessageKind::state_sample, false);
-      return;
-    }
-    const std::uint64_t id = send_state(ag, t);
-    log->record_sample(t, ag.id, net::MessageKind::state_sample, true, id);
-    if (attempt) ++ag.s.attempts;
-    event(t, ag.id, attempt ? "attempt" : "trigger", hval, ag.threshold);
-    ag.started = true;
-    if (!ag.beta) {
-      ag.memory.store(theta);
-      const Vec2 mem = ag.memory.weighted(amets.weights);
-      ag.z(ly.theta_mem()) = mem[0];
-      ag.z(ly.theta_mem() + 1) = mem[1];
-      const Vec2& psi = ag.memory.newest();
-      ag.z(ly.psi()) = psi[0];
-      ag.z(ly.psi() + 1) = psi[1];
-      if (ag.memory.stored() == 1 && cfg.dob == DobMode::literal) {
-        // Start the literal observer from d̂ = 0, as the local one.
-        const Mat2& e = cfg.gains.e;
-        ag.z(ly.eta) = -(e[0][0] * psi[0] + e[0][1] * psi[1]);
-        ag.z(ly.eta + 1) = -(e[1][0] * psi[0] + e[1][1] * psi[1]);
-      }
+      event(t, ag.id(), d.action == Decision::Action::attempt ? "attempt" : "trigger", d.h,
+            d.threshold);
     }
   }
 
+  // The leader's I0 and every follower's relay (section 3.1), after the instant's samples.
   void identification_step(core::Time t) {
-    const double value = net::identification_signal(cfg.identification, t - start);
-    net::Message m;
-    m.kind = net::MessageKind::identification;
-    m.source = net::kLeader;
-    m.sampled_at = t;
-    m.payload_size = 1;
-    m.payload[0] = value;
-    m.size_bytes = cfg.identification.size_bytes;
-    const std::uint64_t id = network.broadcast(m);
-    log->record_sample(t, net::kLeader, net::MessageKind::identification, true, id);
+    const std::uint32_t size = cfg.identification.size_bytes;
+    outbox.send(net::Message::make(net::kLeader, t,
+                                   net::leader_emission(cfg.identification, start, t), size));
+    outbox.log_sent(net::kLeader, net::MessageKind::identification, outbox.last());
     ++ident_sent;
     for (Agent& ag : agents) {
-      const bool triggering = ag.any_sent && ag.last_sent == t;
-      if (ag.detector->should_relay(t, triggering)) {
-        net::Message r;
-        r.kind = net::MessageKind::identification;
-        r.source = ag.id;
-        r.sampled_at = t;
-        r.payload_size = 1;
-        r.payload[0] = ag.detector->best();
-        r.size_bytes = cfg.identification.size_bytes;
-        const std::uint64_t rid = network.broadcast(r);
-        ag.detector->mark_relayed(t);
-        log->record_sample(t, ag.id, net::MessageKind::identification, true, rid);
+      if (const std::optional<net::Identification> r = ag.identification_relay(t)) {
+        outbox.send(net::Message::make(ag.id(), t, *r, size));
+        outbox.log_sent(ag.id(), net::MessageKind::identification, outbox.last());
         ++ident_sent;
       } else {
-        log->record_sample(t, ag.id, net::MessageKind::identification, false);
+        outbox.log_suppressed(ag.id(), net::MessageKind::identification);
       }
     }
   }
@@ -482,79 +340,46 @@ struct Fleet::Impl {
     amets = staged->amets;
     hybrid_period = staged->hybrid_period;
     staged.reset();
-    for (Agent& ag : agents) {
-      if (ag.memory.size() != amets.memory()) ag.memory = ag.memory.resized(amets.memory());
-      if (ag.memory.empty()) continue;
-      const FollowerLayout& ly = ag.model->layout();
-      const Vec2 mem = ag.memory.weighted(amets.weights);
-      ag.z(ly.theta_mem()) = mem[0];
-      ag.z(ly.theta_mem() + 1) = mem[1];
-    }
+    for (Agent& ag : agents) ag.apply_amets(amets);
+  }
+
+  void stop(core::Time t) {
+    diverged = true;
+    diverged_at = (t - start).seconds();
+    sampler->cancel();
+    if (recorder) recorder->cancel();
   }
 
   void tick(std::int64_t k, core::Time t) {
     if (diverged) return;
     if (staged) apply_staged();
-    const double t_prev = (t - start).seconds() - h;
-    for (Agent& ag : agents) {
-      if (k > 0) (ag.beta && ag.model_cut ? *ag.model_cut : *ag.model).step(ag.z, t_prev);
-      const FollowerLayout& ly = ag.model->layout();
-      for (std::size_t j = 0; j < ag.pending.size(); ++j) {
-        PendingEstimate& p = ag.pending[j];
-        if (!p.pending) continue;
-        const core::Time tau = t - p.at;
-        const Eigen::Matrix2d phi =
-            tau == cfg.sampling_period
-                ? closed_loop_h
-                : Eigen::Matrix2d(matrix_exponential(closed_loop * tau.seconds()));
-        const Eigen::Vector2d est = phi * Eigen::Vector2d(p.x0, p.x1);
-        ag.z(ly.neighbour(static_cast<int>(j))) = est(0);
-        ag.z(ly.neighbour(static_cast<int>(j)) + 1) = est(1);
-        ag.applied_at[j] = p.at;
-        p.pending = false;
-      }
-      if (ff) ag.z(ly.a0()) = ag.a0;
-    }
-    leader_step(t);
+    for (Agent& ag : agents) ag.propagate(t, k > 0);
     const LeaderKinematics lk = cfg.leader.at((t - start).seconds());
+    leader_step(t, lk);
     double ahead = lk.position;
-    for (std::size_t i = 0; i < agents.size(); ++i) {
-      Agent& ag = agents[i];
-      const double pe = ag.z(0) - lk.position;
-      const double ve = ag.z(1) - lk.velocity;
-      if (!ag.z.allFinite() || std::abs(pe) > cfg.effective_divergence_limit()) {
-        diverged = true;
-        diverged_at = (t - start).seconds();
-        sampler->cancel();
-        if (recorder) recorder->cancel();
+    const double limit = cfg.effective_divergence_limit();
+    for (Agent& ag : agents) {
+      if (!ag.observe(lk, ahead, limit)) {
+        stop(t);
+        outbox.flush(t, network, *log);  // the leader's broadcast of this instant
         return;
       }
-      ag.s.peak_abs_position_error = std::max(ag.s.peak_abs_position_error, std::abs(pe));
-      ag.s.peak_abs_velocity_error = std::max(ag.s.peak_abs_velocity_error, std::abs(ve));
-      ag.s.final_abs_position_error = std::abs(pe);
-      ag.s.final_abs_velocity_error = std::abs(ve);
-      ag.s.peak_abs_demand = std::max(ag.s.peak_abs_demand, std::abs(ag.model->demand(ag.z)));
-      ag.s.peak_abs_applied = std::max(ag.s.peak_abs_applied, std::abs(ag.model->applied(ag.z)));
-      const double pos = ag.z(0) - static_cast<double>(ag.id) * cfg.spacing;
-      ag.s.min_spacing = std::min(ag.s.min_spacing, ahead - pos);
-      ahead = pos;
-      const Eigen::Vector2d dhat = ag.model->disturbance_estimate(ag.z);
-      const Vec2& f = cfg.gains.f;
-      ag.s.final_abs_disturbance_error =
-          std::abs(f[0] * (ag.z(FollowerLayout::d) - dhat(0)) +
-                   f[1] * (ag.z(FollowerLayout::d + 1) - dhat(1)));
     }
-    for (Agent& ag : agents) follower_decide(ag, t);
-    if (cfg.detector && (t - start) % cfg.identification.tau_i == core::Time::zero()) {
+    for (Agent& ag : agents) {
+      const bool cut_off = ag.evaluates_detector() && !network.reaches_leader(ag.id());
+      route(ag, ag.decide(t, amets, hybrid_period, cut_off), t);
+    }
+    if (cfg.detector && net::is_identification_tick(cfg.identification, start, t)) {
       identification_step(t);
     }
+    outbox.flush(t, network, *log);
     last_tick = t;
     ticked = true;
   }
 
   void record(core::Time t) {
     if (diverged) return;
-    core::RecordTable& tab = series();
+    core::RecordTable& tab = *series_table;
     const LeaderKinematics lk = cfg.leader.at((t - start).seconds());
     tab.append({core::Cell::of_time(t), core::Cell::of_int(0), core::Cell::of_real(lk.position),
                 core::Cell::of_real(lk.velocity), core::Cell::of_real(0.0), core::Cell::of_real(0.0),
@@ -562,22 +387,24 @@ struct Fleet::Impl {
                 core::Cell::of_real(0.0), core::Cell::of_real(0.0), core::Cell::of_int(0),
                 core::Cell::of_real(0.0), core::Cell::of_real(0.0), core::Cell::of_real(0.0),
                 core::Cell::of_real(0.0)});
+    const Vec2& f = cfg.gains.f;
     for (const Agent& ag : agents) {
+      const Eigen::VectorXd& z = ag.state().z;
+      const FollowerModel& model = ag.model();
       double force = 0.0;
-      const double applied = ag.model->applied(ag.z, &force);
-      const Eigen::Vector2d dhat = ag.model->disturbance_estimate(ag.z);
-      const Vec2& f = cfg.gains.f;
-      const double dist = f[0] * ag.z(FollowerLayout::d) + f[1] * ag.z(FollowerLayout::d + 1);
+      const double applied = model.applied(z, &force);
+      const Eigen::Vector2d dhat = model.disturbance_estimate(z);
+      const double dist = f[0] * z(FollowerLayout::d) + f[1] * z(FollowerLayout::d + 1);
       const double dist_hat = f[0] * dhat(0) + f[1] * dhat(1);
-      tab.append({core::Cell::of_time(t), core::Cell::of_int(ag.id),
-                  core::Cell::of_real(ag.z(0) - static_cast<double>(ag.id) * cfg.spacing),
-                  core::Cell::of_real(ag.z(1)), core::Cell::of_real(ag.z(0) - lk.position),
-                  core::Cell::of_real(ag.z(1) - lk.velocity),
-                  core::Cell::of_real(ag.model->demand(ag.z)), core::Cell::of_real(applied),
-                  core::Cell::of_real(force), core::Cell::of_real(ag.threshold),
-                  core::Cell::of_int(ag.beta ? 1 : 0),
-                  core::Cell::of_real(ag.z(FollowerLayout::xhat)),
-                  core::Cell::of_real(ag.z(FollowerLayout::xhat + 1)), core::Cell::of_real(dist),
+      tab.append({core::Cell::of_time(t), core::Cell::of_int(ag.id()),
+                  core::Cell::of_real(z(0) - ag.params().model.offset),
+                  core::Cell::of_real(z(1)), core::Cell::of_real(z(0) - lk.position),
+                  core::Cell::of_real(z(1) - lk.velocity),
+                  core::Cell::of_real(model.demand(z)), core::Cell::of_real(applied),
+                  core::Cell::of_real(force), core::Cell::of_real(ag.state().threshold),
+                  core::Cell::of_int(ag.state().beta ? 1 : 0),
+                  core::Cell::of_real(z(FollowerLayout::xhat)),
+                  core::Cell::of_real(z(FollowerLayout::xhat + 1)), core::Cell::of_real(dist),
                   core::Cell::of_real(dist_hat)});
     }
   }
@@ -591,75 +418,19 @@ Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig con
   const FleetConfig& cf = config_;
   im.log = network.packet_log() != nullptr ? network.packet_log() : &im.own_log;
   im.start = ctx.now();
-  im.h = cf.sampling_period.seconds();
   im.ff = cf.leader_acceleration == LeaderAcceleration::feedforward;
-  Eigen::Matrix2d a;
-  a << 0.0, 1.0, 0.0, 0.0;
-  im.closed_loop = a;
-  im.closed_loop(1, 0) -= cf.gains.k[0];
-  im.closed_loop(1, 1) -= cf.gains.k[1];
-  im.closed_loop_h = matrix_exponential(im.closed_loop * im.h);
   im.amets = cf.amets;
   im.hybrid_period = cf.hybrid_period;
-
   const std::size_t n = cf.followers.size();
-  const std::vector<double> lbar = cf.topology.leader_laplacian();
-  im.agents.resize(n);
+  im.agents.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
-    Agent& ag = im.agents[i];
-    const FollowerConfig& fc = cf.followers[i];
-    ag.id = static_cast<net::NodeId>(i + 1);
-    ag.sources = cf.topology.sources_of(ag.id);
-    ag.latest.resize(ag.sources.size());
-    int slots = 0;
-    for (net::NodeId src : ag.sources) ag.slot_of_source.push_back(src == net::kLeader ? -1 : slots++);
-    ag.pending.resize(static_cast<std::size_t>(slots));
-    ag.applied_at.assign(static_cast<std::size_t>(slots), core::Time::zero());
-    ag.degree = lbar[i * n + i];
-    FollowerModelSpec spec;
-    spec.gains = cf.gains;
-    spec.gains.c = cf.amets.c;
-    spec.dob = cf.dob;
-    spec.chi = fc.harmonic.chi;
-    spec.degree = ag.degree;
-    spec.n_neighbours = slots;
-    spec.feedforward = im.ff;
-    spec.mode = cf.mode;
-    spec.train = fc.train;
-    spec.line = &config_.line;
-    spec.offset = static_cast<double>(ag.id) * cf.spacing;
-    spec.cosine_gusts = fc.cosine_gusts;
-    ag.model = std::make_unique<FollowerModel>(spec, im.h, cf.max_substep);
-    if (cf.detector && cf.attack_observer == AttackObserver::open_loop) {
-      FollowerModelSpec cut = spec;
-      cut.gains.l = {0.0, 0.0};
-      ag.model_cut = std::make_unique<FollowerModel>(cut, im.h, cf.max_substep);
-    }
-    const FollowerLayout& ly = ag.model->layout();
-    ag.z = Eigen::VectorXd::Zero(ly.size());
-    ag.z(0) = fc.initial_position + spec.offset;
-    ag.z(1) = fc.initial_velocity;
-    ag.z(FollowerLayout::d) = fc.harmonic.d0[0];
-    ag.z(FollowerLayout::d + 1) = fc.harmonic.d0[1];
-    if (cf.dob == DobMode::local) {
-      // η(0) = -E x(0): the observer starts from d̂(0) = 0.
-      const Mat2& e = cf.gains.e;
-      ag.z(FollowerLayout::eta) = -(e[0][0] * ag.z(0) + e[0][1] * ag.z(1));
-      ag.z(FollowerLayout::eta + 1) = -(e[1][0] * ag.z(0) + e[1][1] * ag.z(1));
-    }
-    ag.memory = TriggerMemory(im.amets.memory());
-    if (cf.detector) {
-      const int hops = hops_from_leader(cf.topology, ag.id);
-      ag.detector.emplace(ag.id, cf.identification,
-                          im.start + cf.identification.tau_i * std::max(0, hops - 1));
-    }
-    ag.s.train = ag.id;
+    im.agents.emplace_back(agent_params(cf, static_cast<net::NodeId>(i + 1), im.start));
   }
   network.attach(net::kLeader, [](const net::Message&) {});
-  for (std::size_t i = 0; i < n; ++i) {
-    Agent* ag = &im.agents[i];
-    Impl* self = &im;
-    network.attach(ag->id, [self, ag](const net::Message& m) { self->receive(*ag, m); });
+  for (Agent& agent : im.agents) {
+    Agent* ag = &agent;
+    core::Scheduler* scheduler = &ctx.scheduler;
+    network.attach(ag->id(), [scheduler, ag](const net::Message& m) { ag->receive(scheduler->now(), m); });
   }
   using core::ColumnKind;
   im.series_table = &ctx.recorder.table(cf.table_prefix + "series",
@@ -706,63 +477,7 @@ FleetSummary Fleet::summary() const {
   FleetSummary out;
   // The run's end: the instant the fleet stopped (divergence) or now.
   const core::Time run_end = im.diverged ? im.last_tick - im.start : im.ctx.now() - im.start;
-  for (const Agent& ag : im.agents) {
-    FollowerSummary s = ag.s;
-    if (ag.detector) {
-      s.beta_log = ag.detector->changes();
-      s.cut_off_intervals = ag.cut_off_intervals;
-      for (CutOffInterval& c : s.cut_off_intervals) {
-        if (c.open) c.end = run_end;
-      }
-      s.true_alarms = 0;
-      s.flagged_time = 0.0;
-      bool is_set = false;
-      core::Time set_at = core::Time::zero();
-      core::Time flagged = core::Time::zero();
-      for (const net::BetaChange& b : s.beta_log) {
-        const core::Time t = b.time - im.start;
-        if (b.beta) {
-          if (b.truly_cut_off) ++s.true_alarms;
-          is_set = true;
-          set_at = t;
-        } else if (is_set) {
-          flagged = flagged + (t - set_at);
-          is_set = false;
-        }
-      }
-      if (is_set) flagged = flagged + (run_end - set_at);
-      s.flagged_time = flagged.seconds();
-      s.missed_detections = 0;
-      for (const CutOffInterval& c : s.cut_off_intervals) {
-        bool beta_at_start = false;
-        bool found = false;
-        core::Time first_set = core::Time::zero();
-        for (const net::BetaChange& b : s.beta_log) {
-          const core::Time t = b.time - im.start;
-          if (t <= c.start) {
-            beta_at_start = b.beta;
-          } else if (b.beta && (t < c.end || (c.open && t <= c.end))) {
-            found = true;
-            first_set = t;
-            break;
-          } else if (t >= c.end) {
-            break;
-          }
-        }
-        if (beta_at_start) {
-          s.detection_delays.push_back(0.0);
-        } else if (found) {
-          s.detection_delays.push_back((first_set - c.start).seconds());
-        } else {
-          ++s.missed_detections;
-        }
-      }
-    }
-    s.discarded_share =
-        s.samples == 0 ? 0.0 : static_cast<double>(s.suppressed) / static_cast<double>(s.samples);
-    s.mean_inter_event = ag.iet_n == 0 ? 0.0 : ag.iet_sum / static_cast<double>(ag.iet_n);
-    out.followers.push_back(s);
-  }
+  for (const Agent& ag : im.agents) out.followers.push_back(ag.summary(run_end));
   out.leader_sent = im.leader_sent;
   out.identification_sent = im.ident_sent;
   out.diverged = im.diverged;
@@ -783,11 +498,13 @@ const AmetsParams& Fleet::amets() const { return impl_->amets; }
 core::Time Fleet::hybrid_period() const { return impl_->hybrid_period; }
 
 const Eigen::VectorXd& Fleet::state(net::NodeId follower) const {
-  return impl_->agents.at(follower - 1).z;
+  return impl_->agents.at(follower - 1).state().z;
 }
 
 const FollowerModel& Fleet::model(net::NodeId follower) const {
-  return *impl_->agents.at(follower - 1).model;
+  return impl_->agents.at(follower - 1).model();
 }
+
+const Agent& Fleet::agent(net::NodeId follower) const { return impl_->agents.at(follower - 1); }
 
 }  // namespace railcosim::trains

@@ -20,9 +20,13 @@
 //      by more than the tolerances or the heartbeat period has elapsed;
 //   3. every follower measures x_i(t), forms θ_i(t) (eq. 10) from its latest neighbour samples
 //      predicted to t, evaluates β_i(t) (detector), and decides by AMETS (12)-(14); a trigger
-//      stores θ_i in the memory (only while β_i = 0) and broadcasts a state_sample
-//      [x_i, â0, stamp, I_best] and an estimate [x̂_i]; every decision goes to the packet log;
-//   4. the held inputs θ_mem, ψ, â0 of the next interval are set.
+//      stores θ_i in the memory (only while β_i = 0) and sends a net::StateSample
+//      {x_i, â0 and its stamp, I_i if piggy-backed} and a net::Estimate {x̂_i};
+//   4. the held inputs θ_mem, ψ, â0 of the next interval are set;
+//   5. at a τ_I tick, the leader's I0 and the followers' relays (net/identification_node.h).
+// Each follower is a trains::Agent (agent.h) that decides without touching the network; the
+// fleet schedules the agents, broadcasts what they decided in the order leader, followers 1..N,
+// identification (which fixes the message ids) and records the instant's packet-log rows.
 // Messages sent at t are delivered by the network (at t for the ideal network) and used from the
 // next instant on: one sampling period of processing latency, the same for every network.
 // Tables: "<prefix>series" (every record_period: t, train, position, velocity, errors, demand,
@@ -39,7 +43,10 @@
 #include "net/identification_detector.h"
 #include "net/packet_log.h"
 #include "net/topology.h"
+#include "trains/agent.h"
+#include "trains/agent_params.h"
 #include "trains/amets.h"
+#include "trains/follower_summary.h"
 #include "trains/follower_dynamics.h"
 #include "trains/leader_profile.h"
 #include "trains/train_model.h"
@@ -131,48 +138,6 @@ struct FleetConfig {
   void validate() const;
 };
 
-// An interval during which a follower was truly cut off from the leader (ground truth:
-// DeliveryModel::reaches_leader, observed at the follower's sampling instants), since the start.
-struct CutOffInterval {
-  core::Time start;
-  core::Time end;     // first sampling instant at which the train was connected again
-  bool open = false;  // still cut off at the end of the run (end = the run's end)
-};
-
-struct FollowerSummary {
-  net::NodeId train = 0;
-  std::uint64_t samples = 0;      // AMETS evaluations (sampling instants after the hello)
-  std::uint64_t sent = 0;         // state_sample broadcasts (triggers + attempts + hello)
-  std::uint64_t suppressed = 0;   // samples that did not trigger
-  std::uint64_t attempts = 0;     // of the sent ones: periodic attempts while β_i = 1 (14)
-  std::uint64_t estimates_sent = 0;
-  double discarded_share = 0.0;   // suppressed / samples
-  double min_inter_event = 0.0;   // s, between consecutive state_sample broadcasts
-  double mean_inter_event = 0.0;  // s
-  double peak_abs_position_error = 0.0;  // m, over the whole run
-  double peak_abs_velocity_error = 0.0;  // m/s
-  double final_abs_position_error = 0.0;
-  double final_abs_velocity_error = 0.0;
-  double peak_abs_demand = 0.0;   // m/s^2, |u| demanded by (19)
-  double peak_abs_applied = 0.0;  // m/s^2, after force limits
-  double min_spacing = std::numeric_limits<double>::infinity();  // m, S_{i-1} - S_i
-  double final_abs_disturbance_error = 0.0;  // |F (d - d̂)| at the end, m/s^2
-  std::uint64_t beta_changes = 0;
-  std::uint64_t false_alarms = 0;    // β set to 1 while the train was connected
-  std::uint64_t cut_offs = 0;        // onsets of the ground-truth cut-off
-  double max_detection_delay = 0.0;  // s, onset of the cut-off -> β = 1 (over detected onsets)
-  std::uint64_t missed_detections = 0;
-  // Exact detector record: every change of β_i (net::IdentificationDetector::changes(), with
-  // the ground truth at that instant) and the ground-truth cut-off intervals; from them:
-  std::vector<net::BetaChange> beta_log;
-  std::vector<CutOffInterval> cut_off_intervals;
-  std::uint64_t true_alarms = 0;  // β set to 1 while truly cut off
-  // Per cut-off interval that was detected, in order: its start -> the first β = 1 within it
-  // (0 if β was already 1 at the start). Intervals without β = 1 count in missed_detections.
-  std::vector<double> detection_delays;
-  double flagged_time = 0.0;  // s with β_i = 1, up to the run's end (or divergence)
-};
-
 struct FleetSummary {
   std::vector<FollowerSummary> followers;
   std::uint64_t leader_sent = 0;
@@ -181,6 +146,11 @@ struct FleetSummary {
   double diverged_at = 0.0;  // s
   double end_time = 0.0;     // s, the last sampling instant processed
 };
+
+// The parameters of follower `follower`'s agent in a fleet built from `config` that starts at
+// `start` (what the Fleet constructor gives each agent; config must outlive the agent: the
+// model keeps a pointer to config.line).
+AgentParams agent_params(const FleetConfig& config, net::NodeId follower, core::Time start);
 
 class Fleet {
  public:
@@ -211,6 +181,8 @@ class Fleet {
   // Inspection for tests: follower i's augmented state (follower_dynamics.h layout) and model.
   const Eigen::VectorXd& state(net::NodeId follower) const;
   const FollowerModel& model(net::NodeId follower) const;
+  // Follower i's agent (parameters, state, statistics).
+  const Agent& agent(net::NodeId follower) const;
 
  private:
   struct Impl;

@@ -82,6 +82,38 @@ TEST(IdentificationParams, RejectsAlphaNotAboveOneWithAMessage) {
   }
 }
 
+TEST(IdentificationNode, FeedsItsDetectorFromIdentificationsAndNamedPiggyBackedValuesOnly) {
+  IdentificationNode node(2, params(RelayPolicy::piggyback, whole_seconds(1)), Time::zero());
+  EXPECT_FALSE(node.receive(milliseconds(1), Message::make(kLeader, Time::zero(), LeaderState{5, 6, 7})));
+  EXPECT_FALSE(node.receive(milliseconds(1), Message::make(1, Time::zero(), StateSample{})));
+  EXPECT_FALSE(node.receive(milliseconds(1), Message::make(1, Time::zero(), Estimate{9.0, 9.0})));
+  StateSample carrying;
+  carrying.identification = 2.0;
+  EXPECT_TRUE(node.receive(milliseconds(2), Message::make(1, Time::zero(), carrying)));
+  EXPECT_EQ(node.best(), 2.0);
+  EXPECT_TRUE(node.receive(milliseconds(3), Message::make(1, Time::zero(), Identification{3.0})));
+  EXPECT_EQ(node.detector().counts().signals_received, 2u);
+  // Piggyback: a triggered sample carries best() and counts as a relay.
+  EXPECT_EQ(node.piggyback(milliseconds(4)), std::optional<double>(3.0));
+  EXPECT_TRUE(node.detector().relayed());
+  // The paper's rule at a τ_I tick: no relay while triggering.
+  EXPECT_FALSE(node.relay(milliseconds(5), true).has_value());
+  EXPECT_EQ(node.relay(milliseconds(5), false)->value, 3.0);
+  IdentificationNode always(1, params(RelayPolicy::always, whole_seconds(1)), Time::zero());
+  EXPECT_FALSE(always.piggyback(Time::zero()).has_value());
+  EXPECT_TRUE(always.relay(Time::zero(), true).has_value());
+}
+
+TEST(IdentificationNode, TheLeaderEmitsI0OfTheTimeSinceTheStartOnTheTauIGrid) {
+  const IdentificationParams p = params(RelayPolicy::always, milliseconds(500));
+  const Time start = milliseconds(250);
+  EXPECT_EQ(leader_emission(p, start, milliseconds(2250)).value, identification_signal(p, whole_seconds(2)));
+  EXPECT_TRUE(is_identification_tick(p, start, milliseconds(750)));
+  EXPECT_FALSE(is_identification_tick(p, start, milliseconds(500)));
+  EXPECT_EQ(kind_of(Identification{}), MessageKind::identification);
+  EXPECT_EQ(Message::make(kLeader, start, leader_emission(p, start, start), 31).size_bytes, 31u);
+}
+
 // A chain 0 -> 1 <-> 2 <-> 3 over deterministic GSM-R (4.8 kbit/s, fixed delays, no loss).
 struct ChainRun {
   core::Scheduler scheduler;

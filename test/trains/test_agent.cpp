@@ -1,0 +1,221 @@
+// A follower agent stepped by hand, without a Fleet: scripted messages, and a replay of the
+// exact inputs one follower saw inside a Fleet (the agent must decide the same, bit for bit).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <vector>
+
+#include "core/sim_context.h"
+#include "net/ideal_network.h"
+#include "net/topology.h"
+#include "trains/agent.h"
+#include "trains/fleet.h"
+
+namespace railcosim::trains {
+namespace {
+
+using core::milliseconds;
+using core::Time;
+using core::whole_seconds;
+
+bool same(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+// An IdealNetwork that remembers every broadcast (with its id) and every copy delivered to
+// `watched`, in order, with the delivery instant.
+class RecordingNetwork final : public net::DeliveryModel {
+ public:
+  struct Delivery {
+    Time at;
+    net::Message message;
+  };
+  RecordingNetwork(core::Scheduler& s, const net::Topology& topology, net::NodeId watched)
+      : scheduler_(s), inner_(s, topology), watched_(watched) {}
+  void attach(net::NodeId node, Receiver receiver) override {
+    if (node != watched_) {
+      inner_.attach(node, std::move(receiver));
+      return;
+    }
+    inner_.attach(node, [this, r = std::move(receiver)](const net::Message& m) {
+      delivered.push_back({scheduler_.now(), m});
+      r(m);
+    });
+  }
+  std::uint64_t broadcast(net::Message m) override {
+    m.id = inner_.broadcast(m);
+    m.sent_at = scheduler_.now();
+    sent.push_back(m);
+    return m.id;
+  }
+
+  std::vector<net::Message> sent;
+  std::vector<Delivery> delivered;
+
+ private:
+  core::Scheduler& scheduler_;
+  net::IdealNetwork inner_;
+  net::NodeId watched_;
+};
+
+TEST(Agent, ReplayingTheFleetsInputsReproducesItsDecisionsAndStateBitForBit) {
+  FleetConfig config = FleetConfig::paper_example();
+  config.duration = whole_seconds(20);
+  config.record_period = Time::zero();
+  for (net::NodeId watched : {1u, 3u}) {
+    core::SimContext ctx(5);
+    RecordingNetwork network(ctx.scheduler, config.topology, watched);
+    Fleet fleet(ctx, network, config);
+    const FleetSummary summary = fleet.run();
+
+    Agent agent(agent_params(config, watched, Time::zero()));
+    std::size_t next_delivery = 0;
+    std::vector<net::Message> own;  // what the fleet broadcast for `watched`, in order
+    for (const net::Message& m : network.sent) {
+      if (m.source == watched) own.push_back(m);
+    }
+    std::size_t next_own = 0;
+    std::uint64_t triggers = 0;
+    const Time h = config.sampling_period;
+    for (std::int64_t k = 0; h * k <= config.duration; ++k) {
+      const Time t = h * k;
+      agent.propagate(t, k > 0);
+      const Decision d = agent.decide(t, config.amets, config.hybrid_period, false);
+      if (d.sends()) {
+        ASSERT_LT(next_own + 1, own.size());
+        const net::Message& s = own[next_own++];
+        const net::Message& e = own[next_own++];
+        ASSERT_EQ(s.sampled_at, t);
+        const auto& sample = std::get<net::StateSample>(s.body);
+        EXPECT_TRUE(same(sample.position, d.sample.position)) << t.to_string();
+        EXPECT_TRUE(same(sample.velocity, d.sample.velocity));
+        EXPECT_TRUE(same(sample.leader_acceleration, d.sample.leader_acceleration));
+        EXPECT_EQ(sample.leader_acceleration_at, d.sample.leader_acceleration_at);
+        const auto& estimate = std::get<net::Estimate>(e.body);
+        EXPECT_TRUE(same(estimate.position, d.estimate.position));
+        EXPECT_TRUE(same(estimate.velocity, d.estimate.velocity));
+        if (d.action == Decision::Action::trigger) ++triggers;
+      }
+      if (t % config.identification.tau_i == Time::zero()) {
+        const std::optional<net::Identification> relay = agent.identification_relay(t);
+        ASSERT_TRUE(relay.has_value());  // policy `always`
+        ASSERT_LT(next_own, own.size());
+        const net::Message& r = own[next_own++];
+        ASSERT_EQ(r.sampled_at, t);
+        EXPECT_TRUE(same(std::get<net::Identification>(r.body).value, relay->value));
+      }
+      // Ideal network: what was sent at t is delivered at t, after the sampling instant.
+      while (next_delivery < network.delivered.size() && network.delivered[next_delivery].at == t) {
+        agent.receive(t, network.delivered[next_delivery++].message);
+      }
+    }
+    EXPECT_EQ(next_delivery, network.delivered.size());
+    EXPECT_EQ(next_own, own.size());
+    const FollowerSummary& fs = summary.followers[watched - 1];
+    const FollowerSummary as = agent.summary(config.duration);
+    EXPECT_EQ(as.sent, fs.sent);
+    EXPECT_EQ(as.suppressed, fs.suppressed);
+    EXPECT_EQ(as.samples, fs.samples);
+    EXPECT_GT(triggers, 10u);
+    EXPECT_GT(fs.suppressed, fs.sent);  // AMETS discards most samples
+    const Eigen::VectorXd& z = fleet.state(watched);
+    ASSERT_EQ(z.size(), agent.state().z.size());
+    for (Eigen::Index i = 0; i < z.size(); ++i) EXPECT_TRUE(same(z(i), agent.state().z(i))) << i;
+    EXPECT_EQ(&fleet.agent(watched).model(), &fleet.model(watched));
+  }
+}
+
+// A one-follower fleet: the follower listens to the leader only.
+FleetConfig single() {
+  FleetConfig config = FleetConfig::paper_example();
+  config.topology = net::Topology::chain(1);
+  config.followers.resize(1);
+  return config;
+}
+Agent first_follower(const FleetConfig& config) { return Agent(agent_params(config, 1, Time::zero())); }
+
+net::Message leader_state(Time t, double pos, double vel, double acc) {
+  return net::Message::make(net::kLeader, t, net::LeaderState{pos, vel, acc});
+}
+
+TEST(Agent, ScriptedMessagesDriveHelloWaitFirstTriggerAndSuppression) {
+  const FleetConfig config = single();
+  Agent agent = first_follower(config);
+  ASSERT_EQ(agent.params().sources, std::vector<net::NodeId>{net::kLeader});
+  const Time h = config.sampling_period;
+  agent.propagate(Time::zero(), false);
+  Decision d = agent.decide(Time::zero(), config.amets, config.hybrid_period, false);
+  EXPECT_EQ(d.action, Decision::Action::hello);
+  EXPECT_EQ(d.sample.position, 16000.0 + 8000.0);  // S_1(0) + 1 s
+  EXPECT_EQ(d.sample.velocity, 55.0);
+  EXPECT_FALSE(d.sample.leader_acceleration_at.has_value());
+  EXPECT_FALSE(d.sample.identification.has_value());  // policy `always`: nothing piggy-backed
+  // Nothing heard from the leader yet: no evaluation.
+  agent.propagate(h, true);
+  EXPECT_EQ(agent.decide(h, config.amets, config.hybrid_period, false).action, Decision::Action::none);
+  EXPECT_FALSE(agent.evaluates_detector());
+  // An estimate from a train that is not a source, and a leader sample: only the latter counts.
+  agent.receive(h, net::Message::make(2, h, net::Estimate{1.0, 2.0}));
+  agent.receive(h, leader_state(h, 24000.0 + 60.0 * h.seconds(), 60.0, 0.25));
+  EXPECT_EQ(agent.state().a0, 0.25);
+  EXPECT_EQ(agent.state().a0_at, h);
+  // An older leader sample arriving late changes neither the sample nor â0.
+  agent.receive(h, leader_state(Time::zero(), 0.0, 0.0, 9.0));
+  EXPECT_EQ(agent.state().a0, 0.25);
+  EXPECT_EQ(agent.state().latest[0].pos, 24000.0 + 60.0 * h.seconds());
+  agent.propagate(h * 2, true);
+  EXPECT_TRUE(agent.evaluates_detector());
+  d = agent.decide(h * 2, config.amets, config.hybrid_period, false);
+  EXPECT_EQ(d.action, Decision::Action::trigger);  // the first sample always fires
+  EXPECT_EQ(d.sample.leader_acceleration, 0.25);
+  EXPECT_EQ(d.sample.leader_acceleration_at, h);  // â0 is relayed with its stamp
+  EXPECT_EQ(agent.state().memory.stored(), 1u);
+  // One period later θ has barely moved: eq. (12) does not fire.
+  agent.propagate(h * 3, true);
+  d = agent.decide(h * 3, config.amets, config.hybrid_period, false);
+  EXPECT_EQ(d.action, Decision::Action::suppressed);
+  EXPECT_GT(d.threshold, 0.0);
+  const FollowerSummary s = agent.summary(h * 3);
+  EXPECT_EQ(s.sent, 2u);
+  EXPECT_EQ(s.samples, 2u);
+  EXPECT_EQ(s.suppressed, 1u);
+}
+
+TEST(Agent, WithoutIdentificationIncreasesItFlagsItselfAndSendsPeriodicAttempts) {
+  const FleetConfig config = single();
+  Agent agent = first_follower(config);
+  const Time h = config.sampling_period;
+  const Time tau = config.identification.tau_i;
+  Time t = Time::zero();
+  std::uint64_t attempts = 0;
+  bool flagged = false;
+  for (std::int64_t k = 0; t <= tau * 3; ++k, t = h * k) {
+    agent.propagate(t, k > 0);
+    const Decision d = agent.decide(t, config.amets, config.hybrid_period, true);
+    if (d.beta_change && d.beta_change->beta) {
+      flagged = true;
+      EXPECT_TRUE(d.beta_change->truly_cut_off);
+      EXPECT_GT(t, tau);  // armed at the start (one hop), window τ_I + guard
+    }
+    if (d.action == Decision::Action::attempt) ++attempts;
+    // The leader's state keeps arriving, its identification signal never does.
+    agent.receive(t, leader_state(t, 24000.0 + 60.0 * t.seconds(), 60.0, 0.0));
+  }
+  EXPECT_TRUE(flagged);
+  EXPECT_TRUE(agent.state().beta);
+  // While flagged, one attempt every ϑ.
+  EXPECT_GE(attempts, static_cast<std::uint64_t>((tau * 3 - tau - config.identification.guard) /
+                                                 config.hybrid_period) - 1);
+  const FollowerSummary s = agent.summary(t);
+  EXPECT_EQ(s.attempts, attempts);
+  EXPECT_EQ(s.cut_offs, 1u);
+  EXPECT_EQ(s.false_alarms, 0u);
+  // A relayed value clears β at the next evaluation.
+  agent.receive(t, net::Message::make(net::kLeader, t, net::Identification{10.0}));
+  agent.propagate(t + h, true);
+  const Decision d = agent.decide(t + h, config.amets, config.hybrid_period, false);
+  ASSERT_TRUE(d.beta_change.has_value());
+  EXPECT_FALSE(d.beta_change->beta);
+  EXPECT_EQ(d.beta_change->best, 10.0);
+}
+
+}  // namespace
+}  // namespace railcosim::trains

@@ -1,0 +1,356 @@
+#include "trains/agent.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace railcosim::trains {
+
+Agent::Agent(AgentParams params) : params_(std::move(params)) {
+  const double h = params_.sampling_period.seconds();
+  int slots = 0;
+  for (net::NodeId src : params_.sources) {
+    slot_of_source_.push_back(src == net::kLeader ? -1 : slots++);
+  }
+  params_.model.n_neighbours = slots;
+  model_ = std::make_unique<FollowerModel>(params_.model, h, params_.max_substep);
+  if (params_.identification && params_.open_loop_under_attack) {
+    FollowerModelSpec cut = params_.model;
+    cut.gains.l = {0.0, 0.0};
+    model_cut_ = std::make_unique<FollowerModel>(cut, h, params_.max_substep);
+  }
+  Eigen::Matrix2d a;
+  a << 0.0, 1.0, 0.0, 0.0;
+  closed_loop_ = a;
+  closed_loop_(1, 0) -= params_.model.gains.k[0];
+  closed_loop_(1, 1) -= params_.model.gains.k[1];
+  closed_loop_h_ = matrix_exponential(closed_loop_ * h);
+
+  state_.latest.resize(params_.sources.size());
+  state_.pending.resize(static_cast<std::size_t>(slots));
+  state_.applied_at.assign(static_cast<std::size_t>(slots), core::Time::zero());
+  const FollowerLayout& ly = model_->layout();
+  Eigen::VectorXd& z = state_.z;
+  z = Eigen::VectorXd::Zero(ly.size());
+  z(0) = params_.initial_position + params_.model.offset;
+  z(1) = params_.initial_velocity;
+  z(FollowerLayout::d) = params_.initial_disturbance[0];
+  z(FollowerLayout::d + 1) = params_.initial_disturbance[1];
+  if (params_.model.dob == DobMode::local) {
+    // η(0) = -E x(0): the observer starts from d̂(0) = 0.
+    const Mat2& e = params_.model.gains.e;
+    z(FollowerLayout::eta) = -(e[0][0] * z(0) + e[0][1] * z(1));
+    z(FollowerLayout::eta + 1) = -(e[1][0] * z(0) + e[1][1] * z(1));
+  }
+  state_.memory = TriggerMemory(params_.memory);
+  if (params_.identification) {
+    identification_.emplace(params_.id, *params_.identification, params_.detector_armed_from);
+  }
+  stats_.summary.train = params_.id;
+}
+
+Agent::Agent(Agent&&) noexcept = default;
+Agent& Agent::operator=(Agent&&) noexcept = default;
+Agent::~Agent() = default;
+
+void Agent::propagate(core::Time t, bool step) {
+  Eigen::VectorXd& z = state_.z;
+  if (step) {
+    const double t_prev = (t - params_.start).seconds() - params_.sampling_period.seconds();
+    (state_.beta && model_cut_ ? *model_cut_ : *model_).step(z, t_prev);
+  }
+  const FollowerLayout& ly = model_->layout();
+  for (std::size_t j = 0; j < state_.pending.size(); ++j) {
+    PendingEstimate& p = state_.pending[j];
+    if (!p.pending) continue;
+    const core::Time tau = t - p.at;
+    const Eigen::Matrix2d phi = tau == params_.sampling_period
+                                    ? closed_loop_h_
+                                    : Eigen::Matrix2d(matrix_exponential(closed_loop_ * tau.seconds()));
+    const Eigen::Vector2d est = phi * Eigen::Vector2d(p.x0, p.x1);
+    z(ly.neighbour(static_cast<int>(j))) = est(0);
+    z(ly.neighbour(static_cast<int>(j)) + 1) = est(1);
+    state_.applied_at[j] = p.at;
+    p.pending = false;
+  }
+  if (params_.model.feedforward) z(ly.a0()) = state_.a0;
+}
+
+void Agent::receive(core::Time now, const net::Message& m) {
+  const bool ff = params_.model.feedforward;
+  // The newest sample of a source; a reordered older one is dropped.
+  auto take_sample = [&](double pos, double vel, double acc) {
+    for (std::size_t k = 0; k < params_.sources.size(); ++k) {
+      if (params_.sources[k] != m.source) continue;
+      NeighbourSample& ns = state_.latest[k];
+      if (ns.valid && m.sampled_at < ns.at) return;
+      ns = {true, m.sampled_at, pos, vel, acc};
+      return;
+    }
+  };
+  // â0 with the newest leader stamp wins.
+  auto take_a0 = [&](double a0, std::optional<core::Time> at) {
+    if (ff && at && (!state_.a0_at || *at > *state_.a0_at)) {
+      state_.a0 = a0;
+      state_.a0_at = at;
+    }
+  };
+  if (const auto* s = std::get_if<net::StateSample>(&m.body)) {
+    take_sample(s->position, s->velocity, s->leader_acceleration);
+    take_a0(s->leader_acceleration, s->leader_acceleration_at);
+    if (identification_) identification_->receive(now, m);
+  } else if (const auto* l = std::get_if<net::LeaderState>(&m.body)) {
+    take_sample(l->position, l->velocity, l->acceleration);
+    take_a0(l->acceleration, m.sampled_at);
+  } else if (const auto* e = std::get_if<net::Estimate>(&m.body)) {
+    for (std::size_t k = 0; k < params_.sources.size(); ++k) {
+      if (params_.sources[k] != m.source || slot_of_source_[k] < 0) continue;
+      const auto slot = static_cast<std::size_t>(slot_of_source_[k]);
+      PendingEstimate& p = state_.pending[slot];
+      if (p.pending && m.sampled_at < p.at) break;
+      if (m.sampled_at < state_.applied_at[slot]) break;
+      p = {true, m.sampled_at, e->position, e->velocity};
+      break;
+    }
+  } else if (identification_) {
+    identification_->receive(now, m);
+  }
+}
+
+bool Agent::observe(const LeaderKinematics& lk, double& ahead, double divergence_limit) {
+  const Eigen::VectorXd& z = state_.z;
+  const double pe = z(0) - lk.position;
+  const double ve = z(1) - lk.velocity;
+  if (!z.allFinite() || std::abs(pe) > divergence_limit) return false;
+  FollowerSummary& s = stats_.summary;
+  s.peak_abs_position_error = std::max(s.peak_abs_position_error, std::abs(pe));
+  s.peak_abs_velocity_error = std::max(s.peak_abs_velocity_error, std::abs(ve));
+  s.final_abs_position_error = std::abs(pe);
+  s.final_abs_velocity_error = std::abs(ve);
+  s.peak_abs_demand = std::max(s.peak_abs_demand, std::abs(model_->demand(z)));
+  s.peak_abs_applied = std::max(s.peak_abs_applied, std::abs(model_->applied(z)));
+  const double pos = z(0) - params_.model.offset;
+  s.min_spacing = std::min(s.min_spacing, ahead - pos);
+  ahead = pos;
+  const Eigen::Vector2d dhat = model_->disturbance_estimate(z);
+  const Vec2& f = params_.model.gains.f;
+  s.final_abs_disturbance_error = std::abs(f[0] * (z(FollowerLayout::d) - dhat(0)) +
+                                           f[1] * (z(FollowerLayout::d + 1) - dhat(1)));
+  return true;
+}
+
+Vec2 Agent::theta(core::Time t) const {
+  const Eigen::VectorXd& z = state_.z;
+  const double degree = params_.model.degree;
+  Vec2 th{degree * z(0), degree * z(1)};
+  for (const NeighbourSample& ns : state_.latest) {
+    const double tau = (t - ns.at).seconds();
+    th[0] -= ns.pos + ns.vel * tau + 0.5 * ns.acc * tau * tau;
+    th[1] -= ns.vel + ns.acc * tau;
+  }
+  return th;
+}
+
+bool Agent::evaluates_detector() const {
+  if (!identification_ || !state_.hello) return false;
+  return std::all_of(state_.latest.begin(), state_.latest.end(),
+                     [](const NeighbourSample& ns) { return ns.valid; });
+}
+
+net::StateSample Agent::sample_now(core::Time t) {
+  net::StateSample s;
+  s.position = state_.z(0);
+  s.velocity = state_.z(1);
+  const bool ff = params_.model.feedforward;
+  s.leader_acceleration = ff ? state_.a0 : 0.0;
+  s.leader_acceleration_at = state_.a0_at;
+  if (identification_) s.identification = identification_->piggyback(t);
+  return s;
+}
+
+void Agent::count_sent(core::Time t) {
+  FollowerSummary& s = stats_.summary;
+  ++s.estimates_sent;
+  if (state_.any_sent) {
+    const double iet = (t - state_.last_sent).seconds();
+    s.min_inter_event = stats_.iet_n == 0 ? iet : std::min(s.min_inter_event, iet);
+    stats_.iet_sum += iet;
+    ++stats_.iet_n;
+  }
+  state_.any_sent = true;
+  state_.last_sent = t;
+  ++s.sent;
+}
+
+std::optional<Decision::BetaChange> Agent::evaluate_detector(core::Time t, bool truth) {
+  FollowerSummary& s = stats_.summary;
+  const bool was = state_.beta;
+  state_.beta = identification_->evaluate(t, truth);
+  if (truth != stats_.truth_prev) {
+    if (truth) {
+      s.cut_off_intervals.push_back({t - params_.start, core::Time::zero(), true});
+    } else {
+      s.cut_off_intervals.back().end = t - params_.start;
+      s.cut_off_intervals.back().open = false;
+    }
+  }
+  if (truth && !stats_.truth_prev) {
+    ++s.cut_offs;
+    stats_.cut_onset = t;
+    stats_.awaiting_detection = true;
+  }
+  if (stats_.awaiting_detection && state_.beta) {
+    s.max_detection_delay = std::max(s.max_detection_delay, (t - stats_.cut_onset).seconds());
+    stats_.awaiting_detection = false;
+  }
+  if (!truth && stats_.truth_prev && stats_.awaiting_detection) {
+    ++s.missed_detections;
+    stats_.awaiting_detection = false;
+  }
+  stats_.truth_prev = truth;
+  if (state_.beta == was) return std::nullopt;
+  ++s.beta_changes;
+  if (state_.beta && !truth) ++s.false_alarms;
+  return Decision::BetaChange{state_.beta, truth, identification_->best()};
+}
+
+Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid_period,
+                       bool truly_cut_off) {
+  Decision d;
+  if (!state_.hello) {
+    d.action = Decision::Action::hello;
+    d.sample = sample_now(t);
+    d.estimate = {state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
+    count_sent(t);
+    state_.hello = true;
+    return d;
+  }
+  for (const NeighbourSample& ns : state_.latest) {
+    if (!ns.valid) return d;  // not yet heard every source: nothing to compare with
+  }
+  const Vec2 th = theta(t);
+  if (identification_) d.beta_change = evaluate_detector(t, truly_cut_off);
+  FollowerSummary& s = stats_.summary;
+  ++s.samples;
+  bool fire = false;
+  bool attempt = false;
+  if (!state_.started) {
+    fire = true;
+    state_.threshold = trigger_threshold(amets, th);
+  } else if (state_.beta) {
+    fire = t - state_.last_sent >= hybrid_period;
+    attempt = fire;
+    state_.threshold = trigger_threshold(amets, th);
+  } else {
+    const TriggerEvaluation ev = evaluate_trigger(amets, state_.memory, th);
+    fire = ev.fire;
+    d.h = ev.h;
+    state_.threshold = ev.threshold;
+  }
+  d.threshold = state_.threshold;
+  if (!fire) {
+    ++s.suppressed;
+    d.action = Decision::Action::suppressed;
+    return d;
+  }
+  d.action = attempt ? Decision::Action::attempt : Decision::Action::trigger;
+  d.sample = sample_now(t);
+  d.estimate = {state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
+  count_sent(t);
+  if (attempt) ++s.attempts;
+  state_.started = true;
+  if (!state_.beta) store(th, amets);
+  return d;
+}
+
+void Agent::store(const Vec2& th, const AmetsParams& amets) {
+  const FollowerLayout& ly = model_->layout();
+  Eigen::VectorXd& z = state_.z;
+  state_.memory.store(th);
+  const Vec2 mem = state_.memory.weighted(amets.weights);
+  z(ly.theta_mem()) = mem[0];
+  z(ly.theta_mem() + 1) = mem[1];
+  const Vec2& psi = state_.memory.newest();
+  z(ly.psi()) = psi[0];
+  z(ly.psi() + 1) = psi[1];
+  if (state_.memory.stored() == 1 && params_.model.dob == DobMode::literal) {
+    // Start the literal observer from d̂ = 0, as the local one.
+    const Mat2& e = params_.model.gains.e;
+    z(ly.eta) = -(e[0][0] * psi[0] + e[0][1] * psi[1]);
+    z(ly.eta + 1) = -(e[1][0] * psi[0] + e[1][1] * psi[1]);
+  }
+}
+
+std::optional<net::Identification> Agent::identification_relay(core::Time t) {
+  if (!identification_) return std::nullopt;
+  const bool triggering = state_.any_sent && state_.last_sent == t;
+  return identification_->relay(t, triggering);
+}
+
+void Agent::apply_amets(const AmetsParams& amets) {
+  if (state_.memory.size() != amets.memory()) state_.memory = state_.memory.resized(amets.memory());
+  if (state_.memory.empty()) return;
+  const FollowerLayout& ly = model_->layout();
+  const Vec2 mem = state_.memory.weighted(amets.weights);
+  state_.z(ly.theta_mem()) = mem[0];
+  state_.z(ly.theta_mem() + 1) = mem[1];
+}
+
+FollowerSummary Agent::summary(core::Time run_end) const {
+  FollowerSummary s = stats_.summary;
+  if (identification_) {
+    s.beta_log = identification_->detector().changes();
+    for (CutOffInterval& c : s.cut_off_intervals) {
+      if (c.open) c.end = run_end;
+    }
+    s.true_alarms = 0;
+    s.flagged_time = 0.0;
+    bool is_set = false;
+    core::Time set_at = core::Time::zero();
+    core::Time flagged = core::Time::zero();
+    for (const net::BetaChange& b : s.beta_log) {
+      const core::Time t = b.time - params_.start;
+      if (b.beta) {
+        if (b.truly_cut_off) ++s.true_alarms;
+        is_set = true;
+        set_at = t;
+      } else if (is_set) {
+        flagged = flagged + (t - set_at);
+        is_set = false;
+      }
+    }
+    if (is_set) flagged = flagged + (run_end - set_at);
+    s.flagged_time = flagged.seconds();
+    s.missed_detections = 0;
+    for (const CutOffInterval& c : s.cut_off_intervals) {
+      bool beta_at_start = false;
+      bool found = false;
+      core::Time first_set = core::Time::zero();
+      for (const net::BetaChange& b : s.beta_log) {
+        const core::Time t = b.time - params_.start;
+        if (t <= c.start) {
+          beta_at_start = b.beta;
+        } else if (b.beta && (t < c.end || (c.open && t <= c.end))) {
+          found = true;
+          first_set = t;
+          break;
+        } else if (t >= c.end) {
+          break;
+        }
+      }
+      if (beta_at_start) {
+        s.detection_delays.push_back(0.0);
+      } else if (found) {
+        s.detection_delays.push_back((first_set - c.start).seconds());
+      } else {
+        ++s.missed_detections;
+      }
+    }
+  }
+  s.discarded_share =
+      s.samples == 0 ? 0.0 : static_cast<double>(s.suppressed) / static_cast<double>(s.samples);
+  s.mean_inter_event = stats_.iet_n == 0 ? 0.0 : stats_.iet_sum / static_cast<double>(stats_.iet_n);
+  return s;
+}
+
+}  // namespace railcosim::trains

@@ -1,0 +1,92 @@
+#pragma once
+// One follower of section 3 as a steppable agent: AMETS (eqs. 10-14), the corrected state
+// observer (15), the disturbance observer and the controller (19), and its side of the
+// identification protocol (section 3.1). It never touches a network or a scheduler: a driver
+// (trains::Fleet, a test, a live endpoint) calls, at every sampling instant t = start + k h,
+//   agent.propagate(t, k > 0);                   // z from t - h to t, received estimates applied
+//   agent.observe(leader, ahead, limit);         // statistics, divergence check (optional)
+//   Decision d = agent.decide(t, amets, ϑ, cut_off);   // what to send, what to record
+//   if (τ_I tick) relay = agent.identification_relay(t);
+// and agent.receive(now, message) for every message delivered to it in between. Messages the
+// agent decides to send at t are taken as sent at t (the driver broadcasts them); what it
+// receives is used from the next instant on.
+//
+// Parts, kept apart: params() (AgentParams, immutable), state() (AgentState plus the detector
+// node and the models), statistics() (AgentStatistics, write-only for the decisions).
+#include <memory>
+#include <optional>
+
+#include <Eigen/Dense>
+
+#include "net/identification_node.h"
+#include "net/message.h"
+#include "trains/agent_decision.h"
+#include "trains/agent_params.h"
+#include "trains/agent_state.h"
+#include "trains/agent_statistics.h"
+#include "trains/amets.h"
+#include "trains/follower_dynamics.h"
+#include "trains/leader_profile.h"
+
+namespace railcosim::trains {
+
+class Agent {
+ public:
+  explicit Agent(AgentParams params);
+  Agent(Agent&&) noexcept;
+  Agent& operator=(Agent&&) noexcept;
+  ~Agent();
+
+  // Advances z from t - h to t (unless step is false: the first instant), then applies the
+  // estimates received since the last instant (predicted to t) and the newest â0.
+  void propagate(core::Time t, bool step);
+  // A message delivered at `now` (from any source; those the agent does not use are ignored).
+  void receive(core::Time now, const net::Message& message);
+  // Tracking statistics against the leader's true kinematics at this instant; `ahead` is the
+  // position S_{i-1} of the train ahead and becomes this train's S_i. Returns false if the state
+  // is not finite or |S_i + i s - S_0| > divergence_limit (then nothing is recorded).
+  bool observe(const LeaderKinematics& leader, double& ahead, double divergence_limit);
+  // Whether decide() at this instant evaluates the detector (and so needs the ground truth).
+  bool evaluates_detector() const;
+  // AMETS at sampling instant t with the parameters in force; truly_cut_off is the ground truth
+  // (used only for statistics and the record). Updates the memory and the held inputs.
+  Decision decide(core::Time t, const AmetsParams& amets, core::Time hybrid_period,
+                  bool truly_cut_off);
+  // At a τ_I tick t, after decide(t): the identification relay to broadcast, if the policy
+  // relays (a train that sent a state sample at t counts as triggering).
+  std::optional<net::Identification> identification_relay(core::Time t);
+  // New AMETS parameters from this instant on: the memory keeps its newest samples and θ_mem is
+  // re-weighted at once.
+  void apply_amets(const AmetsParams& amets);
+
+  net::NodeId id() const { return params_.id; }
+  const AgentParams& params() const { return params_; }
+  const AgentState& state() const { return state_; }
+  const AgentStatistics& statistics() const { return stats_; }
+  const FollowerModel& model() const { return *model_; }
+  const net::IdentificationNode* identification() const {
+    return identification_ ? &*identification_ : nullptr;
+  }
+  // The follower's summary for a run started at params().start that ended at run_end (time
+  // since the start).
+  FollowerSummary summary(core::Time run_end) const;
+
+ private:
+  Vec2 theta(core::Time t) const;
+  net::StateSample sample_now(core::Time t);
+  void count_sent(core::Time t);
+  std::optional<Decision::BetaChange> evaluate_detector(core::Time t, bool truly_cut_off);
+  void store(const Vec2& theta, const AmetsParams& amets);
+
+  AgentParams params_;
+  std::unique_ptr<FollowerModel> model_;
+  std::unique_ptr<FollowerModel> model_cut_;  // open_loop_under_attack, used while β_i = 1
+  std::vector<int> slot_of_source_;           // observer slot of each source (-1: the leader)
+  Eigen::Matrix2d closed_loop_;               // A - B K
+  Eigen::Matrix2d closed_loop_h_;             // e^{(A - BK) h}
+  AgentState state_;
+  std::optional<net::IdentificationNode> identification_;
+  AgentStatistics stats_;
+};
+
+}  // namespace railcosim::trains

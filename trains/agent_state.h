@@ -1,0 +1,44 @@
+#pragma once
+// What a follower agent remembers between sampling instants (trains::Agent): its augmented
+// state z (follower_dynamics.h layout) and what it has heard and sent.
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "core/time.h"
+#include "trains/amets.h"
+
+namespace railcosim::trains {
+
+// The newest state sample of one source, predicted to later instants at constant acceleration.
+struct NeighbourSample {
+  bool valid = false;
+  core::Time at;
+  double pos = 0.0, vel = 0.0, acc = 0.0;
+};
+
+// An estimate x̂_j received since the last sampling instant, applied (predicted) at the next.
+struct PendingEstimate {
+  bool pending = false;
+  core::Time at;
+  double x0 = 0.0, x1 = 0.0;
+};
+
+struct AgentState {
+  Eigen::VectorXd z;
+  std::vector<NeighbourSample> latest;   // one per AgentParams::sources
+  std::vector<PendingEstimate> pending;  // one per follower source (observer slot)
+  std::vector<core::Time> applied_at;    // sample instant of the estimate in each slot
+  double a0 = 0.0;                          // â0, the newest leader acceleration known
+  std::optional<core::Time> a0_at;          // the leader sample it comes from
+  TriggerMemory memory;
+  bool beta = false;     // β_i at the last evaluation
+  bool hello = false;    // the first state sample (at the first instant) was sent
+  bool started = false;  // the first AMETS sample was taken (it always fires)
+  bool any_sent = false;
+  core::Time last_sent;  // instant of the last state sample broadcast
+  double threshold = 0.0;  // ϱ_i at the last evaluation
+};
+
+}  // namespace railcosim::trains
