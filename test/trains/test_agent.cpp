@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <utility>
 #include <vector>
 
 #include "core/sim_context.h"
@@ -215,6 +216,45 @@ TEST(Agent, WithoutIdentificationIncreasesItFlagsItselfAndSendsPeriodicAttempts)
   ASSERT_TRUE(d.beta_change.has_value());
   EXPECT_FALSE(d.beta_change->beta);
   EXPECT_EQ(d.beta_change->best, 10.0);
+}
+
+TEST(Fleet, BroadcastsLeaderThenFollowersInOrderThenIdentificationAndNamesThePiggyBackedValue) {
+  FleetConfig config = FleetConfig::paper_example();
+  config.duration = whole_seconds(3);
+  config.record_period = Time::zero();
+  config.identification.policy = net::RelayPolicy::piggyback;
+  config.identification.guard = config.identification.tau_i;
+  core::SimContext ctx(5);
+  RecordingNetwork network(ctx.scheduler, config.topology, 1);
+  Fleet fleet(ctx, network, config);
+  fleet.run();
+  // The instant t = 0: every train announces itself, then the identification tick.
+  std::vector<std::pair<net::NodeId, std::size_t>> first;  // (source, body index)
+  for (const net::Message& m : network.sent) {
+    if (m.sampled_at == Time::zero()) first.emplace_back(m.source, m.body.index());
+  }
+  const std::size_t sample = 0, leader = 1, estimate = 2, ident = 3;
+  const std::vector<std::pair<net::NodeId, std::size_t>> expected = {
+      {0, leader}, {1, sample}, {1, estimate}, {2, sample}, {2, estimate}, {3, sample},
+      {3, estimate}, {0, ident}};  // piggyback: no relay while triggering (every train sent)
+  EXPECT_EQ(first, expected);
+  std::uint64_t carried = 0;
+  for (std::size_t i = 0; i < network.sent.size(); ++i) {
+    const net::Message& m = network.sent[i];
+    if (i > 0) {
+      EXPECT_GT(m.id, network.sent[i - 1].id);
+    }
+    if (const auto* s = std::get_if<net::StateSample>(&m.body)) {
+      ASSERT_TRUE(s->identification.has_value());  // every follower sample carries I_i
+      if (*s->identification > 0.0) ++carried;
+      EXPECT_EQ(m.kind, net::MessageKind::state_sample);
+    }
+    if (std::holds_alternative<net::LeaderState>(m.body)) {
+      EXPECT_EQ(m.kind, net::MessageKind::state_sample);
+    }
+  }
+  EXPECT_GT(carried, 0u);
+  for (const FollowerSummary& f : fleet.summary().followers) EXPECT_EQ(f.false_alarms, 0u);
 }
 
 }  // namespace
