@@ -84,6 +84,7 @@ void Agent::receive(core::Time now, const net::Message& m) {
       if (params_.sources[k] != m.source) continue;
       NeighbourSample& ns = state_.latest[k];
       if (ns.valid && m.sampled_at < ns.at) return;
+      if (!ns.valid) ++state_.heard;
       ns = {true, m.sampled_at, pos, vel, acc};
       return;
     }
@@ -151,10 +152,10 @@ Vec2 Agent::theta(core::Time t) const {
   return th;
 }
 
+bool Agent::heard_every_source() const { return state_.heard == state_.latest.size(); }
+
 bool Agent::evaluates_detector() const {
-  if (!identification_ || !state_.hello) return false;
-  return std::all_of(state_.latest.begin(), state_.latest.end(),
-                     [](const NeighbourSample& ns) { return ns.valid; });
+  return identification_ && state_.hello && heard_every_source();
 }
 
 net::StateSample Agent::sample_now(core::Time t) {
@@ -220,14 +221,12 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
   if (!state_.hello) {
     d.action = Decision::Action::hello;
     d.sample = sample_now(t);
-    d.estimate = {state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
+    d.estimate = net::Estimate{state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
     count_sent(t);
     state_.hello = true;
     return d;
   }
-  for (const NeighbourSample& ns : state_.latest) {
-    if (!ns.valid) return d;  // not yet heard every source: nothing to compare with
-  }
+  if (!heard_every_source()) return d;  // nothing to compare with yet
   const Vec2 th = theta(t);
   if (identification_) d.beta_change = evaluate_detector(t, truly_cut_off);
   FollowerSummary& s = stats_.summary;
@@ -255,7 +254,7 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
   }
   d.action = attempt ? Decision::Action::attempt : Decision::Action::trigger;
   d.sample = sample_now(t);
-  d.estimate = {state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
+  d.estimate = net::Estimate{state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
   count_sent(t);
   if (attempt) ++s.attempts;
   state_.started = true;

@@ -72,6 +72,7 @@ class Agent {
   FollowerSummary summary(core::Time run_end) const;
 
  private:
+  bool heard_every_source() const;
   Vec2 theta(core::Time t) const;
   net::StateSample sample_now(core::Time t);
   void count_sent(core::Time t);

@@ -18,9 +18,10 @@ struct Decision {
     attempt,     // periodic attempt while β_i = 1 (eq. 14)
   };
   Action action = Action::none;
-  // Valid iff sends(): the state sample, then the estimate, both sampled at the instant.
-  net::StateSample sample;
-  net::Estimate estimate;
+  // Set iff sends(): the state sample, then the estimate, both sampled at the instant.
+  // (Optional also keeps the per-instant Decision cheap: nothing to fill when nothing is sent.)
+  std::optional<net::StateSample> sample;
+  std::optional<net::Estimate> estimate;
   double h = 0.0;          // h_i of eq. (12) (trigger; 0 for the first sample and attempts)
   double threshold = 0.0;  // ϱ_i
   // A change of β_i at this instant, for the event record.

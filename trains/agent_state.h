@@ -1,6 +1,7 @@
 #pragma once
 // What a follower agent remembers between sampling instants (trains::Agent): its augmented
 // state z (follower_dynamics.h layout) and what it has heard and sent.
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -28,6 +29,7 @@ struct PendingEstimate {
 struct AgentState {
   Eigen::VectorXd z;
   std::vector<NeighbourSample> latest;   // one per AgentParams::sources
+  std::size_t heard = 0;                 // how many of them are valid (θ needs all)
   std::vector<PendingEstimate> pending;  // one per follower source (observer slot)
   std::vector<core::Time> applied_at;    // sample instant of the estimate in each slot
   double a0 = 0.0;                          // â0, the newest leader acceleration known

@@ -305,9 +305,9 @@ struct Fleet::Impl {
       outbox.log_suppressed(ag.id(), net::MessageKind::state_sample);
       return;
     }
-    outbox.send(net::Message::make(ag.id(), t, d.sample));
+    outbox.send(net::Message::make(ag.id(), t, *d.sample));
     const std::size_t sample = outbox.last();
-    outbox.send(net::Message::make(ag.id(), t, d.estimate));
+    outbox.send(net::Message::make(ag.id(), t, *d.estimate));
     outbox.log_sent(ag.id(), net::MessageKind::estimate, outbox.last());
     outbox.log_sent(ag.id(), net::MessageKind::state_sample, sample);
     if (d.action == Decision::Action::hello) {

@@ -46,8 +46,8 @@
 #include "trains/agent.h"
 #include "trains/agent_params.h"
 #include "trains/amets.h"
-#include "trains/follower_summary.h"
 #include "trains/follower_dynamics.h"
+#include "trains/follower_summary.h"
 #include "trains/leader_profile.h"
 #include "trains/train_model.h"
 

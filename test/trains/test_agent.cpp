@@ -86,13 +86,13 @@ TEST(Agent, ReplayingTheFleetsInputsReproducesItsDecisionsAndStateBitForBit) {
         const net::Message& e = own[next_own++];
         ASSERT_EQ(s.sampled_at, t);
         const auto& sample = std::get<net::StateSample>(s.body);
-        EXPECT_TRUE(same(sample.position, d.sample.position)) << t.to_string();
-        EXPECT_TRUE(same(sample.velocity, d.sample.velocity));
-        EXPECT_TRUE(same(sample.leader_acceleration, d.sample.leader_acceleration));
-        EXPECT_EQ(sample.leader_acceleration_at, d.sample.leader_acceleration_at);
+        EXPECT_TRUE(same(sample.position, d.sample->position)) << t.to_string();
+        EXPECT_TRUE(same(sample.velocity, d.sample->velocity));
+        EXPECT_TRUE(same(sample.leader_acceleration, d.sample->leader_acceleration));
+        EXPECT_EQ(sample.leader_acceleration_at, d.sample->leader_acceleration_at);
         const auto& estimate = std::get<net::Estimate>(e.body);
-        EXPECT_TRUE(same(estimate.position, d.estimate.position));
-        EXPECT_TRUE(same(estimate.velocity, d.estimate.velocity));
+        EXPECT_TRUE(same(estimate.position, d.estimate->position));
+        EXPECT_TRUE(same(estimate.velocity, d.estimate->velocity));
         if (d.action == Decision::Action::trigger) ++triggers;
       }
       if (t % config.identification.tau_i == Time::zero()) {
@@ -145,10 +145,10 @@ TEST(Agent, ScriptedMessagesDriveHelloWaitFirstTriggerAndSuppression) {
   agent.propagate(Time::zero(), false);
   Decision d = agent.decide(Time::zero(), config.amets, config.hybrid_period, false);
   EXPECT_EQ(d.action, Decision::Action::hello);
-  EXPECT_EQ(d.sample.position, 16000.0 + 8000.0);  // S_1(0) + 1 s
-  EXPECT_EQ(d.sample.velocity, 55.0);
-  EXPECT_FALSE(d.sample.leader_acceleration_at.has_value());
-  EXPECT_FALSE(d.sample.identification.has_value());  // policy `always`: nothing piggy-backed
+  EXPECT_EQ(d.sample->position, 16000.0 + 8000.0);  // S_1(0) + 1 s
+  EXPECT_EQ(d.sample->velocity, 55.0);
+  EXPECT_FALSE(d.sample->leader_acceleration_at.has_value());
+  EXPECT_FALSE(d.sample->identification.has_value());  // policy `always`: nothing piggy-backed
   // Nothing heard from the leader yet: no evaluation.
   agent.propagate(h, true);
   EXPECT_EQ(agent.decide(h, config.amets, config.hybrid_period, false).action, Decision::Action::none);
@@ -166,8 +166,8 @@ TEST(Agent, ScriptedMessagesDriveHelloWaitFirstTriggerAndSuppression) {
   EXPECT_TRUE(agent.evaluates_detector());
   d = agent.decide(h * 2, config.amets, config.hybrid_period, false);
   EXPECT_EQ(d.action, Decision::Action::trigger);  // the first sample always fires
-  EXPECT_EQ(d.sample.leader_acceleration, 0.25);
-  EXPECT_EQ(d.sample.leader_acceleration_at, h);  // â0 is relayed with its stamp
+  EXPECT_EQ(d.sample->leader_acceleration, 0.25);
+  EXPECT_EQ(d.sample->leader_acceleration_at, h);  // â0 is relayed with its stamp
   EXPECT_EQ(agent.state().memory.stored(), 1u);
   // One period later θ has barely moved: eq. (12) does not fire.
   agent.propagate(h * 3, true);
