@@ -53,28 +53,6 @@ Agent::Agent(Agent&&) noexcept = default;
 Agent& Agent::operator=(Agent&&) noexcept = default;
 Agent::~Agent() = default;
 
-void Agent::propagate(core::Time t, bool step) {
-  Eigen::VectorXd& z = state_.z;
-  if (step) {
-    const double t_prev = (t - params_.start).seconds() - params_.sampling_period.seconds();
-    (state_.beta && model_cut_ ? *model_cut_ : *model_).step(z, t_prev);
-  }
-  const FollowerLayout& ly = model_->layout();
-  for (std::size_t j = 0; j < state_.pending.size(); ++j) {
-    PendingEstimate& p = state_.pending[j];
-    if (!p.pending) continue;
-    const core::Time tau = t - p.at;
-    const Eigen::Matrix2d phi = tau == params_.sampling_period
-                                    ? closed_loop_h_
-                                    : Eigen::Matrix2d(matrix_exponential(closed_loop_ * tau.seconds()));
-    const Eigen::Vector2d est = phi * Eigen::Vector2d(p.x0, p.x1);
-    z(ly.neighbour(static_cast<int>(j))) = est(0);
-    z(ly.neighbour(static_cast<int>(j)) + 1) = est(1);
-    state_.applied_at[j] = p.at;
-    p.pending = false;
-  }
-  if (params_.model.feedforward) z(ly.a0()) = state_.a0;
-}
 
 void Agent::receive(core::Time now, const net::Message& m) {
   const bool ff = params_.model.feedforward;
@@ -118,27 +96,6 @@ void Agent::receive(core::Time now, const net::Message& m) {
   }
 }
 
-bool Agent::observe(const LeaderKinematics& lk, double& ahead, double divergence_limit) {
-  const Eigen::VectorXd& z = state_.z;
-  const double pe = z(0) - lk.position;
-  const double ve = z(1) - lk.velocity;
-  if (!z.allFinite() || std::abs(pe) > divergence_limit) return false;
-  FollowerSummary& s = stats_.summary;
-  s.peak_abs_position_error = std::max(s.peak_abs_position_error, std::abs(pe));
-  s.peak_abs_velocity_error = std::max(s.peak_abs_velocity_error, std::abs(ve));
-  s.final_abs_position_error = std::abs(pe);
-  s.final_abs_velocity_error = std::abs(ve);
-  s.peak_abs_demand = std::max(s.peak_abs_demand, std::abs(model_->demand(z)));
-  s.peak_abs_applied = std::max(s.peak_abs_applied, std::abs(model_->applied(z)));
-  const double pos = z(0) - params_.model.offset;
-  s.min_spacing = std::min(s.min_spacing, ahead - pos);
-  ahead = pos;
-  const Eigen::Vector2d dhat = model_->disturbance_estimate(z);
-  const Vec2& f = params_.model.gains.f;
-  s.final_abs_disturbance_error = std::abs(f[0] * (z(FollowerLayout::d) - dhat(0)) +
-                                           f[1] * (z(FollowerLayout::d + 1) - dhat(1)));
-  return true;
-}
 
 Vec2 Agent::theta(core::Time t) const {
   const Eigen::VectorXd& z = state_.z;
