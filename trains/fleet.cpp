@@ -154,9 +154,7 @@ int hops_from_leader(const net::Topology& topology, net::NodeId follower) {
 }  // namespace
 
 AgentParams agent_params(const FleetConfig& cf, net::NodeId follower, core::Time start) {
-  const std::size_t n = cf.followers.size();
-  const std::size_t i = follower - 1;
-  const FollowerConfig& fc = cf.followers.at(i);
+  const FollowerConfig& fc = cf.followers.at(follower - 1);
   AgentParams p;
   p.id = follower;
   p.sources = cf.topology.sources_of(follower);
@@ -164,7 +162,9 @@ AgentParams agent_params(const FleetConfig& cf, net::NodeId follower, core::Time
   p.model.gains.c = cf.amets.c;
   p.model.dob = cf.dob;
   p.model.chi = fc.harmonic.chi;
-  p.model.degree = cf.topology.leader_laplacian()[i * n + i];
+  // l̄_ii = Σ_j a_ij + a_i0: with 0/1 entries and no self-loop (Topology checks both), the
+  // number of sources; not read off leader_laplacian(), which builds all N² entries per call.
+  p.model.degree = static_cast<double>(p.sources.size());
   p.model.feedforward = cf.leader_acceleration == LeaderAcceleration::feedforward;
   p.model.mode = cf.mode;
   p.model.train = fc.train;
