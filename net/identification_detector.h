@@ -51,7 +51,7 @@ const char* to_string(RelayPolicy policy);
 struct IdentificationParams {
   double alpha = 2.0;        // α > 1
   double epsilon = 0.1;      // ε > 0
-  core::Time tau_i = core::whole_seconds(1);  // τ_I: emission / relay period
+  core::Time tau_i = core::milliseconds(50);  // τ_I: emission / relay period (scenario default)
   core::Time guard = core::Time::zero();      // extra tolerance added to τ_I for delay jitter
   // The first window starts at start + warmup: the signal needs about depth x (τ_I + one delivery
   // time) to reach a train `depth` hops from the leader after the start, and with I_i = 0 and

@@ -3,10 +3,20 @@
 // from YAML (strictly: every key below is documented in docs/scenarios.md with unit, default and
 // example); scenarios/simulation.h turns it into one run. Units are SI unless a name says otherwise
 // (mass in tonnes, gradient in per mille, forces in N, power in kW).
+//
+// Every model parameter is declared once beside its model (trains/*_parameters.h,
+// net/*_parameters.h: key, unit, range, help); scenarios/scenario_parameters.h maps the sections
+// below onto those declarations, and the defaults below are the models' (the test
+// ScenarioParameters.EveryScenarioDefaultIsTheModelDefault checks the ones written as literals:
+// trains::FleetConfig is not included here). std::optional fields: unset = the model's value.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "net/identification_detector.h"
+#include "trains/amets.h"
+#include "trains/train_model.h"
 
 namespace railcosim::scenarios {
 
@@ -15,18 +25,21 @@ struct SimulationSettings {
   double sampling_period_s = 0.001;  // h
   std::uint64_t seed = 1;
   double divergence_limit_m = 0.0;  // 0 = trains.spacing / 2 (trains::FleetConfig::divergence_limit)
+  std::optional<double> max_substep_s;  // trains::FleetConfig::max_substep
+  bool operator==(const SimulationSettings&) const = default;
 };
 
 // Rolling-stock parameters (defaults: CRH380BL, docs/sources.md sections 1-2; trains/train_model.h).
 struct VehicleParams {
-  double mass_t = 977.3;
-  double davis_c0_n = 7200.0;
-  double davis_c1_n_per_mps = 192.6;
-  double davis_c2_n_per_mps2 = 11.599;
-  double max_traction_force_n = 600e3;
-  double max_traction_power_kw = 18400.0;
-  double max_braking_decel_mps2 = 0.7;
-  double max_braking_power_kw = 0.0;  // 0 = no power limit on braking
+  double mass_t = trains::TrainParams{}.mass / 1000.0;
+  double davis_c0_n = trains::DavisCoefficients{}.c0;
+  double davis_c1_n_per_mps = trains::DavisCoefficients{}.c1;
+  double davis_c2_n_per_mps2 = trains::DavisCoefficients{}.c2;
+  double max_traction_force_n = trains::ForceLimits{}.max_traction_force;
+  double max_traction_power_kw = trains::ForceLimits{}.max_traction_power / 1000.0;
+  double max_braking_decel_mps2 = trains::ForceLimits{}.max_braking_decel;
+  double max_braking_power_kw = trains::ForceLimits{}.max_braking_power / 1000.0;  // 0 = no limit
+  bool operator==(const VehicleParams&) const = default;
 };
 
 struct TrainSpec {
@@ -34,6 +47,7 @@ struct TrainSpec {
   double position_m = 0.0;
   double velocity_mps = 0.0;
   VehicleParams vehicle;
+  bool operator==(const TrainSpec&) const = default;
 };
 
 struct LineSection {
@@ -42,6 +56,7 @@ struct LineSection {
   double gradient_permille = 0.0;  // positive uphill
   double curve_radius_m = 0.0;     // 0 = straight
   double tunnel_length_m = 0.0;    // 0 = open air
+  bool operator==(const LineSection&) const = default;
 };
 
 struct LeaderPhase {
@@ -49,12 +64,14 @@ struct LeaderPhase {
   Kind kind = Kind::cruise;
   double duration_s = 0.0;
   double accel_mps2 = 0.0;  // signed: traction > 0, coast <= 0, braking < 0, cruise 0
+  bool operator==(const LeaderPhase&) const = default;
 };
 
 struct LeaderProfile {
   // Empty: cruise at the initial speed (the paper's x0' = A x0). A speed table in the file is
   // turned into phases of constant acceleration between its rows.
   std::vector<LeaderPhase> phases;
+  bool operator==(const LeaderProfile&) const = default;
 };
 
 struct Gust {
@@ -69,12 +86,14 @@ struct Gust {
   double amplitude_n = 0.0;
   double start_s = 0.0;
   double end_s = 0.0;
+  bool operator==(const Gust&) const = default;
 };
 
 struct TopologySpec {
   enum class Kind { chain, star, explicit_adjacency };
   Kind kind = Kind::chain;
   std::vector<std::vector<int>> adjacency;  // explicit: N rows of N+1 entries (column 0 = leader)
+  bool operator==(const TopologySpec&) const = default;
 };
 
 struct ControllerParams {
@@ -84,21 +103,28 @@ struct ControllerParams {
   std::vector<std::vector<double>> d{{0, 0}, {-0.6, -0.6}};  // D (2x2)
   std::vector<std::vector<double>> e{{0, 0}, {-0.3, -0.3}};  // E (2x2)
   std::vector<double> f{-0.6, -0.6};                        // F (1x2), D = B F
+  // The leader's broadcast rule (trains::FleetConfig::leader_*); unset: the model's.
+  std::optional<double> leader_position_tolerance_m;
+  std::optional<double> leader_velocity_tolerance_mps;
+  std::optional<double> leader_heartbeat_s;
+  bool operator==(const ControllerParams&) const = default;
 };
 
 struct AmetsParams {
-  std::vector<double> weights{0.85, 0.1, 0.05};  // ω_1..ω_m, sum 1
-  double rho_min = 0.05;                         // ϱ_i
-  double rho_max = 0.3;                          // ϱ_M
-  double gamma = 0.1;                            // γ
-  bool fixed_threshold = false;                  // Table 2: ϱ = (ϱ_i + ϱ_M)/2
-  double attack_period_s = 0.04;                 // ϑ, trigger period while β = 1
+  std::vector<double> weights = trains::AmetsParams{}.weights;  // ω_1..ω_m, sum 1
+  double rho_min = trains::AmetsParams{}.rho_min;                // ϱ_i
+  double rho_max = trains::AmetsParams{}.rho_max;                // ϱ_M
+  double gamma = trains::AmetsParams{}.gamma;                    // γ
+  bool fixed_threshold = trains::AmetsParams{}.law == trains::ThresholdLaw::fixed;  // Table 2
+  double attack_period_s = 0.04;  // ϑ, trigger period while β = 1 (FleetConfig::hybrid_period)
+  bool operator==(const AmetsParams&) const = default;
 };
 
 struct LmiParams {  // Theorem 2 and condition (31)
   double x1 = 1.0, x2 = 21.0, h1 = 10.0, h2 = 1.65;
   double epsilon = 0.25, varphi = 0.001, lambda = 5.0, sigma = 0.005;
   double rho1 = 1.0, rho2 = 1.0;  // ρ1, ρ2 of (30), not given in the paper
+  bool operator==(const LmiParams&) const = default;
 };
 
 struct GainsSpec {
@@ -107,18 +133,30 @@ struct GainsSpec {
   // A - BK Hurwitz under u = -K x̂ (see `railcosim gains`).
   std::vector<double> l{2.0, 2.0};   // observer gain L (2x1)
   std::vector<double> k{0.25, 1.0};  // controller gain K (1x2)
+  bool operator==(const GainsSpec&) const = default;
 };
 
 struct DetectorParams {
-  bool enabled = true;
-  double alpha = 2.0;
-  double epsilon = 0.1;
-  double period_s = 0.05;  // τ_I
-  double guard_s = 0.0;
+  bool enabled = true;  // trains::FleetConfig::detector
+  double alpha = net::IdentificationParams{}.alpha;
+  double epsilon = net::IdentificationParams{}.epsilon;
+  double period_s = net::IdentificationParams{}.tau_i.seconds();  // τ_I
+  double guard_s = 0.0;  // the loader's default: simulation.sampling_period
   // Same default as trains::FleetConfig: relay on the fixed τ_I grid whether triggering or not.
   // The paper's policy ("when_not_triggering") raises false alarms in an event-triggered fleet
   // (docs/model.md §4, "Where the paper's 0 % false-positive claim holds").
   std::string relay = "always";
+  bool operator==(const DetectorParams&) const = default;
+};
+
+// net::MessageSizes, field by field (unset: the model's).
+struct MessageSizeSpec {
+  std::optional<std::uint32_t> header_bits;
+  std::optional<std::uint32_t> state_sample_bits;
+  std::optional<std::uint32_t> estimate_bits;
+  std::optional<std::uint32_t> identification_bits;
+  std::optional<std::uint32_t> safety_bytes;
+  bool operator==(const MessageSizeSpec&) const = default;
 };
 
 // The GSM-R / RBC layout and QoS (net/gsmr_network.h). model "ideal" is the paper's instant,
@@ -133,12 +171,17 @@ struct NetworkSpec {
   std::optional<double> rbc_processing_s;
   std::optional<std::uint32_t> rbc_queue_capacity;
   std::optional<double> loss_probability;  // Bernoulli, per radio hop (uplink and downlink)
+  std::optional<std::uint32_t> framing_overhead_bytes;
+  std::optional<double> rbc_service_s;
+  std::optional<double> rbc_interconnect_latency_s;
+  MessageSizeSpec sizes;
   // Cells: "single" (one cell covers every train), "interleaved" (N+2 cells, every train covered
   // by two) or explicit lists of covered trains (0 = leader).
   std::string cell_layout = "single";
   std::vector<std::vector<std::uint32_t>> cells;
   std::vector<std::uint32_t> core_links;  // RBC of each core link; empty: one per RBC
   std::vector<std::uint32_t> rbc_of;      // RBC of each train 0..N; empty: all RBC 0
+  bool operator==(const NetworkSpec&) const = default;
 };
 
 struct AttackSpec {
@@ -146,6 +189,7 @@ struct AttackSpec {
   double start_s = 0.0;
   double end_s = 0.0;
   double loss_probability = 1.0;  // 1 = denial; < 1 = jamming (messages lost with this probability)
+  bool operator==(const AttackSpec&) const = default;
 };
 
 struct TimelineAction {
@@ -163,6 +207,7 @@ struct TimelineAction {
   std::string word;            // set amets.threshold: adaptive | fixed
   std::vector<double> values;  // set amets.weights
   std::string value_text;      // set: the value as written (events.csv)
+  bool operator==(const TimelineAction&) const = default;
 };
 
 struct OutputSpec {
@@ -170,12 +215,14 @@ struct OutputSpec {
   bool timeseries = true;
   bool packets = true;
   bool events = true;
+  bool operator==(const OutputSpec&) const = default;
 };
 
 struct Scenario {
   std::string file;                  // path the scenario was read from
   std::vector<std::string> sources;  // every file read, base first (the `base:` chain)
   std::string sha256;                // SHA-256 of the bytes of `sources`, concatenated in order
+  std::string resolved_yaml;  // the scenario after base: and --set, as YAML (the run folder's scenario.yaml)
   std::string name;
   std::string description;
   SimulationSettings simulation;
@@ -197,6 +244,7 @@ struct Scenario {
   std::vector<AttackSpec> failures;  // from timeline link_fail/link_recover
   std::vector<TimelineAction> timeline;
   OutputSpec outputs;
+  bool operator==(const Scenario&) const = default;
 };
 
 }  // namespace railcosim::scenarios

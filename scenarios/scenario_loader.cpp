@@ -10,7 +10,11 @@
 
 #include "net/topology.h"
 #include "scenarios/network_elements.h"
+#include "scenarios/overrides.h"
+#include "scenarios/parameter_archives.h"
+#include "scenarios/scenario_parameters.h"
 #include "scenarios/sha256.h"
+#include "scenarios/yaml_emitter.h"
 #include "scenarios/yaml_reader.h"
 
 namespace railcosim::scenarios {
@@ -65,19 +69,7 @@ YamlNode resolve(YamlNode tree, const std::string& file, std::vector<std::string
 // ---- sections ---------------------------------------------------------------------------------
 
 VehicleParams read_vehicle(const YamlNode& node, const std::string& path, VehicleParams v) {
-  Fields f(node, path, {"mass", "davis", "max_traction_force", "max_traction_power", "max_braking_decel",
-                        "max_braking_power"});
-  v.mass_t = f.number("mass", Range::positive(), "t", v.mass_t);
-  if (const YamlNode* d = f.get("davis")) {
-    Fields davis(*d, f.path_of("davis"), {"c0", "c1", "c2"});
-    v.davis_c0_n = davis.number("c0", Range::non_negative(), "N", v.davis_c0_n);
-    v.davis_c1_n_per_mps = davis.number("c1", Range::non_negative(), "N/(m/s)", v.davis_c1_n_per_mps);
-    v.davis_c2_n_per_mps2 = davis.number("c2", Range::non_negative(), "N/(m/s)^2", v.davis_c2_n_per_mps2);
-  }
-  v.max_traction_force_n = f.number("max_traction_force", Range::positive(), "N", v.max_traction_force_n);
-  v.max_traction_power_kw = f.number("max_traction_power", Range::positive(), "kW", v.max_traction_power_kw);
-  v.max_braking_decel_mps2 = f.number("max_braking_decel", Range::open_closed(0.0, 5.0), "m/s^2", v.max_braking_decel_mps2);
-  v.max_braking_power_kw = f.number("max_braking_power", Range::non_negative(), "kW, 0 = unlimited", v.max_braking_power_kw);
+  read_declared(node, path, v);
   return v;
 }
 
@@ -93,18 +85,18 @@ TrainSpec read_train(const YamlNode& node, const std::string& path, const std::s
 }
 
 void read_trains(const YamlNode& node, Scenario& s) {
-  Fields f(node, "trains", {"mode", "spacing", "vehicle", "leader", "followers"});
-  s.train_mode = f.choice("mode", {"ideal", "realistic"}, s.train_mode);
-  s.spacing_m = f.number("spacing", Range::positive(), "m", s.spacing_m);
+  KeysArchive keys;
+  describe_trains(keys, s);
+  keys.keys.insert(keys.keys.end(), {"vehicle", "leader", "followers"});
+  Fields f(node, "trains", keys.keys);
+  ReadArchive read(f);
+  describe_trains(read, s);
   VehicleParams common;
   if (const YamlNode* v = f.get("vehicle")) common = read_vehicle(*v, "trains.vehicle", common);
   s.leader = read_train(f.require("leader", "a mapping with position and velocity"), "trains.leader", "leader", common);
   const YamlNode& followers = f.require("followers", "a list of followers, each with position and velocity");
   const auto& items = read_list(followers, "trains.followers");
-  if (items.empty() || items.size() > 64) {
-    fail(followers.mark, "trains.followers has " + std::to_string(items.size()) + " entries",
-         "expected 1 to 64 followers");
-  }
+  if (items.empty()) fail(followers.mark, "trains.followers has 0 entries", "expected at least one follower");
   for (std::size_t i = 0; i < items.size(); ++i) {
     s.followers.push_back(read_train(items[i], "trains.followers[" + std::to_string(i) + "]",
                                      node_name(static_cast<std::uint32_t>(i + 1)), common));
@@ -112,22 +104,14 @@ void read_trains(const YamlNode& node, Scenario& s) {
 }
 
 void read_simulation(const YamlNode& node, Scenario& s) {
-  Fields f(node, "simulation", {"duration", "sampling_period", "seed", "divergence_limit"});
-  s.simulation.duration_s = f.required_number("duration", Range::open_closed(0.0, 1e7), "s");
-  s.simulation.sampling_period_s = f.number("sampling_period", Range::open_closed(0.0, 10.0), "s",
-                                            s.simulation.sampling_period_s);
+  const Fields f = read_declared(node, "simulation", s.simulation);
+  const SourceMark& at = f.has("sampling_period") ? f.get("sampling_period")->mark : node.mark;
   if (s.simulation.sampling_period_s > s.simulation.duration_s) {
-    fail(f.get("sampling_period")->mark, "simulation.sampling_period is longer than the run",
-         "expected a sampling period <= simulation.duration");
+    fail(at, "simulation.sampling_period is longer than the run", "expected a sampling period <= simulation.duration");
   }
   if (s.simulation.sampling_period_s < 1e-6) {
-    fail(f.get("sampling_period")->mark, "simulation.sampling_period is below 1 microsecond",
-         "expected a sampling period >= 1e-6 s");
+    fail(at, "simulation.sampling_period is below 1 microsecond", "expected a sampling period >= 1e-6 s");
   }
-  s.simulation.divergence_limit_m =
-      f.number("divergence_limit", Range::positive(), "m, default trains.spacing / 2", s.simulation.divergence_limit_m);
-  s.simulation.seed = static_cast<std::uint64_t>(
-      f.integer("seed", 0, std::numeric_limits<std::int64_t>::max(), static_cast<std::int64_t>(s.simulation.seed)));
 }
 
 void read_line(const YamlNode& node, Scenario& s) {
@@ -296,10 +280,8 @@ void read_topology(const YamlNode& node, Scenario& s) {
 }
 
 void read_controller(const YamlNode& node, Scenario& s) {
-  Fields f(node, "controller", {"disturbance_observer", "leader_acceleration", "C", "D", "E", "F"});
   auto& c = s.controller;
-  c.disturbance_observer = f.choice("disturbance_observer", {"local", "literal", "none"}, c.disturbance_observer);
-  c.leader_acceleration = f.choice("leader_acceleration", {"feedforward", "unknown_input"}, c.leader_acceleration);
+  const Fields f = read_declared(node, "controller", c, {"C", "D", "E", "F"});
   if (const YamlNode* v = f.get("C")) c.c = read_numbers(*v, "controller.C", 2, Range::any());
   if (const YamlNode* v = f.get("D")) c.d = read_matrix(*v, "controller.D", 2, 2);
   if (const YamlNode* v = f.get("E")) c.e = read_matrix(*v, "controller.E", 2, 2);
@@ -307,10 +289,9 @@ void read_controller(const YamlNode& node, Scenario& s) {
 }
 
 void read_amets(const YamlNode& node, Scenario& s) {
-  Fields f(node, "amets", {"weights", "rho_min", "rho_max", "gamma", "threshold", "attack_period"});
   auto& a = s.amets;
+  const Fields f = read_declared(node, "amets", a);
   if (const YamlNode* w = f.get("weights")) {
-    a.weights = read_numbers(*w, "amets.weights", 0, Range::positive());
     double sum = 0.0;
     for (double x : a.weights) sum += x;
     if (std::abs(sum - 1.0) > 1e-9) {
@@ -318,31 +299,15 @@ void read_amets(const YamlNode& node, Scenario& s) {
     }
     if (a.weights.size() > 16) fail(w->mark, "amets.weights has more than 16 entries", "expected a memory of 1 to 16 samples");
   }
-  a.rho_min = f.number("rho_min", Range::open_closed(0.0, 1.0), "", a.rho_min);
-  a.rho_max = f.number("rho_max", Range::open_closed(0.0, 1.0), "", a.rho_max);
   if (a.rho_min > a.rho_max) {
     fail(f.has("rho_min") ? f.get("rho_min")->mark : f.get("rho_max")->mark, "amets.rho_min is above amets.rho_max",
          "expected 0 < rho_min <= rho_max <= 1");
   }
-  a.gamma = f.number("gamma", Range::positive(), "", a.gamma);
-  a.fixed_threshold = f.choice("threshold", {"adaptive", "fixed"}, a.fixed_threshold ? "fixed" : "adaptive") == "fixed";
-  a.attack_period_s = f.number("attack_period", Range::positive(), "s", a.attack_period_s);
 }
 
 void read_lmi(const YamlNode& node, Scenario& s) {
-  Fields f(node, "lmi", {"X1", "X2", "H1", "H2", "epsilon", "varphi", "Lambda", "sigma", "rho1", "rho2"});
-  auto& l = s.lmi;
-  l.x1 = f.number("X1", Range::positive(), "", l.x1);
-  l.x2 = f.number("X2", Range::positive(), "", l.x2);
-  l.h1 = f.number("H1", Range::positive(), "", l.h1);
-  l.h2 = f.number("H2", Range::positive(), "", l.h2);
-  l.epsilon = f.number("epsilon", Range::positive(), "", l.epsilon);
-  l.varphi = f.number("varphi", Range::positive(), "", l.varphi);
-  l.lambda = f.number("Lambda", Range::positive(), "", l.lambda);
-  l.sigma = f.number("sigma", Range::positive(), "", l.sigma);
-  l.rho1 = f.number("rho1", Range::positive(), "", l.rho1);
-  l.rho2 = f.number("rho2", Range::positive(), "", l.rho2);
-  if (!(l.sigma < l.epsilon)) {
+  const Fields f = read_declared(node, "lmi", s.lmi);
+  if (!(s.lmi.sigma < s.lmi.epsilon)) {
     fail(f.has("sigma") ? f.get("sigma")->mark : node.mark, "lmi.sigma is not below lmi.epsilon",
          "expected 0 < sigma < epsilon (condition (31))");
   }
@@ -361,44 +326,26 @@ void read_gains(const YamlNode& node, Scenario& s) {
 }
 
 void read_detector(const YamlNode& node, Scenario& s) {
-  Fields f(node, "detector", {"enabled", "alpha", "epsilon", "period", "guard", "relay"});
   auto& d = s.detector;
-  d.enabled = f.boolean("enabled", d.enabled);
-  d.alpha = f.number("alpha", Range::above(1.0), "", d.alpha);
-  d.epsilon = f.number("epsilon", Range::positive(), "", d.epsilon);
-  d.period_s = f.number("period", Range::positive(), "s", d.period_s);
-  d.guard_s = f.number("guard", Range::non_negative(), "s", s.simulation.sampling_period_s);
+  d.guard_s = s.simulation.sampling_period_s;  // the default: one sampling period
+  const Fields f = read_declared(node, "detector", d);
   if (d.guard_s < s.simulation.sampling_period_s) {
     fail(f.get("guard")->mark, "detector.guard is shorter than simulation.sampling_period",
          "expected guard >= sampling_period (a value delivered at t is seen at the next sampling instant)");
   }
-  d.relay = f.choice("relay", {"when_not_triggering", "always", "on_change", "piggyback"}, d.relay);
 }
 
 void read_network(const YamlNode& node, Scenario& s) {
   const YamlNode* model_node = node.kind == YamlNode::Kind::map ? node.find("model") : nullptr;
   const std::string model = model_node ? read_choice(*model_node, "network.model", {"ideal", "gsmr"}) : "ideal";
-  Fields f(node, "network",
-           model == "ideal" ? std::vector<std::string>{"model"}
-                            : std::vector<std::string>{"model", "preset", "radio_rate", "radio_delay",
-                                                       "radio_queue_capacity", "core_latency", "rbc_processing",
-                                                       "rbc_queue_capacity", "loss", "cells", "core_links", "rbc_of"});
   auto& n = s.network;
-  n.model = model;
-  if (model != "gsmr") return;
+  if (model != "gsmr") {
+    Fields f(node, "network", {"model"});
+    n.model = model;
+    return;
+  }
+  const Fields f = read_declared(node, "network", n, {"cells", "core_links", "rbc_of"});
   const auto nodes = static_cast<std::int64_t>(s.followers.size() + 1);
-  n.preset = f.choice("preset", {"realistic", "ideal"}, n.preset);
-  if (f.has("radio_rate")) n.radio_rate_bps = f.number("radio_rate", Range::non_negative(), "bit/s, 0 = unlimited", 0);
-  if (f.has("radio_delay")) n.radio_delay_s = f.number("radio_delay", Range::closed(0, 60), "s", 0);
-  if (f.has("radio_queue_capacity")) {
-    n.radio_queue_capacity = static_cast<std::uint32_t>(f.integer("radio_queue_capacity", 1, 1000000, 0));
-  }
-  if (f.has("core_latency")) n.core_latency_s = f.number("core_latency", Range::closed(0, 60), "s", 0);
-  if (f.has("rbc_processing")) n.rbc_processing_s = f.number("rbc_processing", Range::closed(0, 60), "s", 0);
-  if (f.has("rbc_queue_capacity")) {
-    n.rbc_queue_capacity = static_cast<std::uint32_t>(f.integer("rbc_queue_capacity", 1, 1000000, 0));
-  }
-  if (f.has("loss")) n.loss_probability = f.number("loss", Range{0.0, 1.0, false, true}, "probability per radio hop", 0);
   std::uint32_t rbcs = 1;
   if (const YamlNode* r = f.get("rbc_of")) {
     const auto& items = read_list(*r, "network.rbc_of");
@@ -407,7 +354,9 @@ void read_network(const YamlNode& node, Scenario& s) {
            "expected one RBC index per train, leader first (" + std::to_string(nodes) + ")");
     }
     for (std::size_t i = 0; i < items.size(); ++i) {
-      n.rbc_of.push_back(static_cast<std::uint32_t>(read_integer(items[i], "network.rbc_of[" + std::to_string(i) + "]", 0, 15)));
+      // Up to one RBC per train (or 16, the former limit, for small fleets).
+      n.rbc_of.push_back(static_cast<std::uint32_t>(
+          read_integer(items[i], "network.rbc_of[" + std::to_string(i) + "]", 0, std::max<std::int64_t>(15, nodes - 1))));
       rbcs = std::max(rbcs, n.rbc_of.back() + 1);
     }
   }
@@ -417,8 +366,10 @@ void read_network(const YamlNode& node, Scenario& s) {
       n.core_links.push_back(static_cast<std::uint32_t>(
           read_integer(items[i], "network.core_links[" + std::to_string(i) + "]", 0, rbcs - 1)));
     }
+    std::vector<bool> linked(rbcs, false);
+    for (std::uint32_t rbc : n.core_links) linked[rbc] = true;
     for (std::uint32_t r = 0; r < rbcs; ++r) {
-      if (std::find(n.core_links.begin(), n.core_links.end(), r) == n.core_links.end()) {
+      if (!linked[r]) {
         fail(c->mark, "RBC " + std::to_string(r) + " has no core link", "expected at least one core link per RBC used in network.rbc_of");
       }
     }
@@ -618,11 +569,10 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
 }
 
 void read_outputs(const YamlNode& node, Scenario& s) {
-  Fields f(node, "outputs", {"record_period", "files"});
-  s.outputs.record_period_s = f.number("record_period", Range::positive(), "s", s.outputs.record_period_s);
+  const Fields f = read_declared(node, "outputs", s.outputs, {"files"});
   const double ratio = s.outputs.record_period_s / s.simulation.sampling_period_s;
   if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 1.0 - 1e-9) {
-    fail(f.get("record_period")->mark, "outputs.record_period is not a whole multiple of simulation.sampling_period",
+    fail(f.has("record_period") ? f.get("record_period")->mark : node.mark, "outputs.record_period is not a whole multiple of simulation.sampling_period",
          "expected k * sampling_period with k >= 1");
   }
   if (const YamlNode* files = f.get("files")) {
@@ -643,6 +593,7 @@ Scenario scenario_from_tree(const YamlNode& root) {
                         "controller", "amets", "lmi", "gains", "detector", "network", "attacks", "timeline", "outputs"});
   Scenario s;
   s.file = root.mark.file;
+  s.resolved_yaml = emit_yaml(root);
   s.name = top.string("name", "");
   s.description = top.string("description", "");
   read_simulation(top.require("simulation", "a mapping with at least 'duration'"), s);
@@ -691,13 +642,14 @@ YamlNode load_scenario_tree(const std::string& path, std::vector<std::string>* s
   return resolve(parse_yaml_file(path), path, stack, sources, nullptr);
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
   std::vector<std::string> stack;
   std::error_code ec;
   stack.push_back(fs::weakly_canonical(fs::path(path), ec).string());
   std::vector<std::string> sources;
   std::string bytes;
-  const YamlNode tree = resolve(parse_yaml_file(path), path, stack, &sources, &bytes);
+  YamlNode tree = resolve(parse_yaml_file(path), path, stack, &sources, &bytes);
+  apply_overrides(tree, overrides);
   Scenario s = scenario_from_tree(tree);
   s.file = path;
   s.sources = sources;
@@ -705,13 +657,12 @@ Scenario load_scenario(const std::string& path) {
   return s;
 }
 
-Scenario load_scenario_text(const std::string& text, const std::string& file) {
+Scenario load_scenario_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
   std::vector<std::string> stack{file};
-  std::vector<std::string> sources;
-  std::string bytes;
   YamlNode tree = parse_yaml(text, file);
   // The text itself is not on disk: hash it, then the bases it names.
   YamlNode merged = resolve(std::move(tree), file, stack, nullptr, nullptr);
+  apply_overrides(merged, overrides);
   Scenario s = scenario_from_tree(merged);
   s.file = file;
   s.sha256 = sha256_hex(text);

@@ -8,20 +8,24 @@
 //     follower cannot be reached from the leader, an attack or timeline action on a target that
 //     does not exist, inconsistent times.
 #include <string>
+#include <vector>
 
 #include "scenarios/scenario.h"
 #include "scenarios/yaml_tree.h"
 
 namespace railcosim::scenarios {
 
-// Reads `path` and its base chain. Throws ValidationError.
-Scenario load_scenario(const std::string& path);
+// Reads `path` and its base chain, applies `overrides` ("key.path=value", scenarios/overrides.h)
+// in order, then reads the result strictly. Throws ValidationError. The result's resolved_yaml
+// is the tree that was read.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 // The same from text (tests); `file` names it in messages and anchors relative `base:` paths.
-Scenario load_scenario_text(const std::string& text, const std::string& file);
+Scenario load_scenario_text(const std::string& text, const std::string& file,
+                            const std::vector<std::string>& overrides = {});
 
 // The merged tree of `path` and its base chain (`base` removed), plus the files read in order.
 YamlNode load_scenario_tree(const std::string& path, std::vector<std::string>* sources = nullptr);
-// Typed reading and cross-checks of a merged tree.
+// Typed reading and cross-checks of a merged tree (Scenario::resolved_yaml = emit_yaml(root)).
 Scenario scenario_from_tree(const YamlNode& root);
 
 }  // namespace railcosim::scenarios

@@ -201,6 +201,10 @@ trains::FleetConfig make_fleet_config(const Scenario& s) {
   c.identification.policy = relay_policy(s.detector.relay);
   c.record_period = seconds(s.outputs.record_period_s);
   c.duration = seconds(s.simulation.duration_s);
+  if (s.simulation.max_substep_s) c.max_substep = *s.simulation.max_substep_s;
+  if (s.controller.leader_position_tolerance_m) c.leader_position_tolerance = *s.controller.leader_position_tolerance_m;
+  if (s.controller.leader_velocity_tolerance_mps) c.leader_velocity_tolerance = *s.controller.leader_velocity_tolerance_mps;
+  if (s.controller.leader_heartbeat_s) c.leader_heartbeat = seconds(*s.controller.leader_heartbeat_s);
   return c;
 }
 
@@ -214,6 +218,14 @@ net::GsmrConfig make_network_config(const Scenario& s) {
   if (n.core_latency_s) c.core_latency = seconds(*n.core_latency_s);
   if (n.rbc_processing_s) c.rbc_processing = seconds(*n.rbc_processing_s);
   if (n.rbc_queue_capacity) c.rbc_queue_capacity = *n.rbc_queue_capacity;
+  if (n.framing_overhead_bytes) c.framing_overhead_bytes = *n.framing_overhead_bytes;
+  if (n.rbc_service_s) c.rbc_service = seconds(*n.rbc_service_s);
+  if (n.rbc_interconnect_latency_s) c.rbc_interconnect_latency = seconds(*n.rbc_interconnect_latency_s);
+  if (n.sizes.header_bits) c.sizes.header_bits = *n.sizes.header_bits;
+  if (n.sizes.state_sample_bits) c.sizes.state_sample_bits = *n.sizes.state_sample_bits;
+  if (n.sizes.estimate_bits) c.sizes.estimate_bits = *n.sizes.estimate_bits;
+  if (n.sizes.identification_bits) c.sizes.identification_bits = *n.sizes.identification_bits;
+  if (n.sizes.safety_bytes) c.sizes.safety_bytes = *n.sizes.safety_bytes;
   if (n.loss_probability) {
     c.uplink.bernoulli_loss = *n.loss_probability;
     c.downlink.bernoulli_loss = *n.loss_probability;

@@ -7,7 +7,9 @@ namespace railcosim::scenarios {
 std::string format_validation_message(const SourceMark& where, const std::string& problem,
                                       const std::string& expected) {
   std::string out = where.file;
-  out += ':' + std::to_string(where.line) + ':' + std::to_string(where.column) + ": error: " + problem;
+  // No line (a --set argument, scenarios/overrides.h): the file part names the whole source.
+  if (where.line > 0) out += ':' + std::to_string(where.line) + ':' + std::to_string(where.column);
+  out += ": error: " + problem;
   if (!expected.empty()) out += "; " + expected;
   // One line, always: a multi-line YAML scalar quoted in a message must not break it.
   for (char& c : out) {

@@ -1,7 +1,8 @@
 #pragma once
 // The one kind of error a user sees for bad input: a position in a scenario file and a single line
 //   file:line:col: error: what is wrong; what is expected
-// Lines and columns are 1-based. Thrown by the loader before anything runs; the CLI prints what()
+// Lines and columns are 1-based; without a line (line 0: a `--set` argument) the message is
+//   --set 'key=value': error: what is wrong; what is expected Thrown by the loader before anything runs; the CLI prints what()
 // and exits with status 2.
 #include <stdexcept>
 #include <string>

@@ -56,13 +56,8 @@ void fail(const SourceMark& at, const std::string& problem, const std::string& e
   throw ValidationError(at, problem, expected);
 }
 
-bool Range::contains(double v) const {
-  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
-  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
-  return true;
-}
-
-std::string Range::text() const {
+std::string range_text(const Range& range) {
+  const auto [lo, hi, lo_open, hi_open] = range;
   const bool has_lo = std::isfinite(lo);
   const bool has_hi = std::isfinite(hi);
   if (has_lo && has_hi) {
@@ -98,7 +93,7 @@ std::string join(const std::vector<std::string>& words, std::string_view separat
 }
 
 double read_number(const YamlNode& node, const std::string& path, Range range, std::string_view unit) {
-  const std::string expected = "expected " + with_unit(range.text(), unit);
+  const std::string expected = "expected " + with_unit(range_text(range), unit);
   scalar_or_fail(node, path, expected);
   const std::string& s = node.scalar;
   if (is_yaml_special_float(s) || s == "nan" || s == "NaN" || s == "inf" || s == "-inf" ||
@@ -239,7 +234,7 @@ double Fields::number(std::string_view key, Range range, std::string_view unit, 
 }
 
 double Fields::required_number(std::string_view key, Range range, std::string_view unit) const {
-  return read_number(require(key, with_unit(range.text(), unit)), path_of(key), range, unit);
+  return read_number(require(key, with_unit(range_text(range), unit)), path_of(key), range, unit);
 }
 
 std::int64_t Fields::integer(std::string_view key, std::int64_t lo, std::int64_t hi, std::int64_t fallback) const {

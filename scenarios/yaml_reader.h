@@ -10,26 +10,15 @@
 #include <string_view>
 #include <vector>
 
+#include "core/parameter.h"
 #include "scenarios/yaml_tree.h"
 
 namespace railcosim::scenarios {
 
-// An allowed interval of numbers; `text` describes it in messages, e.g. "a number > 0".
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false;
-  bool hi_open = false;
-  bool contains(double v) const;
-  std::string text() const;  // "a number > 0", "a number in [0, 1]", "a number"
-
-  static Range any() { return {}; }
-  static Range positive() { return {0.0, std::numeric_limits<double>::infinity(), true, false}; }
-  static Range non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
-  static Range closed(double lo, double hi) { return {lo, hi, false, false}; }
-  static Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
-  static Range above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true, false}; }
-};
+// An allowed interval of numbers (the declarations' core::ParamRange).
+using Range = core::ParamRange;
+// Describes a range in messages: "a number > 0", "a number in [0, 1]", "a finite number".
+std::string range_text(const Range& range);
 
 // The closest of `candidates` to `word` if it is close enough to be a typo, else empty.
 std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);

@@ -9,13 +9,17 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/scheduler.h"
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
 #include "outputs/run.h"
+#include "scenarios/parameter_docs.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/simulation.h"
 #include "scenarios/validation_error.h"
@@ -29,8 +33,8 @@ const char* const kExitCodes =
     "Exit status: 0 success; 1 the run, gain synthesis or report failed; 2 invalid scenario or usage; "
     "3 output folder exists (use --force).";
 
-int do_validate(const std::string& path) {
-  const auto s = railcosim::scenarios::load_scenario(path);
+int do_validate(const std::string& path, const std::vector<std::string>& overrides) {
+  const auto s = railcosim::scenarios::load_scenario(path, overrides);
   std::cout << path << ": ok (" << s.followers.size() << " followers, " << s.simulation.duration_s << " s, "
             << s.attacks.size() << " attack interval(s), " << s.timeline.size() << " timeline action(s))\n";
   return kOk;
@@ -45,9 +49,9 @@ void print_matrix(const char* name, const Eigen::MatrixXd& m) {
   std::cout << "]\n";
 }
 
-int do_gains(const std::string& path) {
+int do_gains(const std::string& path, const std::vector<std::string>& overrides) {
   using namespace railcosim;
-  const scenarios::Scenario s = scenarios::load_scenario(path);
+  const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
   const synthesis::GainProblem problem = scenarios::make_gain_problem(s);
   std::cout << "== Theorem 2, LMIs (51)-(52) as printed\n" << synthesis::theorem2(problem).to_text() << "\n";
   Eigen::MatrixXd L(2, 1), K(1, 2);
@@ -68,9 +72,9 @@ int do_gains(const std::string& path) {
   return kOk;
 }
 
-int do_run(const std::string& path, railcosim::scenarios::RunOptions options) {
+int do_run(const std::string& path, const std::vector<std::string>& overrides, railcosim::scenarios::RunOptions options) {
   using namespace railcosim;
-  const scenarios::Scenario s = scenarios::load_scenario(path);
+  const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
   if (s.simulation.duration_s >= 10.0) {
     options.progress_interval_s = s.simulation.duration_s / 20.0;
     // Progress only for runs that take a while (more than a second of wall time).
@@ -96,6 +100,26 @@ int do_report(const std::string& dir) {
   return kOk;
 }
 
+// `railcosim params`: the declared parameters (scenarios/parameter_docs.h). --update FILE rewrites
+// the marked tables of a Markdown file (docs/scenarios.md) in place.
+int do_params(const std::string& update_file) {
+  if (update_file.empty()) {
+    std::cout << railcosim::scenarios::parameter_tables_markdown();
+    return kOk;
+  }
+  std::ifstream in(update_file, std::ios::binary);
+  if (!in) {
+    std::cerr << "railcosim: cannot read " << update_file << "\n";
+    return kInvalid;
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  const std::string updated = railcosim::scenarios::update_parameter_tables(text.str());
+  if (updated != text.str()) std::ofstream(update_file, std::ios::binary) << updated;
+  std::cout << update_file << (updated == text.str() ? ": up to date\n" : ": tables updated\n");
+  return kOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -104,7 +128,11 @@ int main(int argc, char** argv) {
   app.footer(kExitCodes);
   app.require_subcommand(1);
 
-  std::string scenario, out_dir, report_dir;
+  std::string scenario, out_dir, report_dir, params_update;
+  std::vector<std::string> overrides;
+  const char* const set_help =
+      "override one scenario key after base: (repeatable), e.g. --set amets.rho_max=0.2 --set attacks[0].end=40; "
+      "checked like the file";
   bool force = false, no_report = false;
   std::uint64_t seed = 0;
 
@@ -114,19 +142,27 @@ int main(int argc, char** argv) {
   run->add_flag("--force,-f", force, "replace an existing output folder");
   auto* seed_opt = run->add_option("--seed", seed, "override simulation.seed");
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
+  run->add_option("--set", overrides, set_help)->allow_extra_args(false);
   run->footer(kExitCodes);
 
   auto* validate = app.add_subcommand("validate", "Check a scenario strictly without running it; writes nothing");
   validate->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
+  validate->add_option("--set", overrides, set_help)->allow_extra_args(false);
   validate->footer(kExitCodes);
 
   auto* gains = app.add_subcommand("gains", "Solve the LMIs of Theorem 2, synthesise if asked, print the gains and their check");
   gains->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
+  gains->add_option("--set", overrides, set_help)->allow_extra_args(false);
   gains->footer(kExitCodes);
 
   auto* report = app.add_subcommand("report", "Write report.html and report.md for a finished run folder");
   report->add_option("DIR", report_dir, "a folder written by `railcosim run`")->required();
   report->footer(kExitCodes);
+
+  auto* params = app.add_subcommand("params", "Print every declared scenario parameter (key, unit, default, range) as Markdown");
+  bool markdown = true;  // the only format so far; the flag keeps `params --markdown` stable
+  params->add_flag("--markdown", markdown, "Markdown tables (the default)");
+  params->add_option("--update", params_update, "rewrite the marked tables of this Markdown file (docs/scenarios.md)");
 
   try {
     app.parse(argc, argv);
@@ -140,15 +176,16 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*validate) return do_validate(scenario);
-    if (*gains) return do_gains(scenario);
+    if (*params) return do_params(params_update);
+    if (*validate) return do_validate(scenario, overrides);
+    if (*gains) return do_gains(scenario, overrides);
     if (*report) return do_report(report_dir);
     railcosim::scenarios::RunOptions options;
     options.out_dir = out_dir;
     options.force = force;
     options.write_report = !no_report;
     if (*seed_opt) options.seed = seed;
-    return do_run(scenario, options);
+    return do_run(scenario, overrides, options);
   } catch (const railcosim::scenarios::ValidationError& e) {
     std::cerr << e.what() << "\n";
     return kInvalid;
