@@ -93,7 +93,7 @@ std::string dump(Scenario s) {
   return out.str();
 }
 
-TEST(ShippedScenarios, EveryShippedScenarioLoadsToTheRecordedValues) {
+TEST(ShippedScenarioValues, EveryShippedScenarioLoadsToTheRecordedValues) {
   std::vector<fs::path> files;
   for (const char* dir : {"paper", "what-if"}) {
     for (const auto& e : fs::directory_iterator(fs::path(RAILCOSIM_SOURCE_DIR) / "scenarios" / dir)) {
@@ -113,7 +113,7 @@ TEST(ShippedScenarios, EveryShippedScenarioLoadsToTheRecordedValues) {
   EXPECT_EQ(all, expected.str());
 }
 
-TEST(ShippedScenarios, NewlyExposedKeysReachTheModels) {
+TEST(ShippedScenarioValues, NewlyExposedKeysReachTheModels) {
   const fs::path f = fs::path(RAILCOSIM_SOURCE_DIR) / "scenarios/what-if/realistic-gsmr.yaml";
   const Scenario s = load_scenario(f.string(), {"network.rbc_service=0.002", "network.rbc_interconnect_latency=0.02",
                                                 "network.framing_overhead=8", "network.sizes.header_bits=80",
@@ -132,7 +132,7 @@ TEST(ShippedScenarios, NewlyExposedKeysReachTheModels) {
   EXPECT_DOUBLE_EQ(c.max_substep, 0.001);
 }
 
-TEST(ShippedScenarios, UnsetNewKeysLeaveTheModelDefaults) {
+TEST(ShippedScenarioValues, UnsetNewKeysLeaveTheModelDefaults) {
   const fs::path f = fs::path(RAILCOSIM_SOURCE_DIR) / "scenarios/what-if/realistic-gsmr.yaml";
   const Scenario s = load_scenario(f.string());
   const net::GsmrConfig n = make_network_config(s);
@@ -153,7 +153,7 @@ std::string many_followers(std::size_t n) {
   return text;
 }
 
-TEST(ShippedScenarios, MoreThan64FollowersAndManyRbcsAreAccepted) {
+TEST(ShippedScenarioValues, MoreThan64FollowersAndManyRbcsAreAccepted) {
   const std::size_t n = 200;
   std::string text = many_followers(n) + "network:\n  model: gsmr\n  rbc_of: [";
   for (std::size_t i = 0; i <= n; ++i) text += (i ? ", " : "") + std::to_string(i / 4);  // 51 RBCs
@@ -163,7 +163,7 @@ TEST(ShippedScenarios, MoreThan64FollowersAndManyRbcsAreAccepted) {
   EXPECT_EQ(s.network.rbc_of.back(), 50u);
 }
 
-TEST(ShippedScenarios, AnRbcIndexAboveTheTrainCountIsRejected) {
+TEST(ShippedScenarioValues, AnRbcIndexAboveTheTrainCountIsRejected) {
   try {
     load_scenario_text(many_followers(20) + "network:\n  model: gsmr\n  rbc_of: [0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 21]\n",
                        "rbc.yaml");
