@@ -452,6 +452,7 @@ std::size_t GsmrNetwork::schedule_attacks(const std::vector<AttackWindow>& windo
     row.start = w.start;
     row.end = w.end;
     row.loss_probability = w.loss_probability;
+    row.failure = w.failure;  // the packet log counts its drops with cause failure
     row.classification = w.loss_probability < 1.0 ? AttackClass::jamming : AttackClass::maintenance;
     attacks_.push_back(row);
     judgements_.push_back(Judgement{std::vector<bool>(nodes_, false),

@@ -12,6 +12,7 @@ const char* to_string(DropCause cause) {
     case DropCause::attack: return "attack";
     case DropCause::loss: return "loss";
     case DropCause::queue: return "queue";
+    case DropCause::failure: return "failure";
   }
   return "unknown";
 }
@@ -38,16 +39,31 @@ Counts& Counts::operator+=(const Counts& o) {
   return *this;
 }
 
-PacketLog::PacketLog(std::size_t followers) : by_train_(followers + 1) {}
+PacketLog::PacketLog(std::size_t followers)
+    : by_train_(followers + 1), latency_(followers + 1) {}
 
 Counts& PacketLog::slot(NodeId train, MessageKind kind) {
-  if (train >= by_train_.size()) by_train_.resize(train + 1);
+  if (train >= by_train_.size()) {
+    by_train_.resize(train + 1);
+    latency_.resize(train + 1);
+  }
   return by_train_[train][static_cast<std::size_t>(kind)];
+}
+
+CopyRow& PacketLog::row(std::size_t copy, const char* caller) {
+  if (copy < drained_) {
+    throw std::logic_error(std::string("PacketLog::") + caller + ": copy " + std::to_string(copy) +
+                           " was already drained");
+  }
+  if (copy - drained_ >= copies_.size()) {
+    throw std::out_of_range(std::string("PacketLog::") + caller + ": no copy " + std::to_string(copy));
+  }
+  return copies_[copy - drained_];
 }
 
 void PacketLog::record_sample(core::Time t, NodeId train, MessageKind kind, bool sent,
                               std::uint64_t message_id) {
-  samples_.push_back(SampleRow{t, train, kind, sent, message_id});
+  if (keep_samples_) samples_.push_back(SampleRow{t, train, kind, sent, message_id});
   Counts& c = slot(train, kind);
   ++c.samples;
   ++(sent ? c.sent : c.suppressed);
@@ -100,11 +116,11 @@ std::size_t PacketLog::open_copy(const Message& message, NodeId destination) {
   Counts& c = slot(message.source, message.kind);
   ++c.copies;
   ++c.in_flight;
-  return copies_.size() - 1;
+  return drained_ + copies_.size() - 1;
 }
 
 void PacketLog::deliver(std::size_t copy, core::Time t) {
-  CopyRow& row = copies_.at(copy);
+  CopyRow& row = this->row(copy, "deliver");
   if (row.resolved) throw std::logic_error("PacketLog::deliver: copy resolved twice");
   row.resolved = true;
   row.delivered = true;
@@ -115,13 +131,18 @@ void PacketLog::deliver(std::size_t copy, core::Time t) {
   const std::int64_t latency = row.latency().ns();
   c.latency_sum_ns += latency;
   c.latency_max_ns = std::max(c.latency_max_ns, latency);
+  latency_[row.source][static_cast<std::size_t>(row.kind)].add(latency);
 }
 
 void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32_t link,
                      std::int32_t attack) {
   if (cause == DropCause::none) throw std::invalid_argument("PacketLog::drop: cause none");
-  CopyRow& row = copies_.at(copy);
+  CopyRow& row = this->row(copy, "drop");
   if (row.resolved) throw std::logic_error("PacketLog::drop: copy resolved twice");
+  if (cause == DropCause::attack && attack != kNoAttack &&
+      attacks_.at(static_cast<std::size_t>(attack)).failure) {
+    cause = DropCause::failure;
+  }
   row.resolved = true;
   row.delivered = false;
   row.cause = cause;
@@ -138,6 +159,52 @@ void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32
     if (!leave_link(lc, 1)) link_overdrawn_[static_cast<std::size_t>(link)] = true;
   }
   if (attack != kNoAttack) ++attack_counts_.at(static_cast<std::size_t>(attack)).dropped[ci];
+}
+
+void PacketLog::Tally::add(const CopyRow& r) {
+  ++counts.copies;
+  if (!r.resolved) {
+    ++counts.in_flight;
+  } else if (r.delivered) {
+    ++counts.delivered;
+  } else {
+    const auto ci = static_cast<std::size_t>(r.cause);
+    ++counts.dropped.at(ci);
+    if (r.link != kNoLink) {
+      const auto l = static_cast<std::size_t>(r.link);
+      if (l >= link_drops.size()) link_drops.resize(l + 1);
+      ++link_drops[l][ci];
+    }
+    if (r.attack != kNoAttack) {
+      const auto a = static_cast<std::size_t>(r.attack);
+      if (a >= attack_drops.size()) attack_drops.resize(a + 1, 0);
+      ++attack_drops[a];
+    }
+  }
+}
+
+std::size_t PacketLog::drain_resolved(const CopySink& sink) {
+  std::size_t n = 0;
+  while (!copies_.empty() && copies_.front().resolved) {
+    drained_tally_.add(copies_.front());
+    sink(copies_.front());
+    copies_.pop_front();
+    ++drained_;
+    ++n;
+  }
+  return n;
+}
+
+std::size_t PacketLog::drain_all(const CopySink& sink) {
+  const std::size_t n = copies_.size();
+  for (const CopyRow& r : copies_) {
+    drained_tally_.add(r);
+    sink(r);
+  }
+  copies_.clear();
+  copies_.shrink_to_fit();
+  drained_ += n;
+  return n;
 }
 
 const Counts& PacketLog::train(NodeId train, MessageKind kind) const {
@@ -168,45 +235,70 @@ Counts PacketLog::total() const {
   return sum;
 }
 
+const LatencyHistogram& PacketLog::latency(NodeId train, MessageKind kind) const {
+  static const LatencyHistogram kEmpty{};
+  if (train >= latency_.size()) return kEmpty;
+  return latency_[train][static_cast<std::size_t>(kind)];
+}
+
+LatencyHistogram PacketLog::latency_of_kind(MessageKind kind) const {
+  LatencyHistogram sum;
+  for (const auto& per_kind : latency_) sum.merge(per_kind[static_cast<std::size_t>(kind)]);
+  return sum;
+}
+
+LatencyHistogram PacketLog::latency_total() const {
+  LatencyHistogram sum;
+  for (const auto& per_kind : latency_) {
+    for (const LatencyHistogram& h : per_kind) sum.merge(h);
+  }
+  return sum;
+}
+
 std::string PacketLog::check() const {
   for (std::size_t i = 0; i < by_train_.size(); ++i) {
     for (std::size_t k = 0; k < kKinds; ++k) {
-      if (!by_train_[i][k].balanced()) {
-        return "train " + std::to_string(i) + " kind " +
-               to_string(static_cast<MessageKind>(k)) +
-               ": copies != delivered + dropped + in_flight or samples != suppressed + sent";
+      const Counts& c = by_train_[i][k];
+      if (!c.balanced()) {
+        return "train " + std::to_string(i) + " kind " + to_string(static_cast<MessageKind>(k)) +
+               ": copies " + std::to_string(c.copies) + " != delivered " +
+               std::to_string(c.delivered) + " + dropped " + std::to_string(c.dropped_total()) +
+               " + in_flight " + std::to_string(c.in_flight) + ", or samples " +
+               std::to_string(c.samples) + " != suppressed " + std::to_string(c.suppressed) +
+               " + sent " + std::to_string(c.sent);
+      }
+      if (latency_[i][k].count() != c.delivered) {
+        return "train " + std::to_string(i) + " kind " + to_string(static_cast<MessageKind>(k)) +
+               ": latency histogram holds " + std::to_string(latency_[i][k].count()) +
+               " values for " + std::to_string(c.delivered) + " delivered copies";
       }
     }
   }
-  // Recount from the rows: the counters must match them exactly.
-  Counts recount;
-  std::vector<std::array<std::uint64_t, 4>> per_link(link_names_.size());
-  std::vector<std::uint64_t> per_attack(attacks_.size(), 0);
-  for (const CopyRow& row : copies_) {
-    ++recount.copies;
-    if (!row.resolved) {
-      ++recount.in_flight;
-    } else if (row.delivered) {
-      ++recount.delivered;
-    } else {
-      ++recount.dropped[static_cast<std::size_t>(row.cause)];
-      if (row.link != kNoLink) ++per_link.at(static_cast<std::size_t>(row.link))[static_cast<std::size_t>(row.cause)];
-      if (row.attack != kNoAttack) ++per_attack.at(static_cast<std::size_t>(row.attack));
-    }
-  }
-  for (const SampleRow& row : samples_) {
-    ++recount.samples;
-    ++(row.sent ? recount.sent : recount.suppressed);
-  }
+  // Recount from the rows (the drained ones through their tally): the counters must match.
+  Tally recount = drained_tally_;
+  for (const CopyRow& r : copies_) recount.add(r);
+  recount.link_drops.resize(std::max(recount.link_drops.size(), link_names_.size()));
+  recount.attack_drops.resize(std::max(recount.attack_drops.size(), attacks_.size()), 0);
+  if (recount.link_drops.size() != link_names_.size()) return "a row names an unregistered link";
+  if (recount.attack_drops.size() != attacks_.size()) return "a row names an unregistered attack";
   const Counts t = total();
-  if (t.copies != recount.copies || t.delivered != recount.delivered ||
-      t.in_flight != recount.in_flight || t.dropped != recount.dropped ||
-      t.samples != recount.samples || t.sent != recount.sent) {
+  if (t.copies != recount.counts.copies || t.delivered != recount.counts.delivered ||
+      t.in_flight != recount.counts.in_flight || t.dropped != recount.counts.dropped) {
     return "totals differ from a recount of the rows";
   }
-  for (std::size_t l = 0; l < per_link.size(); ++l) {
+  if (keep_samples_) {
+    Counts samples;
+    for (const SampleRow& r : samples_) {
+      ++samples.samples;
+      ++(r.sent ? samples.sent : samples.suppressed);
+    }
+    if (t.samples != samples.samples || t.sent != samples.sent) {
+      return "sample counters differ from a recount of the sample rows";
+    }
+  }
+  for (std::size_t l = 0; l < link_names_.size(); ++l) {
     const Counts& c = link_counts_[l];
-    if (per_link[l] != c.dropped) return "link " + link_names_[l] + ": drop counts differ";
+    if (recount.link_drops[l] != c.dropped) return "link " + link_names_[l] + ": drop counts differ";
     if (link_overdrawn_[l]) {
       return "link " + link_names_[l] + ": a copy passed or was dropped without entering it";
     }
@@ -218,8 +310,8 @@ std::string PacketLog::check() const {
              " copies still on it although no copy is in flight";
     }
   }
-  for (std::size_t a = 0; a < per_attack.size(); ++a) {
-    if (per_attack[a] != attack_counts_[a].dropped_total()) {
+  for (std::size_t a = 0; a < attacks_.size(); ++a) {
+    if (recount.attack_drops[a] != attack_counts_[a].dropped_total()) {
       return "attack " + std::to_string(a) + ": drop counts differ";
     }
   }
@@ -264,7 +356,8 @@ void write_counts(std::ostream& out, const std::string& scope, const std::string
                   const Counts& c) {
   out << scope << ',' << name << ',' << c.samples << ',' << c.suppressed << ',' << c.sent << ','
       << c.copies << ',' << c.delivered << ',' << c.drops(DropCause::attack) << ','
-      << c.drops(DropCause::loss) << ',' << c.drops(DropCause::queue) << ',' << c.in_flight << ','
+      << c.drops(DropCause::loss) << ',' << c.drops(DropCause::queue) << ','
+      << c.drops(DropCause::failure) << ',' << c.in_flight << ','
       << c.mean_latency_seconds() << ',' << core::Time::from_ns(c.latency_max_ns).to_string()
       << '\n';
 }
@@ -272,7 +365,7 @@ void write_counts(std::ostream& out, const std::string& scope, const std::string
 
 void PacketLog::write_summary_csv(std::ostream& out) const {
   out << "scope,name,samples,suppressed,sent,copies,delivered,dropped_attack,dropped_loss,"
-         "dropped_queue,in_flight,mean_latency,max_latency\n";
+         "dropped_queue,dropped_failure,in_flight,mean_latency,max_latency\n";
   for (std::size_t i = 0; i < by_train_.size(); ++i) {
     for (std::size_t k = 0; k < kKinds; ++k) {
       write_counts(out, "train", std::to_string(i) + ":" + to_string(static_cast<MessageKind>(k)),

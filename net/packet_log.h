@@ -1,40 +1,57 @@
 #pragma once
-// Packet accounting for one simulation run.
+// Packet accounting for one simulation run: one set of counters that every view (summary.json,
+// report, packets.csv) reads, and the per-copy rows that packets.csv is made of.
 //
-// UNITS. Two kinds of rows, both plain structs appended without any text formatting:
-//   * a SampleRow per sampling instant of every train (and per identification relay opportunity):
+// UNITS.
+//   * Counters per sampling instant of every train (and per identification relay opportunity):
 //     the event-trigger either suppressed the packet (the paper's "discarded" packet) or the
-//     train sent it (then `message_id` names the broadcast);
-//   * a CopyRow per (sent message, listener): the RBC relays a broadcast to every listener, and
-//     each copy is delivered (with its latency) or dropped with one cause: attack (it crossed a
-//     denied element), loss (channel impairment or jamming), queue (a full FIFO). A drop on the
-//     uplink (before the RBC) drops every copy of the message with the same cause.
-// INVARIANT (per train, per message kind and in total; checked by check()):
-//   copies = delivered + dropped_attack + dropped_loss + dropped_queue + in_flight,
+//     train broadcast it. Only counters are kept (O(1) memory); rows (SampleRow) only if asked
+//     for with keep_sample_rows(true), for tests.
+//   * A CopyRow per (sent message, listener): the RBC relays a broadcast to every listener, and
+//     each copy is delivered (with its latency) or dropped with one cause: attack (it crossed an
+//     element denied by an attack), failure (it crossed an element denied by a failure window,
+//     AttackRow::failure: an outage that is not an attack), loss (channel impairment or jamming),
+//     queue (a full FIFO). A drop on the uplink (before the RBC) drops every copy of the message
+//     with the same cause.
+// INVARIANT (per sender, per message kind and in total; checked by check()):
+//   copies = delivered + dropped_attack + dropped_loss + dropped_queue + dropped_failure + in_flight,
+//   samples = suppressed + sent,
 // where in_flight > 0 only for copies still inside the network when the run ended.
 // PER LINK (also checked by check()), every count is per copy:
-//   entered = passed + dropped_attack + dropped_loss + dropped_queue + in_flight,
+//   entered = passed + dropped_attack + dropped_loss + dropped_queue + dropped_failure + in_flight,
 // where a link's Counts hold entered in `copies` and passed in `delivered`; a copy is counted as
 // entering a link before any check that may drop it there (denial, full FIFO), and exactly once
 // as passing it or as dropped on it. With no copy in flight, every link's in_flight is 0.
 //
+// STREAMING. Copy rows are kept only until drained: drain_resolved() hands every resolved row
+// whose predecessors (in open order) are all resolved to a sink and forgets it, so memory is
+// bounded by the copies in flight plus the resolved ones behind the oldest in-flight one.
+// drain_all() hands the rest (in flight included) at the end of the run. Indices returned by
+// open_copy() stay valid for deliver()/drop() until their row is drained. The counters (and
+// check()) do not depend on draining.
+//
 // WHO WRITES WHAT. The fleet (trains/) calls record_sample() at every sampling instant; a
 // DeliveryModel given this log (DeliveryModel::set_packet_log) calls open_copy() for each copy it
 // sends and then exactly one of deliver() / drop(). The GSM-R model also registers its links and
-// attack intervals so that drops can be attributed to them. All calls are O(1) amortised.
-// CSV writers run after the run.
+// attack (and failure) intervals so that drops can be attributed to them. All calls are O(1)
+// amortised.
 #include <array>
 #include <cstdint>
+#include <deque>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
 
 #include "core/time.h"
 #include "net/message.h"
+#include "net/packet_latency.h"
 
 namespace railcosim::net {
 
-enum class DropCause : std::uint8_t { none = 0, attack = 1, loss = 2, queue = 3 };
+// failure: dropped on an element denied by a failure window (AttackRow::failure), not an attack.
+enum class DropCause : std::uint8_t { none = 0, attack = 1, loss = 2, queue = 3, failure = 4 };
+constexpr std::size_t kDropCauses = 5;  // DropCause values, none included
 const char* to_string(DropCause cause);
 
 // How the GSM-R model classified an attack interval at its onset (paper, section 3.1).
@@ -81,6 +98,9 @@ struct AttackRow {
   // net/gsmr_network.h, CLASSIFICATION), sorted; non-empty iff classification == interruption.
   std::vector<NodeId> cut_off;
   double loss_probability = 1.0;  // 1 = denial; < 1 = jamming
+  // A failure window (AttackWindow::failure, e.g. a timeline link_fail): its drops have cause
+  // DropCause::failure instead of attack.
+  bool failure = false;
   // The intervals [start, end) during which this attack by itself cut `follower` off; each lies
   // inside the attack interval and inside a period where reaches_leader(follower) is false.
   struct CutOff {
@@ -94,17 +114,17 @@ struct AttackRow {
 
 // Additive counters. `latency_*` over delivered copies only.
 struct Counts {
-  std::uint64_t samples = 0;     // sampling instants (SampleRow)
+  std::uint64_t samples = 0;     // sampling instants
   std::uint64_t suppressed = 0;  // of which suppressed
   std::uint64_t sent = 0;        // of which sent (broadcasts)
   std::uint64_t copies = 0;      // (message, listener) copies sent
   std::uint64_t delivered = 0;
-  std::array<std::uint64_t, 4> dropped{};  // indexed by DropCause (none unused)
+  std::array<std::uint64_t, kDropCauses> dropped{};  // indexed by DropCause (none unused)
   std::uint64_t in_flight = 0;
   std::int64_t latency_sum_ns = 0;
   std::int64_t latency_max_ns = 0;
 
-  std::uint64_t dropped_total() const { return dropped[1] + dropped[2] + dropped[3]; }
+  std::uint64_t dropped_total() const { return dropped[1] + dropped[2] + dropped[3] + dropped[4]; }
   std::uint64_t drops(DropCause c) const { return dropped[static_cast<std::size_t>(c)]; }
   double mean_latency_seconds() const {
     return delivered == 0 ? 0.0 : static_cast<double>(latency_sum_ns) * 1e-9 / delivered;
@@ -119,13 +139,18 @@ struct Counts {
 class PacketLog {
  public:
   static constexpr std::size_t kKinds = 3;  // MessageKind values
+  using CopySink = std::function<void(const CopyRow&)>;
 
   // `followers` N sizes the per-train counters (trains 0..N); more are added on demand.
   explicit PacketLog(std::size_t followers = 0);
 
   // --- written by the fleet ---------------------------------------------------------------
+  // Counts one sampling instant (sent: broadcast as `message_id`; else suppressed). O(1) memory
+  // unless keep_sample_rows(true).
   void record_sample(core::Time t, NodeId train, MessageKind kind, bool sent,
                      std::uint64_t message_id = 0);
+  // Opt-in SampleRow table (off by default: it grows with every sampling instant of every train).
+  void keep_sample_rows(bool keep) { keep_samples_ = keep; }
 
   // --- written by a DeliveryModel ---------------------------------------------------------
   // Registers a named link (e.g. "radio_up:3"); returns its index.
@@ -134,18 +159,34 @@ class PacketLog {
   // `copies` copies leaving it onwards. A drop on a link is counted by drop().
   void count_link_entry(std::uint32_t link, std::uint64_t copies = 1);
   void count_link_pass(std::uint32_t link, std::uint64_t copies = 1);
-  // Registers an attack interval; returns its index. cut_off/classification may be set later.
+  // Registers an attack (or failure: row.failure) interval; returns its index.
+  // cut_off/classification may be set later.
   std::uint32_t add_attack(AttackRow row);
   AttackRow& attack(std::uint32_t index) { return attacks_.at(index); }
   // A copy of `message` (already carrying id, kind, source, size, sent_at) towards destination.
+  // Returns its index: the number of copies opened before it.
   std::size_t open_copy(const Message& message, NodeId destination);
   void deliver(std::size_t copy, core::Time t);
+  // A drop with cause attack whose `attack` is a failure interval (AttackRow::failure) is counted
+  // (and its row marked) with cause failure.
   void drop(std::size_t copy, core::Time t, DropCause cause, std::int32_t link = kNoLink,
             std::int32_t attack = kNoAttack);
 
+  // --- streaming the copy rows ------------------------------------------------------------
+  // Hands every row that is resolved and whose predecessors in open order are all resolved to
+  // `sink`, in open order, and forgets it. Returns the number of rows handed over.
+  std::size_t drain_resolved(const CopySink& sink);
+  // Hands every remaining row (in flight included: resolved == false) to `sink`, in open order,
+  // and forgets it; for the end of the run (a later deliver()/drop() of such a row throws).
+  std::size_t drain_all(const CopySink& sink);
+  // Rows opened so far, and rows already drained (the index of copies().front()).
+  std::size_t copies_opened() const { return drained_ + copies_.size(); }
+  std::size_t copies_drained() const { return drained_; }
+
   // --- read after (or during) the run -----------------------------------------------------
   const std::vector<SampleRow>& samples() const { return samples_; }
-  const std::vector<CopyRow>& copies() const { return copies_; }
+  // The rows not drained yet, in open order; copies()[i] has index copies_drained() + i.
+  const std::deque<CopyRow>& copies() const { return copies_; }
   const std::vector<AttackRow>& attacks() const { return attacks_; }
   const std::vector<std::string>& links() const { return link_names_; }
 
@@ -162,10 +203,17 @@ class PacketLog {
   const Counts& attack_counts(std::uint32_t attack) const { return attack_counts_.at(attack); }
   std::size_t trains() const { return by_train_.size(); }
 
-  // Empty if every invariant holds; otherwise says which one fails and where.
+  // Latencies of the delivered copies (see net/packet_latency.h for the error bound).
+  const LatencyHistogram& latency(NodeId train, MessageKind kind) const;
+  LatencyHistogram latency_of_kind(MessageKind kind) const;
+  LatencyHistogram latency_total() const;
+
+  // Empty if every invariant holds; otherwise says which one fails and where. Also recounts the
+  // rows (drained ones from a running tally) against the counters.
   std::string check() const;
 
-  // CSV writers (header line + one line per row), to be called after the run.
+  // CSV writers (header line + one line per row still held). write_samples_csv writes rows
+  // only with keep_sample_rows(true).
   void write_samples_csv(std::ostream& out) const;
   void write_copies_csv(std::ostream& out) const;
   void write_attacks_csv(std::ostream& out) const;
@@ -173,16 +221,29 @@ class PacketLog {
   void write_summary_csv(std::ostream& out) const;
 
  private:
-  Counts& slot(NodeId train, MessageKind kind);
+  // A recount of rows, for check(): totals, drops per link and per attack.
+  struct Tally {
+    Counts counts;
+    std::vector<std::array<std::uint64_t, kDropCauses>> link_drops;
+    std::vector<std::uint64_t> attack_drops;
+    void add(const CopyRow& row);
+  };
 
+  Counts& slot(NodeId train, MessageKind kind);
+  CopyRow& row(std::size_t copy, const char* caller);
+
+  bool keep_samples_ = false;
   std::vector<SampleRow> samples_;
-  std::vector<CopyRow> copies_;
+  std::deque<CopyRow> copies_;
+  std::size_t drained_ = 0;  // rows handed to a sink and forgotten
+  Tally drained_tally_;      // recount of those rows
   std::vector<AttackRow> attacks_;
   std::vector<std::string> link_names_;
   std::vector<bool> link_overdrawn_;  // a pass or drop without a matching entry was counted
   std::vector<Counts> link_counts_;
   std::vector<Counts> attack_counts_;
   std::vector<std::array<Counts, kKinds>> by_train_;
+  std::vector<std::array<LatencyHistogram, kKinds>> latency_;
 };
 
 }  // namespace railcosim::net

@@ -1,7 +1,10 @@
 // Packet accounting.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <random>
 #include <sstream>
+#include <vector>
 
 #include "core/scheduler.h"
 #include "net/ideal_network.h"
@@ -37,6 +40,7 @@ TEST(PacketLog, SuppressedAndSentSamplesAndResolvedCopiesAddUp) {
   EXPECT_EQ(c.sent, 1u);
   EXPECT_EQ(c.copies, c.delivered + c.dropped_total());
   EXPECT_EQ(c.latency_max_ns, 500'000'000);
+  EXPECT_TRUE(log.samples().empty());  // counters only, unless keep_sample_rows(true)
   EXPECT_EQ(log.link(link).drops(DropCause::queue), 1u);
   EXPECT_EQ(log.check(), "");
   EXPECT_THROW(log.deliver(a, core::whole_seconds(3)), std::logic_error);
@@ -84,7 +88,7 @@ TEST(PacketLog, SummaryLinkRowsShowEnteredPassedAndDropped) {
   log.drop(b, core::whole_seconds(1), DropCause::loss, static_cast<std::int32_t>(link));
   std::ostringstream out;
   log.write_summary_csv(out);
-  EXPECT_NE(out.str().find("\nlink,radio_down:0,0,0,0,2,1,0,1,0,0,"), std::string::npos) << out.str();
+  EXPECT_NE(out.str().find("\nlink,radio_down:0,0,0,0,2,1,0,1,0,0,0,"), std::string::npos) << out.str();
   EXPECT_EQ(log.check(), "");
 }
 
@@ -100,6 +104,187 @@ TEST(PacketLog, IdealNetworkDeliversEveryCopyWithZeroLatency) {
   EXPECT_EQ(log.total().copies, 2u);
   EXPECT_EQ(log.total().delivered, 2u);
   EXPECT_EQ(log.total().latency_max_ns, 0);
+  EXPECT_EQ(log.check(), "");
+}
+
+TEST(PacketLog, SampleRowsAreKeptOnlyWhenAskedFor) {
+  PacketLog log(1);
+  log.record_sample(core::whole_seconds(1), 1, MessageKind::state_sample, true, 3);
+  EXPECT_TRUE(log.samples().empty());
+  log.keep_sample_rows(true);
+  log.record_sample(core::whole_seconds(2), 1, MessageKind::state_sample, false);
+  ASSERT_EQ(log.samples().size(), 1u);
+  EXPECT_FALSE(log.samples()[0].sent);
+  EXPECT_EQ(log.train(1, MessageKind::state_sample).samples, 2u);
+  EXPECT_EQ(log.train(1, MessageKind::state_sample).sent, 1u);
+}
+
+Message message(std::uint64_t id, NodeId source, core::Time sent_at) {
+  Message m;
+  m.id = id;
+  m.source = source;
+  m.sent_at = sent_at;
+  return m;
+}
+
+std::vector<std::uint64_t> drained_ids(PacketLog& log, bool all = false) {
+  std::vector<std::uint64_t> ids;
+  const auto sink = [&](const CopyRow& r) { ids.push_back(r.message_id); };
+  all ? log.drain_all(sink) : log.drain_resolved(sink);
+  return ids;
+}
+
+TEST(PacketLog, DrainHandsResolvedRowsInOpenOrderAndStopsAtTheOldestInFlightOne) {
+  PacketLog log(3);
+  std::vector<std::size_t> c;
+  for (std::uint64_t id = 0; id < 5; ++id) c.push_back(log.open_copy(message(id, 1, {}), 0));
+  log.deliver(c[1], core::whole_seconds(1));
+  log.drop(c[3], core::whole_seconds(1), DropCause::loss);
+  EXPECT_TRUE(drained_ids(log).empty());  // copy 0 is still in flight: nothing can go
+  log.deliver(c[0], core::whole_seconds(2));
+  EXPECT_EQ(drained_ids(log), (std::vector<std::uint64_t>{0, 1}));  // 2 in flight stops it
+  EXPECT_EQ(log.copies_drained(), 2u);
+  EXPECT_EQ(log.copies().size(), 3u);
+  log.deliver(c[2], core::whole_seconds(3));
+  log.deliver(c[4], core::whole_seconds(3));
+  EXPECT_EQ(drained_ids(log), (std::vector<std::uint64_t>{2, 3, 4}));
+  EXPECT_TRUE(log.copies().empty());
+  EXPECT_EQ(log.check(), "");
+}
+
+TEST(PacketLog, IndicesStayValidForDeliverAndDropAfterEarlierRowsWereDrained) {
+  PacketLog log(1);
+  const std::size_t a = log.open_copy(message(1, 1, {}), 0);
+  log.deliver(a, core::whole_seconds(1));
+  EXPECT_EQ(drained_ids(log).size(), 1u);
+  const std::size_t b = log.open_copy(message(2, 1, {}), 0);
+  const std::size_t c = log.open_copy(message(3, 1, {}), 0);
+  EXPECT_EQ(b, 1u);
+  EXPECT_EQ(c, 2u);
+  log.drop(c, core::whole_seconds(2), DropCause::queue);
+  ASSERT_EQ(log.copies().size(), 2u);
+  EXPECT_EQ(log.copies()[1].cause, DropCause::queue);  // copies()[i] is copy copies_drained() + i
+  log.deliver(b, core::whole_seconds(2));
+  EXPECT_THROW(log.deliver(a, core::whole_seconds(3)), std::logic_error);  // drained already
+  EXPECT_THROW(log.deliver(7, core::whole_seconds(3)), std::out_of_range);
+  EXPECT_EQ(drained_ids(log), (std::vector<std::uint64_t>{2, 3}));
+  EXPECT_EQ(log.copies_opened(), 3u);
+  EXPECT_EQ(log.check(), "");
+}
+
+TEST(PacketLog, DrainAllHandsInFlightRowsTooAndTheCountersStillBalance) {
+  PacketLog log(1);
+  const std::size_t a = log.open_copy(message(1, 1, {}), 0);
+  log.open_copy(message(2, 1, {}), 0);
+  const std::size_t c = log.open_copy(message(3, 1, {}), 0);
+  log.deliver(c, core::whole_seconds(1));
+  std::vector<CopyRow> rows;
+  log.drain_all([&](const CopyRow& r) { rows.push_back(r); });
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_FALSE(rows[0].resolved);
+  EXPECT_FALSE(rows[1].resolved);
+  EXPECT_TRUE(rows[2].delivered);
+  EXPECT_TRUE(log.copies().empty());
+  EXPECT_EQ(log.total().in_flight, 2u);
+  EXPECT_EQ(log.check(), "");  // the drained rows' tally matches the counters
+  EXPECT_THROW(log.deliver(a, core::whole_seconds(2)), std::logic_error);
+}
+
+// Random interleavings: the rows drained at arbitrary moments, concatenated, are exactly the
+// rows an undrained log holds at the end, in the same order.
+TEST(PacketLog, DrainingAtAnyMomentYieldsTheRowsOfAnUndrainedLogInOpenOrder) {
+  std::mt19937_64 rng(5);
+  PacketLog streamed(4), held(4);
+  const std::uint32_t ls = streamed.add_link("radio_up:1"), lh = held.add_link("radio_up:1");
+  std::vector<std::size_t> open;  // indices in flight (same in both logs)
+  std::ostringstream a, b;
+  const auto sink = [&](const CopyRow& r) {
+    a << r.message_id << ',' << r.destination << ',' << r.resolved << ',' << r.delivered << ','
+      << static_cast<int>(r.cause) << ',' << r.resolved_at.ns() << '\n';
+  };
+  std::size_t peak_held = 0;
+  for (int step = 0; step < 5000; ++step) {
+    const core::Time now = core::milliseconds(step);
+    const auto action = rng() % 4;
+    if (action < 2 || open.empty()) {
+      const Message m = message(static_cast<std::uint64_t>(step), static_cast<NodeId>(1 + rng() % 3), now);
+      const std::size_t i = streamed.open_copy(m, 0);
+      EXPECT_EQ(held.open_copy(m, 0), i);
+      streamed.count_link_entry(ls);
+      held.count_link_entry(lh);
+      open.push_back(i);
+    } else {
+      const std::size_t k = rng() % open.size();
+      const std::size_t i = open[k];
+      open.erase(open.begin() + static_cast<std::ptrdiff_t>(k));
+      if (rng() % 2) {
+        streamed.count_link_pass(ls);
+        held.count_link_pass(lh);
+        streamed.deliver(i, now);
+        held.deliver(i, now);
+      } else {
+        streamed.drop(i, now, DropCause::queue, static_cast<std::int32_t>(ls));
+        held.drop(i, now, DropCause::queue, static_cast<std::int32_t>(lh));
+      }
+    }
+    if (rng() % 7 == 0) streamed.drain_resolved(sink);
+    peak_held = std::max(peak_held, streamed.copies().size());
+  }
+  streamed.drain_all(sink);
+  for (const CopyRow& r : held.copies()) {
+    b << r.message_id << ',' << r.destination << ',' << r.resolved << ',' << r.delivered << ','
+      << static_cast<int>(r.cause) << ',' << r.resolved_at.ns() << '\n';
+  }
+  EXPECT_EQ(a.str(), b.str());
+  EXPECT_EQ(streamed.copies_drained(), held.copies().size());
+  EXPECT_EQ(streamed.check(), "");
+  EXPECT_EQ(held.check(), "");
+  EXPECT_EQ(streamed.total().in_flight, open.size());
+  EXPECT_LT(peak_held, held.copies().size());
+}
+
+TEST(PacketLog, ADropOnAnElementDeniedByAFailureWindowHasCauseFailure) {
+  PacketLog log(1);
+  AttackRow attack;
+  attack.target = "radio:1";
+  const std::uint32_t a = log.add_attack(attack);
+  AttackRow failure;
+  failure.target = "relay:0->1";
+  failure.failure = true;
+  const std::uint32_t f = log.add_attack(failure);
+  const std::uint32_t link = log.add_link("relay:0->1");
+  const std::size_t x = log.open_copy(message(1, 1, {}), 0);
+  const std::size_t y = log.open_copy(message(1, 1, {}), 0);
+  log.count_link_entry(link, 2);
+  log.drop(x, core::whole_seconds(1), DropCause::attack, static_cast<std::int32_t>(link),
+           static_cast<std::int32_t>(a));
+  log.drop(y, core::whole_seconds(1), DropCause::attack, static_cast<std::int32_t>(link),
+           static_cast<std::int32_t>(f));
+  EXPECT_EQ(log.copies()[0].cause, DropCause::attack);
+  EXPECT_EQ(log.copies()[1].cause, DropCause::failure);
+  EXPECT_STREQ(to_string(log.copies()[1].cause), "failure");
+  EXPECT_EQ(log.total().drops(DropCause::attack), 1u);
+  EXPECT_EQ(log.total().drops(DropCause::failure), 1u);
+  EXPECT_EQ(log.link(link).drops(DropCause::failure), 1u);
+  EXPECT_EQ(log.attack_counts(f).drops(DropCause::failure), 1u);
+  EXPECT_EQ(log.total().dropped_total(), 2u);
+  EXPECT_EQ(log.check(), "");
+}
+
+TEST(PacketLog, LatencyPercentilesComeFromTheDeliveredCopiesOfEachSenderAndKind) {
+  PacketLog log(2);
+  for (int k = 1; k <= 100; ++k) {
+    const std::size_t c = log.open_copy(message(static_cast<std::uint64_t>(k), 2, {}), 0);
+    log.deliver(c, core::Time::from_ns(k));  // latencies 1..100 ns: exact buckets
+  }
+  const LatencyHistogram& h = log.latency(2, MessageKind::state_sample);
+  EXPECT_EQ(h.count(), 100u);
+  EXPECT_EQ(h.percentile_ns(50), 50);
+  EXPECT_EQ(h.percentile_ns(90), 90);
+  EXPECT_EQ(h.percentile_ns(99), 99);
+  EXPECT_EQ(h.max_ns(), 100);
+  EXPECT_EQ(log.latency_total().count(), 100u);
+  EXPECT_EQ(log.latency(1, MessageKind::state_sample).count(), 0u);
   EXPECT_EQ(log.check(), "");
 }
 

@@ -1,0 +1,82 @@
+#include "net/packet_latency.h"
+
+#include <algorithm>
+#include <bit>
+#include <stdexcept>
+
+namespace railcosim::net {
+
+namespace {
+constexpr std::uint64_t kSub = std::uint64_t{1} << LatencyHistogram::kSubBits;
+}  // namespace
+
+std::uint32_t LatencyHistogram::bucket_of(std::int64_t ns) {
+  const std::uint64_t v = ns < 0 ? 0 : static_cast<std::uint64_t>(ns);
+  if (v < kSub) return static_cast<std::uint32_t>(v);
+  const int shift = std::bit_width(v) - 1 - kSubBits;  // >= 0
+  const std::uint64_t mantissa = v >> shift;           // in [kSub, 2 kSub)
+  return static_cast<std::uint32_t>((static_cast<std::uint64_t>(shift) + 1) * kSub + (mantissa - kSub));
+}
+
+std::int64_t LatencyHistogram::bucket_lower(std::uint32_t bucket) {
+  if (bucket < kSub) return bucket;
+  const std::uint64_t shift = bucket / kSub - 1;
+  const std::uint64_t mantissa = kSub + bucket % kSub;
+  return static_cast<std::int64_t>(mantissa << shift);
+}
+
+std::int64_t LatencyHistogram::bucket_width(std::uint32_t bucket) {
+  if (bucket < kSub) return 1;
+  return std::int64_t{1} << (bucket / kSub - 1);
+}
+
+void LatencyHistogram::add_to_bucket(std::uint32_t bucket, std::uint64_t n) {
+  if (counts_.empty()) {
+    first_ = bucket;
+    counts_.assign(1, 0);
+  } else if (bucket < first_) {
+    counts_.insert(counts_.begin(), first_ - bucket, 0);
+    first_ = bucket;
+  } else if (bucket - first_ >= counts_.size()) {
+    counts_.resize(bucket - first_ + 1, 0);
+  }
+  counts_[bucket - first_] += n;
+}
+
+void LatencyHistogram::add(std::int64_t ns) {
+  ns = std::max<std::int64_t>(ns, 0);
+  add_to_bucket(bucket_of(ns), 1);
+  min_ = count_ == 0 ? ns : std::min(min_, ns);
+  max_ = count_ == 0 ? ns : std::max(max_, ns);
+  ++count_;
+}
+
+void LatencyHistogram::merge(const LatencyHistogram& other) {
+  if (other.count_ == 0) return;
+  for (std::size_t i = 0; i < other.counts_.size(); ++i) {
+    if (other.counts_[i] != 0) add_to_bucket(other.first_ + static_cast<std::uint32_t>(i), other.counts_[i]);
+  }
+  min_ = count_ == 0 ? other.min_ : std::min(min_, other.min_);
+  max_ = count_ == 0 ? other.max_ : std::max(max_, other.max_);
+  count_ += other.count_;
+}
+
+std::int64_t LatencyHistogram::percentile_ns(unsigned percent) const {
+  if (percent > 100) throw std::invalid_argument("LatencyHistogram: percentile above 100");
+  if (count_ == 0) return 0;
+  // Nearest rank, in integers: ceil(percent * n / 100), at least 1.
+  const std::uint64_t rank = std::max<std::uint64_t>(1, (percent * count_ + 99) / 100);
+  if (rank == count_) return max_;
+  std::uint64_t seen = 0;
+  for (std::size_t i = 0; i < counts_.size(); ++i) {
+    seen += counts_[i];
+    if (seen >= rank) {
+      const auto b = first_ + static_cast<std::uint32_t>(i);
+      const std::int64_t mid = bucket_lower(b) + bucket_width(b) / 2;
+      return std::clamp(mid, min_, max_);
+    }
+  }
+  return max_;
+}
+
+}  // namespace railcosim::net
