@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/record_table.h"
+#include "outputs/packet_accounting.h"
 
 namespace railcosim::outputs {
 namespace {
@@ -133,16 +134,7 @@ void write_timeseries_csv(const scenarios::Simulation& sim, std::ostream& out) {
 }
 
 void write_packets_csv(const scenarios::Simulation& sim, std::ostream& out) {
-  out << "t_s,message_id,kind,source,destination,size_bytes,resolved_s,outcome,latency_s,link,attack\n";
-  const net::PacketLog& log = sim.packet_log();
-  for (const net::CopyRow& r : log.copies()) {
-    out << fmt_time(r.sent_at) << ',' << r.message_id << ',' << net::to_string(r.kind) << ',' << r.source << ','
-        << r.destination << ',' << r.size_bytes << ',' << (r.resolved ? fmt_time(r.resolved_at) : std::string()) << ','
-        << (!r.resolved ? "in_flight" : r.delivered ? "delivered" : net::to_string(r.cause)) << ','
-        << (r.resolved && r.delivered ? fmt_time(r.latency()) : std::string()) << ','
-        << (r.link == net::kNoLink ? std::string() : log.links().at(static_cast<std::size_t>(r.link))) << ','
-        << (r.attack == net::kNoAttack ? std::string() : std::to_string(r.attack)) << '\n';
-  }
+  write_held_packets_csv(out, sim.packet_log());
 }
 
 void write_events_csv(const scenarios::Simulation& sim, std::ostream& out) {

@@ -1,0 +1,262 @@
+#include "outputs/packet_accounting.h"
+
+#include <array>
+#include <charconv>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+namespace railcosim::outputs {
+namespace {
+
+constexpr std::array<net::DropCause, 4> kCauses{net::DropCause::attack, net::DropCause::loss,
+                                                net::DropCause::queue, net::DropCause::failure};
+constexpr std::array<net::MessageKind, net::PacketLog::kKinds> kKinds{
+    net::MessageKind::state_sample, net::MessageKind::estimate, net::MessageKind::identification};
+
+// Exact decimal seconds of a ns count (as packets.csv writes times), as a JSON number.
+double seconds(std::int64_t ns) { return std::stod(core::Time::from_ns(ns).to_string()); }
+
+nlohmann::ordered_json dropped_json(const net::Counts& c) {
+  nlohmann::ordered_json d;
+  for (net::DropCause cause : kCauses) d[net::to_string(cause)] = c.drops(cause);
+  d["total"] = c.dropped_total();
+  return d;
+}
+
+nlohmann::ordered_json latency_json(const net::LatencyHistogram& h, const net::Counts& c) {
+  nlohmann::ordered_json l;
+  l["count"] = h.count();
+  l["p50"] = seconds(h.percentile_ns(50));
+  l["p90"] = seconds(h.percentile_ns(90));
+  l["p99"] = seconds(h.percentile_ns(99));
+  l["max"] = seconds(h.max_ns());
+  l["mean"] = c.mean_latency_seconds();
+  return l;
+}
+
+// Adds the Counts keys of a sender, kind or total row to `o`.
+void counts_json(nlohmann::ordered_json& o, const net::Counts& c, const net::LatencyHistogram& h) {
+  o["samples"] = c.samples;
+  o["suppressed"] = c.suppressed;
+  o["broadcasts"] = c.sent;
+  o["copies"] = c.copies;
+  o["delivered"] = c.delivered;
+  o["dropped"] = dropped_json(c);
+  o["in_flight"] = c.in_flight;
+  o["latency_s"] = latency_json(h, c);
+}
+
+std::string esc(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// A JSON value as table text: integers as they are, seconds in shortest round-trip form.
+std::string cell(const nlohmann::ordered_json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_unsigned()) return std::to_string(v.get<std::uint64_t>());
+  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
+  if (v.is_number()) {
+    char buf[64];
+    auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v.get<double>());
+    return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
+  }
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  return {};
+}
+
+struct Table {
+  std::vector<std::string> head;
+  std::vector<std::vector<std::string>> rows;
+  std::string html(const std::string& id) const {
+    std::ostringstream o;
+    o << "<table id=\"" << id << "\">\n<tr>";
+    for (const auto& h : head) o << "<th>" << esc(h) << "</th>";
+    o << "</tr>\n";
+    for (const auto& r : rows) {
+      o << "<tr>";
+      for (const auto& c : r) o << "<td>" << esc(c) << "</td>";
+      o << "</tr>\n";
+    }
+    o << "</table>\n";
+    return o.str();
+  }
+  std::string md() const {
+    std::ostringstream o;
+    o << '|';
+    for (const auto& h : head) o << ' ' << h << " |";
+    o << "\n|";
+    for (std::size_t i = 0; i < head.size(); ++i) o << "---|";
+    o << '\n';
+    for (const auto& r : rows) {
+      o << '|';
+      for (const auto& c : r) o << ' ' << c << " |";
+      o << '\n';
+    }
+    return o.str() + "\n";
+  }
+};
+
+// The sender x kind columns of one Counts object (after the leading key columns).
+std::vector<std::string> counts_cells(const nlohmann::ordered_json& c) {
+  std::vector<std::string> r{cell(c["broadcasts"]), cell(c["copies"]), cell(c["delivered"])};
+  for (net::DropCause cause : kCauses) r.push_back(cell(c["dropped"][net::to_string(cause)]));
+  r.push_back(cell(c["in_flight"]));
+  for (const char* p : {"p50", "p90", "p99", "max"}) r.push_back(cell(c["latency_s"][p]));
+  return r;
+}
+
+struct Tables {
+  std::string identity;
+  Table causes, senders, links;
+};
+
+Tables make_tables(const nlohmann::ordered_json& p) {
+  Tables t;
+  const auto& tot = p["totals"];
+  t.identity = "copies = delivered + dropped + in flight: " + cell(tot["copies"]) + " = " +
+               cell(tot["delivered"]) + " + " + cell(tot["dropped"]["total"]) + " + " +
+               cell(tot["in_flight"]) + (p.value("balanced", false)
+                                             ? " (holds per sender and kind, per link and in total)"
+                                             : " (VIOLATED: " + p.value("violation", std::string()) + ")");
+  t.causes.head = {"cause", "copies dropped"};
+  for (net::DropCause cause : kCauses) {
+    t.causes.rows.push_back({net::to_string(cause), cell(p["by_cause"][net::to_string(cause)])});
+  }
+  t.causes.rows.push_back({"total", cell(tot["dropped"]["total"])});
+  t.senders.head = {"train", "kind", "broadcasts", "copies", "delivered", "attack", "loss",
+                    "queue", "failure", "in flight", "p50 s", "p90 s", "p99 s", "max s"};
+  for (const auto& s : p["by_sender"]) {
+    if (s.value("broadcasts", 0) == 0 && s.value("copies", 0) == 0) continue;  // kind not used
+    std::vector<std::string> r{cell(s["train"]) + (s.value("train", 0) == 0 ? " (leader)" : ""),
+                               cell(s["kind"])};
+    for (auto& c : counts_cells(s)) r.push_back(std::move(c));
+    t.senders.rows.push_back(std::move(r));
+  }
+  std::vector<std::string> total{"all", "all"};
+  for (auto& c : counts_cells(tot)) total.push_back(std::move(c));
+  t.senders.rows.push_back(std::move(total));
+  t.links.head = {"link", "entered", "passed", "attack", "loss", "queue", "failure", "in flight"};
+  for (const auto& l : p["by_link"]) {
+    std::vector<std::string> r{cell(l["link"]), cell(l["entered"]), cell(l["passed"])};
+    for (net::DropCause cause : kCauses) r.push_back(cell(l["dropped"][net::to_string(cause)]));
+    r.push_back(cell(l["in_flight"]));
+    t.links.rows.push_back(std::move(r));
+  }
+  return t;
+}
+
+}  // namespace
+
+void write_packets_csv_header(std::ostream& out) {
+  out << "t_s,message_id,kind,source,destination,size_bytes,resolved_s,outcome,latency_s,link,attack\n";
+}
+
+void write_packets_csv_row(std::ostream& out, const net::CopyRow& r,
+                           const std::vector<std::string>& links) {
+  out << r.sent_at.to_string() << ',' << r.message_id << ',' << net::to_string(r.kind) << ','
+      << r.source << ',' << r.destination << ',' << r.size_bytes << ','
+      << (r.resolved ? r.resolved_at.to_string() : std::string()) << ','
+      << (!r.resolved ? "in_flight" : r.delivered ? "delivered" : net::to_string(r.cause)) << ','
+      << (r.resolved && r.delivered ? r.latency().to_string() : std::string()) << ','
+      << (r.link == net::kNoLink ? std::string() : links.at(static_cast<std::size_t>(r.link)))
+      << ',' << (r.attack == net::kNoAttack ? std::string() : std::to_string(r.attack)) << '\n';
+}
+
+void write_held_packets_csv(std::ostream& out, const net::PacketLog& log) {
+  write_packets_csv_header(out);
+  for (const net::CopyRow& r : log.copies()) write_packets_csv_row(out, r, log.links());
+}
+
+nlohmann::ordered_json packet_accounting_json(const net::PacketLog& log) {
+  nlohmann::ordered_json p;
+  const std::string violation = log.check();
+  p["identity"] = "copies = delivered + dropped + in_flight";
+  p["balanced"] = violation.empty();
+  p["violation"] = violation.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(violation);
+  p["latency_error"] = net::LatencyHistogram::kMaxRelativeError;
+  const net::Counts total = log.total();
+  nlohmann::ordered_json totals;
+  counts_json(totals, total, log.latency_total());
+  p["totals"] = totals;
+  nlohmann::ordered_json by_kind = nlohmann::ordered_json::array();
+  for (net::MessageKind k : kKinds) {
+    nlohmann::ordered_json o;
+    o["kind"] = net::to_string(k);
+    counts_json(o, log.kind(k), log.latency_of_kind(k));
+    by_kind.push_back(o);
+  }
+  p["by_kind"] = by_kind;
+  nlohmann::ordered_json by_sender = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < log.trains(); ++i) {
+    const auto train = static_cast<net::NodeId>(i);
+    for (net::MessageKind k : kKinds) {
+      nlohmann::ordered_json o;
+      o["train"] = train;
+      o["kind"] = net::to_string(k);
+      counts_json(o, log.train(train, k), log.latency(train, k));
+      by_sender.push_back(o);
+    }
+  }
+  p["by_sender"] = by_sender;
+  nlohmann::ordered_json by_link = nlohmann::ordered_json::array();
+  for (std::size_t l = 0; l < log.links().size(); ++l) {
+    const net::Counts& c = log.link(static_cast<std::uint32_t>(l));
+    nlohmann::ordered_json o;
+    o["link"] = log.links()[l];
+    o["entered"] = c.copies;
+    o["passed"] = c.delivered;
+    o["dropped"] = dropped_json(c);
+    o["in_flight"] = c.in_flight;
+    by_link.push_back(o);
+  }
+  p["by_link"] = by_link;
+  nlohmann::ordered_json by_cause;
+  for (net::DropCause cause : kCauses) by_cause[net::to_string(cause)] = total.drops(cause);
+  p["by_cause"] = by_cause;
+  return p;
+}
+
+std::string packet_accounting_html(const nlohmann::ordered_json& packets) {
+  const Tables t = make_tables(packets);
+  std::ostringstream o;
+  o << "<h2>Packets</h2>\n<p class=\"note\">A packet is one copy of a message for one listener. "
+       "Every number below comes from the run's single packet accounting (summary.json "
+       "<code>packets</code>, packets.csv). Latency percentiles are nearest-rank, within "
+    << cell(packets["latency_error"]) << " relative error; max is exact.</p>\n"
+    << "<p id=\"packet_identity\">" << esc(t.identity) << "</p>\n"
+    << "<h3>Dropped copies by cause</h3>\n" << t.causes.html("packets_by_cause")
+    << "<h3>By sender and kind</h3>\n" << t.senders.html("packets_by_sender");
+  if (!t.links.rows.empty()) {
+    o << "<h3>By link (entered = passed + dropped + in flight)</h3>\n" << t.links.html("packets_by_link");
+  }
+  return o.str();
+}
+
+std::string packet_accounting_markdown(const nlohmann::ordered_json& packets) {
+  const Tables t = make_tables(packets);
+  std::ostringstream o;
+  o << "## Packets\n\n" << t.identity << "\n\n### Dropped copies by cause\n\n" << t.causes.md()
+    << "### By sender and kind\n\n" << t.senders.md();
+  if (!t.links.rows.empty()) {
+    o << "### By link (entered = passed + dropped + in flight)\n\n" << t.links.md();
+  }
+  return o.str();
+}
+
+void require_balanced_packets(const net::PacketLog& log) {
+  const std::string violation = log.check();
+  if (!violation.empty()) throw std::logic_error("packet accounting: " + violation);
+}
+
+}  // namespace railcosim::outputs
