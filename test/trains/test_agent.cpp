@@ -223,6 +223,9 @@ TEST(Fleet, BroadcastsLeaderThenFollowersInOrderThenIdentificationAndNamesThePig
   config.duration = whole_seconds(3);
   config.record_period = Time::zero();
   config.identification.policy = net::RelayPolicy::piggyback;
+  // τ_I = 1 s: with the paper's piggy-back policy and τ_I = 50 ms (the default) the increases
+  // two hops away arrive irregularly and raise false alarms (docs/model.md §4).
+  config.identification.tau_i = whole_seconds(1);
   config.identification.guard = config.identification.tau_i;
   core::SimContext ctx(5);
   RecordingNetwork network(ctx.scheduler, config.topology, 1);
