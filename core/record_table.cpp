@@ -27,6 +27,14 @@ void RecordTable::append(std::initializer_list<Cell> row) {
   cells_.insert(cells_.end(), row.begin(), row.end());
 }
 
+void RecordTable::drain(RowSink& sink) {
+  const std::size_t n = rows();
+  for (std::size_t r = 0; r < n; ++r) sink.row(*this, r);
+  // clear() keeps the capacity: the next slice reuses it, so memory stays at one slice's rows.
+  cells_.clear();
+  drained_ += n;
+}
+
 Cell RecordTable::symbol(std::string_view text) {
   auto it = symbol_codes_.find(text);
   if (it != symbol_codes_.end()) return Cell::of_int(it->second);

@@ -1,6 +1,8 @@
 #pragma once
 // Recording hooks. Models append typed rows to tables while the simulation runs; nothing is
-// formatted as text inside the event loop. Writers (CSV, JSON) read the tables after the run.
+// formatted as text inside the event loop. Writers (CSV, JSON) either read the tables after the
+// run or, for long runs, drain() them into a RowSink between scheduler slices (core/row_sink.h),
+// so that only the rows of one slice are ever held.
 // A symbol column stores small integer codes with a per-table dictionary, so that names such as
 // "attack" or "train3" cost one integer per row.
 #include <cstdint>
@@ -12,6 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/row_sink.h"
 #include "core/time.h"
 
 namespace railcosim::core {
@@ -39,7 +42,10 @@ class RecordTable {
   const std::string& name() const { return name_; }
   const std::vector<Column>& columns() const { return columns_; }
   std::size_t column_index(std::string_view name) const;  // throws std::out_of_range
+  // Rows held now (appended and not yet drained).
   std::size_t rows() const { return columns_.empty() ? 0 : cells_.size() / columns_.size(); }
+  // Rows ever appended, drained or not.
+  std::uint64_t appended() const { return drained_ + rows(); }
 
   // Appends one row; the number of cells must equal the number of columns.
   void append(std::initializer_list<Cell> row);
@@ -50,10 +56,16 @@ class RecordTable {
   Cell at(std::size_t row, std::size_t column) const { return cells_[row * columns_.size() + column]; }
   void reserve(std::size_t rows) { cells_.reserve(rows * columns_.size()); }
 
+  // Hands every held row to `sink` in append order, then forgets them (the symbol dictionary
+  // stays: codes remain valid). Row indices restart at 0. If the sink throws, the table keeps
+  // all its rows (a failed run is abandoned anyway).
+  void drain(RowSink& sink);
+
  private:
   std::string name_;
   std::vector<Column> columns_;
   std::vector<Cell> cells_;
+  std::uint64_t drained_ = 0;
   // Transparent hashing: looking a symbol up does not build a std::string.
   struct TextHash {
     using is_transparent = void;

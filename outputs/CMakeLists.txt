@@ -4,3 +4,15 @@ file(GLOB RAILCOSIM_OUTPUTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(railcosim_outputs STATIC ${RAILCOSIM_OUTPUTS_SOURCES})
 target_include_directories(railcosim_outputs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railcosim_outputs PUBLIC railcosim_scenarios nlohmann_json::nlohmann_json PRIVATE railcosim_warnings)
+
+# outputs/version.h (railcosim_version() in summary.json): `git describe --always --dirty` at
+# build time, the project version outside a git checkout.
+set(_rc_version_dir ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_custom_target(railcosim_version_header
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${_rc_version_dir}/outputs/version.h
+          -DFALLBACK=${PROJECT_VERSION} -P ${CMAKE_CURRENT_SOURCE_DIR}/version.cmake
+  BYPRODUCTS ${_rc_version_dir}/outputs/version.h
+  COMMENT "railcosim version from git describe"
+  VERBATIM)
+add_dependencies(railcosim_outputs railcosim_version_header)
+target_include_directories(railcosim_outputs PRIVATE ${_rc_version_dir})

@@ -13,52 +13,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include "outputs/csv_reader.h"
 #include "outputs/output_writer.h"
 
 namespace railcosim::outputs {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Csv {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  int col(const std::string& name) const {
-    for (std::size_t i = 0; i < header.size(); ++i) {
-      if (header[i] == name) return static_cast<int>(i);
-    }
-    return -1;
-  }
-};
-
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  for (char c : line) {
-    if (c == ',') {
-      out.push_back(cell);
-      cell.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  out.push_back(cell);
-  return out;
-}
-
-Csv read_csv(const fs::path& path) {
-  Csv csv;
-  std::ifstream in(path);
-  std::string line;
-  if (!in || !std::getline(in, line)) return csv;
-  csv.header = split(line);
-  while (std::getline(in, line)) {
-    if (!line.empty()) csv.rows.push_back(split(line));
-  }
-  return csv;
-}
-
-double to_d(const std::string& s) { return s.empty() ? std::nan("") : std::strtod(s.c_str(), nullptr); }
 
 std::string esc(const std::string& s) {
   std::string out;
@@ -249,24 +210,18 @@ struct Table {
   }
 };
 
+std::string count(std::uint64_t v) { return std::to_string(v); }
+
 }  // namespace
 
-void write_report(const std::string& dir_text) {
+void write_report(const RunRecord& record, const ReportSeries& data, const std::string& dir_text) {
   const fs::path dir(dir_text);
-  std::ifstream in(dir / "summary.json");
-  if (!in) throw std::runtime_error("no summary.json in " + dir.string() + " (not a finished railcosim run?)");
-  nlohmann::json summary;
-  try {
-    in >> summary;
-  } catch (const std::exception& e) {
-    throw std::runtime_error("cannot read " + (dir / "summary.json").string() + ": " + e.what());
-  }
-  const double duration = summary.value("duration_s", 0.0);
-  const std::string name = summary.value("scenario_name", std::string());
+  const Provenance& p = record.provenance;
+  const double duration = record.duration_s;
+  const std::string& name = p.scenario_name;
   std::vector<Shade> shades;
-  for (const auto& a : summary["attacks"]) {
-    shades.push_back({a.value("start_s", 0.0), a.value("end_s", 0.0), a.value("cause", std::string("attack")) == "failure",
-                      a.value("target", std::string()) + " " + a.value("class", std::string())});
+  for (const AttackNumbers& a : record.attacks) {
+    shades.push_back({a.start_s, a.end_s, a.cause == "failure", a.target + " " + a.classification});
   }
 
   std::ostringstream html, md;
@@ -274,24 +229,32 @@ void write_report(const std::string& dir_text) {
        << "</title>\n<style>body{font-family:sans-serif;max-width:900px;margin:1em auto;color:#222}"
           "table{border-collapse:collapse;margin:0.5em 0;font-size:0.8em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}"
           "th{background:#eee}figure{margin:0.5em 0}h2{border-bottom:1px solid #ccc}.note{color:#555;font-size:0.9em}"
-          "</style></head><body>\n";
-  html << "<h1>railcosim report: " << esc(name) << "</h1>\n<p>scenarios::Scenario <code>" << esc(summary.value("scenario", std::string()))
-       << "</code> (sha256 <code>" << esc(summary.value("scenario_sha256", std::string()).substr(0, 16))
-       << "…</code>), seed " << summary.value("seed", 0) << ", " << f(duration) << " s simulated, sampling period "
-       << f(summary.value("sampling_period_s", 0.0)) << " s, network " << esc(summary.value("network", std::string()))
-       << ", railcosim " << esc(summary.value("railcosim_version", std::string())) << ".";
+          ".warning{color:#a00}</style></head><body>\n";
+  html << "<h1>railcosim report: " << esc(name) << "</h1>\n<p>scenarios::Scenario <code>" << esc(p.scenario)
+       << "</code> (sha256 <code>" << esc(p.scenario_sha256.substr(0, 16)) << "…</code>), seed " << p.seed << ", "
+       << f(duration) << " s simulated, sampling period " << f(record.sampling_period_s) << " s, network "
+       << esc(record.network) << ", railcosim " << esc(p.railcosim_version) << ".";
   std::string diverged;
-  if (summary.value("diverged", false)) {
-    const auto& at = summary["diverged_at_s"];
-    diverged = "The run diverged at t = " + (at.is_number() ? f(at.get<double>()) : std::string("?")) +
-               " s: a position error exceeded the divergence limit of " + f(summary.value("divergence_limit_m", 0.0)) +
+  if (record.diverged()) {
+    diverged = "The run diverged at t = " + f(record.diverged_at_s) +
+               " s: a position error exceeded the divergence limit of " + f(record.divergence_limit_m) +
                " m and the fleet stopped (the plots end there).";
     html << " <strong id=\"diverged\">" << esc(diverged) << "</strong>";
   }
   html << "</p>\n<p class=\"note\">Grey bands on every time plot: attack intervals; light grey: link failures.</p>\n";
-  md << "# railcosim report: " << name << "\n\nScenario `" << summary.value("scenario", std::string()) << "`, seed "
-     << summary.value("seed", 0) << ", " << f(duration) << " s simulated. Plots: see report.html.\n\n";
+  md << "# railcosim report: " << name << "\n\nScenario `" << p.scenario << "`, seed " << p.seed << ", " << f(duration)
+     << " s simulated. Plots: see report.html.\n\n";
   if (!diverged.empty()) md << "**" << diverged << "**\n\n";
+  if (!record.warnings.empty()) {
+    html << "<h2>Warnings</h2>\n<ul id=\"warnings\">\n";
+    md << "## Warnings\n\n";
+    for (const Warning& w : record.warnings) {
+      html << "<li class=\"warning\"><code>" << esc(w.code) << "</code>: " << esc(w.message) << "</li>\n";
+      md << "- `" << w.code << "`: " << w.message << "\n";
+    }
+    html << "</ul>\n";
+    md << "\n";
+  }
 
   // Per-train summary.
   Table per_train{{"train", "samples", "sent", "suppressed", "suppressed %", "delivered", "dropped attack", "dropped loss",
@@ -299,20 +262,18 @@ void write_report(const std::string& dir_text) {
                    "peak |vel err| m/s", "min spacing m", "true alarms", "false alarms"}, {}};
   std::vector<std::pair<std::string, double>> by_train_bars, by_cause_bars;
   std::map<std::string, double> cause_totals{{"attack", 0}, {"loss", 0}, {"queue", 0}};
-  for (const auto& t : summary["trains"]) {
-    const auto& d = t["packets_dropped"];
-    const double dropped = d.value("attack", 0.0) + d.value("loss", 0.0) + d.value("queue", 0.0);
-    for (auto& [k, v] : cause_totals) v += d.value(k, 0.0);
-    by_train_bars.emplace_back("train " + std::to_string(t.value("id", 0)), dropped);
-    per_train.rows.push_back({std::to_string(t.value("id", 0)), std::to_string(t.value("samples", 0)),
-                              std::to_string(t.value("packets_sent", 0)), std::to_string(t.value("packets_suppressed", 0)),
-                              f(100.0 * t.value("suppressed_ratio", 0.0)), std::to_string(t.value("packets_delivered", 0)),
-                              std::to_string(d.value("attack", 0)), std::to_string(d.value("loss", 0)),
-                              std::to_string(d.value("queue", 0)), f(t.value("min_inter_event_s", 0.0)),
-                              f(t.value("mean_inter_event_s", 0.0)), f(t.value("peak_abs_position_error_m", 0.0)),
-                              f(t.value("final_abs_position_error_m", 0.0)), f(t.value("peak_abs_velocity_error_mps", 0.0)),
-                              f(t.value("min_spacing_m", 0.0), 7), std::to_string(t["detector"].value("true_alarms", 0)),
-                              std::to_string(t["detector"].value("false_alarms", 0))});
+  for (const TrainNumbers& t : record.trains) {
+    const DropCounts& d = t.packets_dropped;
+    cause_totals["attack"] += static_cast<double>(d.attack);
+    cause_totals["loss"] += static_cast<double>(d.loss);
+    cause_totals["queue"] += static_cast<double>(d.queue);
+    by_train_bars.emplace_back("train " + std::to_string(t.id), static_cast<double>(d.total()));
+    per_train.rows.push_back({std::to_string(t.id), count(t.samples), count(t.packets_sent), count(t.packets_suppressed),
+                              f(100.0 * t.suppressed_ratio), count(t.packets_delivered), count(d.attack), count(d.loss),
+                              count(d.queue), f(t.min_inter_event_s), f(t.mean_inter_event_s),
+                              f(t.peak_abs_position_error_m), f(t.final_abs_position_error_m),
+                              f(t.peak_abs_velocity_error_mps), f(t.min_spacing_m, 7), count(t.detector.true_alarms),
+                              count(t.detector.false_alarms)});
   }
   for (const auto& [k, v] : cause_totals) by_cause_bars.emplace_back(k, v);
   html << "<h2>Trains</h2>\n" << per_train.html();
@@ -321,36 +282,26 @@ void write_report(const std::string& dir_text) {
   // Attack intervals.
   Table attacks{{"#", "target", "start s", "end s", "class", "cause", "cut off", "packets dropped"}, {}};
   std::vector<std::pair<std::string, double>> by_attack_bars;
-  for (std::size_t i = 0; i < summary["attacks"].size(); ++i) {
-    const auto& a = summary["attacks"][i];
+  for (std::size_t i = 0; i < record.attacks.size(); ++i) {
+    const AttackNumbers& a = record.attacks[i];
     std::string cut;
-    for (const auto& c : a["cut_off"]) cut += (cut.empty() ? "" : " ") + std::to_string(c.get<int>());
-    attacks.rows.push_back({std::to_string(i), a.value("target", std::string()), f(a.value("start_s", 0.0)),
-                            f(a.value("end_s", 0.0)), a.value("class", std::string()), a.value("cause", std::string()), cut,
-                            std::to_string(a.value("packets_dropped", 0))});
-    by_attack_bars.emplace_back("#" + std::to_string(i) + " " + a.value("target", std::string()), a.value("packets_dropped", 0.0));
+    for (std::uint32_t c : a.cut_off) cut += (cut.empty() ? "" : " ") + std::to_string(c);
+    attacks.rows.push_back({std::to_string(i), a.target, f(a.start_s), f(a.end_s), a.classification, a.cause, cut,
+                            count(a.packets_dropped)});
+    by_attack_bars.emplace_back("#" + std::to_string(i) + " " + a.target, static_cast<double>(a.packets_dropped));
   }
   html << "<h2>Attack and failure intervals</h2>\n" << attacks.html();
   md << "## Attack and failure intervals\n\n" << attacks.md();
 
-  // Packet drops from packets.csv (by link) and the totals above.
-  const Csv packets = read_csv(dir / "packets.csv");
-  std::map<std::string, std::map<std::string, double>> by_link;  // link -> cause -> count
-  if (!packets.header.empty()) {
-    const int cl = packets.col("link"), co = packets.col("outcome");
-    for (const auto& r : packets.rows) {
-      if (co < 0 || r.size() <= static_cast<std::size_t>(std::max(cl, co))) continue;
-      const std::string& outcome = r[static_cast<std::size_t>(co)];
-      if (outcome == "delivered" || outcome == "in_flight") continue;
-      by_link[cl >= 0 && !r[static_cast<std::size_t>(cl)].empty() ? r[static_cast<std::size_t>(cl)] : "(none)"][outcome] += 1;
-    }
-  }
+  // Packet drops by link (the record's counters) and the totals above.
+  std::map<std::string, DropCounts> by_link;
+  for (const LinkDrops& l : record.link_drops) by_link[l.link] = l.dropped;
   Table links{{"link", "attack", "loss", "queue"}, {}};
   std::vector<std::pair<std::string, double>> by_link_bars;
-  for (const auto& [link, causes] : by_link) {
-    auto get = [&](const char* c) { auto it = causes.find(c); return it == causes.end() ? 0.0 : it->second; };
-    links.rows.push_back({link, f(get("attack"), 10), f(get("loss"), 10), f(get("queue"), 10)});
-    by_link_bars.emplace_back(link, get("attack") + get("loss") + get("queue"));
+  for (const auto& [link, d] : by_link) {
+    links.rows.push_back({link, f(static_cast<double>(d.attack), 10), f(static_cast<double>(d.loss), 10),
+                          f(static_cast<double>(d.queue), 10)});
+    by_link_bars.emplace_back(link, static_cast<double>(d.total()));
   }
   Table causes{{"cause", "copies dropped"}, {}};
   for (const auto& [k, v] : cause_totals) causes.rows.push_back({k, f(v, 10)});
@@ -362,66 +313,103 @@ void write_report(const std::string& dir_text) {
        << "<h3>By attack interval</h3>\n" << bars("drops_by_attack", "Dropped copies by attack interval", "copies", by_attack_bars);
   md << "## Packet drops\n\n### By cause\n\n" << causes.md() << "### By link\n\n" << links.md();
 
-  // Time plots from timeseries.csv.
-  const Csv ts = read_csv(dir / "timeseries.csv");
-  if (!ts.header.empty()) {
-    const int ct = ts.col("t_s"), ctr = ts.col("train");
-    std::map<int, std::vector<const std::vector<std::string>*>> rows_by_train;
-    for (const auto& r : ts.rows) rows_by_train[std::atoi(r[static_cast<std::size_t>(ctr)].c_str())].push_back(&r);
-    auto series_of = [&](const std::string& column, bool include_leader) {
+  // Time plots from the thinned series.
+  if (data.has_timeseries) {
+    auto series_of = [&](Plotted column, bool include_leader) {
       std::vector<Series> out;
-      const int c = ts.col(column);
-      if (c < 0) return out;
-      for (const auto& [train, rows] : rows_by_train) {
+      for (const auto& [train, s] : data.series()) {
         if (train == 0 && !include_leader) continue;
-        Series s{train == 0 ? std::string("leader") : "train " + std::to_string(train), {}, {}};
-        const std::size_t stride = std::max<std::size_t>(1, rows.size() / 1500);
-        for (std::size_t i = 0; i < rows.size(); i += stride) {
-          s.x.push_back(to_d((*rows[i])[static_cast<std::size_t>(ct)]));
-          s.y.push_back(to_d((*rows[i])[static_cast<std::size_t>(c)]));
-        }
-        out.push_back(std::move(s));
+        out.push_back({train == 0 ? std::string("leader") : "train " + std::to_string(train), s.t,
+                       s.y[static_cast<std::size_t>(column)]});
       }
       return out;
     };
     html << "<h2>Tracking</h2>\n"
          << plot("position_error", "Tracking position error of each train (cf. figs. 5, 10)", "time t [s]",
-                 "position error S_i + i s - S_0 [m]", series_of("position_error_m", false), shades, 0, duration)
+                 "position error S_i + i s - S_0 [m]", series_of(Plotted::position_error, false), shades, 0, duration)
          << plot("velocity_error", "Tracking velocity error of each train (cf. figs. 4, 9)", "time t [s]",
-                 "velocity error v_i - v_0 [m/s]", series_of("velocity_error_mps", false), shades, 0, duration)
+                 "velocity error v_i - v_0 [m/s]", series_of(Plotted::velocity_error, false), shades, 0, duration)
          << plot("position", "Position of each train (cf. figs. 6, 8, 12)", "time t [s]", "position S_i [m]",
-                 series_of("position_m", true), shades, 0, duration)
+                 series_of(Plotted::position, true), shades, 0, duration)
          << plot("velocity", "Velocity of each train (cf. figs. 7, 11)", "time t [s]", "velocity v_i [m/s]",
-                 series_of("velocity_mps", true), shades, 0, duration)
+                 series_of(Plotted::velocity, true), shades, 0, duration)
          << plot("accel_demand", "Acceleration demand u_i of each follower", "time t [s]", "demand u_i [m/s^2]",
-                 series_of("accel_demand_mps2", false), shades, 0, duration)
+                 series_of(Plotted::accel_demand, false), shades, 0, duration)
          << "<h2>Triggering and detection</h2>\n"
          << plot("beta", "Attack detector output beta_i (1 = communication interruption)", "time t [s]",
-                 "beta_i [0/1]", series_of("beta", false), shades, 0, duration, Style::step)
+                 "beta_i [0/1]", series_of(Plotted::beta, false), shades, 0, duration, Style::step)
          << plot("threshold", "Adaptive trigger threshold rho_i(t) (eq. 13)", "time t [s]", "rho_i [-]",
-                 series_of("threshold", false), shades, 0, duration);
+                 series_of(Plotted::threshold, false), shades, 0, duration);
   }
-  const Csv events = read_csv(dir / "events.csv");
-  if (!events.header.empty()) {
-    const int ct = events.col("t_s"), ctr = events.col("train"), ce = events.col("event"), cv = events.col("value");
-    std::map<int, Series> intervals;
-    for (const auto& r : events.rows) {
-      const std::string& e = r[static_cast<std::size_t>(ce)];
-      if ((e != "trigger" && e != "attempt") || r[static_cast<std::size_t>(cv)].empty()) continue;
-      const int train = std::atoi(r[static_cast<std::size_t>(ctr)].c_str());
-      Series& s = intervals[train];
-      s.name = "train " + std::to_string(train);
-      s.x.push_back(to_d(r[static_cast<std::size_t>(ct)]));
-      s.y.push_back(to_d(r[static_cast<std::size_t>(cv)]));
-    }
+  if (data.has_events) {
     std::vector<Series> list;
-    for (auto& [k, s] : intervals) list.push_back(std::move(s));
+    for (const auto& [train, p] : data.inter_event()) list.push_back({"train " + std::to_string(train), p.x, p.y});
     html << plot("inter_event", "Trigger instants and inter-event intervals (cf. fig. 13)", "trigger time t_k [s]",
                  "interval t_k - t_(k-1) [s]", list, shades, 0, duration, Style::points);
   }
   html << "</body></html>\n";
   write_file_atomically((dir / "report.html").string(), html.str());
   write_file_atomically((dir / "report.md").string(), md.str());
+}
+
+RunRecord read_run_record(const std::string& dir_text) {
+  const fs::path path = fs::path(dir_text) / "summary.json";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("no summary.json in " + dir_text + " (not a finished railcosim run?)");
+  nlohmann::json summary;
+  try {
+    summary = nlohmann::json::parse(in);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path.string() + ": error: " + e.what());
+  }
+  try {
+    return run_record_from_json(summary);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path.string() + ": error: " + e.what());
+  }
+}
+
+void write_report(const std::string& dir_text) {
+  const fs::path dir(dir_text);
+  RunRecord record = read_run_record(dir_text);
+  ReportSeries data(record.trains.size() + 1);
+  const fs::path ts = dir / "timeseries.csv", ev = dir / "events.csv", pk = dir / "packets.csv";
+  if (fs::exists(ts)) {
+    CsvReader csv(ts.string());
+    data.read_timeseries(csv);
+    data.has_timeseries = true;
+  }
+  if (fs::exists(ev)) {
+    CsvReader csv(ev.string());
+    data.read_events(csv);
+    data.has_events = true;
+  }
+  if (fs::exists(pk)) {
+    // Checked through to the end; a summary.json older than link_drops gets them from here.
+    CsvReader csv(pk.string());
+    const std::size_t cl = csv.column("link"), co = csv.column("outcome");
+    for (const char* c : {"t_s", "message_id", "kind", "source", "destination", "size_bytes", "resolved_s", "latency_s", "attack"}) {
+      csv.column(c);
+    }
+    const std::size_t ct = csv.column("t_s"), cs = csv.column("source"), cd = csv.column("destination");
+    std::map<std::string, DropCounts> by_link;
+    while (csv.next()) {
+      csv.number(ct);
+      csv.integer(cs);
+      csv.integer(cd);
+      const std::string& outcome = csv.field(co);
+      if (outcome == "delivered" || outcome == "in_flight") continue;
+      DropCounts& d = by_link[csv.field(cl).empty() ? "(none)" : csv.field(cl)];
+      if (outcome == "attack") ++d.attack;
+      else if (outcome == "loss") ++d.loss;
+      else if (outcome == "queue") ++d.queue;
+      else csv.fail("column 'outcome': '" + outcome + "' is not delivered, in_flight, attack, loss or queue");
+    }
+    if (record.link_drops.empty()) {
+      for (const auto& [link, d] : by_link) record.link_drops.push_back({link, d});
+    }
+  }
+  write_report(record, data, dir_text);
 }
 
 }  // namespace railcosim::outputs

@@ -7,11 +7,12 @@
 
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
+#include "outputs/run_streams.h"
 #include "scenarios/simulation.h"
 
 namespace railcosim::outputs {
 
-RunResult run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options) {
+RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options) {
   namespace fs = std::filesystem;
   if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
   fs::path out = fs::path(options.out_dir).lexically_normal();
@@ -21,17 +22,35 @@ RunResult run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
     throw OutputExistsError("output folder " + out.string() + " already exists; use --force to replace it");
   }
   scenarios::Simulation simulation(scenario, options.seed.value_or(scenario.simulation.seed));
-  simulation.run(options);
 
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   fs::create_directories(parent);
   const fs::path tmp = parent / ("." + out.filename().string() + ".partial");
   std::error_code ec;
   fs::remove_all(tmp, ec);
+  RunRecord record;
   try {
     fs::create_directory(tmp);
-    write_outputs(simulation, tmp.string());
-    if (options.write_report) write_report(tmp.string());
+    {
+      // The CSV files stream into tmp while the run goes (their temporary names are removed by
+      // the streams if anything throws).
+      RunStreams streams(simulation, tmp.string());
+      simulation.run(options, [&streams] { streams.drain(); });
+      streams.finish();
+      record = make_run_record(simulation, options.command_line);
+      record.files = streams.files();
+      if (!simulation.scenario().resolved_yaml.empty()) {
+        write_file_atomically((tmp / "scenario.yaml").string(), simulation.scenario().resolved_yaml);
+        record.files.emplace_back("scenario.yaml");
+      }
+      if (options.write_report) {
+        record.files.emplace_back("report.html");
+        record.files.emplace_back("report.md");
+        write_report(record, streams.report_series(), tmp.string());
+      }
+    }
+    record.files.emplace_back("summary.json");
+    write_file_atomically((tmp / "summary.json").string(), to_json(record).dump(2) + "\n");
     const fs::path old = parent / ("." + out.filename().string() + ".old");
     fs::remove_all(old, ec);
     if (fs::exists(out)) fs::rename(out, old);
@@ -41,12 +60,9 @@ RunResult run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
     fs::remove_all(tmp, ec);
     throw;
   }
-  RunResult r;
-  r.out_dir = out.string();
-  r.report_html = options.write_report ? (out / "report.html").string() : std::string();
-  r.diverged = simulation.summary().diverged;
-  r.wall_time_s = simulation.wall_time_s();
-  return r;
+  record.out_dir = out.string();
+  record.report_html = options.write_report ? (out / "report.html").string() : std::string();
+  return record;
 }
 
 }  // namespace railcosim::outputs

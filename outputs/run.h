@@ -1,10 +1,12 @@
 #pragma once
-// One complete run: simulate, write the outputs and the report to a temporary sibling folder,
-// then rename it to RunOptions::out_dir. A run that fails (exception from the models or the
-// writers) removes the temporary folder: no half-written output is ever left behind.
+// One complete run: simulate while streaming the outputs into a temporary sibling folder, write
+// summary.json and the report from the run record, then rename the folder to
+// RunOptions::out_dir. A run that fails (exception from the models or the writers) removes the
+// temporary folder: no half-written output is ever left behind.
 #include <stdexcept>
 #include <string>
 
+#include "outputs/run_record.h"
 #include "scenarios/run_options.h"
 #include "scenarios/scenario.h"
 
@@ -16,13 +18,11 @@ class OutputExistsError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-struct RunResult {
-  std::string out_dir;
-  std::string report_html;  // empty if no report was written
-  bool diverged = false;
-  double wall_time_s = 0.0;
-};
+// The former result type: the record has out_dir, report_html and diverged() too.
+using RunResult = RunRecord;
 
-RunResult run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options);
+// Folder layout: timeseries.csv, packets.csv, events.csv (as selected), scenario.yaml (the
+// resolved scenario, when Scenario::resolved_yaml is set), summary.json, report.html/report.md.
+RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options);
 
 }  // namespace railcosim::outputs

@@ -5,6 +5,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace railcosim::scenarios {
 
@@ -19,6 +20,12 @@ struct RunOptions {
   // Fault injection for tests: the run throws at this simulated time (checks that a failed run
   // leaves nothing behind).
   std::optional<double> fail_at_s;
+  // Simulated seconds between drains of the record tables to the output files (Simulation::run):
+  // memory holds at most one slice of rows. Smaller: less memory, more calls.
+  double slice_s = 1.0;
+  // The command line that asked for the run, recorded in summary.json (the CLI passes argv;
+  // the library never parses it).
+  std::vector<std::string> command_line;
 };
 
 }  // namespace railcosim::scenarios

@@ -176,6 +176,7 @@ struct Scenario {
   std::string file;                  // path the scenario was read from
   std::vector<std::string> sources;  // every file read, base first (the `base:` chain)
   std::string sha256;                // SHA-256 of the bytes of `sources`, concatenated in order
+  std::string resolved_yaml;  // the scenario after base: and --set, as YAML (the run folder's scenario.yaml)
   std::string name;
   std::string description;
   SimulationSettings simulation;

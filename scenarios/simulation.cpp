@@ -289,24 +289,32 @@ struct Simulation::Impl {
   net::PacketLog log;
   std::unique_ptr<trains::Fleet> fleet;
   trains::FleetSummary summary;
+  std::optional<synthesis::SynthesisResult> synthesis;
+  core::Time slice_end;
   double wall_time_s = 0.0;
 };
 
 Simulation::Simulation(const Scenario& scenario, std::uint64_t seed) {
   Scenario s = scenario;
+  std::optional<synthesis::SynthesisResult> synthesized;
   if (s.gains.synthesize) {
-    const synthesis::SynthesisResult r = synthesis::synthesize(make_gain_problem(s));
+    synthesized = synthesis::synthesize(make_gain_problem(s));
+    const synthesis::SynthesisResult& r = *synthesized;
     if (!r.feasible) throw std::runtime_error("gain synthesis failed: " + r.message);
     s.gains.k = {r.K(0, 0), r.K(0, 1)};
     s.gains.l = {r.L(0, 0), r.L(1, 0)};
   }
   impl_ = std::make_unique<Impl>(s, seed);
+  impl_->synthesis = std::move(synthesized);
+  impl_->slice_end = impl_->ctx.scheduler.now();
 }
 
 Simulation::~Simulation() = default;
 
-void Simulation::run(const RunOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
+void Simulation::run(const RunOptions& options, const std::function<void()>& after_slice) {
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  clock::duration outside{};  // spent in after_slice
   core::Scheduler& scheduler = impl_->ctx.scheduler;
   const core::Time start = scheduler.now();
   const core::Time end = start + impl_->fleet_config.duration;
@@ -315,24 +323,44 @@ void Simulation::run(const RunOptions& options) {
                           [] { throw std::runtime_error("fault injected by RunOptions::fail_at_s"); },
                           "injected fault");
   }
-  const core::Time chunk = options.progress_interval_s > 0 ? seconds(options.progress_interval_s) : end - start;
+  const bool progress = options.progress && options.progress_interval_s > 0;
+  const core::Time progress_step = progress ? seconds(options.progress_interval_s) : end - start;
+  // Without a sink nothing needs draining: one slice per progress step, as before slicing.
+  const core::Time drain_step = after_slice && options.slice_s > 0 ? seconds(options.slice_s) : end - start;
+  core::Time next_progress = std::min(end, start + progress_step);
+  core::Time next_drain = std::min(end, start + drain_step);
   for (core::Time t = start; t < end;) {
-    t = std::min(end, t + chunk);
+    t = std::min(next_progress, next_drain);
     scheduler.run_until(t);
-    if (options.progress && options.progress_interval_s > 0) {
-      options.progress((t - start).seconds(), impl_->fleet_config.duration.seconds());
+    impl_->slice_end = t;
+    if (t == next_drain) {
+      next_drain = std::min(end, t + drain_step);
+      if (after_slice) {
+        const auto before = clock::now();
+        after_slice();
+        outside += clock::now() - before;
+      }
+    }
+    if (t == next_progress) {
+      next_progress = std::min(end, t + progress_step);
+      if (progress) options.progress((t - start).seconds(), impl_->fleet_config.duration.seconds());
     }
   }
   impl_->summary = impl_->fleet->summary();
-  impl_->wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  impl_->wall_time_s = std::chrono::duration<double>(clock::now() - started - outside).count();
 }
+
+core::Time Simulation::slice_end() const { return impl_->slice_end; }
 
 const Scenario& Simulation::scenario() const { return impl_->scenario; }
 std::uint64_t Simulation::seed() const { return impl_->seed; }
 const core::Recorder& Simulation::recorder() const { return impl_->ctx.recorder; }
+core::Recorder& Simulation::recorder() { return impl_->ctx.recorder; }
 const trains::FleetConfig& Simulation::fleet_config() const { return impl_->fleet_config; }
 const trains::FleetSummary& Simulation::summary() const { return impl_->summary; }
 const net::PacketLog& Simulation::packet_log() const { return impl_->log; }
+net::PacketLog& Simulation::packet_log() { return impl_->log; }
+const std::optional<synthesis::SynthesisResult>& Simulation::synthesis() const { return impl_->synthesis; }
 const std::vector<Interval>& Simulation::intervals() const { return impl_->intervals; }
 const std::vector<net::AttackRow>& Simulation::attack_rows() const { return impl_->network.attacks(); }
 double Simulation::wall_time_s() const { return impl_->wall_time_s; }

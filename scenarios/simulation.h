@@ -4,7 +4,9 @@
 // packet log, and the closed-loop trains::Fleet with its AMETS, observers and detector, on one
 // core::SimContext. No I/O here: outputs/output_writer.h writes the results.
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,14 +48,27 @@ class Simulation {
 
   // Runs to the end (progress and fault injection from `options`). Throws core::EventError if an
   // event handler fails.
-  void run(const RunOptions& options);
+  //
+  // SLICES. The scheduler runs in slices of options.slice_s simulated seconds (and up to every
+  // progress instant). After each slice, with every event up to slice_end() processed,
+  // `after_slice` is called: that is where a caller drains the record tables (and the packet log)
+  // to its sinks, so that no table grows with simulated time. Without it the tables keep every
+  // row until the Simulation is destroyed. The time spent in after_slice is not counted in
+  // wall_time_s().
+  void run(const RunOptions& options, const std::function<void()>& after_slice = {});
+  // The end of the last slice run: every event with time <= slice_end() has been processed.
+  core::Time slice_end() const;
 
   const Scenario& scenario() const;
   std::uint64_t seed() const;
   const core::Recorder& recorder() const;
+  core::Recorder& recorder();  // to drain its tables between slices
   const trains::FleetConfig& fleet_config() const;
   const trains::FleetSummary& summary() const;  // after run()
   const net::PacketLog& packet_log() const;
+  net::PacketLog& packet_log();  // to drain its resolved copies between slices
+  // The synthesis that produced the gains, if the scenario asked for it (gains: synthesize).
+  const std::optional<synthesis::SynthesisResult>& synthesis() const;
   const std::vector<Interval>& intervals() const;
   // The network's rows for the intervals (classification, cut-off trains), same order.
   const std::vector<net::AttackRow>& attack_rows() const;

@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace railcosim::core {
 namespace {
@@ -53,6 +55,55 @@ TEST(Recorder, ATableReferenceStaysValidWhenMoreTablesAreAdded) {
   }
   first.append({Cell::of_int(42)});
   EXPECT_EQ(rec.find("first")->at(0, 0).integer, 42);
+}
+
+}  // namespace
+}  // namespace railcosim::core
+
+namespace railcosim::core {
+namespace {
+
+struct Collect : RowSink {
+  std::vector<std::string> seen;
+  void row(const RecordTable& table, std::size_t index) override {
+    seen.push_back(format_cell(table, index, 0) + "," + format_cell(table, index, 1));
+  }
+};
+
+TEST(RecordTable, ADrainHandsEveryRowToTheSinkInOrderAndForgetsThem) {
+  RecordTable t("events", {{"t", ColumnKind::time}, {"kind", ColumnKind::symbol}});
+  t.append({Cell::of_time(milliseconds(1)), t.symbol("trigger")});
+  t.append({Cell::of_time(milliseconds(2)), t.symbol("hello")});
+  Collect sink;
+  t.drain(sink);
+  EXPECT_EQ(sink.seen, (std::vector<std::string>{"0.001,trigger", "0.002,hello"}));
+  EXPECT_EQ(t.rows(), 0u);
+  EXPECT_EQ(t.appended(), 2u);
+  // Symbols interned before the drain keep their codes.
+  t.append({Cell::of_time(milliseconds(3)), t.symbol("trigger")});
+  t.drain(sink);
+  EXPECT_EQ(sink.seen.back(), "0.003,trigger");
+  EXPECT_EQ(t.appended(), 3u);
+}
+
+TEST(RecordTable, ADrainOfAnEmptyTableCallsNothing) {
+  RecordTable t("x", {{"a", ColumnKind::integer}, {"b", ColumnKind::integer}});
+  Collect sink;
+  t.drain(sink);
+  EXPECT_TRUE(sink.seen.empty());
+  EXPECT_EQ(t.appended(), 0u);
+}
+
+struct Throwing : RowSink {
+  void row(const RecordTable&, std::size_t) override { throw std::runtime_error("disk full"); }
+};
+
+TEST(RecordTable, ADrainWhoseSinkThrowsKeepsTheRows) {
+  RecordTable t("x", {{"a", ColumnKind::integer}, {"b", ColumnKind::integer}});
+  t.append({Cell::of_int(1), Cell::of_int(2)});
+  Throwing sink;
+  EXPECT_THROW(t.drain(sink), std::runtime_error);
+  EXPECT_EQ(t.rows(), 1u);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "core/scheduler.h"
+#include "outputs/csv_reader.h"
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
 #include "outputs/run.h"
@@ -83,15 +84,20 @@ int do_run(const std::string& path, railcosim::scenarios::RunOptions options) {
       std::fflush(stderr);
     };
   }
-  const outputs::RunResult r = outputs::run_scenario(s, options);
-  std::cout << "results: " << r.out_dir << "/ (summary.json, timeseries.csv, packets.csv, events.csv)\n";
-  if (r.diverged) std::cout << "warning: the run diverged (see diverged_at_s in summary.json)\n";
+  const outputs::RunRecord r = outputs::run_scenario(s, options);
+  std::cout << "results: " << r.out_dir << "/ (";
+  for (std::size_t i = 0; i < r.files.size(); ++i) std::cout << (i ? ", " : "") << r.files[i];
+  std::cout << ")\n";
+  // The run succeeded (exit 0), but the reader must know: also in summary.json and the report.
+  for (const outputs::Warning& w : r.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
   if (!r.report_html.empty()) std::cout << "report:  " << r.report_html << "\n";
   return kOk;
 }
 
 int do_report(const std::string& dir) {
+  const railcosim::outputs::RunRecord r = railcosim::outputs::read_run_record(dir);
   railcosim::outputs::write_report(dir);
+  for (const auto& w : r.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
   std::cout << "report:  " << dir << "/report.html (and report.md)\n";
   return kOk;
 }
@@ -148,6 +154,7 @@ int main(int argc, char** argv) {
     options.force = force;
     options.write_report = !no_report;
     if (*seed_opt) options.seed = seed;
+    options.command_line.assign(argv, argv + argc);  // recorded in summary.json
     return do_run(scenario, options);
   } catch (const railcosim::scenarios::ValidationError& e) {
     std::cerr << e.what() << "\n";
@@ -163,6 +170,9 @@ int main(int argc, char** argv) {
       cause = inner.what();
     }
     std::cerr << "railcosim: run failed: " << e.what() << (cause.empty() ? "" : ": ") << cause << "; no output written\n";
+    return kRunFailed;
+  } catch (const railcosim::outputs::CsvError& e) {
+    std::cerr << e.what() << "\n";  // file:line: error: ...
     return kRunFailed;
   } catch (const std::exception& e) {
     std::cerr << "railcosim: failed: " << e.what() << "\n";

@@ -1,0 +1,126 @@
+#include "outputs/report_series.h"
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "outputs/csv_reader.h"
+
+namespace railcosim::outputs {
+namespace {
+
+// A time as the CSV file has it, read back: the same double either way of feeding.
+double as_read(core::Time t) { return std::strtod(t.to_string().c_str(), nullptr); }
+
+template <class V>
+void keep_even(V& v) {
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < v.size(); i += 2) v[j++] = v[i];
+  v.resize(j);
+}
+
+constexpr const char* kTableColumns[] = {"position_error", "velocity_error", "position", "velocity",
+                                         "accel_demand", "beta", "threshold"};
+constexpr const char* kCsvColumns[] = {"position_error_m", "velocity_error_mps", "position_m", "velocity_mps",
+                                       "accel_demand_mps2", "beta", "threshold"};
+
+}  // namespace
+
+ReportSeries::ReportSeries(std::size_t trains)
+    // ~12k points per plot in total (1500 per train for the paper's four trains), at least 64
+    // per train.
+    : series_cap_(std::clamp<std::size_t>(12000 / std::max<std::size_t>(1, trains), 64, 1500)),
+      points_cap_(std::clamp<std::size_t>(40000 / std::max<std::size_t>(1, trains), 64, 5000)) {
+  series_sink_.self = this;
+  events_sink_.self = this;
+}
+
+void ReportSeries::kept(ThinnedSeries& s) {
+  if (s.t.size() < 2 * series_cap_) return;
+  keep_even(s.t);
+  for (auto& y : s.y) keep_even(y);
+  s.stride *= 2;
+}
+
+void ReportSeries::kept(ThinnedPoints& p) {
+  if (p.x.size() < 2 * points_cap_) return;
+  keep_even(p.x);
+  keep_even(p.y);
+  p.stride *= 2;
+}
+
+void ReportSeries::SeriesSink::row(const core::RecordTable& table, std::size_t r) {
+  if (!known) {
+    t = table.column_index("t");
+    train = table.column_index("train");
+    for (std::size_t k = 0; k < columns.size(); ++k) columns[k] = table.column_index(kTableColumns[k]);
+    known = true;
+  }
+  ThinnedSeries& s = self->series_[table.at(r, train).integer];
+  if (!take(s.offered, s.stride)) return;
+  s.t.push_back(as_read(core::Time::from_ns(table.at(r, t).integer)));
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    const core::Cell c = table.at(r, columns[k]);
+    s.y[k].push_back(table.columns()[columns[k]].kind == core::ColumnKind::real ? c.real : static_cast<double>(c.integer));
+  }
+  self->kept(s);
+}
+
+void ReportSeries::EventsSink::row(const core::RecordTable& table, std::size_t r) {
+  if (!known) {
+    t = table.column_index("t");
+    train = table.column_index("train");
+    kind = table.column_index("kind");
+    known = true;
+  }
+  const std::string& k = table.symbol_text(table.at(r, kind).integer);
+  if (k != "trigger" && k != "attempt" && k != "hello") return;
+  const std::int64_t id = table.at(r, train).integer;
+  const core::Time now = core::Time::from_ns(table.at(r, t).integer);
+  auto [it, first] = last_send.try_emplace(id, now);
+  if (first) return;
+  const core::Time interval = now - it->second;
+  it->second = now;
+  if (k == "hello") return;
+  ThinnedPoints& p = self->inter_event_[id];
+  if (!take(p.offered, p.stride)) return;
+  p.x.push_back(as_read(now));
+  p.y.push_back(as_read(interval));
+  self->kept(p);
+}
+
+void ReportSeries::read_timeseries(CsvReader& csv) {
+  const std::size_t ct = csv.column("t_s"), ctrain = csv.column("train");
+  std::array<std::size_t, static_cast<std::size_t>(Plotted::count)> cols{};
+  for (std::size_t k = 0; k < cols.size(); ++k) cols[k] = csv.column(kCsvColumns[k]);
+  // Every column must be a number, plotted or not: a damaged file is an error, not a gap.
+  while (csv.next()) {
+    for (std::size_t c = 0; c < csv.header().size(); ++c) {
+      if (c != ctrain) csv.number(c);
+    }
+    ThinnedSeries& s = series_[csv.integer(ctrain)];
+    if (!take(s.offered, s.stride)) continue;
+    s.t.push_back(csv.number(ct));
+    for (std::size_t k = 0; k < cols.size(); ++k) s.y[k].push_back(csv.number(cols[k]));
+    kept(s);
+  }
+}
+
+void ReportSeries::read_events(CsvReader& csv) {
+  const std::size_t ct = csv.column("t_s"), ctrain = csv.column("train"), ce = csv.column("event"),
+                    cv = csv.column("value");
+  csv.column("detail");
+  while (csv.next()) {
+    const double t = csv.number(ct);
+    const std::string& e = csv.field(ce);
+    if (e.empty()) csv.fail("column 'event' is empty");
+    if ((e != "trigger" && e != "attempt") || csv.field(cv).empty()) continue;
+    const double value = csv.number(cv);
+    ThinnedPoints& p = inter_event_[csv.integer(ctrain)];
+    if (!take(p.offered, p.stride)) continue;
+    p.x.push_back(t);
+    p.y.push_back(value);
+    kept(p);
+  }
+}
+
+}  // namespace railcosim::outputs

@@ -1,0 +1,434 @@
+#include "outputs/run_record.h"
+
+// GCC 12 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329).
+#pragma GCC diagnostic ignored "-Wrestrict"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "outputs/version.h"
+#include "scenarios/simulation.h"
+
+namespace railcosim::outputs {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+DropCounts drops_of(const net::Counts& c) {
+  return {c.drops(net::DropCause::attack), c.drops(net::DropCause::loss), c.drops(net::DropCause::queue)};
+}
+
+const char* class_name(net::AttackClass c) {
+  return c == net::AttackClass::interruption ? "interruption" : c == net::AttackClass::jamming ? "jamming" : "maintenance";
+}
+
+// Seconds as the exact decimal of the integer time, read back: 0.1 stays 0.1, not ns * 1e-9.
+double exact_seconds(core::Time t) { return std::stod(t.to_string()); }
+
+std::string short_num(double v) {
+  std::ostringstream o;
+  o.precision(4);
+  o << v;
+  return o.str();
+}
+
+Json drops_json(const DropCounts& d) { return {{"attack", d.attack}, {"loss", d.loss}, {"queue", d.queue}}; }
+
+// --- reading summary.json back --------------------------------------------------------------
+// Each getter: a missing key keeps the default; a value of the wrong type is an error naming it.
+[[noreturn]] void bad(const std::string& where, const char* what) {
+  throw std::runtime_error("summary.json: '" + where + "' is not " + what);
+}
+const nlohmann::json* member(const nlohmann::json& j, const char* key) {
+  if (!j.is_object()) return nullptr;
+  const auto it = j.find(key);
+  return it == j.end() ? nullptr : &*it;
+}
+void get(const nlohmann::json& j, const char* key, double& v, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr) return;
+  if (m->is_null()) v = std::numeric_limits<double>::quiet_NaN();  // written for a non-finite number
+  else if (m->is_number()) v = m->get<double>();
+  else bad(at + key, "a number");
+}
+template <class Int>
+void get(const nlohmann::json& j, const char* key, Int& v, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr) return;
+  if (!m->is_number_integer() || (m->is_number_integer() && !m->is_number_unsigned() && m->get<std::int64_t>() < 0)) {
+    bad(at + key, "a non-negative integer");
+  }
+  v = m->get<Int>();
+}
+void get(const nlohmann::json& j, const char* key, bool& v, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr) return;
+  if (!m->is_boolean()) bad(at + key, "true or false");
+  v = m->get<bool>();
+}
+void get(const nlohmann::json& j, const char* key, std::string& v, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr || m->is_null()) return;
+  if (!m->is_string()) bad(at + key, "a string");
+  v = m->get<std::string>();
+}
+void get(const nlohmann::json& j, const char* key, std::optional<bool>& v, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr || m->is_null()) return;
+  if (!m->is_boolean()) bad(at + key, "true, false or null");
+  v = m->get<bool>();
+}
+template <class T>
+void get(const nlohmann::json& j, const char* key, std::vector<T>& v, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr) return;
+  if (!m->is_array()) bad(at + key, "an array");
+  v.clear();
+  for (const auto& e : *m) {
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (!e.is_string()) bad(at + key, "an array of strings");
+      v.push_back(e.get<std::string>());
+    } else if constexpr (std::is_same_v<T, double>) {
+      if (e.is_null()) v.push_back(std::numeric_limits<double>::quiet_NaN());
+      else if (e.is_number()) v.push_back(e.get<double>());
+      else bad(at + key, "an array of numbers");
+    } else {
+      if (!e.is_number_unsigned()) bad(at + key, "an array of non-negative integers");
+      v.push_back(e.get<T>());
+    }
+  }
+}
+const nlohmann::json& array_at(const nlohmann::json& j, const char* key) {
+  static const nlohmann::json kEmpty = nlohmann::json::array();
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr || m->is_null()) return kEmpty;
+  if (!m->is_array()) bad(key, "an array");
+  return *m;
+}
+void get(const nlohmann::json& j, const char* key, DropCounts& d, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr) return;
+  const std::string here = at + key + ".";
+  get(*m, "attack", d.attack, here);
+  get(*m, "loss", d.loss, here);
+  get(*m, "queue", d.queue, here);
+}
+
+}  // namespace
+
+const char* railcosim_version() { return kRailcosimVersion; }
+
+const char* to_string(Outcome outcome) { return outcome == Outcome::diverged ? "diverged" : "completed"; }
+
+RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::string> command_line) {
+  const scenarios::Scenario& s = sim.scenario();
+  const trains::FleetSummary& fs = sim.summary();
+  const net::PacketLog& log = sim.packet_log();
+  RunRecord r;
+  r.provenance = {railcosim_version(), std::move(command_line), sim.seed(), s.file, s.name, s.sha256};
+  r.wall_time_s = sim.wall_time_s();
+  r.duration_s = s.simulation.duration_s;
+  r.sampling_period_s = s.simulation.sampling_period_s;
+  r.record_period_s = s.outputs.record_period_s;
+  r.network = s.network.model;
+  r.outcome = fs.diverged ? Outcome::diverged : Outcome::completed;
+  r.diverged_at_s = fs.diverged ? fs.diverged_at : 0.0;
+  r.divergence_limit_m = sim.fleet_config().effective_divergence_limit();
+  for (const trains::FollowerSummary& f : fs.followers) {
+    const net::Counts c = log.train(f.train);
+    TrainNumbers t;
+    t.id = f.train;
+    t.samples = f.samples;
+    t.packets_sent = f.sent;
+    t.packets_suppressed = f.suppressed;
+    t.suppressed_ratio = f.discarded_share;
+    t.packets_copies = c.copies;
+    t.packets_delivered = c.delivered;
+    t.packets_dropped = drops_of(c);
+    t.attempts_under_attack = f.attempts;
+    t.min_inter_event_s = f.min_inter_event;
+    t.mean_inter_event_s = f.mean_inter_event;
+    t.peak_abs_position_error_m = f.peak_abs_position_error;
+    t.final_abs_position_error_m = f.final_abs_position_error;
+    t.peak_abs_velocity_error_mps = f.peak_abs_velocity_error;
+    t.final_abs_velocity_error_mps = f.final_abs_velocity_error;
+    t.peak_abs_acceleration_demand_mps2 = f.peak_abs_demand;
+    t.min_spacing_m = f.min_spacing;
+    t.detector = {f.true_alarms, f.false_alarms, f.missed_detections, f.detection_delays, f.flagged_time};
+    r.trains.push_back(std::move(t));
+  }
+  const net::Counts lc = log.train(net::kLeader);
+  r.leader = {fs.leader_sent, fs.identification_sent, lc.copies, lc.delivered, drops_of(lc)};
+  const auto& rows = sim.attack_rows();
+  const auto& intervals = sim.intervals();
+  for (std::size_t a = 0; a < rows.size(); ++a) {
+    const net::AttackRow& row = rows[a];
+    AttackNumbers n;
+    n.target = a < intervals.size() ? intervals[a].target : row.target;
+    n.start_s = exact_seconds(row.start);
+    n.end_s = exact_seconds(row.end);
+    n.classification = class_name(row.classification);
+    n.cause = a < intervals.size() && intervals[a].failure ? "failure" : "attack";
+    n.cut_off.assign(row.cut_off.begin(), row.cut_off.end());
+    n.packets_dropped = a < log.attacks().size() ? log.attack_counts(static_cast<std::uint32_t>(a)).dropped_total() : 0;
+    r.attacks.push_back(std::move(n));
+  }
+  // Drops per link from the log's counters (the same numbers a count over packets.csv gives).
+  DropCounts on_links;
+  for (std::uint32_t l = 0; l < log.links().size(); ++l) {
+    const DropCounts d = drops_of(log.link(l));
+    on_links.attack += d.attack;
+    on_links.loss += d.loss;
+    on_links.queue += d.queue;
+    if (d.total() > 0) r.link_drops.push_back({log.links()[l], d});
+  }
+  const DropCounts all = drops_of(log.total());
+  if (all.total() > on_links.total()) {
+    r.link_drops.push_back({"(none)", {all.attack - on_links.attack, all.loss - on_links.loss, all.queue - on_links.queue}});
+  }
+  std::uint64_t attempts = 0;
+  for (const auto& f : fs.followers) attempts = std::max(attempts, f.attempts);
+  const double bound = (s.lmi.epsilon - s.lmi.sigma) / ((s.lmi.epsilon + s.lmi.lambda) * s.amets.attack_period_s);
+  const double rate = static_cast<double>(attempts) / s.simulation.duration_s;
+  r.condition31 = {attempts, rate, bound, rate <= bound};
+  const trains::ControlGains& g = sim.fleet_config().gains;
+  r.gains.L = {g.l[0], g.l[1]};
+  r.gains.K = {g.k[0], g.k[1]};
+  r.gains.synthesized = sim.synthesis().has_value();
+  if (sim.synthesis()) {
+    r.gains.gains_accepted = sim.synthesis()->verification.gains_accepted;
+    r.gains.data_conditions_hold = sim.synthesis()->verification.data_conditions_hold;
+  }
+  r.warnings = warnings_of(r);
+  return r;
+}
+
+std::vector<Warning> warnings_of(const RunRecord& r) {
+  std::vector<Warning> out;
+  if (r.diverged()) {
+    out.push_back({"diverged", "The run diverged at t = " + short_num(r.diverged_at_s) +
+                                   " s: a position error exceeded the divergence limit of " +
+                                   short_num(r.divergence_limit_m) + " m and the fleet stopped."});
+  }
+  if (!r.condition31.holds) {
+    out.push_back({"condition31_violated",
+                   "Condition (31) is violated: " + std::to_string(r.condition31.max_attempts) +
+                       " attempts under attack (" + short_num(r.condition31.rate_per_s) + " per s) exceed the bound of " +
+                       short_num(r.condition31.bound_per_s) + " per s, so Theorem 1 does not guarantee tracking."});
+  }
+  // Trains (0 = leader) that lost more than half of their copies to full queues.
+  std::vector<std::pair<std::uint32_t, double>> lossy;
+  auto check = [&](std::uint32_t id, std::uint64_t copies, std::uint64_t queue) {
+    if (copies > 0 && 2 * queue > copies) lossy.emplace_back(id, static_cast<double>(queue) / static_cast<double>(copies));
+  };
+  check(0, r.leader.packets_copies, r.leader.packets_dropped.queue);
+  for (const TrainNumbers& t : r.trains) check(t.id, t.packets_copies, t.packets_dropped.queue);
+  if (!lossy.empty()) {
+    std::string list;
+    for (const auto& [id, share] : lossy) {
+      if (!list.empty()) list += ", ";
+      list += (id == 0 ? std::string("leader") : "train " + std::to_string(id)) + " " + short_num(100.0 * share) + " %";
+    }
+    out.push_back({"queue_drops", "More than half of the packet copies were dropped at full queues (" + list +
+                                      "): the network is overloaded."});
+  }
+  return out;
+}
+
+Json to_json(const RunRecord& r) {
+  Json j;
+  // The keys summary.json always had, in their order; new keys follow.
+  j["scenario"] = r.provenance.scenario;
+  j["scenario_name"] = r.provenance.scenario_name;
+  j["scenario_sha256"] = r.provenance.scenario_sha256;
+  j["seed"] = r.provenance.seed;
+  j["railcosim_version"] = r.provenance.railcosim_version;
+  j["wall_time_s"] = r.wall_time_s;
+  j["duration_s"] = r.duration_s;
+  j["sampling_period_s"] = r.sampling_period_s;
+  j["record_period_s"] = r.record_period_s;
+  j["network"] = r.network;
+  j["diverged"] = r.diverged();
+  j["diverged_at_s"] = r.diverged() ? Json(r.diverged_at_s) : Json(nullptr);
+  j["divergence_limit_m"] = r.divergence_limit_m;
+  Json trains = Json::array();
+  for (const TrainNumbers& f : r.trains) {
+    Json t;
+    t["id"] = f.id;
+    t["samples"] = f.samples;
+    t["packets_sent"] = f.packets_sent;
+    t["packets_suppressed"] = f.packets_suppressed;
+    t["suppressed_ratio"] = f.suppressed_ratio;
+    t["packets_delivered"] = f.packets_delivered;
+    t["packets_dropped"] = drops_json(f.packets_dropped);
+    t["attempts_under_attack"] = f.attempts_under_attack;
+    t["min_inter_event_s"] = f.min_inter_event_s;
+    t["mean_inter_event_s"] = f.mean_inter_event_s;
+    t["peak_abs_position_error_m"] = f.peak_abs_position_error_m;
+    t["final_abs_position_error_m"] = f.final_abs_position_error_m;
+    t["peak_abs_velocity_error_mps"] = f.peak_abs_velocity_error_mps;
+    t["final_abs_velocity_error_mps"] = f.final_abs_velocity_error_mps;
+    t["peak_abs_acceleration_demand_mps2"] = f.peak_abs_acceleration_demand_mps2;
+    t["min_spacing_m"] = f.min_spacing_m;
+    t["detector"] = {{"true_alarms", f.detector.true_alarms},
+                     {"false_alarms", f.detector.false_alarms},
+                     {"detection_delays_s", f.detector.detection_delays_s},
+                     {"missed_detections", f.detector.missed_detections},
+                     {"flagged_time_s", f.detector.flagged_time_s}};
+    t["packets_copies"] = f.packets_copies;
+    trains.push_back(std::move(t));
+  }
+  j["trains"] = std::move(trains);
+  Json attacks = Json::array();
+  for (const AttackNumbers& a : r.attacks) {
+    Json o;
+    o["target"] = a.target;
+    o["start_s"] = a.start_s;
+    o["end_s"] = a.end_s;
+    o["class"] = a.classification;
+    o["cause"] = a.cause;
+    o["cut_off"] = a.cut_off;
+    o["packets_dropped"] = a.packets_dropped;
+    attacks.push_back(std::move(o));
+  }
+  j["attacks"] = std::move(attacks);
+  j["condition31"] = {{"max_attempts", r.condition31.max_attempts},
+                      {"rate_per_s", r.condition31.rate_per_s},
+                      {"bound_per_s", r.condition31.bound_per_s},
+                      {"holds", r.condition31.holds}};
+  j["outcome"] = to_string(r.outcome);
+  j["leader"] = {{"packets_sent", r.leader.packets_sent},
+                 {"identification_sent", r.leader.identification_sent},
+                 {"packets_copies", r.leader.packets_copies},
+                 {"packets_delivered", r.leader.packets_delivered},
+                 {"packets_dropped", drops_json(r.leader.packets_dropped)}};
+  Json links = Json::array();
+  for (const LinkDrops& l : r.link_drops) links.push_back({{"link", l.link}, {"dropped", drops_json(l.dropped)}});
+  j["link_drops"] = std::move(links);
+  auto optional_bool = [](const std::optional<bool>& b) { return b ? Json(*b) : Json(nullptr); };
+  j["gains"] = {{"L", r.gains.L},
+                {"K", r.gains.K},
+                {"synthesized", r.gains.synthesized},
+                {"gains_accepted", optional_bool(r.gains.gains_accepted)},
+                {"data_conditions_hold", optional_bool(r.gains.data_conditions_hold)}};
+  Json warnings = Json::array();
+  for (const Warning& w : r.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
+  j["warnings"] = std::move(warnings);
+  j["command_line"] = r.provenance.command_line;
+  j["files"] = r.files;
+  return j;
+}
+
+RunRecord run_record_from_json(const nlohmann::json& j) {
+  if (!j.is_object()) throw std::runtime_error("summary.json: not a JSON object");
+  RunRecord r;
+  get(j, "scenario", r.provenance.scenario, "");
+  get(j, "scenario_name", r.provenance.scenario_name, "");
+  get(j, "scenario_sha256", r.provenance.scenario_sha256, "");
+  get(j, "seed", r.provenance.seed, "");
+  get(j, "railcosim_version", r.provenance.railcosim_version, "");
+  get(j, "command_line", r.provenance.command_line, "");
+  get(j, "wall_time_s", r.wall_time_s, "");
+  get(j, "duration_s", r.duration_s, "");
+  get(j, "sampling_period_s", r.sampling_period_s, "");
+  get(j, "record_period_s", r.record_period_s, "");
+  get(j, "network", r.network, "");
+  bool diverged = false;
+  get(j, "diverged", diverged, "");
+  r.outcome = diverged ? Outcome::diverged : Outcome::completed;
+  if (diverged) get(j, "diverged_at_s", r.diverged_at_s, "");
+  get(j, "divergence_limit_m", r.divergence_limit_m, "");
+  const nlohmann::json& trains = array_at(j, "trains");
+  for (std::size_t i = 0; i < trains.size(); ++i) {
+    const nlohmann::json& t = trains[i];
+    const std::string at = "trains[" + std::to_string(i) + "].";
+    if (!t.is_object()) bad("trains[" + std::to_string(i) + "]", "an object");
+    TrainNumbers n;
+    get(t, "id", n.id, at);
+    get(t, "samples", n.samples, at);
+    get(t, "packets_sent", n.packets_sent, at);
+    get(t, "packets_suppressed", n.packets_suppressed, at);
+    get(t, "suppressed_ratio", n.suppressed_ratio, at);
+    get(t, "packets_copies", n.packets_copies, at);
+    get(t, "packets_delivered", n.packets_delivered, at);
+    get(t, "packets_dropped", n.packets_dropped, at);
+    get(t, "attempts_under_attack", n.attempts_under_attack, at);
+    get(t, "min_inter_event_s", n.min_inter_event_s, at);
+    get(t, "mean_inter_event_s", n.mean_inter_event_s, at);
+    get(t, "peak_abs_position_error_m", n.peak_abs_position_error_m, at);
+    get(t, "final_abs_position_error_m", n.final_abs_position_error_m, at);
+    get(t, "peak_abs_velocity_error_mps", n.peak_abs_velocity_error_mps, at);
+    get(t, "final_abs_velocity_error_mps", n.final_abs_velocity_error_mps, at);
+    get(t, "peak_abs_acceleration_demand_mps2", n.peak_abs_acceleration_demand_mps2, at);
+    get(t, "min_spacing_m", n.min_spacing_m, at);
+    if (const nlohmann::json* d = member(t, "detector")) {
+      const std::string dat = at + "detector.";
+      get(*d, "true_alarms", n.detector.true_alarms, dat);
+      get(*d, "false_alarms", n.detector.false_alarms, dat);
+      get(*d, "detection_delays_s", n.detector.detection_delays_s, dat);
+      get(*d, "missed_detections", n.detector.missed_detections, dat);
+      get(*d, "flagged_time_s", n.detector.flagged_time_s, dat);
+    }
+    r.trains.push_back(std::move(n));
+  }
+  if (const nlohmann::json* l = member(j, "leader")) {
+    get(*l, "packets_sent", r.leader.packets_sent, "leader.");
+    get(*l, "identification_sent", r.leader.identification_sent, "leader.");
+    get(*l, "packets_copies", r.leader.packets_copies, "leader.");
+    get(*l, "packets_delivered", r.leader.packets_delivered, "leader.");
+    get(*l, "packets_dropped", r.leader.packets_dropped, "leader.");
+  }
+  const nlohmann::json& attacks = array_at(j, "attacks");
+  for (std::size_t i = 0; i < attacks.size(); ++i) {
+    const nlohmann::json& a = attacks[i];
+    const std::string at = "attacks[" + std::to_string(i) + "].";
+    if (!a.is_object()) bad("attacks[" + std::to_string(i) + "]", "an object");
+    AttackNumbers n;
+    get(a, "target", n.target, at);
+    get(a, "start_s", n.start_s, at);
+    get(a, "end_s", n.end_s, at);
+    get(a, "class", n.classification, at);
+    n.cause = "attack";
+    get(a, "cause", n.cause, at);
+    get(a, "cut_off", n.cut_off, at);
+    get(a, "packets_dropped", n.packets_dropped, at);
+    r.attacks.push_back(std::move(n));
+  }
+  const nlohmann::json& links = array_at(j, "link_drops");
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const std::string at = "link_drops[" + std::to_string(i) + "].";
+    LinkDrops l;
+    get(links[i], "link", l.link, at);
+    get(links[i], "dropped", l.dropped, at);
+    r.link_drops.push_back(std::move(l));
+  }
+  if (const nlohmann::json* c = member(j, "condition31")) {
+    get(*c, "max_attempts", r.condition31.max_attempts, "condition31.");
+    get(*c, "rate_per_s", r.condition31.rate_per_s, "condition31.");
+    get(*c, "bound_per_s", r.condition31.bound_per_s, "condition31.");
+    get(*c, "holds", r.condition31.holds, "condition31.");
+  }
+  if (const nlohmann::json* g = member(j, "gains")) {
+    get(*g, "L", r.gains.L, "gains.");
+    get(*g, "K", r.gains.K, "gains.");
+    get(*g, "synthesized", r.gains.synthesized, "gains.");
+    get(*g, "gains_accepted", r.gains.gains_accepted, "gains.");
+    get(*g, "data_conditions_hold", r.gains.data_conditions_hold, "gains.");
+  }
+  const nlohmann::json& warnings = array_at(j, "warnings");
+  for (std::size_t i = 0; i < warnings.size(); ++i) {
+    const std::string at = "warnings[" + std::to_string(i) + "].";
+    Warning w;
+    get(warnings[i], "code", w.code, at);
+    get(warnings[i], "message", w.message, at);
+    r.warnings.push_back(std::move(w));
+  }
+  get(j, "files", r.files, "");
+  return r;
+}
+
+}  // namespace railcosim::outputs

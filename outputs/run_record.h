@@ -1,0 +1,146 @@
+#pragma once
+// A run as a value. outputs::run_scenario() returns a RunRecord; summary.json is its JSON form
+// (to_json, every key in docs/outputs.md), the report is rendered from it, and a campaign keeps
+// one per run. It holds numbers only: no reference into the Simulation that produced it.
+//
+// Built in two steps: make_run_record() reads a finished Simulation (outcome, per-train and
+// leader numbers, attack intervals, condition (31), gains, provenance, warnings); run_scenario()
+// then fills in the folder and the files it wrote. `railcosim report DIR` reads one back with
+// run_record_from_json().
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace railcosim::scenarios {
+class Simulation;
+}
+
+namespace railcosim::outputs {
+
+// Version of this build: `git describe --always --dirty` of the source tree when it was built,
+// or the project version outside a git checkout (outputs/version.cmake).
+const char* railcosim_version();
+
+enum class Outcome { completed, diverged };
+const char* to_string(Outcome outcome);
+
+// Something a reader of the results must know although the run exited 0.
+struct Warning {
+  std::string code;     // stable identifier: diverged, condition31_violated, queue_drops
+  std::string message;  // one sentence
+};
+
+struct Provenance {
+  std::string railcosim_version;
+  std::vector<std::string> command_line;  // argv as given to the CLI (empty from the library)
+  std::uint64_t seed = 0;
+  std::string scenario;         // path as given
+  std::string scenario_name;
+  std::string scenario_sha256;  // of the file and its base: chain
+};
+
+struct DropCounts {
+  std::uint64_t attack = 0, loss = 0, queue = 0;
+  std::uint64_t total() const { return attack + loss + queue; }
+};
+
+struct DetectorNumbers {
+  std::uint64_t true_alarms = 0, false_alarms = 0, missed_detections = 0;
+  std::vector<double> detection_delays_s;
+  double flagged_time_s = 0.0;
+};
+
+// One follower: the numbers summary.json's trains[] has.
+struct TrainNumbers {
+  std::uint32_t id = 0;
+  std::uint64_t samples = 0, packets_sent = 0, packets_suppressed = 0;
+  double suppressed_ratio = 0.0;
+  std::uint64_t packets_copies = 0;  // copies of its messages (one per listener)
+  std::uint64_t packets_delivered = 0;
+  DropCounts packets_dropped;
+  std::uint64_t attempts_under_attack = 0;
+  double min_inter_event_s = 0.0, mean_inter_event_s = 0.0;
+  double peak_abs_position_error_m = 0.0, final_abs_position_error_m = 0.0;
+  double peak_abs_velocity_error_mps = 0.0, final_abs_velocity_error_mps = 0.0;
+  double peak_abs_acceleration_demand_mps2 = 0.0;
+  double min_spacing_m = 0.0;
+  DetectorNumbers detector;
+};
+
+// Train 0: what it sent and what became of the copies.
+struct LeaderNumbers {
+  std::uint64_t packets_sent = 0;         // state broadcasts
+  std::uint64_t identification_sent = 0;  // identification emissions and relays (all trains)
+  std::uint64_t packets_copies = 0, packets_delivered = 0;
+  DropCounts packets_dropped;
+};
+
+struct AttackNumbers {
+  std::string target;
+  double start_s = 0.0, end_s = 0.0;
+  std::string classification;  // interruption | maintenance | jamming
+  std::string cause;           // attack | failure
+  std::vector<std::uint32_t> cut_off;
+  std::uint64_t packets_dropped = 0;
+};
+
+// Copies dropped on one network link, by cause ("(none)": drops attributed to no link).
+struct LinkDrops {
+  std::string link;
+  DropCounts dropped;
+};
+
+// Condition (31): attempts under attack per second against (ε − σ)/((ε + Λ) ϑ).
+struct Condition31 {
+  std::uint64_t max_attempts = 0;
+  double rate_per_s = 0.0, bound_per_s = 0.0;
+  bool holds = true;
+};
+
+struct GainsUsed {
+  std::vector<double> L, K;  // L = [l1, l2]ᵀ, K = [k1, k2]
+  bool synthesized = false;
+  // From the synthesis' own check (Theorem 1) when the gains were synthesised; unknown otherwise
+  // (`railcosim gains SCENARIO` checks given gains).
+  std::optional<bool> gains_accepted;
+  std::optional<bool> data_conditions_hold;
+};
+
+struct RunRecord {
+  Provenance provenance;
+  double wall_time_s = 0.0;  // the simulation, not the writing
+  double duration_s = 0.0, sampling_period_s = 0.0, record_period_s = 0.0;
+  std::string network;
+  Outcome outcome = Outcome::completed;
+  double diverged_at_s = 0.0;  // when outcome == diverged
+  double divergence_limit_m = 0.0;
+  std::vector<TrainNumbers> trains;
+  LeaderNumbers leader;
+  std::vector<AttackNumbers> attacks;
+  std::vector<LinkDrops> link_drops;  // links with at least one drop, in link order
+  Condition31 condition31;
+  GainsUsed gains;
+  std::vector<Warning> warnings;
+  // Filled by run_scenario: the committed folder and the files in it (names relative to it).
+  std::string out_dir;
+  std::string report_html;  // empty if no report was written
+  std::vector<std::string> files;
+
+  bool diverged() const { return outcome == Outcome::diverged; }
+};
+
+// Everything but out_dir/report_html/files, from a Simulation after run().
+RunRecord make_run_record(const scenarios::Simulation& simulation, std::vector<std::string> command_line = {});
+// The warnings a record's numbers call for (make_run_record sets them).
+std::vector<Warning> warnings_of(const RunRecord& record);
+
+// summary.json. Non-finite numbers are written as null.
+nlohmann::ordered_json to_json(const RunRecord& record);
+// Reads summary.json back (keys missing in older files keep their defaults). Throws
+// std::runtime_error naming the key when a value has the wrong type.
+RunRecord run_record_from_json(const nlohmann::json& json);
+
+}  // namespace railcosim::outputs

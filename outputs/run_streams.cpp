@@ -1,0 +1,77 @@
+#include "outputs/run_streams.h"
+
+#include <filesystem>
+
+namespace railcosim::outputs {
+namespace {
+
+// Hands each row to two sinks (a file and the report's plots).
+struct Both : core::RowSink {
+  core::RowSink* first;
+  core::RowSink* second;
+  Both(core::RowSink* a, core::RowSink* b) : first(a), second(b) {}
+  void row(const core::RecordTable& table, std::size_t index) override {
+    if (first) first->row(table, index);
+    second->row(table, index);
+  }
+};
+
+}  // namespace
+
+RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir)
+    : sim_(sim), series_(sim.scenario().followers.size() + 1) {
+  namespace fs = std::filesystem;
+  const scenarios::OutputSpec& o = sim.scenario().outputs;
+  const std::string& prefix = sim.fleet_config().table_prefix;
+  series_table_ = sim.recorder().find(prefix + "series");
+  events_table_ = sim.recorder().find(prefix + "events");
+  auto open = [&](const char* name) {
+    files_.emplace_back(name);
+    return std::make_unique<BufferedFile>((fs::path(dir) / name).string());
+  };
+  if (o.timeseries) {
+    timeseries_file_ = open("timeseries.csv");
+    timeseries_ = std::make_unique<TimeseriesCsv>(timeseries_file_->stream());
+  }
+  if (o.packets) {
+    packets_file_ = open("packets.csv");
+    write_packets_header(packets_file_->stream());
+  }
+  if (o.events) {
+    events_file_ = open("events.csv");
+    events_ = std::make_unique<EventsCsv>(events_file_->stream(), sim);
+  }
+}
+
+RunStreams::~RunStreams() = default;
+
+void RunStreams::drain() {
+  if (series_table_) {
+    Both sink(timeseries_.get(), &series_.series_sink());
+    series_table_->drain(sink);
+  }
+  if (events_table_) {
+    Both sink(events_.get(), &series_.events_sink());
+    events_table_->drain(sink);
+  }
+  if (events_) events_->advance(sim_.slice_end());
+  // The packet log's drain plugs in here, e.g.
+  //   sim_.packet_log().drain_resolved([this](const net::CopyRow& r) { write_packet(r); });
+}
+
+void RunStreams::finish() {
+  drain();
+  if (events_) events_->finish();
+  if (packets_file_) {
+    for (const net::CopyRow& r : sim_.packet_log().copies()) write_packet(r);
+  }
+  for (auto* f : {timeseries_file_.get(), packets_file_.get(), events_file_.get()}) {
+    if (f) f->commit();
+  }
+}
+
+void RunStreams::write_packet(const net::CopyRow& row) {
+  if (packets_file_) write_packet_row(packets_file_->stream(), row, sim_.packet_log());
+}
+
+}  // namespace railcosim::outputs

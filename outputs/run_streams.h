@@ -1,0 +1,53 @@
+#pragma once
+// The per-run files while the run goes: timeseries.csv, events.csv and packets.csv (as the
+// scenario's outputs select them) are opened in the run's (temporary) folder under temporary
+// names; drain(), called between scheduler slices (scenarios::Simulation::run's after_slice),
+// moves the rows of the fleet's record tables to the files and to the report's thinned plots and
+// forgets them; finish() writes what is left and renames the files. The simulation is never
+// touched from an event handler, and no table grows with simulated time.
+//
+// packets.csv is still written by finish() from the packet log's copies (the log keeps them all
+// until net::PacketLog can hand over resolved copies): write_packet() is the one call a drain of
+// the log plugs into.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "outputs/buffered_file.h"
+#include "outputs/csv_streams.h"
+#include "outputs/report_series.h"
+#include "scenarios/simulation.h"
+
+namespace railcosim::outputs {
+
+class RunStreams {
+ public:
+  // Opens the selected files in the existing folder `dir`. `simulation` must outlive this.
+  RunStreams(scenarios::Simulation& simulation, const std::string& dir);
+  ~RunStreams();
+  RunStreams(const RunStreams&) = delete;
+  RunStreams& operator=(const RunStreams&) = delete;
+
+  // After a slice: every event up to simulation.slice_end() has been processed.
+  void drain();
+  // After Simulation::run(): the remaining rows; commits every file.
+  void finish();
+
+  const ReportSeries& report_series() const { return series_; }
+  // The files written (names inside dir), in the order opened.
+  const std::vector<std::string>& files() const { return files_; }
+
+ private:
+  void write_packet(const net::CopyRow& row);
+
+  scenarios::Simulation& sim_;
+  ReportSeries series_;
+  std::unique_ptr<BufferedFile> timeseries_file_, events_file_, packets_file_;
+  std::unique_ptr<TimeseriesCsv> timeseries_;
+  std::unique_ptr<EventsCsv> events_;
+  core::RecordTable* series_table_ = nullptr;
+  core::RecordTable* events_table_ = nullptr;
+  std::vector<std::string> files_;
+};
+
+}  // namespace railcosim::outputs
