@@ -9,6 +9,13 @@ if(TARGET railcosim)
   add_test(NAME cli_invalid_scenario_exits_2_and_writes_nothing
     COMMAND sh -c "printf 'simulation:\\n  duration: 10\\n  duration: 20\\n' > ${_rc_out}-dup.yaml; $<TARGET_FILE:railcosim> run ${_rc_out}-dup.yaml --out ${_rc_out}/dup 2> ${_rc_out}-dup.err; test $? -eq 2 && test ! -e ${_rc_out}/dup && grep -q '^${_rc_out}-dup.yaml:3:3: error: duplicate key' ${_rc_out}-dup.err")
   set_tests_properties(cli_existing_output_exits_3 PROPERTIES DEPENDS cli_run_writes_results_and_report)
+  # A run with warnings still exits 0 and says so on stderr; summary.json lists them.
+  add_test(NAME cli_run_with_warnings_exits_0_and_prints_them
+    COMMAND sh -c "$<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/what-if/realistic-gsmr.yaml --out ${_rc_out}/warned --force 2> ${_rc_out}-warned.err && grep -q '^railcosim: warning: diverged: The run diverged at t = ' ${_rc_out}-warned.err && grep -q '\"code\": \"queue_drops\"' ${_rc_out}/warned/summary.json")
+  # `railcosim report` on a truncated timeseries.csv: exit 1, file:line: error:, no report.
+  add_test(NAME cli_report_of_a_damaged_folder_exits_1_with_file_and_line
+    COMMAND sh -c "rm -rf ${_rc_out}/damaged && cp -r ${_rc_out}/attack-train3 ${_rc_out}/damaged && rm ${_rc_out}/damaged/report.html && head -c 5000 ${_rc_out}/attack-train3/timeseries.csv > ${_rc_out}/damaged/timeseries.csv && $<TARGET_FILE:railcosim> report ${_rc_out}/damaged 2> ${_rc_out}-damaged.err; test $? -eq 1 && grep -q '^${_rc_out}/damaged/timeseries.csv:[0-9]*: error: the file ends inside a line' ${_rc_out}-damaged.err && test ! -e ${_rc_out}/damaged/report.html")
+  set_tests_properties(cli_report_of_a_damaged_folder_exits_1_with_file_and_line PROPERTIES DEPENDS cli_run_writes_results_and_report)
   find_program(RAILCOSIM_CHROMIUM NAMES chromium chromium-browser)
   if(RAILCOSIM_CHROMIUM)
     add_test(NAME report_renders_in_headless_chromium

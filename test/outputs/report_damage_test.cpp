@@ -1,0 +1,146 @@
+// `railcosim report DIR` on a damaged run folder: a `file:line: error:` naming the damage, never a
+// crash, and no report written. One test per kind of damage.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "outputs/csv_reader.h"
+#include "outputs/report.h"
+#include "outputs/run.h"
+#include "scenarios/scenario_loader.h"
+
+namespace railcosim::outputs {
+namespace {
+using namespace railcosim::scenarios;
+
+namespace fs = std::filesystem;
+
+const fs::path kSource(RAILCOSIM_SOURCE_DIR);
+const fs::path kWork = fs::path(RAILCOSIM_BINARY_DIR) / "test-report-damage";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void put(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes; }
+
+// A fresh copy of one finished run (without its report), named for the test.
+fs::path fresh_run(const std::string& name) {
+  static const fs::path pristine = [] {
+    Scenario s = load_scenario((kSource / "scenarios/paper/attack-train3.yaml").string());
+    s.simulation.duration_s = 20;
+    RunOptions o;
+    o.out_dir = (kWork / "pristine").string();
+    o.force = true;
+    o.write_report = false;
+    return fs::path(run_scenario(s, o).out_dir);
+  }();
+  const fs::path dir = kWork / name;
+  fs::remove_all(dir);
+  fs::copy(pristine, dir);
+  return dir;
+}
+
+// The error message of write_report(dir); checks it wrote no report.
+std::string report_error(const fs::path& dir) {
+  std::string message;
+  try {
+    write_report(dir.string());
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir / "report.html"));
+  return message;
+}
+
+std::string line_of(const std::string& text, std::size_t n) {  // 1-based
+  std::istringstream in(text);
+  std::string l;
+  for (std::size_t i = 0; i < n; ++i) std::getline(in, l);
+  return l;
+}
+
+TEST(ReportOfAFolder, AnUndamagedFolderGetsItsReport) {
+  const fs::path dir = fresh_run("ok");
+  write_report(dir.string());
+  EXPECT_TRUE(fs::exists(dir / "report.html"));
+}
+
+TEST(ReportOfAFolder, ATimeseriesTruncatedMidLineIsAnErrorOnItsLastLine) {
+  const fs::path dir = fresh_run("truncated");
+  const std::string ts = slurp(dir / "timeseries.csv");
+  const std::size_t lines = static_cast<std::size_t>(std::count(ts.begin(), ts.end(), '\n'));
+  put(dir / "timeseries.csv", ts.substr(0, ts.size() - 7));
+  EXPECT_EQ(report_error(dir), (dir / "timeseries.csv").string() + ":" + std::to_string(lines) +
+                                   ": error: the file ends inside a line (truncated?): the last line has no line end");
+}
+
+TEST(ReportOfAFolder, AShortRowInEventsIsAnErrorOnThatLine) {
+  const fs::path dir = fresh_run("short-row");
+  std::string ev = slurp(dir / "events.csv");
+  const std::size_t third = ev.find('\n', ev.find('\n', ev.find('\n') + 1) + 1);  // end of line 3
+  const std::size_t cut = ev.rfind(',', third);
+  ev.erase(cut, third - cut);  // line 3 loses its last field
+  put(dir / "events.csv", ev);
+  EXPECT_EQ(report_error(dir), (dir / "events.csv").string() + ":3: error: the record has 4 field(s), the header has 5");
+}
+
+TEST(ReportOfAFolder, AMissingColumnIsAnErrorOnTheHeader) {
+  const fs::path dir = fresh_run("missing-column");
+  std::string ts = slurp(dir / "timeseries.csv");
+  ts.replace(ts.find("velocity_mps"), 12, "speed");
+  put(dir / "timeseries.csv", ts);
+  EXPECT_EQ(report_error(dir), (dir / "timeseries.csv").string() + ":1: error: missing column 'velocity_mps' in the header");
+}
+
+TEST(ReportOfAFolder, ABadNumberIsAnErrorNamingColumnAndText) {
+  const fs::path dir = fresh_run("bad-number");
+  std::string ts = slurp(dir / "timeseries.csv");
+  const std::string second = line_of(ts, 2);
+  std::string damaged = second;
+  damaged.replace(0, damaged.find(','), "0.0.1");
+  ts.replace(ts.find(second), second.size(), damaged);
+  put(dir / "timeseries.csv", ts);
+  EXPECT_EQ(report_error(dir), (dir / "timeseries.csv").string() + ":2: error: column 't_s': '0.0.1' is not a number");
+}
+
+TEST(ReportOfAFolder, RandomBytesInPacketsAreAnErrorNotACrash) {
+  const fs::path dir = fresh_run("random-bytes");
+  std::string pk = slurp(dir / "packets.csv");
+  std::uint32_t x = 99;
+  for (std::size_t i = pk.size() / 2; i < pk.size() / 2 + 300; ++i) {
+    x = x * 1664525u + 1013904223u;
+    pk[i] = static_cast<char>(x >> 24);
+  }
+  put(dir / "packets.csv", pk);
+  const std::string e = report_error(dir);
+  EXPECT_EQ(e.rfind((dir / "packets.csv").string() + ":", 0), 0u) << e;
+  EXPECT_NE(e.find(": error: "), std::string::npos) << e;
+}
+
+TEST(ReportOfAFolder, ABadSummaryJsonIsAnErrorNamingTheFile) {
+  const fs::path dir = fresh_run("bad-summary");
+  const std::string s = slurp(dir / "summary.json");
+  put(dir / "summary.json", s.substr(0, s.size() / 2));
+  const std::string e = report_error(dir);
+  EXPECT_EQ(e.rfind((dir / "summary.json").string() + ": error: ", 0), 0u) << e;
+}
+
+TEST(ReportOfAFolder, ANullNumberInSummaryJsonIsShownAsMissingNotACrash) {
+  const fs::path dir = fresh_run("null-number");
+  std::string s = slurp(dir / "summary.json");
+  const std::size_t at = s.find("\"min_spacing_m\": ");
+  s.replace(at, s.find(',', at) - at, "\"min_spacing_m\": null");
+  put(dir / "summary.json", s);
+  write_report(dir.string());
+  EXPECT_TRUE(fs::exists(dir / "report.html"));
+}
+
+}  // namespace
+}  // namespace railcosim::outputs

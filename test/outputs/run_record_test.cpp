@@ -1,0 +1,236 @@
+// The run as a value: outputs::RunRecord, summary.json made from it, provenance, warnings, the
+// streamed files (same bytes however the run is sliced, tables bounded to one slice) and the
+// report rendered from the record (the same page `railcosim report DIR` makes from the files).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "outputs/output_writer.h"
+#include "outputs/report.h"
+#include "outputs/run.h"
+#include "outputs/run_record.h"
+#include "scenarios/scenario_loader.h"
+#include "scenarios/simulation.h"
+
+namespace railcosim::outputs {
+namespace {
+using namespace railcosim::scenarios;
+
+namespace fs = std::filesystem;
+
+const fs::path kSource(RAILCOSIM_SOURCE_DIR);
+const fs::path kWork = fs::path(RAILCOSIM_BINARY_DIR) / "test-run-record";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Scenario scenario(const char* rel, double duration = 0.0) {
+  Scenario s = load_scenario((kSource / "scenarios" / rel).string());
+  if (duration > 0) s.simulation.duration_s = duration;
+  return s;
+}
+
+RunRecord run_into(const Scenario& s, const std::string& name, RunOptions options = {}) {
+  options.out_dir = (kWork / name).string();
+  options.force = true;
+  return run_scenario(s, options);
+}
+
+std::vector<std::string> keys(const nlohmann::ordered_json& j) {
+  std::vector<std::string> out;
+  for (const auto& [k, v] : j.items()) out.push_back(k);
+  return out;
+}
+
+TEST(RunRecord, SummaryJsonKeepsEveryOldKeyInItsOrderAndAppendsTheNewOnes) {
+  const RunRecord r = run_into(scenario("paper/attack-train3.yaml", 20), "keys");
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  EXPECT_EQ(keys(j), (std::vector<std::string>{
+                         "scenario", "scenario_name", "scenario_sha256", "seed", "railcosim_version", "wall_time_s",
+                         "duration_s", "sampling_period_s", "record_period_s", "network", "diverged", "diverged_at_s",
+                         "divergence_limit_m", "trains", "attacks", "condition31", "outcome", "leader", "link_drops",
+                         "gains", "warnings", "command_line", "files"}));
+  EXPECT_EQ(j["outcome"], "completed");
+  EXPECT_EQ(j["files"], (nlohmann::ordered_json{"timeseries.csv", "packets.csv", "events.csv", "report.html",
+                                                 "report.md", "summary.json"}));
+  EXPECT_EQ(j["gains"]["K"], (nlohmann::ordered_json{0.25, 1.0}));
+  EXPECT_EQ(j["gains"]["synthesized"], false);
+  EXPECT_TRUE(j["gains"]["gains_accepted"].is_null());
+  // The record returned is the one written.
+  EXPECT_EQ(to_json(r).dump(), [&] { auto k = j; return k.dump(); }());
+}
+
+TEST(RunRecord, ReadingSummaryJsonBackGivesTheSameRecord) {
+  const RunRecord r = run_into(scenario("what-if/realistic-gsmr.yaml", 60), "roundtrip");
+  const nlohmann::json j = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  EXPECT_EQ(to_json(run_record_from_json(j)).dump(), to_json(r).dump());
+}
+
+TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
+  nlohmann::json j = {{"trains", {{{"id", 1}, {"samples", "many"}}}}};
+  try {
+    run_record_from_json(j);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "summary.json: 'trains[0].samples' is not a non-negative integer");
+  }
+}
+
+TEST(Provenance, TheVersionIsTheBuildsGitDescriptionNotAFixedString) {
+  const std::string v = railcosim_version();
+  EXPECT_FALSE(v.empty());
+  if (fs::exists(kSource / ".git")) {
+    EXPECT_NE(v, "0.1.0") << "the source tree is a git checkout: git describe names the commit";
+  }
+}
+
+TEST(Provenance, TheCommandLineSeedAndScenarioHashAreRecorded) {
+  RunOptions o;
+  o.command_line = {"railcosim", "run", "x.yaml", "--seed", "7"};
+  o.seed = 7;
+  const RunRecord r = run_into(scenario("paper/no-attack.yaml", 2), "provenance", o);
+  const nlohmann::json j = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  EXPECT_EQ(j["command_line"], nlohmann::json(o.command_line));
+  EXPECT_EQ(j["seed"], 7);
+  EXPECT_EQ(j["scenario_sha256"].get<std::string>().size(), 64u);
+  EXPECT_EQ(j["railcosim_version"], railcosim_version());
+}
+
+TEST(Provenance, TheResolvedScenarioIsWrittenAsScenarioYamlWhenKnown) {
+  Scenario s = scenario("paper/no-attack.yaml", 2);
+  const RunRecord without = run_into(s, "no-resolved");
+  EXPECT_FALSE(fs::exists(fs::path(without.out_dir) / "scenario.yaml"));
+  s.resolved_yaml = "name: no-attack\nsimulation: {duration: 2}\n";
+  const RunRecord with = run_into(s, "resolved");
+  EXPECT_EQ(slurp(fs::path(with.out_dir) / "scenario.yaml"), s.resolved_yaml);
+  EXPECT_NE(std::find(with.files.begin(), with.files.end(), "scenario.yaml"), with.files.end());
+}
+
+TEST(Provenance, SynthesisedGainsAreRecordedWithTheirCheck) {
+  Scenario s = scenario("paper/no-attack.yaml", 1);
+  s.gains.synthesize = true;
+  Simulation sim(s, 1);
+  sim.run(RunOptions{});
+  const RunRecord r = make_run_record(sim);
+  EXPECT_TRUE(r.gains.synthesized);
+  ASSERT_TRUE(r.gains.gains_accepted.has_value());
+  EXPECT_TRUE(*r.gains.gains_accepted);
+  EXPECT_EQ(r.gains.K, (std::vector<double>{sim.fleet_config().gains.k[0], sim.fleet_config().gains.k[1]}));
+}
+
+TEST(Warnings, ADivergedOverloadedRunThatBreaksCondition31SaysSoButSucceeds) {
+  const RunRecord r = run_into(scenario("what-if/realistic-gsmr.yaml"), "warnings");
+  std::vector<std::string> codes;
+  for (const Warning& w : r.warnings) codes.push_back(w.code);
+  EXPECT_EQ(codes, (std::vector<std::string>{"diverged", "condition31_violated", "queue_drops"}));
+  const nlohmann::json j = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  EXPECT_EQ(j["outcome"], "diverged");
+  ASSERT_EQ(j["warnings"].size(), 3u);
+  EXPECT_NE(j["warnings"][0]["message"].get<std::string>().find("diverged at t = "), std::string::npos);
+  const std::string html = slurp(fs::path(r.out_dir) / "report.html");
+  EXPECT_NE(html.find("id=\"warnings\""), std::string::npos);
+  EXPECT_NE(html.find("condition31_violated"), std::string::npos);
+  EXPECT_NE(slurp(fs::path(r.out_dir) / "report.md").find("## Warnings"), std::string::npos);
+}
+
+TEST(Warnings, ACleanRunHasNone) {
+  EXPECT_TRUE(run_into(scenario("paper/attack-train3.yaml", 20), "clean").warnings.empty());
+}
+
+// In memory (no slices) and streamed in many small slices: the same bytes.
+void expect_streamed_equals_in_memory(const char* rel, double slice_s) {
+  SCOPED_TRACE(rel);
+  const Scenario s = scenario(rel);
+  Simulation sim(s, s.simulation.seed);
+  sim.run(RunOptions{});
+  std::ostringstream ts, pk, ev;
+  write_timeseries_csv(sim, ts);
+  write_packets_csv(sim, pk);
+  write_events_csv(sim, ev);
+  RunOptions o;
+  o.slice_s = slice_s;
+  const RunRecord r = run_into(s, "sliced", o);
+  EXPECT_TRUE(slurp(fs::path(r.out_dir) / "timeseries.csv") == ts.str());
+  EXPECT_TRUE(slurp(fs::path(r.out_dir) / "packets.csv") == pk.str());
+  EXPECT_TRUE(slurp(fs::path(r.out_dir) / "events.csv") == ev.str());
+}
+
+TEST(Streaming, FilesStreamedInSmallSlicesAreByteIdenticalToTheInMemoryOnes) {
+  // Attacks and failures (attack_start waits for the interval's end), timeline actions.
+  expect_streamed_equals_in_memory("what-if/link-failure-and-gust.yaml", 0.013);
+  expect_streamed_equals_in_memory("what-if/emergency-brake-under-attack.yaml", 0.5);
+  expect_streamed_equals_in_memory("paper/attack-continuous.yaml", 0.001);
+}
+
+struct Forget : core::RowSink {
+  void row(const core::RecordTable&, std::size_t) override {}
+};
+
+TEST(Streaming, BetweenSlicesTheTablesHoldOnlyOneSlicesRows) {
+  const Scenario s = scenario("paper/no-attack.yaml", 30);
+  Simulation sim(s, 1);
+  RunOptions o;
+  o.slice_s = 1.0;
+  std::size_t most = 0;
+  std::uint64_t total = 0;
+  core::RecordTable* series = sim.recorder().find("series");
+  core::RecordTable* events = sim.recorder().find("events");
+  ASSERT_NE(series, nullptr);
+  ASSERT_NE(events, nullptr);
+  sim.run(o, [&] {
+    most = std::max(most, series->rows());
+    Forget forget;
+    series->drain(forget);
+    events->drain(forget);
+    total = series->appended();
+  });
+  // 4 trains every 0.1 s: 40 rows a slice (41 in the first, which holds t = 0 and t = 1).
+  EXPECT_LE(most, 44u);
+  EXPECT_EQ(total, 4u * 301u);
+  EXPECT_EQ(series->rows(), 0u);
+}
+
+TEST(Report, TheReportOfARunEqualsTheReportReadBackFromItsFolder) {
+  RunOptions o;
+  const RunRecord r = run_into(scenario("what-if/link-failure-and-gust.yaml"), "report-same", o);
+  const std::string html = slurp(fs::path(r.out_dir) / "report.html");
+  const std::string md = slurp(fs::path(r.out_dir) / "report.md");
+  fs::remove(fs::path(r.out_dir) / "report.html");
+  write_report(r.out_dir);
+  EXPECT_TRUE(slurp(fs::path(r.out_dir) / "report.html") == html);
+  EXPECT_EQ(slurp(fs::path(r.out_dir) / "report.md"), md);
+}
+
+TEST(Report, LongSeriesAreThinnedToABoundedNumberOfPoints) {
+  ReportSeries series(4);
+  core::RecordTable t("series", {{"t", core::ColumnKind::time}, {"train", core::ColumnKind::integer},
+                                 {"position_error", core::ColumnKind::real}, {"velocity_error", core::ColumnKind::real},
+                                 {"position", core::ColumnKind::real}, {"velocity", core::ColumnKind::real},
+                                 {"accel_demand", core::ColumnKind::real}, {"beta", core::ColumnKind::integer},
+                                 {"threshold", core::ColumnKind::real}});
+  using core::Cell;
+  for (int i = 0; i < 100000; ++i) {
+    t.append({Cell::of_time(core::milliseconds(i)), Cell::of_int(1), Cell::of_real(i), Cell::of_real(0), Cell::of_real(0),
+              Cell::of_real(0), Cell::of_real(0), Cell::of_int(0), Cell::of_real(0)});
+    if (t.rows() == 1000) t.drain(series.series_sink());
+  }
+  const ThinnedSeries& s = series.series().at(1);
+  EXPECT_GE(s.t.size(), series.series_cap());
+  EXPECT_LT(s.t.size(), 2 * series.series_cap());
+  // Evenly spaced, starting at the first point.
+  EXPECT_EQ(s.y[0][0], 0.0);
+  EXPECT_EQ(s.y[0][1] - s.y[0][0], static_cast<double>(s.stride));
+}
+
+}  // namespace
+}  // namespace railcosim::outputs
