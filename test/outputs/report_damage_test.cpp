@@ -30,21 +30,16 @@ std::string slurp(const fs::path& p) {
 
 void put(const fs::path& p, const std::string& bytes) { std::ofstream(p, std::ios::binary | std::ios::trunc) << bytes; }
 
-// A fresh copy of one finished run (without its report), named for the test.
+// A finished run (without its report) of its own for each test: ctest runs tests in parallel
+// processes, so they share no folder.
 fs::path fresh_run(const std::string& name) {
-  static const fs::path pristine = [] {
-    Scenario s = load_scenario((kSource / "scenarios/paper/attack-train3.yaml").string());
-    s.simulation.duration_s = 20;
-    RunOptions o;
-    o.out_dir = (kWork / "pristine").string();
-    o.force = true;
-    o.write_report = false;
-    return fs::path(run_scenario(s, o).out_dir);
-  }();
-  const fs::path dir = kWork / name;
-  fs::remove_all(dir);
-  fs::copy(pristine, dir);
-  return dir;
+  Scenario s = load_scenario((kSource / "scenarios/paper/attack-train3.yaml").string());
+  s.simulation.duration_s = 20;
+  RunOptions o;
+  o.out_dir = (kWork / name).string();
+  o.force = true;
+  o.write_report = false;
+  return fs::path(run_scenario(s, o).out_dir);
 }
 
 // The error message of write_report(dir); checks it wrote no report.
