@@ -143,6 +143,17 @@ TEST(Warnings, ADivergedOverloadedRunThatBreaksCondition31SaysSoButSucceeds) {
   EXPECT_NE(slurp(fs::path(r.out_dir) / "report.md").find("## Warnings"), std::string::npos);
 }
 
+TEST(Warnings, ARunThatDivergesAtOnceStillGetsItsSummaryAndReport) {
+  // Its min_spacing_m etc. are never measured (null in summary.json): the old report crashed.
+  Scenario s = scenario("paper/no-attack.yaml", 5);
+  s.leader.position_m += 9000;
+  const RunRecord r = run_into(s, "diverged-at-once");
+  EXPECT_TRUE(r.diverged());
+  EXPECT_EQ(r.diverged_at_s, 0.0);
+  EXPECT_TRUE(fs::exists(fs::path(r.out_dir) / "report.html"));
+  write_report(r.out_dir);  // and read back from the folder
+}
+
 TEST(Warnings, ACleanRunHasNone) {
   EXPECT_TRUE(run_into(scenario("paper/attack-train3.yaml", 20), "clean").warnings.empty());
 }
