@@ -30,7 +30,7 @@ check "rendered page has a title" "$(count '<title>railcosim report')" 1
 check "time plots rendered as SVG" "$(count '<svg class="plot"')" 8
 check "drop bar charts rendered" "$(count '<svg class="bars"')" 4
 check "plotted series" "$(count 'class="series"')" 8
-check "tables" "$(count '<table>')" 4
+check "tables" "$(count '<table[ >]')" 4
 if grep -q '"class": "interruption"\|"class": "maintenance"' "$(dirname "$report")/summary.json" 2>/dev/null; then
   check "shaded attack intervals" "$(count 'class="attack"')" 8
 fi
