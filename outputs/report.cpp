@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "outputs/buffered_file.h"
 #include "outputs/csv_reader.h"
 #include "outputs/output_writer.h"
 #include "outputs/packet_accounting.h"
@@ -225,7 +226,10 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
     shades.push_back({a.start_s, a.end_s, a.cause == "failure", a.target + " " + a.classification});
   }
 
-  std::ostringstream html, md;
+  // report.html goes straight to its file (a 10^3-train report is tens of MB); report.md is small.
+  BufferedFile html_file((dir / "report.html").string());
+  std::ostream& html = html_file.stream();
+  std::ostringstream md;
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>railcosim report: " << esc(name)
        << "</title>\n<style>body{font-family:sans-serif;max-width:900px;margin:1em auto;color:#222}"
           "table{border-collapse:collapse;margin:0.5em 0;font-size:0.8em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}"
@@ -371,7 +375,7 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
                  "interval t_k - t_(k-1) [s]", list, shades, 0, duration, Style::points);
   }
   html << "</body></html>\n";
-  write_file_atomically((dir / "report.html").string(), html.str());
+  html_file.commit();
   write_file_atomically((dir / "report.md").string(), md.str());
 }
 

@@ -4,6 +4,8 @@
 #pragma GCC diagnostic ignored "-Wrestrict"
 
 #include <filesystem>
+#include <memory>
+#include <optional>
 
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
@@ -21,7 +23,9 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
   if (fs::exists(out) && !options.force) {
     throw OutputExistsError("output folder " + out.string() + " already exists; use --force to replace it");
   }
-  scenarios::Simulation simulation(scenario, options.seed.value_or(scenario.simulation.seed));
+  // Owned through a pointer so that it is gone (with its tables and network) before the report
+  // and summary.json are written: a large fleet's peak memory is then the larger of the two.
+  auto simulation = std::make_unique<scenarios::Simulation>(scenario, options.seed.value_or(scenario.simulation.seed));
 
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   fs::create_directories(parent);
@@ -29,28 +33,31 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
   std::error_code ec;
   fs::remove_all(tmp, ec);
   RunRecord record;
+  std::optional<ReportSeries> series;  // the report's plots, kept after the simulation is gone
   try {
     fs::create_directory(tmp);
     {
       // The CSV files stream into tmp while the run goes (their temporary names are removed by
       // the streams if anything throws).
-      RunStreams streams(simulation, tmp.string());
-      simulation.run(options, [&streams] { streams.drain(); });
+      RunStreams streams(*simulation, tmp.string());
+      simulation->run(options, [&streams] { streams.drain(); });
       streams.finish();
-      record = make_run_record(simulation, options.command_line);
+      record = make_run_record(*simulation, options.command_line);
       record.files = streams.files();
-      if (!simulation.scenario().resolved_yaml.empty()) {
-        write_file_atomically((tmp / "scenario.yaml").string(), simulation.scenario().resolved_yaml);
-        record.files.emplace_back("scenario.yaml");
-      }
-      if (options.write_report) {
-        record.files.emplace_back("report.html");
-        record.files.emplace_back("report.md");
-        write_report(record, streams.report_series(), tmp.string());
-      }
+      series.emplace(streams.take_report_series());
+    }
+    simulation.reset();
+    if (!scenario.resolved_yaml.empty()) {
+      write_file_atomically((tmp / "scenario.yaml").string(), scenario.resolved_yaml);
+      record.files.emplace_back("scenario.yaml");
+    }
+    if (options.write_report) {
+      record.files.emplace_back("report.html");
+      record.files.emplace_back("report.md");
+      write_report(record, *series, tmp.string());
     }
     record.files.emplace_back("summary.json");
-    write_file_atomically((tmp / "summary.json").string(), to_json(record).dump(2) + "\n");
+    write_summary_json(record, (tmp / "summary.json").string());
     const fs::path old = parent / ("." + out.filename().string() + ".old");
     fs::remove_all(old, ec);
     if (fs::exists(out)) fs::rename(out, old);

@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "outputs/buffered_file.h"
 #include "outputs/packet_accounting.h"
 #include "outputs/version.h"
 #include "scenarios/simulation.h"
@@ -337,6 +339,12 @@ Json to_json(const RunRecord& r) {
   j["command_line"] = r.provenance.command_line;
   j["files"] = r.files;
   return j;
+}
+
+void write_summary_json(const RunRecord& record, const std::string& path) {
+  BufferedFile file(path);
+  file.stream() << std::setw(2) << to_json(record) << "\n";
+  file.commit();
 }
 
 RunRecord run_record_from_json(const nlohmann::json& j) {

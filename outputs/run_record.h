@@ -145,6 +145,9 @@ std::vector<Warning> warnings_of(const RunRecord& record);
 
 // summary.json. Non-finite numbers are written as null.
 nlohmann::ordered_json to_json(const RunRecord& record);
+// Writes to_json(record), indented by 2 and with a final newline, to `path` under a temporary
+// name renamed when complete, serialised straight to the file (no copy of the text in memory).
+void write_summary_json(const RunRecord& record, const std::string& path);
 // Reads summary.json back (keys missing in older files keep their defaults). Throws
 // std::runtime_error naming the key when a value has the wrong type.
 RunRecord run_record_from_json(const nlohmann::json& json);

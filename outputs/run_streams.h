@@ -34,6 +34,8 @@ class RunStreams {
   void finish();
 
   const ReportSeries& report_series() const { return series_; }
+  // After finish(): hands the plots over (the streams are then of no further use).
+  ReportSeries take_report_series() { return std::move(series_); }
   // The files written (names inside dir), in the order opened.
   const std::vector<std::string>& files() const { return files_; }
 

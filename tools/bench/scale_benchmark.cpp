@@ -38,7 +38,7 @@ struct Options {
   long write = -1;  // print the scenario for this N and exit
 };
 
-// A chain of n followers 8 km apart, all at 60-70 m/s, harmonic gusts on every follower.
+// A chain of n followers 8 km apart at 60-61 m/s, harmonic gusts on every follower.
 std::string chain_scenario(long n, const Options& o) {
   std::ostringstream y;
   y << "name: chain-" << n << "\n"
@@ -48,7 +48,9 @@ std::string chain_scenario(long n, const Options& o) {
     << "trains:\n  spacing: 8000\n  leader: {position: " << 8000.0 * static_cast<double>(n)
     << ", velocity: 60}\n  followers:\n";
   for (long i = 1; i <= n; ++i) {
-    y << "    - {position: " << 8000.0 * static_cast<double>(n - i) << ", velocity: " << 60 + (i % 3) * 5
+    // Every third train starts 1 m/s off the leader's speed: a perturbation that a long chain
+    // must absorb (larger ones grow along a 10^3-train chain into a divergence).
+    y << "    - {position: " << 8000.0 * static_cast<double>(n - i) << ", velocity: " << (i % 3 == 0 ? 61 : 60)
       << "}\n";
   }
   y << "topology: chain\n"
