@@ -3,7 +3,9 @@
 // alone) which loads the scenario, builds the simulation (set-up), runs it, and prints one JSON
 // line:
 //   {"bench":"scale","trains":N+1,"followers":N,"sim_s":S,"setup_s":..,"wall_s":..,"peak_rss_kib":..}
-// setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself.
+// setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself,
+// draining the record tables and packet copies after every slice (as railcosim run does, without
+// the files).
 //
 // USE
 //   scale_benchmark                                  # N = 1000, 3000, 10000; 10 s simulated
@@ -23,6 +25,7 @@
 #include <vector>
 
 #include "scenarios/scenario_loader.h"
+#include "core/record_table.h"
 #include "scenarios/simulation.h"
 
 namespace {
@@ -79,7 +82,18 @@ int run_one(long n, const Options& o) {
   const scenarios::Scenario s = scenarios::load_scenario_text(text, "chain-" + std::to_string(n) + ".yaml");
   scenarios::Simulation sim(s, s.simulation.seed);
   const auto t1 = clock::now();
-  sim.run(scenarios::RunOptions{});
+  // Drain (and discard) the record tables and the resolved packet copies after every slice, as
+  // `railcosim run` does into its files: memory is then what a real run needs.
+  struct Discard : core::RowSink {
+    void row(const core::RecordTable&, std::size_t) override {}
+  } discard;
+  const std::string prefix = sim.fleet_config().table_prefix;
+  sim.run(scenarios::RunOptions{}, [&] {
+    for (const char* t : {"series", "events"}) {
+      if (core::RecordTable* table = sim.recorder().find(prefix + t)) table->drain(discard);
+    }
+    sim.packet_log().drain_resolved([](const net::CopyRow&) {});
+  });
   const auto t2 = clock::now();
   const double setup = std::chrono::duration<double>(t1 - t0).count();
   const double wall = std::chrono::duration<double>(t2 - t1).count();
