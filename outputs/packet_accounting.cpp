@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "outputs/report_table.h"
+
 namespace railcosim::outputs {
 namespace {
 
@@ -47,19 +49,6 @@ void counts_json(nlohmann::ordered_json& o, const net::Counts& c, const net::Lat
   o["latency_s"] = latency_json(h, c);
 }
 
-std::string esc(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 // A JSON value as table text: integers as they are, seconds in shortest round-trip form.
 std::string cell(const nlohmann::ordered_json& v) {
@@ -75,37 +64,7 @@ std::string cell(const nlohmann::ordered_json& v) {
   return {};
 }
 
-struct Table {
-  std::vector<std::string> head;
-  std::vector<std::vector<std::string>> rows;
-  std::string html(const std::string& id) const {
-    std::ostringstream o;
-    o << "<table id=\"" << id << "\">\n<tr>";
-    for (const auto& h : head) o << "<th>" << esc(h) << "</th>";
-    o << "</tr>\n";
-    for (const auto& r : rows) {
-      o << "<tr>";
-      for (const auto& c : r) o << "<td>" << esc(c) << "</td>";
-      o << "</tr>\n";
-    }
-    o << "</table>\n";
-    return o.str();
-  }
-  std::string md() const {
-    std::ostringstream o;
-    o << '|';
-    for (const auto& h : head) o << ' ' << h << " |";
-    o << "\n|";
-    for (std::size_t i = 0; i < head.size(); ++i) o << "---|";
-    o << '\n';
-    for (const auto& r : rows) {
-      o << '|';
-      for (const auto& c : r) o << ' ' << c << " |";
-      o << '\n';
-    }
-    return o.str() + "\n";
-  }
-};
+using Table = ReportTable;
 
 // The sender x kind columns of one Counts object (after the leading key columns).
 std::vector<std::string> counts_cells(const nlohmann::ordered_json& c) {
@@ -129,12 +88,12 @@ Tables make_tables(const nlohmann::ordered_json& p) {
                cell(tot["in_flight"]) + (p.value("balanced", false)
                                              ? " (holds per sender and kind, per link and in total)"
                                              : " (VIOLATED: " + p.value("violation", std::string()) + ")");
-  t.causes.head = {"cause", "copies dropped"};
+  t.causes.header = {"cause", "copies dropped"};
   for (net::DropCause cause : kCauses) {
     t.causes.rows.push_back({net::to_string(cause), cell(p["by_cause"][net::to_string(cause)])});
   }
   t.causes.rows.push_back({"total", cell(tot["dropped"]["total"])});
-  t.senders.head = {"train", "kind", "broadcasts", "copies", "delivered", "attack", "loss",
+  t.senders.header = {"train", "kind", "broadcasts", "copies", "delivered", "attack", "loss",
                     "queue", "failure", "in flight", "p50 s", "p90 s", "p99 s", "max s"};
   for (const auto& s : p["by_sender"]) {
     if (s.value("broadcasts", 0) == 0 && s.value("copies", 0) == 0) continue;  // kind not used
@@ -146,7 +105,7 @@ Tables make_tables(const nlohmann::ordered_json& p) {
   std::vector<std::string> total{"all", "all"};
   for (auto& c : counts_cells(tot)) total.push_back(std::move(c));
   t.senders.rows.push_back(std::move(total));
-  t.links.head = {"link", "entered", "passed", "attack", "loss", "queue", "failure", "in flight"};
+  t.links.header = {"link", "entered", "passed", "attack", "loss", "queue", "failure", "in flight"};
   for (const auto& l : p["by_link"]) {
     std::vector<std::string> r{cell(l["link"]), cell(l["entered"]), cell(l["passed"])};
     for (net::DropCause cause : kCauses) r.push_back(cell(l["dropped"][net::to_string(cause)]));
@@ -234,7 +193,7 @@ std::string packet_accounting_html(const nlohmann::ordered_json& packets) {
        "Every number below comes from the run's single packet accounting (summary.json "
        "<code>packets</code>, packets.csv). Latency percentiles are nearest-rank, within "
     << cell(packets["latency_error"]) << " relative error; max is exact.</p>\n"
-    << "<p id=\"packet_identity\">" << esc(t.identity) << "</p>\n"
+    << "<p id=\"packet_identity\">" << html_escape(t.identity) << "</p>\n"
     << "<h3>Dropped copies by cause</h3>\n" << t.causes.html("packets_by_cause")
     << "<h3>By sender and kind</h3>\n" << t.senders.html("packets_by_sender");
   if (!t.links.rows.empty()) {

@@ -17,25 +17,13 @@
 #include "outputs/csv_reader.h"
 #include "outputs/output_writer.h"
 #include "outputs/packet_accounting.h"
+#include "outputs/report_table.h"
 
 namespace railcosim::outputs {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string esc(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
 
 std::string f(double v, int precision = 4) {
   if (!std::isfinite(v)) return "-";
@@ -105,8 +93,8 @@ std::string plot(const std::string& id, const std::string& title, const std::str
   auto Y = [&](double y) { return T + (y1 - y) / (y1 - y0) * (H - T - B); };
   std::ostringstream o;
   o << "<figure><svg class=\"plot\" id=\"" << id << "\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W
-    << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H << "\" role=\"img\" aria-label=\"" << esc(title)
-    << "\">\n<title>" << esc(title) << "</title>\n";
+    << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H << "\" role=\"img\" aria-label=\"" << html_escape(title)
+    << "\">\n<title>" << html_escape(title) << "</title>\n";
   o << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
     << "\" fill=\"#fff\" stroke=\"#444\"/>\n";
   for (const Shade& s : shades) {
@@ -114,7 +102,7 @@ std::string plot(const std::string& id, const std::string& title, const std::str
     if (b <= a) continue;
     o << "<rect class=\"" << (s.failure ? "failure" : "attack") << "\" x=\"" << f(a, 6) << "\" y=\"" << T
       << "\" width=\"" << f(b - a, 6) << "\" height=\"" << H - T - B << "\" fill=\"#bbb\" fill-opacity=\""
-      << (s.failure ? "0.25" : "0.5") << "\"><title>" << esc(s.label) << "</title></rect>\n";
+      << (s.failure ? "0.25" : "0.5") << "\"><title>" << html_escape(s.label) << "</title></rect>\n";
   }
   for (double t : ticks(x0, x1)) {
     o << "<line x1=\"" << f(X(t), 6) << "\" x2=\"" << f(X(t), 6) << "\" y1=\"" << H - B << "\" y2=\"" << H - B + 5
@@ -127,10 +115,10 @@ std::string plot(const std::string& id, const std::string& title, const std::str
       << "\" text-anchor=\"end\" font-size=\"11\">" << f(t) << "</text>\n";
   }
   o << "<text class=\"xlabel\" x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 8 << "\" text-anchor=\"middle\" font-size=\"12\">"
-    << esc(xlabel) << "</text>\n";
+    << html_escape(xlabel) << "</text>\n";
   o << "<text class=\"ylabel\" transform=\"translate(16," << (T + H - B) / 2
-    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">" << esc(ylabel) << "</text>\n";
-  o << "<text x=\"" << L << "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">" << esc(title) << "</text>\n";
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">" << html_escape(ylabel) << "</text>\n";
+  o << "<text x=\"" << L << "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">" << html_escape(title) << "</text>\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     const Series& s = series[k];
     if (style == Style::points) {
@@ -149,7 +137,7 @@ std::string plot(const std::string& id, const std::string& title, const std::str
       o << "\"/>\n";
     }
     o << "<rect x=\"" << W - R + 12 << "\" y=\"" << T + 16 * k << "\" width=\"12\" height=\"3\" fill=\"" << color(k)
-      << "\"/><text x=\"" << W - R + 30 << "\" y=\"" << T + 16 * k + 5 << "\" font-size=\"11\">" << esc(s.name) << "</text>\n";
+      << "\"/><text x=\"" << W - R + 30 << "\" y=\"" << T + 16 * k + 5 << "\" font-size=\"11\">" << html_escape(s.name) << "</text>\n";
   }
   o << "</svg></figure>\n";
   return o.str();
@@ -164,13 +152,13 @@ std::string bars(const std::string& id, const std::string& title, const std::str
   for (const auto& [k, v] : values) vmax = std::max(vmax, v);
   std::ostringstream o;
   o << "<figure><svg class=\"bars\" id=\"" << id << "\" xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W
-    << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H << "\" role=\"img\" aria-label=\"" << esc(title)
-    << "\"><title>" << esc(title) << "</title>\n<text x=\"4\" y=\"16\" font-size=\"13\" font-weight=\"bold\">"
-    << esc(title) << " (" << esc(unit) << ")</text>\n";
+    << "\" height=\"" << H << "\" viewBox=\"0 0 " << W << ' ' << H << "\" role=\"img\" aria-label=\"" << html_escape(title)
+    << "\"><title>" << html_escape(title) << "</title>\n<text x=\"4\" y=\"16\" font-size=\"13\" font-weight=\"bold\">"
+    << html_escape(title) << " (" << html_escape(unit) << ")</text>\n";
   for (std::size_t i = 0; i < values.size(); ++i) {
     const double y = 28 + row * static_cast<double>(i);
     const double w = vmax > 0 ? values[i].second / vmax * (W - L - R) : 0;
-    o << "<text x=\"" << L - 6 << "\" y=\"" << y + 13 << "\" text-anchor=\"end\" font-size=\"11\">" << esc(values[i].first)
+    o << "<text x=\"" << L - 6 << "\" y=\"" << y + 13 << "\" text-anchor=\"end\" font-size=\"11\">" << html_escape(values[i].first)
       << "</text><rect x=\"" << L << "\" y=\"" << y + 2 << "\" width=\"" << f(w, 6) << "\" height=\"" << row - 6
       << "\" fill=\"#4c72b0\"/><text x=\"" << L + w + 6 << "\" y=\"" << y + 13 << "\" font-size=\"11\">"
       << f(values[i].second, 10) << "</text>\n";
@@ -180,37 +168,7 @@ std::string bars(const std::string& id, const std::string& title, const std::str
   return o.str();
 }
 
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::string html() const {
-    std::ostringstream o;
-    o << "<table><thead><tr>";
-    for (const auto& h : header) o << "<th>" << esc(h) << "</th>";
-    o << "</tr></thead><tbody>\n";
-    for (const auto& r : rows) {
-      o << "<tr>";
-      for (const auto& c : r) o << "<td>" << esc(c) << "</td>";
-      o << "</tr>\n";
-    }
-    o << "</tbody></table>\n";
-    return o.str();
-  }
-  std::string md() const {
-    std::ostringstream o;
-    o << '|';
-    for (const auto& h : header) o << ' ' << h << " |";
-    o << "\n|";
-    for (std::size_t i = 0; i < header.size(); ++i) o << "---|";
-    o << '\n';
-    for (const auto& r : rows) {
-      o << '|';
-      for (const auto& c : r) o << ' ' << c << " |";
-      o << '\n';
-    }
-    return o.str() + "\n";
-  }
-};
+using Table = ReportTable;
 
 std::string count(std::uint64_t v) { return std::to_string(v); }
 
@@ -230,21 +188,21 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   BufferedFile html_file((dir / "report.html").string());
   std::ostream& html = html_file.stream();
   std::ostringstream md;
-  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>railcosim report: " << esc(name)
+  html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>railcosim report: " << html_escape(name)
        << "</title>\n<style>body{font-family:sans-serif;max-width:900px;margin:1em auto;color:#222}"
           "table{border-collapse:collapse;margin:0.5em 0;font-size:0.8em}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}"
           "th{background:#eee}figure{margin:0.5em 0}h2{border-bottom:1px solid #ccc}.note{color:#555;font-size:0.9em}"
           ".warning{color:#a00}</style></head><body>\n";
-  html << "<h1>railcosim report: " << esc(name) << "</h1>\n<p>Scenario <code>" << esc(p.scenario)
-       << "</code> (sha256 <code>" << esc(p.scenario_sha256.substr(0, 16)) << "…</code>), seed " << p.seed << ", "
+  html << "<h1>railcosim report: " << html_escape(name) << "</h1>\n<p>Scenario <code>" << html_escape(p.scenario)
+       << "</code> (sha256 <code>" << html_escape(p.scenario_sha256.substr(0, 16)) << "…</code>), seed " << p.seed << ", "
        << f(duration) << " s simulated, sampling period " << f(record.sampling_period_s) << " s, network "
-       << esc(record.network) << ", railcosim " << esc(p.railcosim_version) << ".";
+       << html_escape(record.network) << ", railcosim " << html_escape(p.railcosim_version) << ".";
   std::string diverged;
   if (record.diverged()) {
     diverged = "The run diverged at t = " + f(record.diverged_at_s) +
                " s: a position error exceeded the divergence limit of " + f(record.divergence_limit_m) +
                " m and the fleet stopped (the plots end there).";
-    html << " <strong id=\"diverged\">" << esc(diverged) << "</strong>";
+    html << " <strong id=\"diverged\">" << html_escape(diverged) << "</strong>";
   }
   html << "</p>\n<p class=\"note\">Grey bands on every time plot: attack intervals; light grey: link failures.</p>\n";
   md << "# railcosim report: " << name << "\n\nScenario `" << p.scenario << "`, seed " << p.seed << ", " << f(duration)
@@ -254,7 +212,7 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
     html << "<h2>Warnings</h2>\n<ul id=\"warnings\">\n";
     md << "## Warnings\n\n";
     for (const Warning& w : record.warnings) {
-      html << "<li class=\"warning\"><code>" << esc(w.code) << "</code>: " << esc(w.message) << "</li>\n";
+      html << "<li class=\"warning\"><code>" << html_escape(w.code) << "</code>: " << html_escape(w.message) << "</li>\n";
       md << "- `" << w.code << "`: " << w.message << "\n";
     }
     html << "</ul>\n";
