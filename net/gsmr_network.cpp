@@ -217,7 +217,7 @@ std::uint64_t GsmrNetwork::broadcast(Message message) {
       if (k == 0) fl.first_row = row;
     }
   }
-  if (!enter_stage(f, message.source, true)) return message.id;
+  enter_stage(f, message.source, true);  // false: dropped at entry (already accounted)
   return message.id;
 }
 

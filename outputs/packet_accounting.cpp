@@ -68,10 +68,10 @@ using Table = ReportTable;
 
 // The sender x kind columns of one Counts object (after the leading key columns).
 std::vector<std::string> counts_cells(const nlohmann::ordered_json& c) {
-  std::vector<std::string> r{cell(c["broadcasts"]), cell(c["copies"]), cell(c["delivered"])};
-  for (net::DropCause cause : kCauses) r.push_back(cell(c["dropped"][net::to_string(cause)]));
-  r.push_back(cell(c["in_flight"]));
-  for (const char* p : {"p50", "p90", "p99", "max"}) r.push_back(cell(c["latency_s"][p]));
+  std::vector<std::string> r{cell(c.at("broadcasts")), cell(c.at("copies")), cell(c.at("delivered"))};
+  for (net::DropCause cause : kCauses) r.push_back(cell(c.at("dropped").at(net::to_string(cause))));
+  r.push_back(cell(c.at("in_flight")));
+  for (const char* p : {"p50", "p90", "p99", "max"}) r.push_back(cell(c.at("latency_s").at(p)));
   return r;
 }
 
@@ -82,23 +82,23 @@ struct Tables {
 
 Tables make_tables(const nlohmann::ordered_json& p) {
   Tables t;
-  const auto& tot = p["totals"];
-  t.identity = "copies = delivered + dropped + in flight: " + cell(tot["copies"]) + " = " +
-               cell(tot["delivered"]) + " + " + cell(tot["dropped"]["total"]) + " + " +
-               cell(tot["in_flight"]) + (p.value("balanced", false)
+  const auto& tot = p.at("totals");
+  t.identity = "copies = delivered + dropped + in flight: " + cell(tot.at("copies")) + " = " +
+               cell(tot.at("delivered")) + " + " + cell(tot.at("dropped").at("total")) + " + " +
+               cell(tot.at("in_flight")) + (p.value("balanced", false)
                                              ? " (holds per sender and kind, per link and in total)"
                                              : " (VIOLATED: " + p.value("violation", std::string()) + ")");
   t.causes.header = {"cause", "copies dropped"};
   for (net::DropCause cause : kCauses) {
-    t.causes.rows.push_back({net::to_string(cause), cell(p["by_cause"][net::to_string(cause)])});
+    t.causes.rows.push_back({net::to_string(cause), cell(p.at("by_cause").at(net::to_string(cause)))});
   }
-  t.causes.rows.push_back({"total", cell(tot["dropped"]["total"])});
+  t.causes.rows.push_back({"total", cell(tot.at("dropped").at("total"))});
   t.senders.header = {"train", "kind", "broadcasts", "copies", "delivered", "attack", "loss",
                     "queue", "failure", "in flight", "p50 s", "p90 s", "p99 s", "max s"};
-  for (const auto& s : p["by_sender"]) {
+  for (const auto& s : p.at("by_sender")) {
     if (s.value("broadcasts", 0) == 0 && s.value("copies", 0) == 0) continue;  // kind not used
-    std::vector<std::string> r{cell(s["train"]) + (s.value("train", 0) == 0 ? " (leader)" : ""),
-                               cell(s["kind"])};
+    std::vector<std::string> r{cell(s.at("train")) + (s.value("train", 0) == 0 ? " (leader)" : ""),
+                               cell(s.at("kind"))};
     for (auto& c : counts_cells(s)) r.push_back(std::move(c));
     t.senders.rows.push_back(std::move(r));
   }
@@ -106,13 +106,23 @@ Tables make_tables(const nlohmann::ordered_json& p) {
   for (auto& c : counts_cells(tot)) total.push_back(std::move(c));
   t.senders.rows.push_back(std::move(total));
   t.links.header = {"link", "entered", "passed", "attack", "loss", "queue", "failure", "in flight"};
-  for (const auto& l : p["by_link"]) {
-    std::vector<std::string> r{cell(l["link"]), cell(l["entered"]), cell(l["passed"])};
-    for (net::DropCause cause : kCauses) r.push_back(cell(l["dropped"][net::to_string(cause)]));
-    r.push_back(cell(l["in_flight"]));
+  for (const auto& l : p.at("by_link")) {
+    std::vector<std::string> r{cell(l.at("link")), cell(l.at("entered")), cell(l.at("passed"))};
+    for (net::DropCause cause : kCauses) r.push_back(cell(l.at("dropped").at(net::to_string(cause))));
+    r.push_back(cell(l.at("in_flight")));
     t.links.rows.push_back(std::move(r));
   }
   return t;
+}
+
+// The tables, or std::runtime_error naming summary.json when the section is damaged (a folder's
+// summary.json is input: a missing key or a wrong type must not reach nlohmann's unchecked access).
+Tables checked_tables(const nlohmann::ordered_json& p) {
+  try {
+    return make_tables(p);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("summary.json: 'packets' is damaged: ") + e.what());
+  }
 }
 
 }  // namespace
@@ -187,7 +197,7 @@ nlohmann::ordered_json packet_accounting_json(const net::PacketLog& log) {
 }
 
 std::string packet_accounting_html(const nlohmann::ordered_json& packets) {
-  const Tables t = make_tables(packets);
+  const Tables t = checked_tables(packets);
   std::ostringstream o;
   o << "<h2>Packets</h2>\n<p class=\"note\">A packet is one copy of a message for one listener. "
        "Every number below comes from the run's single packet accounting (summary.json "
@@ -203,7 +213,7 @@ std::string packet_accounting_html(const nlohmann::ordered_json& packets) {
 }
 
 std::string packet_accounting_markdown(const nlohmann::ordered_json& packets) {
-  const Tables t = make_tables(packets);
+  const Tables t = checked_tables(packets);
   std::ostringstream o;
   o << "## Packets\n\n" << t.identity << "\n\n### Dropped copies by cause\n\n" << t.causes.md()
     << "### By sender and kind\n\n" << t.senders.md();

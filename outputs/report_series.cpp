@@ -34,6 +34,42 @@ ReportSeries::ReportSeries(std::size_t trains)
   events_sink_.self = this;
 }
 
+ReportSeries::ReportSeries(const ReportSeries& other)
+    : has_timeseries(other.has_timeseries), has_events(other.has_events), series_cap_(other.series_cap_),
+      points_cap_(other.points_cap_), series_(other.series_), inter_event_(other.inter_event_),
+      series_sink_(other.series_sink_), events_sink_(other.events_sink_) {
+  series_sink_.self = this;
+  events_sink_.self = this;
+}
+
+ReportSeries::ReportSeries(ReportSeries&& other) noexcept
+    : has_timeseries(other.has_timeseries), has_events(other.has_events), series_cap_(other.series_cap_),
+      points_cap_(other.points_cap_), series_(std::move(other.series_)),
+      inter_event_(std::move(other.inter_event_)), series_sink_(std::move(other.series_sink_)),
+      events_sink_(std::move(other.events_sink_)) {
+  series_sink_.self = this;
+  events_sink_.self = this;
+}
+
+ReportSeries& ReportSeries::operator=(const ReportSeries& other) {
+  if (this != &other) *this = ReportSeries(other);
+  return *this;
+}
+
+ReportSeries& ReportSeries::operator=(ReportSeries&& other) noexcept {
+  has_timeseries = other.has_timeseries;
+  has_events = other.has_events;
+  series_cap_ = other.series_cap_;
+  points_cap_ = other.points_cap_;
+  series_ = std::move(other.series_);
+  inter_event_ = std::move(other.inter_event_);
+  series_sink_ = std::move(other.series_sink_);
+  events_sink_ = std::move(other.events_sink_);
+  series_sink_.self = this;
+  events_sink_.self = this;
+  return *this;
+}
+
 void ReportSeries::kept(ThinnedSeries& s) {
   if (s.t.size() < 2 * series_cap_) return;
   keep_even(s.t);

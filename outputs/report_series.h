@@ -39,6 +39,11 @@ class ReportSeries {
   // `trains` (leader included) sizes the per-train budget, so that the report of a long fleet
   // stays small too.
   explicit ReportSeries(std::size_t trains);
+  // The sinks point back at their ReportSeries: a copy or move re-seats them.
+  ReportSeries(const ReportSeries& other);
+  ReportSeries(ReportSeries&& other) noexcept;
+  ReportSeries& operator=(const ReportSeries& other);
+  ReportSeries& operator=(ReportSeries&& other) noexcept;
 
   // From the fleet's record tables ("<prefix>series", "<prefix>events") as they are drained.
   core::RowSink& series_sink() { return series_sink_; }

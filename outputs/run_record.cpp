@@ -432,6 +432,13 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   }
   if (const nlohmann::json* p = member(j, "packets"); p != nullptr && !p->is_null()) {
     if (!p->is_object()) bad("packets", "an object");
+    // Every key the report reads must be there with its type (throws naming summary.json).
+    (void)packet_accounting_markdown(nlohmann::ordered_json::parse(p->dump()));
+    if (const nlohmann::json* causes = member(*p, "by_cause")) {
+      for (const auto& [cause, n] : causes->items()) {
+        if (!n.is_number()) bad("packets.by_cause." + cause, "a number");
+      }
+    }
     r.packets = *p;
   }
   if (const nlohmann::json* c = member(j, "condition31")) {

@@ -660,7 +660,7 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario load_scenario_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
   std::vector<std::string> stack{file};
   YamlNode tree = parse_yaml(text, file);
-  // The text itself is not on disk: hash it, then the bases it names.
+  // The text itself is not on disk: the hash is of the text only (its bases are merged, not hashed).
   YamlNode merged = resolve(std::move(tree), file, stack, nullptr, nullptr);
   apply_overrides(merged, overrides);
   Scenario s = scenario_from_tree(merged);

@@ -339,6 +339,10 @@ void Simulation::run(const RunOptions& options, const std::function<void()>& aft
   const core::Time progress_step = progress ? seconds(options.progress_interval_s) : end - start;
   // Without a sink nothing needs draining: one slice per progress step, as before slicing.
   const core::Time drain_step = after_slice && options.slice_s > 0 ? seconds(options.slice_s) : end - start;
+  // A step that rounds to 0 ns would never advance the loop below.
+  if (progress_step <= core::Time::zero() || drain_step <= core::Time::zero()) {
+    throw std::invalid_argument("Simulation::run: progress_interval_s and slice_s must be 0 (off) or >= 1 ns");
+  }
   core::Time next_progress = std::min(end, start + progress_step);
   core::Time next_drain = std::min(end, start + drain_step);
   for (core::Time t = start; t < end;) {

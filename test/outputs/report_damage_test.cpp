@@ -2,10 +2,14 @@
 // crash, and no report written. One test per kind of damage.
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "outputs/csv_reader.h"
 #include "outputs/report.h"
@@ -125,6 +129,27 @@ TEST(ReportOfAFolder, ABadSummaryJsonIsAnErrorNamingTheFile) {
   put(dir / "summary.json", s.substr(0, s.size() / 2));
   const std::string e = report_error(dir);
   EXPECT_EQ(e.rfind((dir / "summary.json").string() + ": error: ", 0), 0u) << e;
+}
+
+TEST(ReportOfAFolder, ADamagedPacketsSectionIsAnErrorNamingTheFileNotACrash) {
+  const fs::path dir = fresh_run("bad-packets");
+  const nlohmann::ordered_json good = nlohmann::ordered_json::parse(slurp(dir / "summary.json"));
+  auto damaged = [&](const std::function<void(nlohmann::ordered_json&)>& edit) {
+    nlohmann::ordered_json j = good;
+    edit(j["packets"]);
+    put(dir / "summary.json", j.dump(2));
+    return report_error(dir);
+  };
+  for (const std::string& e :
+       {damaged([](nlohmann::ordered_json& p) { p.erase("totals"); }),
+        damaged([](nlohmann::ordered_json& p) { p = {{"by_cause", nlohmann::ordered_json::object()}}; }),
+        damaged([](nlohmann::ordered_json& p) { p["by_sender"] = 3; }),
+        damaged([](nlohmann::ordered_json& p) { p["by_link"][0]["dropped"] = "x"; }),
+        damaged([](nlohmann::ordered_json& p) { p["by_cause"]["attack"] = "many"; })}) {
+    EXPECT_EQ(e.rfind((dir / "summary.json").string() + ": error: ", 0), 0u) << e;
+    EXPECT_NE(e.find("packets"), std::string::npos) << e;
+  }
+  EXPECT_FALSE(fs::exists(dir / "report.html.tmp"));
 }
 
 TEST(ReportOfAFolder, ANullNumberInSummaryJsonIsShownAsMissingNotACrash) {
