@@ -6,23 +6,30 @@
 //
 // Every model parameter is declared once beside its model (trains/*_parameters.h,
 // net/*_parameters.h: key, unit, range, help); scenarios/scenario_parameters.h maps the sections
-// below onto those declarations, and the defaults below are the models' (the test
-// ScenarioParameters.EveryScenarioDefaultIsTheModelDefault checks the ones written as literals:
-// trains::FleetConfig is not included here). std::optional fields: unset = the model's value.
+// below onto those declarations, and the defaults below are read off the default-constructed
+// models (one default per parameter; the test EveryScenarioDefaultIsTheModelDefault checks them).
+// std::optional fields: unset = the model's value.
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "net/identification_detector.h"
+#include "trains/fleet.h"
 #include "trains/amets.h"
 #include "trains/train_model.h"
 
 namespace railcosim::scenarios {
 
+// The models' fixed-size defaults as the scenario's lists.
+inline std::vector<double> as_vector(const trains::Vec2& v) { return {v[0], v[1]}; }
+inline std::vector<std::vector<double>> as_rows(const trains::Mat2& m) {
+  return {{m[0][0], m[0][1]}, {m[1][0], m[1][1]}};
+}
+
 struct SimulationSettings {
   double duration_s = 0.0;          // required
-  double sampling_period_s = 0.001;  // h
+  double sampling_period_s = trains::FleetConfig{}.sampling_period.seconds();  // h
   std::uint64_t seed = 1;
   double divergence_limit_m = 0.0;  // 0 = trains.spacing / 2 (trains::FleetConfig::divergence_limit)
   std::optional<double> max_substep_s;  // trains::FleetConfig::max_substep
@@ -99,10 +106,10 @@ struct TopologySpec {
 struct ControllerParams {
   std::string disturbance_observer = "local";           // local | literal | none
   std::string leader_acceleration = "feedforward";      // feedforward | unknown_input
-  std::vector<double> c{1.0, 1.0};                          // C (1x2)
-  std::vector<std::vector<double>> d{{0, 0}, {-0.6, -0.6}};  // D (2x2)
-  std::vector<std::vector<double>> e{{0, 0}, {-0.3, -0.3}};  // E (2x2)
-  std::vector<double> f{-0.6, -0.6};                        // F (1x2), D = B F
+  std::vector<double> c = as_vector(trains::ControlGains{}.c);              // C (1x2)
+  std::vector<std::vector<double>> d = as_rows(trains::ControlGains{}.d);  // D (2x2)
+  std::vector<std::vector<double>> e = as_rows(trains::ControlGains{}.e);  // E (2x2)
+  std::vector<double> f = as_vector(trains::ControlGains{}.f);              // F (1x2), D = B F
   // The leader's broadcast rule (trains::FleetConfig::leader_*); unset: the model's.
   std::optional<double> leader_position_tolerance_m;
   std::optional<double> leader_velocity_tolerance_mps;
@@ -116,7 +123,7 @@ struct AmetsParams {
   double rho_max = trains::AmetsParams{}.rho_max;                // ϱ_M
   double gamma = trains::AmetsParams{}.gamma;                    // γ
   bool fixed_threshold = trains::AmetsParams{}.law == trains::ThresholdLaw::fixed;  // Table 2
-  double attack_period_s = 0.04;  // ϑ, trigger period while β = 1 (FleetConfig::hybrid_period)
+  double attack_period_s = trains::FleetConfig{}.hybrid_period.seconds();  // ϑ, trigger period while β = 1
   bool operator==(const AmetsParams&) const = default;
 };
 
@@ -131,8 +138,8 @@ struct GainsSpec {
   bool synthesize = false;
   // Defaults: trains::ControlGains. The paper's printed K = [-864.8314 -767.2462] does not make
   // A - BK Hurwitz under u = -K x̂ (see `railcosim gains`).
-  std::vector<double> l{2.0, 2.0};   // observer gain L (2x1)
-  std::vector<double> k{0.25, 1.0};  // controller gain K (1x2)
+  std::vector<double> l = as_vector(trains::ControlGains{}.l);  // observer gain L (2x1)
+  std::vector<double> k = as_vector(trains::ControlGains{}.k);  // controller gain K (1x2)
   bool operator==(const GainsSpec&) const = default;
 };
 
@@ -211,7 +218,7 @@ struct TimelineAction {
 };
 
 struct OutputSpec {
-  double record_period_s = 0.1;
+  double record_period_s = trains::FleetConfig{}.record_period.seconds();
   bool timeseries = true;
   bool packets = true;
   bool events = true;
@@ -226,7 +233,7 @@ struct Scenario {
   std::string name;
   std::string description;
   SimulationSettings simulation;
-  double spacing_m = 8000.0;  // s in eq. (4)
+  double spacing_m = trains::FleetConfig{}.spacing;  // s in eq. (4)
   std::string train_mode = "ideal";  // ideal (eq. 3) | realistic (force limits, resistances)
   TrainSpec leader;
   std::vector<TrainSpec> followers;
