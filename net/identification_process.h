@@ -11,8 +11,8 @@
 // Per instant: relay ticks (τ_I grid from `start`) and sampling ticks (period h) run in
 // Phase::control; a triggering follower sends a StateSample at each sampling instant (carrying
 // best() in StateSample::identification under RelayPolicy::piggyback); under
-// RelayPolicy::on_change every sampling instant is a relay opportunity (the fleet offers only
-// the τ_I ticks); evaluations are separate control events scheduled after the sends, so they
+// RelayPolicy::on_change every sampling instant is a relay opportunity (in the fleet too);
+// evaluations are separate control events scheduled after the sends, so they
 // see the same-instant deliveries.
 #include <functional>
 #include <memory>

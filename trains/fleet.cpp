@@ -297,13 +297,16 @@ struct Fleet::Impl {
     }
   }
 
-  // The leader's I0 and every follower's relay (section 3.1), after the instant's samples.
-  void identification_step(core::Time t) {
+  // The leader's I0 (on the τ_I grid) and every follower's relay opportunity (section 3.1),
+  // after the instant's samples.
+  void identification_step(core::Time t, bool leader_emits) {
     const std::uint32_t size = cfg.identification.size_bytes;
-    outbox.send(net::Message::make(net::kLeader, t,
-                                   net::leader_emission(cfg.identification, start, t), size));
-    outbox.log_sent(net::kLeader, net::MessageKind::identification, outbox.last());
-    ++ident_sent;
+    if (leader_emits) {
+      outbox.send(net::Message::make(net::kLeader, t,
+                                     net::leader_emission(cfg.identification, start, t), size));
+      outbox.log_sent(net::kLeader, net::MessageKind::identification, outbox.last());
+      ++ident_sent;
+    }
     for (Agent& ag : agents) {
       if (const std::optional<net::Identification> r = ag.identification_relay(t)) {
         outbox.send(net::Message::make(ag.id(), t, *r, size));
@@ -348,8 +351,11 @@ struct Fleet::Impl {
       const bool cut_off = ag.evaluates_detector() && !network.reaches_leader(ag.id());
       route(ag, ag.decide(t, amets, hybrid_period, cut_off), t);
     }
-    if (cfg.detector && net::is_identification_tick(cfg.identification, start, t)) {
-      identification_step(t);
+    if (cfg.detector) {
+      // on_change relays whenever I_i grew, at any sampling instant (as net::IdentificationProcess
+      // does); the other policies relay on the τ_I grid.
+      const bool grid = net::is_identification_tick(cfg.identification, start, t);
+      if (grid || cfg.identification.policy == net::RelayPolicy::on_change) identification_step(t, grid);
     }
     outbox.flush(t, network, *log);
     last_tick = t;

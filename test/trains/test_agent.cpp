@@ -260,5 +260,32 @@ TEST(Fleet, BroadcastsLeaderThenFollowersInOrderThenIdentificationAndNamesThePig
   for (const FollowerSummary& f : fleet.summary().followers) EXPECT_EQ(f.false_alarms, 0u);
 }
 
+TEST(Fleet, UnderOnChangeFollowersRelayAtAnySamplingInstantNotOnlyOnTheTauIGrid) {
+  FleetConfig config = FleetConfig::paper_example();
+  config.duration = whole_seconds(2);
+  config.record_period = Time::zero();
+  config.identification.policy = net::RelayPolicy::on_change;
+  core::SimContext ctx(5);
+  RecordingNetwork network(ctx.scheduler, config.topology, 1);
+  Fleet fleet(ctx, network, config);
+  fleet.run();
+  std::uint64_t leader_off_grid = 0, relays = 0, relays_off_grid = 0;
+  for (const net::Message& m : network.sent) {
+    if (!std::holds_alternative<net::Identification>(m.body)) continue;
+    const bool on_grid = m.sampled_at % config.identification.tau_i == Time::zero();
+    if (m.source == net::kLeader) {
+      if (!on_grid) ++leader_off_grid;
+    } else {
+      ++relays;
+      if (!on_grid) ++relays_off_grid;
+    }
+  }
+  EXPECT_EQ(leader_off_grid, 0u);  // the leader emits on the τ_I grid only
+  EXPECT_GT(relays, 0u);
+  // Train 1 hears I0 at t (delivered at t, seen at t + h), so its relay of the grown value falls
+  // one sampling period after the grid; the trains behind it follow later still.
+  EXPECT_GT(relays_off_grid, 0u);
+}
+
 }  // namespace
 }  // namespace railcosim::trains
