@@ -6,7 +6,7 @@
 //   agent.propagate(t, k > 0);                   // z from t - h to t, received estimates applied
 //   agent.observe(leader, ahead, limit);         // statistics, divergence check (optional)
 //   Decision d = agent.decide(t, amets, ϑ, cut_off);   // what to send, what to record
-//   if (τ_I tick) relay = agent.identification_relay(t);
+//   if (relay opportunity) relay = agent.identification_relay(t);  // τ_I ticks (on_change: all)
 // and agent.receive(now, message) for every message delivered to it in between. Messages the
 // agent decides to send at t are taken as sent at t (the driver broadcasts them); what it
 // receives is used from the next instant on.
@@ -55,8 +55,9 @@ class Agent {
   // (used only for statistics and the record). Updates the memory and the held inputs.
   Decision decide(core::Time t, const AmetsParams& amets, core::Time hybrid_period,
                   bool truly_cut_off);
-  // At a τ_I tick t, after decide(t): the identification relay to broadcast, if the policy
-  // relays (a train that sent a state sample at t counts as triggering).
+  // At a relay opportunity t (a τ_I tick; every instant under on_change), after decide(t): the
+  // identification relay to broadcast, if the policy relays (a train that sent a state sample
+  // at t counts as triggering).
   std::optional<net::Identification> identification_relay(core::Time t);
   // New AMETS parameters from this instant on: the memory keeps its newest samples and θ_mem is
   // re-weighted at once.
