@@ -34,10 +34,6 @@ std::string line(core::Time t, const std::string& train, const std::string& even
   return s;
 }
 
-const char* class_name(net::AttackClass c) {
-  return c == net::AttackClass::interruption ? "interruption" : c == net::AttackClass::jamming ? "jamming" : "maintenance";
-}
-
 }  // namespace
 
 TimeseriesCsv::TimeseriesCsv(std::ostream& out) : out_(out) {
@@ -164,7 +160,7 @@ std::string EventsCsv::line_of(const Added& added) const {
   }
   std::string detail = target;
   detail += ' ';
-  detail += class_name(r.classification);
+  detail += net::to_string(r.classification);
   if (!r.cut_off.empty()) {
     detail += " cut_off=";
     for (std::size_t i = 0; i < r.cut_off.size(); ++i) {

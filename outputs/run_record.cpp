@@ -26,10 +26,6 @@ DropCounts drops_of(const net::Counts& c) {
           c.drops(net::DropCause::failure)};
 }
 
-const char* class_name(net::AttackClass c) {
-  return c == net::AttackClass::interruption ? "interruption" : c == net::AttackClass::jamming ? "jamming" : "maintenance";
-}
-
 // Seconds as the exact decimal of the integer time, read back: 0.1 stays 0.1, not ns * 1e-9.
 double exact_seconds(core::Time t) { return std::stod(t.to_string()); }
 
@@ -178,7 +174,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::str
     n.target = a < intervals.size() ? intervals[a].target : row.target;
     n.start_s = exact_seconds(row.start);
     n.end_s = exact_seconds(row.end);
-    n.classification = class_name(row.classification);
+    n.classification = net::to_string(row.classification);
     n.cause = a < intervals.size() && intervals[a].failure ? "failure" : "attack";
     n.cut_off.assign(row.cut_off.begin(), row.cut_off.end());
     n.packets_dropped = a < log.attacks().size() ? log.attack_counts(static_cast<std::uint32_t>(a)).dropped_total() : 0;
