@@ -281,13 +281,15 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   for (const auto& [k, v] : by_cause_bars) causes.rows.push_back({k, f(v, 10)});
   if (accounting) {
     // The accounting's own section (identity, by cause, by sender x kind, by link), then charts.
-    html << packet_accounting_html(nlohmann::ordered_json::parse(record.packets.dump()))
+    // The record keeps the section as nlohmann::json; the renderers take ordered_json: one copy.
+    const nlohmann::ordered_json packets = nlohmann::ordered_json::parse(record.packets.dump());
+    html << packet_accounting_html(packets)
          << "<h3>Charts</h3>\n"
          << bars("drops_by_train", "Dropped copies by sending train", "copies", by_train_bars)
          << bars("drops_by_cause", "Dropped copies by cause", "copies", by_cause_bars)
          << bars("drops_by_link", "Dropped copies by link", "copies", by_link_bars)
          << bars("drops_by_attack", "Dropped copies by attack interval", "copies", by_attack_bars);
-    md << packet_accounting_markdown(nlohmann::ordered_json::parse(record.packets.dump()));
+    md << packet_accounting_markdown(packets);
   } else {  // a folder written before summary.json had `packets`
     html << "<h2>Packet drops</h2>\n<p class=\"note\">A packet is one copy of a message for one listener. Dropped copies "
             "by the sending train, by the network link where they were lost, by cause and by attack interval.</p>\n"
