@@ -4,7 +4,7 @@ project(railcosim VERSION 0.1.0 LANGUAGES CXX)
 # railcosim: discrete-event co-simulator of high-speed-train consensus control over GSM-R/RBC.
 # Libraries, one per folder, dependencies pointing one way:
 #   railcosim_core <- railcosim_net <- railcosim_trains <- railcosim_synthesis <- railcosim_scenarios
-#   <- railcosim_outputs <- tools (railcosim, benches)
+#   <- railcosim_outputs <- railcosim_campaigns <- tools (railcosim, benches)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -35,6 +35,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
+find_package(SQLite3 REQUIRED)
 include(cmake/FindCSDP.cmake)
 # ns-3 is optional: only the comparison benchmark and the link-model validation use it.
 include(cmake/FindNS3.cmake)
@@ -45,6 +46,7 @@ add_subdirectory(trains)
 add_subdirectory(synthesis)
 add_subdirectory(scenarios)
 add_subdirectory(outputs)
+add_subdirectory(campaigns)
 add_subdirectory(tools)
 
 if(RAILCOSIM_BUILD_TESTS)

@@ -1,6 +1,6 @@
 include(GoogleTest)
 # One test program per library folder; every test/<folder>/*.cpp belongs to it.
-foreach(area core net trains synthesis scenarios outputs)
+foreach(area core net trains synthesis scenarios outputs campaigns)
   file(GLOB AREA_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/*.cpp)
   if(AREA_TESTS)
     add_executable(test_${area} ${AREA_TESTS})
@@ -13,7 +13,7 @@ foreach(area core net trains synthesis scenarios outputs)
   endif()
 endforeach()
 # Area folders may add extra test programs (e.g. ns-3 comparisons) in their own CMake fragment.
-foreach(area core net trains synthesis scenarios outputs)
+foreach(area core net trains synthesis scenarios outputs campaigns)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/extra.cmake)
     include(${CMAKE_CURRENT_SOURCE_DIR}/${area}/extra.cmake)
   endif()

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Checks that every #include "folder/..." in a library folder points to the same layer or one
-# below it: core <- net <- trains <- synthesis <- scenarios <- outputs (<- tools, test).
+# below it: core <- net <- trains <- synthesis <- scenarios <- outputs <- campaigns (<- tools, test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-layers=(core net trains synthesis scenarios outputs)
+layers=(core net trains synthesis scenarios outputs campaigns)
 rank() { local i; for i in "${!layers[@]}"; do [[ "${layers[$i]}" == "$1" ]] && { echo "$i"; return; }; done; echo -1; }
 bad=0
 for dir in "${layers[@]}"; do

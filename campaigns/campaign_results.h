@@ -1,0 +1,107 @@
+#pragma once
+// What a campaign records of one run, as plain rows: the database stores them
+// (campaigns/results_db.h), the statistics and the report read them (campaigns/statistics.h).
+// Every field but wall_time_s is a deterministic function of (campaign, run): the same at any
+// thread count, under MPI, in shards and after a resume.
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "outputs/run_record.h"
+
+namespace railcosim::campaigns {
+
+// completed: ran to the end; diverged: the fleet stopped (a position error beyond the limit);
+// failed: the point was refused (validation) or the run threw (error holds the message).
+enum class RunStatus { completed, diverged, failed };
+const char* to_string(RunStatus status);
+
+// ComFASE's classes made explicit for trains (rule in campaigns/outcome.h, docs/campaigns.md).
+enum class OutcomeClass { non_effective, negligible, benign, severe };
+const char* to_string(OutcomeClass outcome);
+inline constexpr OutcomeClass kOutcomeClasses[] = {OutcomeClass::non_effective, OutcomeClass::negligible,
+                                                   OutcomeClass::benign, OutcomeClass::severe};
+
+struct RunRow {
+  std::uint64_t run_id = 0;
+  std::uint32_t point = 0, sample = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> values;  // one per RunPlan::columns entry: the value as YAML flow text
+  RunStatus status = RunStatus::failed;
+  std::string error;                // failed: the message; diverged: "diverged at 45.3 s"
+  std::optional<OutcomeClass> outcome;  // unset when failed (or its golden run failed)
+  std::string severe_reason;        // severe: spacing | diverged | missed_detection (comma-separated)
+  std::string golden_id;            // the golden run compared with; empty when none
+  // max over followers and recorded instants of |attacked - golden|; NaN when not compared
+  double position_deviation_m = std::numeric_limits<double>::quiet_NaN();
+  double velocity_deviation_mps = std::numeric_limits<double>::quiet_NaN();
+  double wall_time_s = 0.0;         // not deterministic
+};
+
+// The run's followers (outputs::TrainNumbers: every per-train number of summary.json).
+struct TrainRow {
+  std::uint64_t run_id = 0;
+  outputs::TrainNumbers numbers;
+};
+
+struct AttackRow {
+  std::uint64_t run_id = 0;
+  std::uint32_t index = 0;  // 0-based, the run record's order
+  outputs::AttackNumbers numbers;
+};
+
+// One cell of the run's packet accounting. Two views, as in summary.json's `packets`:
+//   by sender: sender (0 = leader) and kind set, link empty; cause delivered | attack | loss |
+//              queue | failure | in_flight;
+//   by link:   sender unset, kind empty, link set; cause attack | loss | queue | failure.
+// Only non-zero counts are rows. Each view's drops sum to the run's dropped copies.
+struct PacketRow {
+  std::uint64_t run_id = 0;
+  std::optional<std::uint32_t> sender;
+  std::string kind;
+  std::string cause;
+  std::string link;
+  std::uint64_t count = 0;
+};
+
+// A golden run: the run's scenario with its attacks removed (same seed). golden_id is the hex
+// SHA-256 of that scenario's resolved YAML and the seed, so equal scenarios share one.
+struct GoldenRow {
+  std::string golden_id;
+  std::uint64_t seed = 0;
+  RunStatus status = RunStatus::failed;
+  std::string error;
+  double min_spacing_m = std::numeric_limits<double>::quiet_NaN();
+  double peak_abs_position_error_m = std::numeric_limits<double>::quiet_NaN();
+  double wall_time_s = 0.0;
+};
+
+// Everything one run adds to the database, written in one transaction.
+struct RunResult {
+  RunRow run;
+  std::vector<TrainRow> trains;
+  std::vector<AttackRow> attacks;
+  std::vector<PacketRow> packets;
+  std::optional<GoldenRow> golden;  // recorded with the run unless the database has it already
+};
+
+// The packet rows of one run from its summary.json-style `packets` section (outputs/packet_accounting.h).
+std::vector<PacketRow> packet_rows(std::uint64_t run_id, const nlohmann::json& packets);
+
+// A whole campaign as read back from its database (rows ordered by run_id, then train / index).
+struct CampaignData {
+  std::string name, description, campaign_file, sha256;
+  std::vector<std::string> columns;   // swept key paths
+  std::uint64_t planned_runs = 0;
+  std::vector<RunRow> runs;
+  std::vector<TrainRow> trains;
+  std::vector<AttackRow> attacks;
+  std::vector<PacketRow> packets;
+  std::vector<GoldenRow> goldens;     // ordered by golden_id
+};
+
+}  // namespace railcosim::campaigns
