@@ -14,7 +14,8 @@
 
 namespace railcosim::outputs {
 
-RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options) {
+RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options,
+                       const RunHooks& hooks) {
   namespace fs = std::filesystem;
   if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
   fs::path out = fs::path(options.out_dir).lexically_normal();
@@ -25,7 +26,8 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
   }
   // Owned through a pointer so that it is gone (with its tables and network) before the report
   // and summary.json are written: a large fleet's peak memory is then the larger of the two.
-  auto simulation = std::make_unique<scenarios::Simulation>(scenario, options.seed.value_or(scenario.simulation.seed));
+  auto simulation = std::make_unique<scenarios::Simulation>(scenario, options.seed.value_or(scenario.simulation.seed),
+                                                            hooks.gains);
 
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
   fs::create_directories(parent);
@@ -40,6 +42,7 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
       // The CSV files stream into tmp while the run goes (their temporary names are removed by
       // the streams if anything throws).
       RunStreams streams(*simulation, tmp.string());
+      streams.set_series_observer(hooks.series_observer);
       simulation->run(options, [&streams] { streams.drain(); });
       streams.finish();
       record = make_run_record(*simulation, options.command_line);

@@ -6,7 +6,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/row_sink.h"
 #include "outputs/run_record.h"
+#include "scenarios/gain_cache.h"
 #include "scenarios/run_options.h"
 #include "scenarios/scenario.h"
 
@@ -21,8 +23,17 @@ class OutputExistsError : public std::runtime_error {
 // The former result type: the record has out_dir, report_html and diverged() too.
 using RunResult = RunRecord;
 
+// What a caller above (a campaign) attaches to one run, beyond the options.
+struct RunHooks {
+  // Sees every row of the fleet's time-series table as it is streamed (train 0 included).
+  core::RowSink* series_observer = nullptr;
+  // Shared gain syntheses (scenarios/gain_cache.h); nullptr: synthesise for this run alone.
+  scenarios::GainCache* gains = nullptr;
+};
+
 // Folder layout: timeseries.csv, packets.csv, events.csv (as selected), scenario.yaml (the
 // resolved scenario, when Scenario::resolved_yaml is set), summary.json, report.html/report.md.
-RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options);
+RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options,
+                       const RunHooks& hooks = {});
 
 }  // namespace railcosim::outputs

@@ -7,14 +7,14 @@
 namespace railcosim::outputs {
 namespace {
 
-// Hands each row to two sinks (a file and the report's plots).
-struct Both : core::RowSink {
-  core::RowSink* first;
-  core::RowSink* second;
-  Both(core::RowSink* a, core::RowSink* b) : first(a), second(b) {}
+// Hands each row to up to three sinks (a file, the report's plots, an observer); null ones are skipped.
+struct Fanout : core::RowSink {
+  core::RowSink* sinks[3];
+  Fanout(core::RowSink* a, core::RowSink* b, core::RowSink* c = nullptr) : sinks{a, b, c} {}
   void row(const core::RecordTable& table, std::size_t index) override {
-    if (first) first->row(table, index);
-    second->row(table, index);
+    for (core::RowSink* s : sinks) {
+      if (s) s->row(table, index);
+    }
   }
 };
 
@@ -49,11 +49,11 @@ RunStreams::~RunStreams() = default;
 
 void RunStreams::drain() {
   if (series_table_) {
-    Both sink(timeseries_.get(), &series_.series_sink());
+    Fanout sink(timeseries_.get(), &series_.series_sink(), series_observer_);
     series_table_->drain(sink);
   }
   if (events_table_) {
-    Both sink(events_.get(), &series_.events_sink());
+    Fanout sink(events_.get(), &series_.events_sink());
     events_table_->drain(sink);
   }
   if (events_) events_->advance(sim_.slice_end());

@@ -28,6 +28,9 @@ class RunStreams {
   RunStreams(const RunStreams&) = delete;
   RunStreams& operator=(const RunStreams&) = delete;
 
+  // Also hands every time-series row to `observer` (nullptr: none); must outlive this.
+  void set_series_observer(core::RowSink* observer) { series_observer_ = observer; }
+
   // After a slice: every event up to simulation.slice_end() has been processed.
   void drain();
   // After Simulation::run(): the remaining rows; commits every file.
@@ -48,6 +51,7 @@ class RunStreams {
   std::unique_ptr<TimeseriesCsv> timeseries_;
   std::unique_ptr<EventsCsv> events_;
   core::RecordTable* series_table_ = nullptr;
+  core::RowSink* series_observer_ = nullptr;
   core::RecordTable* events_table_ = nullptr;
   std::vector<std::string> files_;
 };

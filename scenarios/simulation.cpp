@@ -306,11 +306,12 @@ struct Simulation::Impl {
   double wall_time_s = 0.0;
 };
 
-Simulation::Simulation(const Scenario& scenario, std::uint64_t seed) {
+Simulation::Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* gains) {
   Scenario s = scenario;
   std::optional<synthesis::SynthesisResult> synthesized;
   if (s.gains.synthesize) {
-    synthesized = synthesis::synthesize(make_gain_problem(s));
+    const synthesis::GainProblem problem = make_gain_problem(s);
+    synthesized = gains ? *gains->synthesize(problem) : synthesis::synthesize(problem);
     const synthesis::SynthesisResult& r = *synthesized;
     if (!r.feasible) throw std::runtime_error("gain synthesis failed: " + r.message);
     s.gains.k = {r.K(0, 0), r.K(0, 1)};

@@ -14,6 +14,7 @@
 #include "net/attack.h"
 #include "net/gsmr_network.h"
 #include "net/packet_log.h"
+#include "scenarios/gain_cache.h"
 #include "scenarios/run_options.h"
 #include "scenarios/scenario.h"
 #include "trains/fleet.h"
@@ -39,9 +40,10 @@ std::vector<Interval> make_intervals(const Scenario& scenario);
 
 class Simulation {
  public:
-  // Builds everything (synthesising the gains first if the scenario asks for it). Throws
+  // Builds everything (synthesising the gains first if the scenario asks for it; through `gains`
+  // when given, so that runs posing the same gain problem share one synthesis). Throws
   // std::runtime_error / std::invalid_argument if the models reject the configuration.
-  Simulation(const Scenario& scenario, std::uint64_t seed);
+  Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* gains = nullptr);
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

@@ -1,0 +1,62 @@
+#include "campaigns/campaign_folder.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include "campaigns/campaign_runner.h"
+
+namespace railcosim::campaigns {
+namespace fs = std::filesystem;
+
+namespace {
+constexpr const char* kDatabase = "campaign.sqlite";
+constexpr const char* kLock = ".lock";
+}  // namespace
+
+bool is_campaign_folder(const std::string& dir) {
+  std::error_code ec;
+  return fs::is_regular_file(fs::path(dir) / kDatabase, ec);
+}
+
+CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
+  std::error_code ec;
+  const fs::path path(dir);
+  if (fs::exists(path, ec)) {
+    if (!fs::is_directory(path, ec)) {
+      throw NotACampaignFolderError(dir + " exists and is not a folder; give --out a new folder or a campaign folder");
+    }
+    if (!is_campaign_folder(dir)) {
+      for (const auto& entry : fs::directory_iterator(path, ec)) {
+        if (entry.path().filename() != kLock) {
+          throw NotACampaignFolderError(dir + " exists and is not a campaign folder (no " + kDatabase +
+                                        "); give --out a new folder, or the folder of this campaign to resume it");
+        }
+      }
+    }
+  } else {
+    fs::create_directories(path, ec);
+    if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
+  }
+  const std::string lock = (path / kLock).string();
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw std::runtime_error("cannot open " + lock + ": " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw CampaignBusyError("another railcosim process is writing " + dir + " (" + lock +
+                            " is locked); wait for it to finish, or use another --out");
+  }
+}
+
+CampaignFolder::~CampaignFolder() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // closing drops the flock
+}
+
+std::string CampaignFolder::database() const { return (fs::path(dir_) / kDatabase).string(); }
+
+}  // namespace railcosim::campaigns

@@ -1,0 +1,32 @@
+#pragma once
+// The folder of one campaign, held by one process at a time. Opening it creates it if absent and
+// refuses a folder that exists but is not a campaign folder (one with campaign.sqlite, or empty),
+// so that a mistyped --out never writes into someone else's files; then takes an exclusive
+// flock(2) on DIR/.lock for the object's lifetime (the kernel drops it if the process dies, so a
+// kill -9 never leaves a stale lock).
+#include <string>
+
+namespace railcosim::campaigns {
+
+class CampaignFolder {
+ public:
+  // Throws NotACampaignFolderError, CampaignBusyError (campaign_runner.h), or std::runtime_error
+  // when the folder cannot be created.
+  explicit CampaignFolder(const std::string& dir);
+  ~CampaignFolder();
+  CampaignFolder(const CampaignFolder&) = delete;
+  CampaignFolder& operator=(const CampaignFolder&) = delete;
+
+  const std::string& dir() const { return dir_; }
+  std::string database() const;  // DIR/campaign.sqlite
+
+ private:
+  std::string dir_;
+  int lock_fd_ = -1;
+};
+
+// True if `dir` holds a campaign database (railcosim report and merge tell campaign folders
+// from run folders by it).
+bool is_campaign_folder(const std::string& dir);
+
+}  // namespace railcosim::campaigns

@@ -1,0 +1,129 @@
+#include "campaigns/campaign_runner.h"
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+
+#include <boost/asio/post.hpp>
+#include <boost/asio/thread_pool.hpp>
+
+#include "campaigns/campaign_folder.h"
+#include "campaigns/campaign_loader.h"
+#include "campaigns/campaign_report.h"
+#include "campaigns/results_db.h"
+#include "campaigns/run_executor.h"
+
+namespace railcosim::campaigns {
+
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  const auto bad = [&] {
+    return std::invalid_argument("--shard '" + text + "': expected i/n with integers 1 <= i <= n, e.g. --shard 2/8");
+  };
+  if (slash == std::string::npos) throw bad();
+  Shard s;
+  try {
+    std::size_t used = 0;
+    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+    const unsigned long i = std::stoul(a, &used);
+    if (used != a.size()) throw bad();
+    const unsigned long n = std::stoul(b, &used);
+    if (used != b.size()) throw bad();
+    if (i < 1 || n < 1 || i > n || n > 1000000) throw bad();
+    s.index = static_cast<std::uint32_t>(i);
+    s.count = static_cast<std::uint32_t>(n);
+  } catch (const std::logic_error&) {
+    throw bad();
+  }
+  return s;
+}
+
+CampaignOutcome run_campaign(const std::string& campaign_file, const CampaignOptions& options) {
+  return run_campaign(load_campaign(campaign_file), options);
+}
+
+CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& options) {
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  CampaignFolder folder(options.out_dir);
+  const CampaignContext context = make_campaign_context(campaign, options.out_dir);
+  const std::vector<PlannedRun> runs =
+      options.shard ? shard_of(context.plan, options.shard->index, options.shard->count) : context.plan.runs;
+
+  CampaignIdentity identity{campaign.file, campaign.sha256, campaign.name, campaign.description,
+                            context.plan.columns, context.plan.runs.size()};
+  ResultsDb db = ResultsDb::create_or_open(folder.database(), identity);
+  const std::set<std::uint64_t> recorded = db.recorded_run_ids();
+
+  CampaignOutcome outcome;
+  outcome.database = folder.database();
+  Progress& progress = outcome.progress;
+  progress.total = runs.size();
+  std::vector<const PlannedRun*> todo;
+  for (const PlannedRun& r : runs) {
+    if (recorded.count(r.run_id)) {
+      ++progress.recorded;
+    } else {
+      todo.push_back(&r);
+    }
+  }
+  progress.resumed = progress.recorded;
+  if (progress.resumed > 0) {
+    for (const RunRow& r : db.read_all().runs) {
+      if (r.status == RunStatus::failed) ++progress.failed;
+    }
+  }
+
+  const unsigned jobs = std::max(1u, options.jobs);
+  GoldenCache goldens(2 * jobs + 8);
+  scenarios::GainCache gains;
+  std::mutex db_mutex;  // the one connection, one run's transaction at a time
+  std::exception_ptr fatal;
+  std::atomic<bool> stop{false};
+  {
+    boost::asio::thread_pool pool(jobs);
+    for (const PlannedRun* run : todo) {
+      boost::asio::post(pool, [&, run] {
+        if (stop) return;
+        RunResult result;
+        try {
+          result = execute_run(context, *run, goldens, gains);
+        } catch (const std::exception& e) {  // not the run's own problem (e.g. out of memory): still a failed run
+          result = RunResult{};
+          result.run.run_id = run->run_id;
+          result.run.point = run->point;
+          result.run.sample = run->sample;
+          result.run.seed = run->seed;
+          for (const Assignment& a : run->assignments) result.run.values.push_back(a.text);
+          result.run.error = e.what();
+        }
+        std::lock_guard lock(db_mutex);
+        if (stop) return;
+        try {
+          db.record(result);
+        } catch (...) {  // the database is the campaign: stop rather than lose runs
+          fatal = std::current_exception();
+          stop = true;
+          return;
+        }
+        ++outcome.ran;
+        ++progress.recorded;
+        if (result.run.status == RunStatus::failed) ++progress.failed;
+        progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
+        const std::uint64_t left = progress.total - progress.recorded;
+        progress.eta_s = progress.elapsed_s / static_cast<double>(outcome.ran) * static_cast<double>(left);
+        if (options.progress) options.progress(progress);
+      });
+    }
+    pool.join();
+  }
+  if (fatal) std::rethrow_exception(fatal);
+  outcome.golden_runs = goldens.computed();
+  outcome.syntheses = gains.solved();
+  progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
+  if (options.write_outputs) write_campaign_outputs(options.out_dir);
+  return outcome;
+}
+
+}  // namespace railcosim::campaigns

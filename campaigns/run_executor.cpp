@@ -1,0 +1,233 @@
+#include "campaigns/run_executor.h"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "core/record_table.h"
+#include "core/scheduler.h"
+#include "outputs/run.h"
+#include "scenarios/overrides.h"
+#include "scenarios/scenario_loader.h"
+#include "scenarios/sha256.h"
+#include "scenarios/simulation.h"
+#include "scenarios/yaml_emitter.h"
+
+namespace railcosim::campaigns {
+namespace {
+
+using clock = std::chrono::steady_clock;
+
+double seconds_since(clock::time_point t0) { return std::chrono::duration<double>(clock::now() - t0).count(); }
+
+struct NullSink : core::RowSink {
+  void row(const core::RecordTable&, std::size_t) override {}
+};
+
+// The message of a failed run: the exception's, with the handler's cause of an event error.
+std::string error_message(const std::exception& e) {
+  std::string text = e.what();
+  try {
+    std::rethrow_if_nested(e);
+  } catch (const std::exception& inner) {
+    text += ": ";
+    text += inner.what();
+  } catch (...) {
+  }
+  return text;
+}
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+// A run without files: the tables are drained every slice (the time series to `series`, the
+// rest forgotten), so memory does not grow with simulated time.
+outputs::RunRecord simulate(const scenarios::Scenario& scenario, std::uint64_t seed, core::RowSink& series,
+                            scenarios::GainCache& gains) {
+  scenarios::Simulation sim(scenario, seed, &gains);
+  const std::string& prefix = sim.fleet_config().table_prefix;
+  core::RecordTable* series_table = sim.recorder().find(prefix + "series");
+  core::RecordTable* events_table = sim.recorder().find(prefix + "events");
+  NullSink forget;
+  auto drain = [&] {
+    if (series_table) series_table->drain(series);
+    if (events_table) events_table->drain(forget);
+    sim.packet_log().drain_resolved([](const net::CopyRow&) {});
+  };
+  sim.run(scenarios::RunOptions{}, drain);
+  drain();
+  sim.packet_log().drain_all([](const net::CopyRow&) {});
+  return outputs::make_run_record(sim);
+}
+
+double min_spacing(const outputs::RunRecord& r) {
+  double m = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& t : r.trains) {
+    if (std::isfinite(t.min_spacing_m)) m = std::isnan(m) ? t.min_spacing_m : std::min(m, t.min_spacing_m);
+  }
+  return m;
+}
+
+double peak_position_error(const outputs::RunRecord& r) {
+  double m = 0.0;
+  for (const auto& t : r.trains) m = std::fmax(m, t.peak_abs_position_error_m);
+  return m;
+}
+
+std::string divergence_text(const outputs::RunRecord& r) { return "diverged at " + shortest(r.diverged_at_s) + " s"; }
+
+// The golden run's scenario: the run's tree without its attacks (the attacks list and the
+// timeline's attack_start/attack_end actions); link failures, gusts and everything else stay.
+scenarios::YamlNode without_attacks(scenarios::YamlNode tree) {
+  tree.erase("attacks");
+  if (scenarios::YamlNode* timeline = tree.find("timeline"); timeline && timeline->kind == scenarios::YamlNode::Kind::sequence) {
+    auto& items = timeline->items;
+    items.erase(std::remove_if(items.begin(), items.end(),
+                               [](const scenarios::YamlNode& item) {
+                                 const scenarios::YamlNode* a = item.is_map() ? item.find("action") : nullptr;
+                                 return a && (a->scalar == "attack_start" || a->scalar == "attack_end");
+                               }),
+                items.end());
+    if (items.empty()) tree.erase("timeline");
+  }
+  return tree;
+}
+
+GoldenRun run_golden(const scenarios::YamlNode& tree, const std::string& id, std::uint64_t seed,
+                     scenarios::GainCache& gains) {
+  const auto started = clock::now();
+  GoldenRun g;
+  g.row.golden_id = id;
+  g.row.seed = seed;
+  try {
+    const scenarios::Scenario scenario = scenarios::scenario_from_tree(tree);
+    TraceRecorder recorder(g.trace);
+    outputs::RunRecord record = simulate(scenario, seed, recorder, gains);
+    g.row.status = record.diverged() ? RunStatus::diverged : RunStatus::completed;
+    if (record.diverged()) g.row.error = divergence_text(record);
+    g.facts.diverged = record.diverged();
+    g.facts.min_spacing_m = g.row.min_spacing_m = min_spacing(record);
+    g.row.peak_abs_position_error_m = peak_position_error(record);
+    g.record = std::move(record);
+  } catch (const std::exception& e) {
+    g.row.status = RunStatus::failed;
+    g.row.error = error_message(e);
+  }
+  g.row.wall_time_s = seconds_since(started);
+  return g;
+}
+
+void apply(scenarios::YamlNode& tree, const Assignment& a) {
+  scenarios::apply_override(tree, a.path + "=" + a.text);
+}
+
+}  // namespace
+
+CampaignContext make_campaign_context(Campaign campaign, std::string out_dir) {
+  CampaignContext c;
+  c.plan = make_plan(campaign);
+  c.base_tree = scenarios::load_scenario_tree(campaign.base);
+  c.campaign = std::move(campaign);
+  c.out_dir = std::move(out_dir);
+  return c;
+}
+
+std::string kept_run_dir(const std::string& out_dir, std::uint64_t run_id) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%06llu", static_cast<unsigned long long>(run_id));
+  return (std::filesystem::path(out_dir) / "runs" / name).string();
+}
+
+RunResult execute_run(const CampaignContext& context, const PlannedRun& run, GoldenCache& goldens,
+                      scenarios::GainCache& gains) {
+  const auto started = clock::now();
+  RunResult result;
+  RunRow& row = result.run;
+  row.run_id = run.run_id;
+  row.point = run.point;
+  row.sample = run.sample;
+  row.seed = run.seed;
+  for (const Assignment& a : run.assignments) row.values.push_back(a.text);
+  auto done = [&]() -> RunResult {
+    row.wall_time_s = seconds_since(started);
+    return std::move(result);
+  };
+
+  scenarios::YamlNode tree = context.base_tree;
+  scenarios::Scenario scenario;
+  try {
+    for (const Assignment& a : run.assignments) apply(tree, a);
+    scenario = scenarios::scenario_from_tree(tree);
+  } catch (const std::exception& e) {
+    row.status = RunStatus::failed;
+    row.error = error_message(e);
+    return done();
+  }
+
+  const scenarios::YamlNode golden_tree = without_attacks(tree);
+  row.golden_id = scenarios::sha256_hex(scenarios::emit_yaml(golden_tree) + "\nseed: " + std::to_string(run.seed));
+  const std::shared_ptr<const GoldenRun> golden =
+      goldens.get(row.golden_id, [&] { return run_golden(golden_tree, row.golden_id, run.seed, gains); });
+  result.golden = golden->row;
+
+  const KeepSpec& keep = context.campaign.keep;
+  TraceComparator comparator(golden->trace);
+  outputs::RunRecord record;
+  try {
+    if (keep.any()) {
+      scenarios::Scenario kept = scenario;
+      kept.outputs.timeseries = keep.timeseries;
+      kept.outputs.packets = keep.packets;
+      kept.outputs.events = keep.events;
+      scenarios::RunOptions options;
+      options.out_dir = kept_run_dir(context.out_dir, run.run_id);
+      options.force = true;  // a folder left by an interrupted attempt at this very run
+      options.seed = run.seed;
+      options.write_report = keep.report;
+      record = outputs::run_scenario(kept, options, outputs::RunHooks{&comparator, &gains});
+    } else if (scenario.attacks.empty() && golden->record) {
+      record = *golden->record;  // no attack: the run is its own golden run
+    } else {
+      record = simulate(scenario, run.seed, comparator, gains);
+    }
+  } catch (const std::exception& e) {
+    row.status = RunStatus::failed;
+    row.error = error_message(e);
+    return done();
+  }
+
+  row.status = record.diverged() ? RunStatus::diverged : RunStatus::completed;
+  if (record.diverged()) row.error = divergence_text(record);
+  for (const outputs::TrainNumbers& t : record.trains) result.trains.push_back({run.run_id, t});
+  for (std::size_t i = 0; i < record.attacks.size(); ++i) {
+    result.attacks.push_back({run.run_id, static_cast<std::uint32_t>(i), record.attacks[i]});
+  }
+  result.packets = packet_rows(run.run_id, record.packets);
+
+  if (golden->row.status == RunStatus::failed) {
+    row.error = "golden run failed: " + golden->row.error;  // not classified: nothing to compare with
+    return done();
+  }
+  Deviation deviation;
+  if (scenario.attacks.empty() && !keep.any()) {
+    deviation.identical = true;
+  } else {
+    deviation = {comparator.max_position_deviation_m(), comparator.max_velocity_deviation_mps(), comparator.identical()};
+  }
+  row.position_deviation_m = deviation.position_m;
+  row.velocity_deviation_mps = deviation.velocity_mps;
+  const Classification c = classify(record, golden->facts, deviation, context.campaign.outcome,
+                                    safety_distance_m(context.campaign.outcome, scenario));
+  row.outcome = c.outcome;
+  row.severe_reason = c.severe_reason;
+  return done();
+}
+
+}  // namespace railcosim::campaigns

@@ -1,0 +1,35 @@
+#pragma once
+// One planned run of a campaign, start to finish: its scenario (the base tree with the run's
+// assignments), its golden run (from the cache), the attacked run streamed against the golden
+// trace, the classification and the rows the database records. Never throws for a problem of the
+// run itself: a point that fails validation, a model that refuses it or a run that throws is a
+// RunResult with status failed and the message. Shares nothing mutable with other runs but the
+// two thread-safe caches.
+#include <string>
+
+#include "campaigns/campaign.h"
+#include "campaigns/campaign_results.h"
+#include "campaigns/golden_cache.h"
+#include "campaigns/run_plan.h"
+#include "scenarios/gain_cache.h"
+#include "scenarios/yaml_tree.h"
+
+namespace railcosim::campaigns {
+
+// What every run of one campaign reads (never written while runs go).
+struct CampaignContext {
+  Campaign campaign;
+  RunPlan plan;
+  scenarios::YamlNode base_tree;  // the base scenario after its base: chain
+  std::string out_dir;            // DIR; kept run folders go to DIR/runs/<run_id>
+};
+
+CampaignContext make_campaign_context(Campaign campaign, std::string out_dir);
+
+RunResult execute_run(const CampaignContext& context, const PlannedRun& run, GoldenCache& goldens,
+                      scenarios::GainCache& gains);
+
+// The folder a kept run is written to: DIR/runs/000042 (six digits or more, so they sort).
+std::string kept_run_dir(const std::string& out_dir, std::uint64_t run_id);
+
+}  // namespace railcosim::campaigns
