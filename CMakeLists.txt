@@ -36,6 +36,8 @@ find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
 find_package(SQLite3 REQUIRED)
+# MPI is optional: without it `railcosim campaign --mpi` says it was built without MPI.
+find_package(MPI COMPONENTS CXX)
 include(cmake/FindCSDP.cmake)
 # ns-3 is optional: only the comparison benchmark and the link-model validation use it.
 include(cmake/FindNS3.cmake)

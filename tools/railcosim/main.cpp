@@ -15,6 +15,16 @@
 #include <string>
 #include <vector>
 
+#ifdef RAILCOSIM_HAVE_MPI
+#include <mpi.h>
+
+#include "campaigns/mpi_campaign.h"
+#endif
+
+#include "campaign_command.h"
+#include "campaigns/campaign_folder.h"
+#include "campaigns/campaign_runner.h"
+#include "campaigns/results_db.h"
 #include "core/scheduler.h"
 #include "outputs/csv_reader.h"
 #include "outputs/output_writer.h"
@@ -31,8 +41,9 @@ namespace {
 constexpr int kOk = 0, kRunFailed = 1, kInvalid = 2, kOutputExists = 3;
 
 const char* const kExitCodes =
-    "Exit status: 0 success; 1 the run, gain synthesis or report failed; 2 invalid scenario or usage; "
-    "3 output folder exists (use --force).";
+    "Exit status: 0 success; 1 the run, gain synthesis or report failed; 2 invalid scenario, campaign or usage "
+    "(or a campaign folder recorded with another campaign file); 3 output folder exists (use --force), is not a "
+    "campaign folder, or is in use.";
 
 int do_validate(const std::string& path, const std::vector<std::string>& overrides) {
   const auto s = railcosim::scenarios::load_scenario(path, overrides);
@@ -99,6 +110,7 @@ int do_run(const std::string& path, const std::vector<std::string>& overrides, r
 }
 
 int do_report(const std::string& dir) {
+  if (railcosim::campaigns::is_campaign_folder(dir)) return railcosim::cli::do_campaign_report(dir);
   const railcosim::outputs::RunRecord r = railcosim::outputs::read_run_record(dir);
   railcosim::outputs::write_report(dir);
   for (const auto& w : r.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
@@ -125,6 +137,33 @@ int do_params(const std::string& update_file) {
   std::cout << update_file << (updated == text.str() ? ": up to date\n" : ": tables updated\n");
   return kOk;
 }
+
+#ifdef RAILCOSIM_HAVE_MPI
+// `campaign --mpi`: MPI lives from here to the end of the campaign. Rank 0's errors go to main's
+// handlers (one message, the usual exit status); a worker whose rank 0 could not start exits 1
+// quietly (rank 0 says why); any other worker failure aborts the job rather than leave rank 0
+// waiting for a result that never comes.
+int run_under_mpi(const railcosim::cli::CampaignArgs& args, int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  const bool root = railcosim::campaigns::mpi_rank() == 0;
+  std::exception_ptr error;
+  int code = kOk;
+  try {
+    code = railcosim::cli::do_campaign(args, argc, argv);
+  } catch (const railcosim::campaigns::MpiWorkerAbort&) {
+    code = kRunFailed;
+  } catch (const std::exception& e) {
+    if (!root) {
+      std::cerr << "railcosim: MPI rank " << railcosim::campaigns::mpi_rank() << " failed: " << e.what() << "\n";
+      MPI_Abort(MPI_COMM_WORLD, kRunFailed);
+    }
+    error = std::current_exception();
+  }
+  MPI_Finalize();
+  if (error) std::rethrow_exception(error);
+  return code;
+}
+#endif
 
 }  // namespace
 
@@ -161,8 +200,29 @@ int main(int argc, char** argv) {
   gains->add_option("--set", overrides, set_help)->allow_extra_args(false);
   gains->footer(kExitCodes);
 
-  auto* report = app.add_subcommand("report", "Write report.html and report.md for a finished run folder");
-  report->add_option("DIR", report_dir, "a folder written by `railcosim run`")->required();
+  railcosim::cli::CampaignArgs campaign_args;
+  auto* campaign = app.add_subcommand("campaign",
+      "Run a campaign file (sweeps, replicates, Monte Carlo; docs/campaigns.md) into --out, resuming what is there");
+  campaign->add_option("CAMPAIGN", campaign_args.file, "campaign file (.yaml)")->required();
+  campaign->add_option("--out,-o", campaign_args.out_dir,
+                       "campaign folder: new, or this campaign's (resumes; runs already recorded are kept)")->required();
+  campaign->add_option("-j,--jobs", campaign_args.jobs, "runs in parallel (threads)")->check(CLI::Range(1u, 1024u));
+  campaign->add_option("--shard", campaign_args.shard, "i/n: run only the i-th of n deterministic shares (job arrays; "
+                                                       "combine the folders with `railcosim merge`)");
+  campaign->add_flag("--mpi", campaign_args.mpi, "under mpirun: rank 0 records, the other ranks run");
+  campaign->add_flag("--dry-run", campaign_args.dry_run, "check the campaign file and print the number of runs; writes nothing");
+  campaign->footer(kExitCodes);
+
+  std::string merge_out;
+  std::vector<std::string> merge_inputs;
+  auto* merge = app.add_subcommand("merge", "Combine campaign folders (shards of one campaign) into a new folder");
+  merge->add_option("OUT", merge_out, "the new campaign folder")->required();
+  merge->add_option("DIR", merge_inputs, "campaign folders of the same campaign")->required();
+  merge->footer(kExitCodes);
+
+  auto* report = app.add_subcommand("report", "Write report.html and report.md for a finished run folder (or the "
+                                              "report, summary.json and runs.csv of a campaign folder)");
+  report->add_option("DIR", report_dir, "a folder written by `railcosim run` or `railcosim campaign`")->required();
   report->footer(kExitCodes);
 
   auto* params = app.add_subcommand("params", "Print every declared scenario parameter (key, unit, default, range) as Markdown");
@@ -186,6 +246,13 @@ int main(int argc, char** argv) {
     if (*validate) return do_validate(scenario, overrides);
     if (*gains) return do_gains(scenario, overrides);
     if (*report) return do_report(report_dir);
+    if (*merge) return railcosim::cli::do_merge(merge_out, merge_inputs);
+    if (*campaign) {
+#ifdef RAILCOSIM_HAVE_MPI
+      if (campaign_args.mpi) return run_under_mpi(campaign_args, argc, argv);
+#endif
+      return railcosim::cli::do_campaign(campaign_args, argc, argv);
+    }
     railcosim::scenarios::RunOptions options;
     options.out_dir = out_dir;
     options.force = force;
@@ -196,6 +263,15 @@ int main(int argc, char** argv) {
   } catch (const railcosim::scenarios::ValidationError& e) {
     std::cerr << e.what() << "\n";
     return kInvalid;
+  } catch (const railcosim::campaigns::CampaignMismatchError& e) {
+    std::cerr << "railcosim: " << e.what() << "\n";
+    return kInvalid;
+  } catch (const railcosim::campaigns::NotACampaignFolderError& e) {
+    std::cerr << "railcosim: " << e.what() << "\n";
+    return kOutputExists;
+  } catch (const railcosim::campaigns::CampaignBusyError& e) {
+    std::cerr << "railcosim: " << e.what() << "\n";
+    return kOutputExists;
   } catch (const railcosim::outputs::OutputExistsError& e) {
     std::cerr << "railcosim: " << e.what() << "\n";
     return kOutputExists;

@@ -1,0 +1,148 @@
+#include "campaigns/mpi_campaign.h"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <set>
+
+#include "campaigns/campaign_folder.h"
+#include "campaigns/campaign_loader.h"
+#include "campaigns/campaign_report.h"
+#include "campaigns/results_db.h"
+#include "campaigns/run_executor.h"
+#include "campaigns/run_result_codec.h"
+
+namespace railcosim::campaigns {
+namespace {
+
+enum Tag : int { kReady = 1, kResult = 2, kWork = 3, kStop = 4 };
+
+void broadcast_text(std::string& text) {
+  unsigned long long n = text.size();
+  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
+  text.resize(n);
+  if (n > 0) MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+}
+
+void worker() {
+  std::string status;
+  broadcast_text(status);  // rank 0's verdict on the folder and the file
+  if (!status.empty()) throw MpiWorkerAbort(status);
+  std::string file;
+  broadcast_text(file);
+  std::string out_dir;
+  broadcast_text(out_dir);
+  const CampaignContext context = make_campaign_context(load_campaign(file), out_dir);
+  GoldenCache goldens(8);
+  scenarios::GainCache gains;
+  MPI_Send(nullptr, 0, MPI_BYTE, 0, kReady, MPI_COMM_WORLD);
+  for (;;) {
+    unsigned long long index = 0;
+    MPI_Status st;
+    MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    if (st.MPI_TAG == kStop) return;
+    const std::string bytes = encode(execute_run(context, context.plan.runs.at(index), goldens, gains));
+    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
+  }
+}
+
+}  // namespace
+
+int mpi_rank() {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  return rank;
+}
+
+CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const CampaignOptions& options) {
+  int size = 1;
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  if (size == 1) return run_campaign(campaign_file, options);
+  if (mpi_rank() != 0) {
+    worker();
+    return {};
+  }
+
+  using clock = std::chrono::steady_clock;
+  const auto started = clock::now();
+  std::optional<CampaignFolder> folder;
+  std::optional<ResultsDb> db;
+  std::optional<CampaignContext> context;
+  std::vector<std::size_t> todo;  // indices into context->plan.runs
+  CampaignOutcome outcome;
+  Progress& progress = outcome.progress;
+  try {
+    Campaign campaign = load_campaign(campaign_file);
+    folder.emplace(options.out_dir);
+    context.emplace(make_campaign_context(std::move(campaign), options.out_dir));
+    const Campaign& c = context->campaign;
+    db.emplace(ResultsDb::create_or_open(folder->database(), CampaignIdentity{c.file, c.sha256, c.name, c.description,
+                                                                              context->plan.columns,
+                                                                              context->plan.runs.size()}));
+    const std::set<std::uint64_t> recorded = db->recorded_run_ids();
+    for (std::size_t i = 0; i < context->plan.runs.size(); ++i) {
+      const PlannedRun& r = context->plan.runs[i];
+      if (options.shard && (r.run_id - 1) % options.shard->count != options.shard->index - 1) continue;
+      ++progress.total;
+      if (recorded.count(r.run_id)) ++progress.recorded;
+      else todo.push_back(i);
+    }
+    progress.resumed = progress.recorded;
+    if (progress.resumed > 0) {
+      for (const RunRow& r : db->read_all().runs) progress.failed += r.status == RunStatus::failed;
+    }
+  } catch (const std::exception& e) {
+    std::string why = e.what();
+    if (why.empty()) why = "rank 0 could not start the campaign";
+    broadcast_text(why);
+    throw;
+  }
+  std::string ok;
+  broadcast_text(ok);
+  std::string file = campaign_file, out = options.out_dir;
+  broadcast_text(file);
+  broadcast_text(out);
+  outcome.database = folder->database();
+
+  std::size_t next = 0;
+  int active = size - 1;
+  std::exception_ptr fatal;
+  while (active > 0) {
+    MPI_Status st;
+    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+    int count = 0;
+    MPI_Get_count(&st, MPI_BYTE, &count);
+    std::string bytes(static_cast<std::size_t>(count), '\0');
+    MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (st.MPI_TAG == kResult && !fatal) {
+      try {
+        const RunResult result = decode_run_result(bytes);
+        db->record(result);
+        ++outcome.ran;
+        ++progress.recorded;
+        if (result.run.status == RunStatus::failed) ++progress.failed;
+        progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
+        progress.eta_s = progress.elapsed_s / static_cast<double>(outcome.ran) *
+                         static_cast<double>(progress.total - progress.recorded);
+        if (options.progress) options.progress(progress);
+      } catch (...) {
+        fatal = std::current_exception();  // stop handing out work; the workers still get their stop
+      }
+    }
+    if (next < todo.size() && !fatal) {
+      unsigned long long index = todo[next++];
+      MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
+    } else {
+      unsigned long long none = 0;
+      MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kStop, MPI_COMM_WORLD);
+      --active;
+    }
+  }
+  if (fatal) std::rethrow_exception(fatal);
+  progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
+  db.reset();
+  if (options.write_outputs) write_campaign_outputs(options.out_dir);
+  return outcome;
+}
+
+}  // namespace railcosim::campaigns

@@ -1,0 +1,26 @@
+#pragma once
+// `mpirun -np K railcosim campaign FILE --out DIR --mpi`: rank 0 owns DIR and its database and
+// hands out runs one at a time to ranks 1..K-1 as they become free (dynamic load balancing: a
+// slow run never holds up a queue); a worker loads the campaign itself (the file must be
+// readable on every node, as must DIR for kept run folders), runs a run exactly as a thread would
+// (campaigns/run_executor.h) and sends the encoded RunResult back; rank 0 records it. The rows are
+// those of `-j N`. With one rank, the runs go on a thread pool of options.jobs workers instead.
+// Built only when CMake finds MPI (RAILCOSIM_HAVE_MPI).
+#include "campaigns/campaign_runner.h"
+
+namespace railcosim::campaigns {
+
+// Call between MPI_Init and MPI_Finalize, on every rank. Rank 0 returns the outcome and throws
+// what run_campaign would; a worker returns an empty outcome, and throws MpiWorkerAbort when
+// rank 0 could not start (rank 0 reports why).
+CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const CampaignOptions& options);
+
+class MpiWorkerAbort : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// This process's rank in MPI_COMM_WORLD.
+int mpi_rank();
+
+}  // namespace railcosim::campaigns

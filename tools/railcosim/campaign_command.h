@@ -1,0 +1,21 @@
+#pragma once
+// The campaign subcommands of the railcosim command: campaign, merge, and report of a campaign
+// folder. Options in, exit status out; all work is in campaigns/.
+#include <string>
+#include <vector>
+
+namespace railcosim::cli {
+
+struct CampaignArgs {
+  std::string file, out_dir, shard;
+  unsigned jobs = 1;
+  bool mpi = false;
+  bool dry_run = false;
+};
+
+int do_campaign(const CampaignArgs& args, int argc, char** argv);
+int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs);
+// `railcosim report DIR` on a campaign folder.
+int do_campaign_report(const std::string& dir);
+
+}  // namespace railcosim::cli
