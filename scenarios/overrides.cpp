@@ -65,7 +65,10 @@ void apply_override(YamlNode& tree, std::string_view assignment) {
     fail(at, e.problem(), e.expected());
   }
   remark(value, at);
+  apply_override(tree, path, value, at);
+}
 
+void apply_override(YamlNode& tree, std::string_view path, const YamlNode& value, const SourceMark& at) {
   YamlNode* node = &tree;
   SourceMark* key_mark = nullptr;  // of the last key on the path
   std::string where;               // the path so far, for messages
@@ -107,7 +110,7 @@ void apply_override(YamlNode& tree, std::string_view assignment) {
       where.append(1, '[').append(std::to_string(index)).append(1, ']');
     }
   }
-  *node = std::move(value);
+  *node = value;
   if (key_mark) *key_mark = at;
 }
 

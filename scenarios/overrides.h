@@ -24,6 +24,11 @@ SourceMark override_mark(std::string_view assignment);
 // malformed assignment or path, a value that is not YAML, an index past the end of a list, or a
 // path through a value that is not a mapping (or not a list, for [i]).
 void apply_override(YamlNode& tree, std::string_view assignment);
+// The same with the value already parsed (campaigns: a value from the campaign file). `value`
+// keeps its own marks, so a reader's complaint about it points where it was written; keys the
+// path creates or replaces, and every error about the path itself, are marked at `key_mark`.
+// The string form is this one with the value parsed and marked at override_mark.
+void apply_override(YamlNode& tree, std::string_view path, const YamlNode& value, const SourceMark& key_mark);
 // All of them, in order (a later one wins).
 void apply_overrides(YamlNode& tree, const std::vector<std::string>& assignments);
 

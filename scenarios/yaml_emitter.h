@@ -9,5 +9,10 @@
 namespace railcosim::scenarios {
 
 std::string emit_yaml(const YamlNode& node);
+// The same on one line, in flow style: `34`, `adaptive`, `"radio:3"`, `[0.5, 0.5]`,
+// `{target: "radio:3", start: 30}`, `null`. parse_yaml() reads it back to the same tree, except
+// that a plain scalar which cannot stay plain on one line (e.g. "a, b") is written quoted.
+// Campaign databases store swept values in this form.
+std::string emit_flow(const YamlNode& node);
 
 }  // namespace railcosim::scenarios
