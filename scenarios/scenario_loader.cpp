@@ -412,12 +412,25 @@ void read_attacks(const YamlNode& node, Scenario& s, const std::vector<std::stri
   const auto& items = read_list(node, "attacks");
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string path = "attacks[" + std::to_string(i) + "]";
-    Fields e(items[i], path, {"target", "start", "end", "loss_probability"});
+    Fields e(items[i], path, {"target", "start", "end", "duration", "loss_probability"});
     AttackSpec a;
     a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements);
     a.start_s = e.required_number("start", Range::non_negative(), "s");
-    a.end_s = e.required_number("end", Range::non_negative(), "s");
-    if (!(a.end_s > a.start_s)) fail(e.get("end")->mark, path + ".end is not after .start", "expected end > start (s)");
+    // The window closes at `end`, or `duration` after `start` (an energy-limited attacker's
+    // budget, which a campaign can sample): exactly one of the two.
+    const std::string one_of = "expected exactly one of end (s, > start) and duration (s, > 0)";
+    if (e.has("end") && e.has("duration")) {  // at the second of the two (a --set one is added last)
+      const auto& keys = e.node().keys;
+      const bool end_first = std::find(keys.begin(), keys.end(), "end") < std::find(keys.begin(), keys.end(), "duration");
+      fail(e.key_mark(end_first ? "duration" : "end"), path + " gives both end and duration", one_of);
+    }
+    if (!e.has("end") && !e.has("duration")) fail(items[i].mark, path + " has neither end nor duration", one_of);
+    if (e.has("duration")) {
+      a.end_s = a.start_s + e.required_number("duration", Range::positive(), "s");
+    } else {
+      a.end_s = e.required_number("end", Range::non_negative(), "s");
+      if (!(a.end_s > a.start_s)) fail(e.get("end")->mark, path + ".end is not after .start", "expected end > start (s)");
+    }
     a.loss_probability = e.number("loss_probability", Range::open_closed(0.0, 1.0), "", a.loss_probability);
     s.attacks.push_back(a);
   }
