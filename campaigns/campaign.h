@@ -21,7 +21,9 @@
 //       attacks[0].target: {choice: ["radio:1", "radio:2"]}
 //       amets.gamma: {normal: [0.1, 0.01]}
 //   outcome: {negligible_position: 1.0, negligible_velocity: 0.1, safety_distance: 2000}
-//   keep: [timeseries, packets, events, report]   # per-run folders; default: none
+//   keep: [timeseries, packets, events, report]   # or: all; per-run folders; default: none
+// A key path is in at most one of grid, zip and monte_carlo.sample. The base is read once: a
+// campaign's SHA-256 covers it and its base: chain.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -77,11 +79,11 @@ struct Campaign {
   std::string file;   // as given
   std::string name;
   std::string description;
-  std::string base;   // the base scenario's path (relative to the working directory)
+  std::string base;   // the base scenario's path: `base:` resolved against the campaign file's folder
   std::uint64_t seed = 1;
   std::vector<SweptKey> grid;   // Cartesian product, first key slowest
   std::vector<SweptKey> zip;    // one group, all lists the same length
-  std::vector<std::uint64_t> seeds;  // never empty after loading
+  std::vector<std::uint64_t> seeds;  // never empty after loading; default: the base's simulation.seed
   MonteCarlo monte_carlo;
   OutcomeThresholds outcome;
   KeepSpec keep;

@@ -3,12 +3,22 @@
 // scenario from the base. A run's values depend only on (campaign, point, sample, seed): not on
 // how many runs there are, their order, the thread count, MPI or shards.
 //
-// ORDER. Points are the grid's Cartesian product (first key slowest) times the zip index
-// (slowest of all when there is no grid... see make_plan); within a point, Monte-Carlo samples,
-// then seeds. run_id = 1 + index in that order.
+// ORDER. A point is one value of each grid key and one zip index. Points are numbered with the
+// grid keys as digits, in file order, first key slowest, and the zip index as the fastest digit:
+// point = ((g_0 * n_1 + g_1) * n_2 + ...) * zip_length + z. Without zip there is no zip digit;
+// without grid the points are the zip indices; with neither there is one point. Within a point,
+// Monte-Carlo samples 0..runs-1 (one sample, 0, without monte_carlo), and within a sample the
+// seeds in the campaign's order. run_id = 1 + index in that order.
 //
 // MONTE CARLO. Sample s of point p draws each sampled key, in file order, from
-// core::RandomStream(campaign.seed, "campaign/point=<p>/sample=<s>").
+// core::RandomStream(campaign.seed, "campaign/point=<p>/sample=<s>"): uniform(a, b), normal(m, s),
+// or choices[uniform_index(n)]. A drawn number is a scalar whose text is the shortest decimal
+// that reads back to the same double, marked at the sampled key.
+//
+// APPLYING. A run's scenario is the base tree with its assignments applied in columns order
+// (scenarios::apply_override with the value node): grid keys, zip keys, then sampled keys, each
+// in file order. A later key may set a key inside an earlier one's value (grid attacks[0] as a
+// whole entry, then sample attacks[0].start); the loader refuses the reverse.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -22,6 +32,7 @@ struct Assignment {
   std::string path;          // --set key path
   scenarios::YamlNode value; // keeps its campaign-file mark (a drawn number: the sample key's mark)
   std::string text;          // the value as one line of YAML flow text (database columns)
+  scenarios::SourceMark key_mark;  // of the key path in the campaign file (errors about the path)
 };
 
 struct PlannedRun {
@@ -41,7 +52,18 @@ struct RunPlan {
 
 RunPlan make_plan(const Campaign& campaign);
 
-// A shard of the plan for job arrays: runs whose (run_id - 1) % count == index - 1 (index 1-based).
+// Pieces of make_plan, for the loader's checks and for running one run without the whole plan.
+std::vector<std::string> columns_of(const Campaign& campaign);  // RunPlan::columns
+std::uint64_t point_count(const Campaign& campaign);             // may exceed RunPlan::points' type
+// The assignments of (point, sample): PlannedRun::assignments of its runs.
+std::vector<Assignment> assignments_of(const Campaign& campaign, std::uint32_t point, std::uint32_t sample);
+
+// A run's scenario tree: `tree` (the base's, scenarios::load_scenario_tree) with the assignments
+// applied in order (scenarios::apply_override). Throws scenarios::ValidationError.
+void apply_assignments(scenarios::YamlNode& tree, const std::vector<Assignment>& assignments);
+
+// A shard of the plan for job arrays: runs whose (run_id - 1) % count == index - 1 (index 1-based),
+// in plan order. Throws std::invalid_argument unless 1 <= index <= count.
 std::vector<PlannedRun> shard_of(const RunPlan& plan, std::uint32_t index, std::uint32_t count);
 
 }  // namespace railcosim::campaigns
