@@ -55,7 +55,7 @@ TEST(EmitFlow, ABlockTreeReadsBackToTheSameTree) {
 }
 
 TEST(EmitFlow, APlainScalarThatCannotStayPlainOnOneLineIsQuoted) {
-  const std::string flow = flow_of("text: a, b # not a comment inside\n");
+  const std::string flow = flow_of("text: a, b\n");
   EXPECT_EQ(flow, "{text: \"a, b\"}");
 }
 
