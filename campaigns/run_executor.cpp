@@ -11,7 +11,6 @@
 #include "core/record_table.h"
 #include "core/scheduler.h"
 #include "outputs/run.h"
-#include "scenarios/overrides.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/sha256.h"
 #include "scenarios/simulation.h"
@@ -124,10 +123,6 @@ GoldenRun run_golden(const scenarios::YamlNode& tree, const std::string& id, std
   return g;
 }
 
-void apply(scenarios::YamlNode& tree, const Assignment& a) {
-  scenarios::apply_override(tree, a.path + "=" + a.text);
-}
-
 }  // namespace
 
 CampaignContext make_campaign_context(Campaign campaign, std::string out_dir) {
@@ -163,7 +158,7 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
   scenarios::YamlNode tree = context.base_tree;
   scenarios::Scenario scenario;
   try {
-    for (const Assignment& a : run.assignments) apply(tree, a);
+    apply_assignments(tree, run.assignments);  // errors about a value point into the campaign file
     scenario = scenarios::scenario_from_tree(tree);
   } catch (const std::exception& e) {
     row.status = RunStatus::failed;

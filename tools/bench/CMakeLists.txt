@@ -34,3 +34,13 @@ endif()
 # N so that peak RSS is per run; JSON lines with set-up time, run time and peak RSS.
 add_executable(scale_benchmark scale_benchmark.cpp)
 target_link_libraries(scale_benchmark PRIVATE railcosim_scenarios railcosim_warnings)
+
+# campaign_benchmark: `railcosim campaign` of a 200-run campaign (the paper's attack on train 3 at
+# h = 10 ms) at -j 1 and -j 2, child processes, alternating rounds; JSON lines with runs/s, the
+# speed-up and the peak RSS per worker (issue 9). Run: build/<dir>/tools/bench/campaign_benchmark
+add_executable(campaign_benchmark campaign_benchmark.cpp)
+target_compile_definitions(campaign_benchmark PRIVATE RAILCOSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(campaign_benchmark PRIVATE railcosim_warnings)
+if(TARGET railcosim)
+  add_dependencies(campaign_benchmark railcosim)
+endif()

@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# The campaign commands as a user meets them: exit statuses and messages, dry run, report rebuild,
+# merge of shards, and the same rows under `mpirun -np 2 ... --mpi` as at -j 1 (when mpirun is
+# installed). Usage: cli_campaign.sh RAILCOSIM SOURCE_DIR
+set -uo pipefail
+R="$1"
+SRC="$2"
+T="$(mktemp -d)"
+trap 'rm -rf "$T"' EXIT
+fail=0
+expect() {  # expect DESCRIPTION EXPECTED_STATUS ACTUAL_STATUS
+  if [[ "$2" != "$3" ]]; then echo "FAIL: $1: exit $3, expected $2"; fail=1; else echo "ok: $1"; fi
+}
+contains() {  # contains DESCRIPTION FILE TEXT
+  if grep -qF -- "$3" "$2"; then echo "ok: $1"; else echo "FAIL: $1: '$3' not in:"; cat "$2"; fail=1; fi
+}
+# runs.csv without its wall-time column (the one field that may differ).
+strip_wall() { awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i=="wall_time_s") w=i} {s=""; for(i=1;i<=NF;i++) if(i!=w) s=s (s==""?"":",") $i; print s}' "$1"; }
+
+cat >"$T/c.yaml" <<YAML
+name: cli
+base: $SRC/scenarios/paper/attack-train3.yaml
+grid:
+  simulation.duration: [35]
+  simulation.sampling_period: [0.01]
+  attacks[0].end: [31, 33, 34]
+replicates: 2
+YAML
+
+"$R" campaign "$T/c.yaml" --out "$T/x" --dry-run >"$T/out" 2>&1; expect "dry run" 0 $?
+contains "dry run counts the runs" "$T/out" "6 run(s)"
+[[ -e "$T/x" ]] && { echo "FAIL: dry run wrote $T/x"; fail=1; }
+
+printf 'base: %s\ngrid:\n  amets.rho_maxx: [0.2]\n' "$SRC/scenarios/paper/attack-train3.yaml" >"$T/bad.yaml"
+"$R" campaign "$T/bad.yaml" --out "$T/bad" >"$T/out" 2>&1; expect "bad key path" 2 $?
+contains "bad key path: file:line:col" "$T/out" "bad.yaml:3:"
+[[ -e "$T/bad" ]] && { echo "FAIL: a refused campaign wrote $T/bad"; fail=1; }
+
+"$R" campaign "$T/c.yaml" --out "$T/j1" -j 1 >"$T/out" 2>&1; expect "campaign -j 1" 0 $?
+contains "result line" "$T/out" "6 of 6 runs recorded"
+for f in campaign.sqlite runs.csv summary.json report.html; do
+  [[ -s "$T/j1/$f" ]] || { echo "FAIL: $f missing"; fail=1; }
+done
+contains "plain progress lines off a terminal" "$T/out" "railcosim: 6/6 runs recorded"
+
+"$R" campaign "$T/c.yaml" --out "$T/j1" -j 2 >"$T/out" 2>&1; expect "rerun resumes" 0 $?
+contains "rerun runs nothing" "$T/out" "(0 now, 6 before)"
+
+mkdir -p "$T/mine" && echo precious >"$T/mine/notes.txt"
+"$R" campaign "$T/c.yaml" --out "$T/mine" >"$T/out" 2>&1; expect "not a campaign folder" 3 $?
+contains "says why" "$T/out" "is not a campaign folder"
+contains "notes kept" "$T/mine/notes.txt" "precious"
+
+echo "# changed" >>"$T/c.yaml"
+"$R" campaign "$T/c.yaml" --out "$T/j1" >"$T/out" 2>&1; expect "changed campaign refused" 2 $?
+contains "says it changed" "$T/out" "changed"
+sed -i '$d' "$T/c.yaml"
+
+"$R" campaign "$T/c.yaml" --out "$T/s1" --shard 1/2 >/dev/null 2>&1; expect "shard 1/2" 0 $?
+"$R" campaign "$T/c.yaml" --out "$T/s2" --shard 2/2 >/dev/null 2>&1; expect "shard 2/2" 0 $?
+"$R" campaign "$T/c.yaml" --out "$T/s3" --shard 3/2 >"$T/out" 2>&1; expect "bad shard" 2 $?
+"$R" merge "$T/m" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge" 0 $?
+contains "merge counts" "$T/out" "6 of 6 runs"
+cmp -s "$T/j1/summary.json" "$T/m/summary.json" || { echo "FAIL: merged summary.json differs"; fail=1; }
+diff <(strip_wall "$T/j1/runs.csv") <(strip_wall "$T/m/runs.csv") >/dev/null || { echo "FAIL: merged runs.csv differs"; fail=1; }
+
+rm "$T/j1/report.html"
+"$R" report "$T/j1" >"$T/out" 2>&1; expect "report rebuilds a campaign folder" 0 $?
+[[ -s "$T/j1/report.html" ]] || { echo "FAIL: report.html not rebuilt"; fail=1; }
+
+if command -v mpirun >/dev/null; then
+  export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+  export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0"  # OpenMPI's own allocations at exit
+  timeout 300 mpirun -np 2 "$R" campaign "$T/c.yaml" --out "$T/mpi" --mpi >"$T/out" 2>&1; expect "mpirun -np 2 --mpi" 0 $?
+  cmp -s "$T/j1/summary.json" "$T/mpi/summary.json" || { echo "FAIL: MPI summary.json differs"; cat "$T/out"; fail=1; }
+  diff <(strip_wall "$T/j1/runs.csv") <(strip_wall "$T/mpi/runs.csv") || { echo "FAIL: MPI runs.csv differs"; fail=1; }
+else
+  echo "skip: mpirun not installed"
+fi
+exit $fail

@@ -1,0 +1,187 @@
+// The campaign runner end to end: determinism across thread counts and shards, failed points,
+// resume, refusals, kill -9 at random moments, shared gain syntheses.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "campaign_test_support.h"
+#include "campaigns/campaign_folder.h"
+#include "campaigns/campaign_runner.h"
+#include "campaigns/results_db.h"
+#include "core/random_stream.h"
+
+namespace railcosim::campaigns {
+namespace {
+
+using namespace testing;
+namespace fs = std::filesystem;
+
+// 2 x 2 points x 2 seeds of the attack on train 3, 40 s at h = 10 ms: 8 runs. The golden run
+// does not depend on attacks[0].end but does on the threshold law: 4 golden runs.
+std::string small_campaign(const fs::path& dir, const std::string& extra = "") {
+  return write_file(dir / "campaign.yaml", "name: small\nbase: " + paper("attack-train3.yaml") +
+                                               "\ngrid:\n  simulation.duration: [40]\n"
+                                               "  simulation.sampling_period: [0.01]\n"
+                                               "  attacks[0].end: [31, 36]\n"
+                                               "  amets.threshold: [adaptive, fixed]\n"
+                                               "replicates: 2\n" + extra);
+}
+
+CampaignData read(const fs::path& dir) { return ResultsDb::open_read_only((dir / "campaign.sqlite").string()).read_all(); }
+
+CampaignOptions options_for(const fs::path& out, unsigned jobs) {
+  CampaignOptions o;
+  o.out_dir = out.string();
+  o.jobs = jobs;
+  return o;
+}
+
+TEST(CampaignRunner, SameRowsAtOneAndTwoThreadsAndAsMergedShards) {
+  const fs::path dir = fresh_dir("runner-determinism");
+  const std::string file = small_campaign(dir);
+  const CampaignOutcome one = run_campaign(file, options_for(dir / "j1", 1));
+  EXPECT_EQ(one.progress.recorded, 8u);
+  EXPECT_EQ(one.ran, 8u);
+  EXPECT_EQ(one.golden_runs, 4u);  // (end 31 | 36) share a golden run per (threshold law, seed)
+  run_campaign(file, options_for(dir / "j2", 2));
+  CampaignOptions s1 = options_for(dir / "s1", 2), s2 = options_for(dir / "s2", 1);
+  s1.shard = Shard{1, 2};
+  s2.shard = Shard{2, 2};
+  EXPECT_EQ(run_campaign(file, s1).progress.total, 4u);
+  run_campaign(file, s2);
+  merge_databases((dir / "merged.sqlite").string(), {(dir / "s1" / "campaign.sqlite").string(),
+                                                     (dir / "s2" / "campaign.sqlite").string()});
+
+  const CampaignData j1 = read(dir / "j1");
+  ASSERT_EQ(j1.runs.size(), 8u);
+  for (const RunRow& r : j1.runs) {
+    EXPECT_EQ(r.status, RunStatus::completed) << r.error;
+    ASSERT_TRUE(r.outcome.has_value());
+  }
+  // The longer attack strays further from its golden run than the shorter one.
+  EXPECT_GT(j1.runs[1].position_deviation_m, j1.runs[0].position_deviation_m);
+  EXPECT_EQ(deterministic_rows(j1), deterministic_rows(read(dir / "j2")));
+  EXPECT_EQ(deterministic_rows(j1),
+            deterministic_rows(ResultsDb::open_read_only((dir / "merged.sqlite").string()).read_all()));
+  // The summary has no wall times: byte-identical.
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  EXPECT_EQ(slurp(dir / "j1" / "summary.json"), slurp(dir / "j2" / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "j1" / "runs.csv"));
+  EXPECT_TRUE(fs::exists(dir / "j1" / "report.html"));
+}
+
+TEST(CampaignRunner, APointThatFailsValidationIsAFailedRunAndTheOthersComplete) {
+  const fs::path dir = fresh_dir("runner-failed-point");
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [35]\n"
+                                                          "  simulation.sampling_period: [0.01]\n"
+                                                          "  attacks[0].end: [25, 33]\n");
+  const CampaignOutcome o = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(o.progress.failed, 1u);
+  const CampaignData d = read(dir / "out");
+  ASSERT_EQ(d.runs.size(), 2u);
+  EXPECT_EQ(d.runs[0].status, RunStatus::failed);
+  EXPECT_THAT(d.runs[0].error, HasSubstr("end"));
+  EXPECT_THAT(d.runs[0].error, HasSubstr("error:"));
+  EXPECT_FALSE(d.runs[0].outcome.has_value());
+  EXPECT_EQ(d.runs[1].status, RunStatus::completed);
+  EXPECT_TRUE(d.runs[1].outcome.has_value());
+}
+
+TEST(CampaignRunner, ResumeRunsOnlyWhatIsMissingAndRefusesAChangedFile) {
+  const fs::path dir = fresh_dir("runner-resume");
+  const std::string file = small_campaign(dir);
+  CampaignOptions half = options_for(dir / "out", 2);
+  half.shard = Shard{1, 2};
+  EXPECT_EQ(run_campaign(file, half).ran, 4u);
+  const CampaignOutcome rest = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(rest.progress.resumed, 4u);
+  EXPECT_EQ(rest.ran, 4u);
+  EXPECT_EQ(run_campaign(file, options_for(dir / "out", 1)).ran, 0u);  // nothing twice
+
+  small_campaign(dir, "# an edit\n");
+  try {
+    run_campaign(file, options_for(dir / "out", 1));
+    FAIL() << "a changed campaign file was accepted";
+  } catch (const CampaignMismatchError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("changed"));
+  }
+  EXPECT_EQ(read(dir / "out").runs.size(), 8u);
+}
+
+TEST(CampaignRunner, RefusesAFolderThatIsNotACampaignsAndOneInUse) {
+  const fs::path dir = fresh_dir("runner-refusals");
+  const std::string file = small_campaign(dir);
+  fs::create_directories(dir / "someone");
+  write_file(dir / "someone" / "thesis.tex", "precious");
+  EXPECT_THROW(run_campaign(file, options_for(dir / "someone", 1)), NotACampaignFolderError);
+  EXPECT_TRUE(fs::exists(dir / "someone" / "thesis.tex"));
+  EXPECT_THROW(run_campaign(file, options_for(dir / "campaign.yaml", 1)), NotACampaignFolderError);
+  const CampaignFolder held((dir / "busy").string());
+  EXPECT_THROW(run_campaign(file, options_for(dir / "busy", 1)), CampaignBusyError);
+}
+
+TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
+  const fs::path dir = fresh_dir("runner-kill");
+  // 16 runs of 60 s at h = 5 ms, so that a kill lands while runs are going.
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [60]\n"
+                                                          "  simulation.sampling_period: [0.005]\n"
+                                                          "  attacks[0].end: [31, 32, 34, 38]\n"
+                                                          "replicates: 4\n");
+  run_campaign(file, options_for(dir / "reference", 2));
+  const std::string reference = deterministic_rows(read(dir / "reference"));
+
+  core::RandomStream delays(7, "kill delays");
+  int kills = 0;
+  for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
+    const pid_t child = fork();
+    ASSERT_GE(child, 0);
+    if (child == 0) {
+      try {
+        CampaignOptions o = options_for(dir / "killed", 2);
+        o.write_outputs = false;
+        run_campaign(file, o);
+      } catch (...) {
+        _exit(3);
+      }
+      _exit(0);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50 + delays.uniform_index(400)));
+    ::kill(child, SIGKILL);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    if (WIFSIGNALED(status)) ++kills;
+    else ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the child failed";
+    if (fs::exists(dir / "killed" / "campaign.sqlite") && read(dir / "killed").runs.size() == 16) break;
+  }
+  EXPECT_GE(kills, 5);
+  const CampaignOutcome rest = run_campaign(file, options_for(dir / "killed", 2));
+  EXPECT_EQ(rest.progress.recorded, 16u);
+  EXPECT_EQ(deterministic_rows(read(dir / "killed")), reference);
+}
+
+TEST(CampaignRunner, SynthesisesEachDistinctGainProblemOnce) {
+  const fs::path dir = fresh_dir("runner-gains");
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [35]\n"
+                                                          "  simulation.sampling_period: [0.01]\n"
+                                                          "  gains: [synthesize]\n"
+                                                          "  attacks[0].end: [31, 33]\n"
+                                                          "replicates: 2\n");
+  const CampaignOutcome o = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(o.ran, 4u);
+  EXPECT_EQ(o.syntheses, 1u);  // four runs, golden runs included, one gain problem
+}
+
+}  // namespace
+}  // namespace railcosim::campaigns
