@@ -259,8 +259,14 @@ CampaignIdentity read_identity(const Connection& db) {
   id.description = get("description");
   const auto columns = nlohmann::json::parse(get("columns"), nullptr, false);
   if (!columns.is_array()) throw std::runtime_error(path + ": meta columns is not a JSON array");
-  for (const auto& c : columns) id.columns.push_back(c.get<std::string>());
-  id.planned_runs = std::stoull(get("planned_runs"));
+  for (const auto& c : columns) {
+    if (!c.is_string()) throw std::runtime_error(path + ": meta columns holds " + c.dump() + ", not a key path");
+    id.columns.push_back(c.get<std::string>());
+  }
+  const std::string& planned = get("planned_runs");
+  const auto [end, ec] = std::from_chars(planned.data(), planned.data() + planned.size(), id.planned_runs);
+  if (ec != std::errc() || end != planned.data() + planned.size())
+    throw std::runtime_error(path + ": meta planned_runs is '" + planned + "', not a count");
   return id;
 }
 
@@ -398,12 +404,12 @@ void ResultsDb::record(const RunResult& result) {
     throw std::logic_error(run_name + " has " + std::to_string(run.values.size()) + " swept values for " +
                            std::to_string(m.identity.columns.size()) + " columns");
   auto check_id = [&](std::uint64_t id, const char* what) {
-    if (id != run.run_id) throw std::logic_error(run_name + ": a " + std::string(what) + " row of run " +
-                                                 std::to_string(id) + " in its result");
+    if (id != run.run_id) throw std::logic_error(run_name + "'s result holds a " + std::string(what) +
+                                                 " row of run " + std::to_string(id));
   };
-  for (const auto& t : result.trains) check_id(t.run_id, "train");
-  for (const auto& a : result.attacks) check_id(a.run_id, "attack");
-  for (const auto& p : result.packets) check_id(p.run_id, "packet");
+  for (const auto& t : result.trains) check_id(t.run_id, "trains");
+  for (const auto& a : result.attacks) check_id(a.run_id, "attacks");
+  for (const auto& p : result.packets) check_id(p.run_id, "packets");
 
   std::lock_guard lock(m.mutex);
   Impl::Writes& w = m.prepared_writes();

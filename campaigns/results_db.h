@@ -13,6 +13,15 @@
 //           wall_time_s)
 // The swept values are columns named by their key path, holding the value's YAML text (numbers
 // are stored as SQLite numbers when the text is one, so `WHERE "attacks[0].end" > 32` works).
+// Stored exactly as recorded, with these rules (read_all returns the same rows):
+//   - a swept text is an INTEGER or REAL only if that number prints back as the same text
+//     ("32", "0.2"), else it stays TEXT ("1.50", "1e3", "-0");
+//   - NaN and ±inf are NULL and read back as NaN (summary.json writes them as null); in REAL
+//     columns SQLite keeps no sign of zero (-0.0 reads back as 0.0);
+//   - seeds and counts above INT64_MAX are their decimal text (columns without declared type);
+//     run_id is the table's rowid, so at most INT64_MAX;
+//   - detection_delays_s and cut_off are JSON arrays (text).
+// A swept key path may not be named like a runs column (std::invalid_argument at creation).
 #include <cstdint>
 #include <memory>
 #include <set>
@@ -43,7 +52,9 @@ class ResultsDb {
   // ("use another --out, or delete DIR to start again"). Throws std::runtime_error with
   // SQLite's message (and the path) if the file cannot be opened or is not a campaign database.
   static ResultsDb create_or_open(const std::string& path, const CampaignIdentity& identity);
-  // An existing database, read-only (report, merge). Throws std::runtime_error.
+  // An existing database, read-only (report, merge). Throws std::runtime_error. Works while a
+  // writer runs and after it exited; SQLite then needs to create DIR/campaign.sqlite-shm, so
+  // the folder must be writable by the reader (or the -shm file present).
   static ResultsDb open_read_only(const std::string& path);
 
   ResultsDb(ResultsDb&&) noexcept;
@@ -55,7 +66,12 @@ class ResultsDb {
   std::set<std::string> recorded_golden_ids() const;
 
   // One transaction: the run's rows, and its golden row unless one with that id exists. A run_id
-  // already recorded is refused (std::logic_error): a run is never recorded twice.
+  // already recorded is refused (std::logic_error): a run is never recorded twice. So are rows
+  // that cannot be this run's (values not one per column, a child row of another run_id) and a
+  // read-only database. On any error nothing of the run is written. Safe to call from several
+  // threads (one connection, serialised).
+  // Durability: WAL with synchronous=NORMAL. A killed process loses no committed run; a power
+  // cut may lose the last commits, never leaving part of a run.
   void record(const RunResult& result);
 
   // Everything, ordered (campaign_results.h CampaignData).
@@ -69,12 +85,17 @@ class ResultsDb {
 
 // DIR/runs.csv: runs ⨝ trains, one line per (run, train) (a failed run: one line, train empty),
 // ordered by run_id then train, RFC 4180; written under a temporary name and renamed.
+// Header: the runs columns, then train and the trains columns. Numbers in shortest round-trip
+// form, NaN empty, outcome empty when unset; LF line ends (as the run folder's CSV files).
 void write_runs_csv(const CampaignData& data, const std::string& path);
 
 // `railcosim merge OUT DIR...`: the databases of shard folders into OUT's (created; must not
 // exist). All must have the same sha256 and columns (CampaignMismatchError otherwise). A run or
-// golden present in several inputs is taken once; if their deterministic fields differ, throws
-// std::runtime_error naming the run.
+// golden present in several inputs is taken once (from the first input holding it); if their
+// deterministic fields (all but wall_time_s, the run's train/attack/packet rows included) differ,
+// throws std::runtime_error naming the run and both files. planned_runs: the largest. Built as
+// OUT.tmp and renamed, so OUT is complete or absent; OUT has a rollback journal until the next
+// create_or_open turns it back to WAL.
 void merge_databases(const std::string& out_path, const std::vector<std::string>& input_paths);
 
 }  // namespace railcosim::campaigns

@@ -16,6 +16,7 @@
 #include <map>
 #include <random>
 #include <sstream>
+#include <thread>
 
 namespace railcosim::campaigns {
 namespace {
@@ -436,6 +437,14 @@ TEST_F(ResultsDbTest, NotACampaignDatabaseIsRefused) {
   EXPECT_FALSE(fs::exists(path("missing.sqlite")));
 }
 
+TEST_F(ResultsDbTest, ASweptPathNamedLikeARunsColumnIsRefused) {
+  auto id = identity();
+  id.columns = {"Seed"};  // SQLite identifiers ignore case
+  EXPECT_THROW(ResultsDb::create_or_open(path(), id), std::invalid_argument);
+  RawDb raw(path());
+  EXPECT_EQ(raw.number("SELECT count(*) FROM sqlite_master"), 0);  // nothing half-created
+}
+
 TEST_F(ResultsDbTest, ARunIsNeverRecordedTwice) {
   auto db = ResultsDb::create_or_open(path(), identity());
   const auto results = record_random(db, 21, 6);
@@ -654,6 +663,65 @@ TEST_F(ResultsDbTest, MergeRefusesARunWithTwoDifferentResults) {
     EXPECT_FALSE(fs::exists(path("out.sqlite")));
     EXPECT_FALSE(fs::exists(path("out.sqlite.tmp")));
   }
+}
+
+TEST_F(ResultsDbTest, MergeRefusesAGoldenRunWithTwoDifferentResults) {
+  Generator gen(9);
+  RunResult r1 = gen.result(1, 3), r2 = gen.result(2, 3);
+  r1.golden = GoldenRow{"g", 5, RunStatus::completed, "", 10.0, 0.5, 1.0};
+  r2.golden = GoldenRow{"g", 5, RunStatus::completed, "", 10.0, 0.5, 2.0};  // only the wall time differs: fine
+  ResultsDb::create_or_open(path("a.sqlite"), identity()).record(r1);
+  ResultsDb::create_or_open(path("b.sqlite"), identity()).record(r2);
+  EXPECT_NO_THROW(merge_databases(path("ok.sqlite"), {path("a.sqlite"), path("b.sqlite")}));
+  RunResult r3 = gen.result(3, 3);
+  r3.golden = r2.golden;
+  r3.golden->min_spacing_m = 11.0;
+  ResultsDb::create_or_open(path("c.sqlite"), identity()).record(r3);
+  try {
+    merge_databases(path("out.sqlite"), {path("a.sqlite"), path("c.sqlite")});
+    FAIL() << "merged";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "golden run g is in " + path("a.sqlite") + " and in " + path("c.sqlite") +
+                                         " with different results: they cannot be merged");
+  }
+  EXPECT_FALSE(fs::exists(path("out.sqlite")));
+}
+
+// `railcosim report` while the campaign runs: a read-only reader sees every committed run.
+TEST_F(ResultsDbTest, AReaderSeesCommittedRunsWhileTheWriterGoesOn) {
+  auto writer = ResultsDb::create_or_open(path(), identity());
+  Generator gen(4);
+  std::vector<RunResult> results = {gen.result(1, 3), gen.result(2, 3)};
+  for (const auto& r : results) writer.record(r);
+  auto reader = ResultsDb::open_read_only(path());
+  EXPECT_EQ(dump(reader.read_all()), dump(expected(identity(), results)));
+  results.push_back(gen.result(3, 3));
+  writer.record(results.back());
+  EXPECT_EQ(dump(reader.read_all()), dump(expected(identity(), results)));
+  EXPECT_EQ(reader.recorded_run_ids(), (std::set<std::uint64_t>{1, 2, 3}));
+}
+
+// The thread pool's workers record their runs through one ResultsDb.
+TEST_F(ResultsDbTest, RecordFromSeveralThreads) {
+  auto db = ResultsDb::create_or_open(path(), identity());
+  constexpr int kThreads = 4, kPerThread = 15;
+  std::vector<std::vector<RunResult>> per_thread(kThreads);
+  for (int t = 0; t < kThreads; ++t) {
+    Generator gen(static_cast<unsigned>(100 + t));
+    for (int k = 0; k < kPerThread; ++k) {
+      per_thread[t].push_back(gen.result(static_cast<std::uint64_t>(1 + k * kThreads + t), 3));
+      per_thread[t].back().golden.reset();  // goldens of one id would race for "first"
+    }
+  }
+  std::vector<std::thread> threads;
+  for (int t = 0; t < kThreads; ++t)
+    threads.emplace_back([&, t] {
+      for (const auto& r : per_thread[t]) db.record(r);
+    });
+  for (auto& th : threads) th.join();
+  std::vector<RunResult> all;
+  for (const auto& v : per_thread) all.insert(all.end(), v.begin(), v.end());
+  EXPECT_EQ(dump(db.read_all()), dump(expected(identity(), all)));
 }
 
 TEST_F(ResultsDbTest, RunsCsvJoinsRunsAndTrains) {
