@@ -12,7 +12,7 @@
 
 #include "campaigns/campaign_results.h"
 
-namespace railcosim::campaigns::testing {
+namespace railcosim::campaigns::campaign_testing {
 
 inline std::filesystem::path fresh_dir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -65,4 +65,4 @@ inline std::string deterministic_rows(CampaignData d) {
   return out;
 }
 
-}  // namespace railcosim::campaigns::testing
+}  // namespace railcosim::campaigns::campaign_testing

@@ -19,7 +19,8 @@
 namespace railcosim::campaigns {
 namespace {
 
-using namespace testing;
+using namespace campaign_testing;
+using ::testing::HasSubstr;
 namespace fs = std::filesystem;
 
 // 2 x 2 points x 2 seeds of the attack on train 3, 40 s at h = 10 ms: 8 runs. The golden run

@@ -56,7 +56,7 @@ TEST(Outcome, NoDifferenceThenThresholds) {
 }
 
 TEST(Outcome, DefaultSafetyDistanceIsTheBrakingDistanceOfTheFastestTrain) {
-  const scenarios::Scenario s = scenarios::load_scenario(testing::paper("attack-train3.yaml"));
+  const scenarios::Scenario s = scenarios::load_scenario(campaign_testing::paper("attack-train3.yaml"));
   // Follower 3 starts at 70 m/s; service braking 0.7 m/s^2: 70^2 / 1.4.
   EXPECT_DOUBLE_EQ(safety_distance_m(kThresholds, s), 3500.0);
   OutcomeThresholds given = kThresholds;

@@ -54,7 +54,7 @@ TEST(RunResultCodec, RoundTripIsExact) {
   b.packets = out.packets;
   ASSERT_TRUE(out.golden.has_value());
   b.goldens = {*out.golden};
-  EXPECT_EQ(testing::deterministic_rows(a), testing::deterministic_rows(b));
+  EXPECT_EQ(campaign_testing::deterministic_rows(a), campaign_testing::deterministic_rows(b));
   EXPECT_TRUE(std::isnan(out.run.position_deviation_m));
   EXPECT_TRUE(std::signbit(out.trains[0].numbers.peak_abs_position_error_m));
   EXPECT_EQ(out.trains[0].numbers.detector.detection_delays_s, (std::vector<double>{0.05, 0.1}));
