@@ -28,6 +28,16 @@
 
 namespace railcosim::campaigns {
 
+// The per-run metrics above, in this order (summary.json's `metrics` keys follow it).
+inline constexpr const char* kMetricNames[] = {
+    "max_peak_abs_position_error_m",   "max_final_abs_position_error_m", "max_peak_abs_velocity_error_mps",
+    "max_final_abs_velocity_error_mps", "max_peak_abs_acceleration_demand_mps2", "min_spacing_m",
+    "mean_suppressed_ratio",            "packets_sent",                   "packets_dropped_attack",
+    "packets_dropped_loss",             "packets_dropped_queue",          "packets_dropped_failure",
+    "false_alarms",                     "missed_detections",              "mean_detection_delay_s",
+    "position_deviation_m",             "velocity_deviation_mps"};
+
+// n = 0: every number NaN. n = 1: sd NaN (undefined with n - 1), no CI.
 struct MetricStats {
   std::uint64_t n = 0;
   double mean = 0.0, sd = 0.0, q05 = 0.0, q50 = 0.0, q95 = 0.0;
@@ -42,7 +52,9 @@ struct PointStats {
   std::uint64_t runs = 0, completed = 0, diverged = 0, failed = 0;
   std::map<std::string, std::uint64_t> outcomes;  // class name -> runs (every class present)
   std::map<std::string, MetricStats> metrics;     // by metric name (list in the header comment)
-  // Dropped copies per run, by cause and by link (over the point's runs that completed or diverged).
+  // Dropped copies per run, by cause and by link (over the point's runs that completed or diverged),
+  // from the packet rows of the link view. Causes: attack, loss, queue, failure (always all four
+  // when some run completed or diverged); links: those with a drop in some run of the point.
   std::map<std::string, MetricStats> drops_by_cause;
   std::map<std::string, MetricStats> drops_by_link;
 };
