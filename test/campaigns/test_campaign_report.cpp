@@ -196,6 +196,30 @@ TEST(CampaignReport, ShowsDropsByCauseAndMeanDropsPerLink) {
   EXPECT_EQ(count(html, "<td>rbc</td>"), 9u);
 }
 
+TEST(CampaignReport, DescribesASampledKeyByItsSpread) {
+  CampaignData d = synthetic(1);
+  d.columns.push_back("amets.gamma");
+  for (RunRow& r : d.runs) r.values.push_back(std::to_string(0.05 + 0.01 * static_cast<double>(r.run_id % 7)));
+  const CampaignStats stats = compute_statistics(d);
+  ASSERT_EQ(stats.point_columns, std::vector<std::string>{"attacks[0].end"});
+  const std::string html = campaign_report_html(d, stats);
+  EXPECT_NE(html.find("<td>amets.gamma</td><td>sampled (Monte Carlo)</td><td>7 distinct values in [0.05, 0.11]</td>"),
+            std::string::npos);
+  EXPECT_NE(html.find("id=\"no-class-map\""), std::string::npos);  // a sampled key is no map axis
+}
+
+TEST(CampaignReport, RendersACampaignWithNoRunsYet) {
+  CampaignData d;
+  d.name = "empty";
+  d.planned_runs = 12;
+  const std::string html = report(d);
+  EXPECT_NE(html.find("<title>railcosim campaign report: empty</title>"), std::string::npos);
+  EXPECT_NE(html.find("12 planned runs are not recorded yet"), std::string::npos);
+  EXPECT_NE(html.find("id=\"no-metric-plots\""), std::string::npos);
+  EXPECT_NE(html.find("No run failed."), std::string::npos);
+  EXPECT_NE(html.find("</body></html>"), std::string::npos);
+}
+
 TEST(CampaignReport, WritesTheSyntheticReportForTheBrowserCheck) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(RAILCOSIM_BINARY_DIR) / "test-campaign-report";
