@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <iostream>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -65,8 +66,10 @@ TEST(CampaignRunner, SameRowsAtOneAndTwoThreadsAndAsMergedShards) {
     EXPECT_EQ(r.status, RunStatus::completed) << r.error;
     ASSERT_TRUE(r.outcome.has_value());
   }
-  // The longer attack strays further from its golden run than the shorter one.
-  EXPECT_GT(j1.runs[1].position_deviation_m, j1.runs[0].position_deviation_m);
+  // Runs 1-2 are (end 31, adaptive) seeds 1-2, runs 5-6 (end 36, adaptive): the longer attack
+  // strays further from its golden run than the shorter one.
+  EXPECT_EQ(j1.runs[4].values, (std::vector<std::string>{"40", "0.01", "36", "adaptive"}));
+  EXPECT_GT(j1.runs[4].position_deviation_m, j1.runs[0].position_deviation_m);
   EXPECT_EQ(deterministic_rows(j1), deterministic_rows(read(dir / "j2")));
   EXPECT_EQ(deterministic_rows(j1),
             deterministic_rows(ResultsDb::open_read_only((dir / "merged.sqlite").string()).read_all()));
@@ -133,11 +136,9 @@ TEST(CampaignRunner, RefusesAFolderThatIsNotACampaignsAndOneInUse) {
 
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const fs::path dir = fresh_dir("runner-kill");
-  // 16 runs of 60 s at h = 5 ms, so that a kill lands while runs are going.
+  // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go.
   const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
-                                                          "\ngrid:\n  simulation.duration: [60]\n"
-                                                          "  simulation.sampling_period: [0.005]\n"
-                                                          "  attacks[0].end: [31, 32, 34, 38]\n"
+                                                          "\ngrid:\n  attacks[0].end: [31, 32, 33, 34, 35, 36, 37, 38]\n"
                                                           "replicates: 4\n");
   run_campaign(file, options_for(dir / "reference", 2));
   const std::string reference = deterministic_rows(read(dir / "reference"));
@@ -163,11 +164,14 @@ TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
     ::waitpid(child, &status, 0);
     if (WIFSIGNALED(status)) ++kills;
     else ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the child failed";
-    if (fs::exists(dir / "killed" / "campaign.sqlite") && read(dir / "killed").runs.size() == 16) break;
+    const std::size_t recorded = fs::exists(dir / "killed" / "campaign.sqlite") ? read(dir / "killed").runs.size() : 0;
+    std::cout << "attempt " << attempt + 1 << ": " << (WIFSIGNALED(status) ? "killed" : "finished") << ", " << recorded
+              << " of 32 runs recorded\n";
+    if (recorded == 32) break;
   }
   EXPECT_GE(kills, 5);
   const CampaignOutcome rest = run_campaign(file, options_for(dir / "killed", 2));
-  EXPECT_EQ(rest.progress.recorded, 16u);
+  EXPECT_EQ(rest.progress.recorded, 32u);
   EXPECT_EQ(deterministic_rows(read(dir / "killed")), reference);
 }
 
