@@ -175,6 +175,42 @@ TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   EXPECT_EQ(deterministic_rows(read(dir / "killed")), reference);
 }
 
+TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
+  const fs::path dir = fresh_dir("runner-keep");
+  const std::string plain = small_campaign(dir);
+  const std::string kept = write_file(dir / "kept.yaml", "name: small\nbase: " + paper("attack-train3.yaml") +
+                                                             "\ngrid:\n  simulation.duration: [40]\n"
+                                                             "  simulation.sampling_period: [0.01]\n"
+                                                             "  attacks[0].end: [31, 36]\n"
+                                                             "  amets.threshold: [adaptive, fixed]\n"
+                                                             "replicates: 2\nkeep: [timeseries, report]\n");
+  run_campaign(plain, options_for(dir / "plain", 2));
+  run_campaign(kept, options_for(dir / "kept", 2));
+  EXPECT_FALSE(fs::exists(dir / "plain" / "runs"));
+  for (const char* run : {"000001", "000008"}) {
+    EXPECT_TRUE(fs::exists(dir / "kept" / "runs" / run / "timeseries.csv")) << run;
+    EXPECT_TRUE(fs::exists(dir / "kept" / "runs" / run / "report.html")) << run;
+    EXPECT_TRUE(fs::exists(dir / "kept" / "runs" / run / "summary.json")) << run;
+    EXPECT_FALSE(fs::exists(dir / "kept" / "runs" / run / "packets.csv")) << run;
+  }
+  EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
+}
+
+TEST(CampaignRunner, AnAttackFreeRunIsItsOwnGoldenRunAndNonEffective) {
+  const fs::path dir = fresh_dir("runner-no-attack");
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("no-attack.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [30]\n"
+                                                          "  simulation.sampling_period: [0.01]\n"
+                                                          "replicates: 2\n");
+  const CampaignOutcome o = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(o.golden_runs, 2u);  // one simulation per run: the run is its golden run
+  for (const RunRow& r : read(dir / "out").runs) {
+    EXPECT_EQ(r.outcome, OutcomeClass::non_effective);
+    EXPECT_EQ(r.position_deviation_m, 0.0);
+    EXPECT_FALSE(r.golden_id.empty());
+  }
+}
+
 TEST(CampaignRunner, SynthesisesEachDistinctGainProblemOnce) {
   const fs::path dir = fresh_dir("runner-gains");
   const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
