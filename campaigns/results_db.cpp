@@ -1,4 +1,5 @@
 #include "campaigns/results_db.h"
+#include "campaigns/train_fields.h"
 
 #include <sqlite3.h>
 
@@ -32,35 +33,6 @@ std::string shortest(double v) {
   return std::string(buf, end);
 }
 
-// Every TrainNumbers field but the id, in column order: one list for the schema, the inserts,
-// the reads and runs.csv, so they cannot drift apart. Numbers is TrainNumbers, const or not.
-template <class Numbers, class F>
-void for_each_train_field(Numbers& t, F&& f) {
-  f("samples", t.samples);
-  f("packets_sent", t.packets_sent);
-  f("packets_suppressed", t.packets_suppressed);
-  f("suppressed_ratio", t.suppressed_ratio);
-  f("packets_copies", t.packets_copies);
-  f("packets_delivered", t.packets_delivered);
-  f("dropped_attack", t.packets_dropped.attack);
-  f("dropped_loss", t.packets_dropped.loss);
-  f("dropped_queue", t.packets_dropped.queue);
-  f("dropped_failure", t.packets_dropped.failure);
-  f("attempts_under_attack", t.attempts_under_attack);
-  f("min_inter_event_s", t.min_inter_event_s);
-  f("mean_inter_event_s", t.mean_inter_event_s);
-  f("peak_abs_position_error_m", t.peak_abs_position_error_m);
-  f("final_abs_position_error_m", t.final_abs_position_error_m);
-  f("peak_abs_velocity_error_mps", t.peak_abs_velocity_error_mps);
-  f("final_abs_velocity_error_mps", t.final_abs_velocity_error_mps);
-  f("peak_abs_acceleration_demand_mps2", t.peak_abs_acceleration_demand_mps2);
-  f("min_spacing_m", t.min_spacing_m);
-  f("true_alarms", t.detector.true_alarms);
-  f("false_alarms", t.detector.false_alarms);
-  f("missed_detections", t.detector.missed_detections);
-  f("detection_delays_s", t.detector.detection_delays_s);
-  f("flagged_time_s", t.detector.flagged_time_s);
-}
 
 template <class T>
 using Plain = std::remove_cvref_t<T>;

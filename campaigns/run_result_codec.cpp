@@ -1,8 +1,12 @@
 #include "campaigns/run_result_codec.h"
 
+#include "campaigns/train_fields.h"
+
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
+#include <type_traits>
+#include <vector>
 
 namespace railcosim::campaigns {
 namespace {
@@ -85,22 +89,15 @@ void optional(IO& io, std::optional<T>& v) {
 }
 
 template <class IO>
-void drops(IO& io, outputs::DropCounts& d) {
-  field(io, d.attack), field(io, d.loss), field(io, d.queue), field(io, d.failure);
-}
-
-template <class IO>
 void train(IO& io, outputs::TrainNumbers& t) {
-  field(io, t.id), field(io, t.samples), field(io, t.packets_sent), field(io, t.packets_suppressed);
-  field(io, t.suppressed_ratio), field(io, t.packets_copies), field(io, t.packets_delivered);
-  drops(io, t.packets_dropped);
-  field(io, t.attempts_under_attack), field(io, t.min_inter_event_s), field(io, t.mean_inter_event_s);
-  field(io, t.peak_abs_position_error_m), field(io, t.final_abs_position_error_m);
-  field(io, t.peak_abs_velocity_error_mps), field(io, t.final_abs_velocity_error_mps);
-  field(io, t.peak_abs_acceleration_demand_mps2), field(io, t.min_spacing_m);
-  field(io, t.detector.true_alarms), field(io, t.detector.false_alarms), field(io, t.detector.missed_detections);
-  list(io, t.detector.detection_delays_s, [&](double& d) { field(io, d); });
-  field(io, t.detector.flagged_time_s);
+  field(io, t.id);
+  for_each_train_field(t, [&io](const char*, auto& v) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(v)>, std::vector<double>>) {
+      list(io, v, [&io](double& d) { field(io, d); });
+    } else {
+      field(io, v);
+    }
+  });
 }
 
 template <class IO>

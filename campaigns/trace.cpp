@@ -6,31 +6,25 @@
 
 namespace railcosim::campaigns {
 
+SeriesColumns SeriesColumns::of(const core::RecordTable& table) {
+  return {table.column_index("train"), table.column_index("position"), table.column_index("velocity")};
+}
+
 void TraceRecorder::row(const core::RecordTable& table, std::size_t index) {
-  if (!columns_known_) {
-    train_ = table.column_index("train");
-    position_ = table.column_index("position");
-    velocity_ = table.column_index("velocity");
-    columns_known_ = true;
-  }
-  if (table.at(index, train_).integer == 0) return;  // the leader is the same in both runs
-  out_.position_m.push_back(table.at(index, position_).real);
-  out_.velocity_mps.push_back(table.at(index, velocity_).real);
+  if (!columns_) columns_ = SeriesColumns::of(table);
+  if (table.at(index, columns_->train).integer == 0) return;  // the leader is the same in both runs
+  out_.position_m.push_back(table.at(index, columns_->position).real);
+  out_.velocity_mps.push_back(table.at(index, columns_->velocity).real);
 }
 
 void TraceComparator::row(const core::RecordTable& table, std::size_t index) {
-  if (!columns_known_) {
-    train_ = table.column_index("train");
-    pos_col_ = table.column_index("position");
-    vel_col_ = table.column_index("velocity");
-    columns_known_ = true;
-  }
-  if (table.at(index, train_).integer == 0) return;
+  if (!columns_) columns_ = SeriesColumns::of(table);
+  if (table.at(index, columns_->train).integer == 0) return;
   if (compared_ >= golden_.rows()) {  // the golden run stopped earlier (it diverged)
     identical_ = false;
     return;
   }
-  const double p = table.at(index, pos_col_).real, v = table.at(index, vel_col_).real;
+  const double p = table.at(index, columns_->position).real, v = table.at(index, columns_->velocity).real;
   const double gp = golden_.position_m[compared_], gv = golden_.velocity_mps[compared_];
   ++compared_;
   if (p != gp || v != gv) identical_ = false;

@@ -5,6 +5,7 @@
 // needs its rows in memory.
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/row_sink.h"
@@ -17,6 +18,12 @@ struct Trace {
   std::size_t rows() const { return position_m.size(); }
 };
 
+// Where a time-series row holds what a trace needs (found on the first row).
+struct SeriesColumns {
+  std::size_t train = 0, position = 0, velocity = 0;
+  static SeriesColumns of(const core::RecordTable& table);
+};
+
 class TraceRecorder : public core::RowSink {
  public:
   explicit TraceRecorder(Trace& out) : out_(out) {}
@@ -24,8 +31,7 @@ class TraceRecorder : public core::RowSink {
 
  private:
   Trace& out_;
-  std::size_t train_ = 0, position_ = 0, velocity_ = 0;
-  bool columns_known_ = false;
+  std::optional<SeriesColumns> columns_;
 };
 
 // How far a run strays from a golden trace: the maximum over the rows both have.
@@ -44,8 +50,7 @@ class TraceComparator : public core::RowSink {
   std::size_t compared_ = 0;
   double position_ = 0.0, velocity_ = 0.0;
   bool identical_ = true;
-  std::size_t train_ = 0, pos_col_ = 0, vel_col_ = 0;
-  bool columns_known_ = false;
+  std::optional<SeriesColumns> columns_;
 };
 
 }  // namespace railcosim::campaigns
