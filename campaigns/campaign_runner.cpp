@@ -76,7 +76,9 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
   }
 
   const unsigned jobs = std::max(1u, options.jobs);
-  GoldenCache goldens(2 * jobs + 8);
+  // Within a point the samples cycle over the seeds: room for every seed's golden run, so that
+  // none is recomputed there, plus what the workers have in flight.
+  GoldenCache goldens(2 * jobs + 8 + campaign.seeds.size());
   scenarios::GainCache gains;
   std::mutex db_mutex;  // the one connection, one run's transaction at a time
   std::exception_ptr fatal;

@@ -33,7 +33,7 @@ void worker() {
   std::string out_dir;
   broadcast_text(out_dir);
   const CampaignContext context = make_campaign_context(load_campaign(file), out_dir);
-  GoldenCache goldens(8);
+  GoldenCache goldens(8 + context.campaign.seeds.size());  // as campaign_runner.cpp
   scenarios::GainCache gains;
   MPI_Send(nullptr, 0, MPI_BYTE, 0, kReady, MPI_COMM_WORLD);
   for (;;) {

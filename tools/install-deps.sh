@@ -13,7 +13,7 @@ required=(
   libcli11-dev                        # the railcosim command line
   nlohmann-json3-dev                  # summary.json
   libssl-dev                          # SHA-256 of the scenario (OpenSSL libcrypto)
-  libsqlite3-dev                      # campaign results database
+  libsqlite3-dev sqlite3              # campaign results database (the CLI: tests compare databases)
   libopenmpi-dev openmpi-bin          # campaigns across machines (mpirun ... --mpi)
   libgtest-dev libgmock-dev           # the test suite
   libsdp-dev liblapack-dev libblas-dev  # CSDP semidefinite solver for the LMI gains

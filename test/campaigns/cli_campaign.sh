@@ -14,6 +14,24 @@ expect() {  # expect DESCRIPTION EXPECTED_STATUS ACTUAL_STATUS
 contains() {  # contains DESCRIPTION FILE TEXT
   if grep -qF -- "$3" "$2"; then echo "ok: $1"; else echo "FAIL: $1: '$3' not in:"; cat "$2"; fail=1; fi
 }
+# Every row of every table of a campaign database but the wall times, in a fixed order.
+dump() {
+  sqlite3 "$1/campaign.sqlite" <<'SQL'
+.mode list
+SELECT 'meta', key, value FROM meta WHERE key <> 'railcosim_version' ORDER BY key;
+SELECT 'run', run_id, point, sample, seed, "attacks[0].end", status, error, outcome, severe_reason, golden_id,
+       position_deviation_m, velocity_deviation_mps FROM runs ORDER BY run_id;
+SELECT 'train', * FROM trains ORDER BY run_id, train;
+SELECT 'attack', * FROM attacks ORDER BY run_id, idx;
+SELECT 'packet', * FROM packets ORDER BY run_id, sender IS NULL, sender, kind, cause, link;
+SELECT 'golden', golden_id, seed, status, error, min_spacing_m, peak_abs_position_error_m FROM goldens ORDER BY golden_id;
+SQL
+}
+same_rows() {  # same_rows DESCRIPTION DIR_A DIR_B
+  if ! command -v sqlite3 >/dev/null; then echo "skip: $1 (sqlite3 not installed)"; return; fi
+  if diff <(dump "$2") <(dump "$3") >"$T/rows.diff"; then echo "ok: $1 ($(dump "$2" | wc -l) rows)"
+  else echo "FAIL: $1"; head -20 "$T/rows.diff"; fail=1; fi
+}
 # runs.csv without its wall-time column (the one field that may differ).
 strip_wall() { awk -F, 'NR==1{for(i=1;i<=NF;i++) if($i=="wall_time_s") w=i} {s=""; for(i=1;i<=NF;i++) if(i!=w) s=s (s==""?"":",") $i; print s}' "$1"; }
 
@@ -64,6 +82,15 @@ contains "merge counts" "$T/out" "6 of 6 runs"
 cmp -s "$T/j1/summary.json" "$T/m/summary.json" || { echo "FAIL: merged summary.json differs"; fail=1; }
 diff <(strip_wall "$T/j1/runs.csv") <(strip_wall "$T/m/runs.csv") >/dev/null || { echo "FAIL: merged runs.csv differs"; fail=1; }
 
+same_rows "merged shards: the same rows in every table as -j 1" "$T/j1" "$T/m"
+"$R" campaign "$T/c.yaml" --out "$T/j2" -j 2 >/dev/null 2>&1; expect "campaign -j 2" 0 $?
+same_rows "-j 2: the same rows in every table as -j 1" "$T/j1" "$T/j2"
+
+if command -v chromium >/dev/null; then
+  bash "$SRC/tools/check-campaign-report.sh" "$T/j1/report.html" 5 >"$T/out" 2>&1; expect "the campaign's report in headless Chromium" 0 $?
+  [[ $fail == 0 ]] || cat "$T/out"
+fi
+
 rm "$T/j1/report.html"
 "$R" report "$T/j1" >"$T/out" 2>&1; expect "report rebuilds a campaign folder" 0 $?
 [[ -s "$T/j1/report.html" ]] || { echo "FAIL: report.html not rebuilt"; fail=1; }
@@ -74,6 +101,7 @@ if command -v mpirun >/dev/null; then
   timeout 300 mpirun -np 2 "$R" campaign "$T/c.yaml" --out "$T/mpi" --mpi >"$T/out" 2>&1; expect "mpirun -np 2 --mpi" 0 $?
   cmp -s "$T/j1/summary.json" "$T/mpi/summary.json" || { echo "FAIL: MPI summary.json differs"; cat "$T/out"; fail=1; }
   diff <(strip_wall "$T/j1/runs.csv") <(strip_wall "$T/mpi/runs.csv") || { echo "FAIL: MPI runs.csv differs"; fail=1; }
+  same_rows "mpirun -np 2 --mpi: the same rows in every table as -j 1" "$T/j1" "$T/mpi"
 else
   echo "skip: mpirun not installed"
 fi
