@@ -26,7 +26,9 @@ const std::vector<std::string> kKeys = {"name", "description", "base", "seed", "
                                         "seeds", "monte_carlo", "outcome", "keep"};
 const std::vector<std::string> kKeep = {"timeseries", "packets", "events", "report"};
 constexpr std::int64_t kMaxSeed = std::numeric_limits<std::int64_t>::max();
-constexpr std::uint64_t kMaxRuns = std::numeric_limits<std::uint32_t>::max();
+// At most a million runs: the plan holds every run's assignments in memory (a few hundred bytes
+// each), and so does every MPI rank. A larger study is several campaigns (or a coarser grid).
+constexpr std::uint64_t kMaxRuns = 1000000;
 
 bool same_mark(const SourceMark& a, const SourceMark& b) {
   return a.file == b.file && a.line == b.line && a.column == b.column;
@@ -40,7 +42,7 @@ std::string kind_text(const YamlNode& node) { return scenarios::to_string(node.k
 
 // grid / zip: key path -> non-empty list of values.
 std::vector<SweptKey> read_swept(const YamlNode& node, const std::string& section) {
-  const std::string expected = "expected a mapping of key paths to lists of values, e.g. {attacks[0].end: [32, 34]}";
+  const std::string expected = "expected a mapping of key paths to lists of values, one key per line, e.g. attacks[0].end: [32, 34]";
   if (node.kind != YamlNode::Kind::map) fail(node.mark, section + " is " + kind_text(node), expected);
   if (node.keys.empty()) fail(node.mark, section + " has no key paths", expected);
   std::vector<SweptKey> out;
@@ -218,7 +220,7 @@ void check_zip_lengths(const Campaign& c) {
 }
 
 void check_run_count(const Campaign& c, const YamlNode& root) {
-  // Saturating product: the plan numbers points and runs with 32 bits.
+  // Saturating product (a grid of huge lists must not overflow before it is refused).
   std::uint64_t runs = c.zip.empty() ? 1 : c.zip[0].values.size();
   const auto times = [&](std::uint64_t n) { runs = n != 0 && runs > kMaxRuns / n ? kMaxRuns + 1 : runs * n; };
   for (const SweptKey& k : c.grid) times(k.values.size());

@@ -96,6 +96,9 @@ std::vector<PacketRow> packet_rows(std::uint64_t run_id, const nlohmann::json& p
 struct CampaignData {
   std::string name, description, campaign_file, sha256;
   std::vector<std::string> columns;   // swept key paths
+  // The grid and zip key paths (the columns that define points); unset in a database written
+  // before they were recorded.
+  std::optional<std::vector<std::string>> point_columns;
   std::uint64_t planned_runs = 0;
   std::vector<RunRow> runs;
   std::vector<TrainRow> trains;

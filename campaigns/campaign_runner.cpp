@@ -39,6 +39,23 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
+CampaignIdentity identity_of(const CampaignContext& context) {
+  const Campaign& c = context.campaign;
+  CampaignIdentity id{c.file, c.sha256, c.name, c.description, context.plan.columns, std::vector<std::string>{},
+                      context.plan.runs.size()};
+  for (const auto* keys : {&c.grid, &c.zip}) {
+    for (const SweptKey& k : *keys) id.point_columns->push_back(k.path);
+  }
+  return id;
+}
+
+std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& runs) {
+  const std::set<std::uint64_t> failed = db.failed_run_ids();
+  std::uint64_t n = 0;
+  for (const PlannedRun& r : runs) n += failed.count(r.run_id);
+  return n;
+}
+
 CampaignOutcome run_campaign(const std::string& campaign_file, const CampaignOptions& options) {
   return run_campaign(load_campaign(campaign_file), options);
 }
@@ -51,9 +68,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
   const std::vector<PlannedRun> runs =
       options.shard ? shard_of(context.plan, options.shard->index, options.shard->count) : context.plan.runs;
 
-  CampaignIdentity identity{campaign.file, campaign.sha256, campaign.name, campaign.description,
-                            context.plan.columns, context.plan.runs.size()};
-  ResultsDb db = ResultsDb::create_or_open(folder.database(), identity);
+  ResultsDb db = ResultsDb::create_or_open(folder.database(), identity_of(context));
   const std::set<std::uint64_t> recorded = db.recorded_run_ids();
 
   CampaignOutcome outcome;
@@ -69,11 +84,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
     }
   }
   progress.resumed = progress.recorded;
-  if (progress.resumed > 0) {
-    for (const RunRow& r : db.read_all().runs) {
-      if (r.status == RunStatus::failed) ++progress.failed;
-    }
-  }
+  progress.failed = count_failed(db, runs);
 
   const unsigned jobs = std::max(1u, options.jobs);
   // Within a point the samples cycle over the seeds: room for every seed's golden run, so that
@@ -81,41 +92,38 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
   GoldenCache goldens(2 * jobs + 8 + campaign.seeds.size());
   scenarios::GainCache gains;
   std::mutex db_mutex;  // the one connection, one run's transaction at a time
+  std::mutex fatal_mutex;
   std::exception_ptr fatal;
   std::atomic<bool> stop{false};
   {
     boost::asio::thread_pool pool(jobs);
     for (const PlannedRun* run : todo) {
       boost::asio::post(pool, [&, run] {
-        if (stop) return;
-        RunResult result;
+        // Nothing may escape a pool task (it would end the process): a failure of the executor
+        // is the run's, a failure to record is the campaign's.
         try {
-          result = execute_run(context, *run, goldens, gains);
-        } catch (const std::exception& e) {  // not the run's own problem (e.g. out of memory): still a failed run
-          result = RunResult{};
-          result.run.run_id = run->run_id;
-          result.run.point = run->point;
-          result.run.sample = run->sample;
-          result.run.seed = run->seed;
-          for (const Assignment& a : run->assignments) result.run.values.push_back(a.text);
-          result.run.error = e.what();
-        }
-        std::lock_guard lock(db_mutex);
-        if (stop) return;
-        try {
+          if (stop) return;
+          RunResult result;
+          try {
+            result = execute_run(context, *run, goldens, gains);
+          } catch (const std::exception& e) {  // not the run's own problem (e.g. out of memory)
+            result = failed_run(*run, e.what());
+          }
+          std::lock_guard lock(db_mutex);
+          if (stop) return;
           db.record(result);
+          ++outcome.ran;
+          ++progress.recorded;
+          if (result.run.status == RunStatus::failed) ++progress.failed;
+          progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
+          const std::uint64_t left = progress.total - progress.recorded;
+          progress.eta_s = progress.elapsed_s / static_cast<double>(outcome.ran) * static_cast<double>(left);
+          if (options.progress) options.progress(progress);
         } catch (...) {  // the database is the campaign: stop rather than lose runs
-          fatal = std::current_exception();
+          std::lock_guard lock(fatal_mutex);
+          if (!fatal) fatal = std::current_exception();
           stop = true;
-          return;
         }
-        ++outcome.ran;
-        ++progress.recorded;
-        if (result.run.status == RunStatus::failed) ++progress.failed;
-        progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
-        const std::uint64_t left = progress.total - progress.recorded;
-        progress.eta_s = progress.elapsed_s / static_cast<double>(outcome.ran) * static_cast<double>(left);
-        if (options.progress) options.progress(progress);
       });
     }
     pool.join();

@@ -15,8 +15,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "campaigns/campaign.h"
+#include "campaigns/results_db.h"
+#include "campaigns/run_plan.h"
 
 namespace railcosim::campaigns {
 
@@ -59,6 +62,13 @@ struct CampaignOutcome {
   std::uint64_t syntheses = 0;   // distinct gain problems solved by this invocation
   std::string database;          // DIR/campaign.sqlite
 };
+
+struct CampaignContext;
+// What the database records of the campaign: file, sha256, names, columns, planned runs.
+CampaignIdentity identity_of(const CampaignContext& context);
+
+// Of `runs`, how many the database holds as failed (a resumed shard counts only its own).
+std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& runs);
 
 // Parses a shard "i/n" (1 <= i <= n). Throws std::invalid_argument with what is expected.
 Shard parse_shard(const std::string& text);

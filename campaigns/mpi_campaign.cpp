@@ -11,11 +11,12 @@
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
 #include "campaigns/run_result_codec.h"
+#include "scenarios/validation_error.h"
 
 namespace railcosim::campaigns {
 namespace {
 
-enum Tag : int { kReady = 1, kResult = 2, kWork = 3, kStop = 4 };
+enum Tag : int { kReady = 1, kResult = 2, kWork = 3, kStop = 4, kCounts = 5 };
 
 void broadcast_text(std::string& text) {
   unsigned long long n = text.size();
@@ -24,15 +25,27 @@ void broadcast_text(std::string& text) {
   if (n > 0) MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
 }
 
+// The CLI's exit statuses (tools/railcosim/main.cpp), so that every rank of a job that could not
+// start exits with the status rank 0 exits with.
+int exit_status_of(const std::exception& e) {
+  if (dynamic_cast<const scenarios::ValidationError*>(&e) || dynamic_cast<const CampaignMismatchError*>(&e)) return 2;
+  if (dynamic_cast<const NotACampaignFolderError*>(&e) || dynamic_cast<const CampaignBusyError*>(&e)) return 3;
+  return 1;
+}
+
 void worker() {
-  std::string status;
-  broadcast_text(status);  // rank 0's verdict on the folder and the file
-  if (!status.empty()) throw MpiWorkerAbort(status);
-  std::string file;
+  std::string verdict;
+  broadcast_text(verdict);  // rank 0's verdict on the folder and the file: empty, or "<status> <message>"
+  if (!verdict.empty()) throw MpiWorkerAbort(std::stoi(verdict), verdict.substr(verdict.find(' ') + 1));
+  std::string file, out_dir, sha256;
   broadcast_text(file);
-  std::string out_dir;
   broadcast_text(out_dir);
+  broadcast_text(sha256);
   const CampaignContext context = make_campaign_context(load_campaign(file), out_dir);
+  if (context.campaign.sha256 != sha256) {
+    throw std::runtime_error(file + " changed while the job started (rank 0 read sha256 " + sha256 + ", this rank " +
+                             context.campaign.sha256 + ")");
+  }
   GoldenCache goldens(8 + context.campaign.seeds.size());  // as campaign_runner.cpp
   scenarios::GainCache gains;
   MPI_Send(nullptr, 0, MPI_BYTE, 0, kReady, MPI_COMM_WORLD);
@@ -40,10 +53,19 @@ void worker() {
     unsigned long long index = 0;
     MPI_Status st;
     MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-    if (st.MPI_TAG == kStop) return;
-    const std::string bytes = encode(execute_run(context, context.plan.runs.at(index), goldens, gains));
+    if (st.MPI_TAG == kStop) break;
+    const PlannedRun& run = context.plan.runs.at(index);
+    RunResult result;
+    try {
+      result = execute_run(context, run, goldens, gains);
+    } catch (const std::exception& e) {  // as on a thread: the run fails, the campaign goes on
+      result = failed_run(run, e.what());
+    }
+    const std::string bytes = encode(result);
     MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
   }
+  unsigned long long counts[2] = {goldens.computed(), gains.solved()};
+  MPI_Send(counts, 2, MPI_UNSIGNED_LONG_LONG, 0, kCounts, MPI_COMM_WORLD);
 }
 
 }  // namespace
@@ -75,33 +97,30 @@ CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const Campaig
     Campaign campaign = load_campaign(campaign_file);
     folder.emplace(options.out_dir);
     context.emplace(make_campaign_context(std::move(campaign), options.out_dir));
-    const Campaign& c = context->campaign;
-    db.emplace(ResultsDb::create_or_open(folder->database(), CampaignIdentity{c.file, c.sha256, c.name, c.description,
-                                                                              context->plan.columns,
-                                                                              context->plan.runs.size()}));
+    db.emplace(ResultsDb::create_or_open(folder->database(), identity_of(*context)));
     const std::set<std::uint64_t> recorded = db->recorded_run_ids();
+    std::vector<PlannedRun> mine;  // this invocation's runs (the shard's, or all)
     for (std::size_t i = 0; i < context->plan.runs.size(); ++i) {
       const PlannedRun& r = context->plan.runs[i];
       if (options.shard && (r.run_id - 1) % options.shard->count != options.shard->index - 1) continue;
-      ++progress.total;
+      mine.push_back(r);
       if (recorded.count(r.run_id)) ++progress.recorded;
       else todo.push_back(i);
     }
+    progress.total = mine.size();
     progress.resumed = progress.recorded;
-    if (progress.resumed > 0) {
-      for (const RunRow& r : db->read_all().runs) progress.failed += r.status == RunStatus::failed;
-    }
+    progress.failed = count_failed(*db, mine);
   } catch (const std::exception& e) {
-    std::string why = e.what();
-    if (why.empty()) why = "rank 0 could not start the campaign";
-    broadcast_text(why);
+    std::string verdict = std::to_string(exit_status_of(e)) + " " + e.what();
+    broadcast_text(verdict);
     throw;
   }
   std::string ok;
   broadcast_text(ok);
-  std::string file = campaign_file, out = options.out_dir;
+  std::string file = campaign_file, out = options.out_dir, sha256 = context->campaign.sha256;
   broadcast_text(file);
   broadcast_text(out);
+  broadcast_text(sha256);
   outcome.database = folder->database();
 
   std::size_t next = 0;
@@ -133,8 +152,11 @@ CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const Campaig
       unsigned long long index = todo[next++];
       MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
     } else {
-      unsigned long long none = 0;
+      unsigned long long none = 0, counts[2] = {0, 0};
       MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kStop, MPI_COMM_WORLD);
+      MPI_Recv(counts, 2, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kCounts, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      outcome.golden_runs += counts[0];
+      outcome.syntheses += counts[1];
       --active;
     }
   }

@@ -17,7 +17,12 @@ CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const Campaig
 
 class MpiWorkerAbort : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  MpiWorkerAbort(int exit_status, const std::string& why) : std::runtime_error(why), exit_status_(exit_status) {}
+  // The status rank 0 exits with (the CLI's: 2 invalid campaign, 3 folder refused, 1 otherwise).
+  int exit_status() const { return exit_status_; }
+
+ private:
+  int exit_status_;
 };
 
 // This process's rank in MPI_COMM_WORLD.

@@ -235,6 +235,15 @@ CampaignIdentity read_identity(const Connection& db) {
     if (!c.is_string()) throw std::runtime_error(path + ": meta columns holds " + c.dump() + ", not a key path");
     id.columns.push_back(c.get<std::string>());
   }
+  if (const auto it = meta.find("point_columns"); it != meta.end()) {
+    const auto pc = nlohmann::json::parse(it->second, nullptr, false);
+    if (!pc.is_array()) throw std::runtime_error(path + ": meta point_columns is not a JSON array");
+    id.point_columns.emplace();
+    for (const auto& c : pc) {
+      if (!c.is_string()) throw std::runtime_error(path + ": meta point_columns holds " + c.dump() + ", not a key path");
+      id.point_columns->push_back(c.get<std::string>());
+    }
+  }
   const std::string& planned = get("planned_runs");
   const auto [end, ec] = std::from_chars(planned.data(), planned.data() + planned.size(), id.planned_runs);
   if (ec != std::errc() || end != planned.data() + planned.size())
@@ -305,6 +314,7 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
       put_text("name", identity.name);
       put_text("description", identity.description);
       put_text("columns", nlohmann::json(identity.columns).dump());
+      if (identity.point_columns) put_text("point_columns", nlohmann::json(*identity.point_columns).dump());
       meta.bind_text(1, "planned_runs").bind_u64(2, identity.planned_runs).run();
       meta.bind_text(1, "schema_version").bind_int(2, kSchemaVersion).run();
       put_text("railcosim_version", outputs::railcosim_version());
@@ -354,6 +364,14 @@ std::set<std::uint64_t> ResultsDb::recorded_run_ids() const {
   std::lock_guard lock(impl_->mutex);
   std::set<std::uint64_t> ids;
   Statement s = impl_->db.prepare("SELECT run_id FROM runs");
+  while (s.step()) ids.insert(s.column_u64(0));
+  return ids;
+}
+
+std::set<std::uint64_t> ResultsDb::failed_run_ids() const {
+  std::lock_guard lock(impl_->mutex);
+  std::set<std::uint64_t> ids;
+  Statement s = impl_->db.prepare("SELECT run_id FROM runs WHERE status = 'failed'");
   while (s.step()) ids.insert(s.column_u64(0));
   return ids;
 }
@@ -455,6 +473,7 @@ CampaignData ResultsDb::read_all() const {
     data.campaign_file = id.campaign_file;
     data.sha256 = id.sha256;
     data.columns = id.columns;
+    data.point_columns = id.point_columns;
     data.planned_runs = id.planned_runs;
 
     const int swept = static_cast<int>(id.columns.size());

@@ -2,7 +2,8 @@
 // DIR/campaign.sqlite: the campaign's results, in SQLite (WAL journal, one transaction per run,
 // so a kill at any moment loses at most the run being written and never leaves half of one).
 // Schema in docs/campaigns.md:
-//   meta(key PRIMARY KEY, value)           campaign sha256, file, name, description, columns (JSON),
+//   meta(key PRIMARY KEY, value)           campaign sha256, file, name, description, columns and
+//                                          point_columns (JSON),
 //                                          planned_runs, schema_version, railcosim_version
 //   runs(run_id PRIMARY KEY, point, sample, seed, "<key path>"..., status, error, outcome,
 //        severe_reason, golden_id, position_deviation_m, velocity_deviation_mps, wall_time_s)
@@ -24,6 +25,7 @@
 // A swept key path may not be named like a runs column (std::invalid_argument at creation).
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -42,6 +44,7 @@ class CampaignMismatchError : public std::runtime_error {
 struct CampaignIdentity {
   std::string campaign_file, sha256, name, description;
   std::vector<std::string> columns;
+  std::optional<std::vector<std::string>> point_columns;  // grid and zip key paths (meta point_columns)
   std::uint64_t planned_runs = 0;
 };
 
@@ -63,6 +66,7 @@ class ResultsDb {
 
   const CampaignIdentity& identity() const;
   std::set<std::uint64_t> recorded_run_ids() const;
+  std::set<std::uint64_t> failed_run_ids() const;  // recorded with status failed
   std::set<std::string> recorded_golden_ids() const;
 
   // One transaction: the run's rows, and its golden row unless one with that id exists. A run_id

@@ -140,6 +140,18 @@ std::string kept_run_dir(const std::string& out_dir, std::uint64_t run_id) {
   return (std::filesystem::path(out_dir) / "runs" / name).string();
 }
 
+RunResult failed_run(const PlannedRun& run, std::string error) {
+  RunResult result;
+  result.run.run_id = run.run_id;
+  result.run.point = run.point;
+  result.run.sample = run.sample;
+  result.run.seed = run.seed;
+  for (const Assignment& a : run.assignments) result.run.values.push_back(a.text);
+  result.run.status = RunStatus::failed;
+  result.run.error = std::move(error);
+  return result;
+}
+
 RunResult execute_run(const CampaignContext& context, const PlannedRun& run, GoldenCache& goldens,
                       scenarios::GainCache& gains) {
   const auto started = clock::now();

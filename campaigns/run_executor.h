@@ -29,6 +29,10 @@ CampaignContext make_campaign_context(Campaign campaign, std::string out_dir);
 RunResult execute_run(const CampaignContext& context, const PlannedRun& run, GoldenCache& goldens,
                       scenarios::GainCache& gains);
 
+// The result of a run that could not even be attempted properly (the executor itself threw, e.g.
+// out of memory): status failed with `error`, nothing else.
+RunResult failed_run(const PlannedRun& run, std::string error);
+
 // The folder a kept run is written to: DIR/runs/000042 (six digits or more, so they sort).
 std::string kept_run_dir(const std::string& out_dir, std::uint64_t run_id);
 

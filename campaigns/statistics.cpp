@@ -146,9 +146,17 @@ CampaignStats compute_statistics(const CampaignData& data) {
   std::map<std::uint32_t, std::vector<const RunRow*>> by_point;
   for (const RunRow& run : data.runs) by_point[run.point].push_back(&run);
 
-  // A column is sampled when some point has two runs with different values in it.
+  // The campaign says which columns make points (grid and zip keys); a database without that
+  // record: a column is sampled when some point has two runs with different values in it.
   std::vector<std::size_t> point_columns;
   for (std::size_t c = 0; c < data.columns.size(); ++c) {
+    if (data.point_columns) {
+      if (std::find(data.point_columns->begin(), data.point_columns->end(), data.columns[c]) != data.point_columns->end()) {
+        point_columns.push_back(c);
+        out.point_columns.push_back(data.columns[c]);
+      }
+      continue;
+    }
     bool constant = true;
     for (const auto& [point, runs] : by_point) {
       for (const RunRow* run : runs) constant = constant && value_of(*run, c) == value_of(*runs.front(), c);

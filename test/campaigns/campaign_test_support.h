@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "campaigns/campaign_results.h"
+#include "campaigns/run_result_codec.h"
 
 namespace railcosim::campaigns::campaign_testing {
 
@@ -31,36 +32,26 @@ inline std::string write_file(const std::filesystem::path& path, const std::stri
   return path.string();
 }
 
-// Everything but wall times, as text, so that a mismatch shows where.
-inline std::string deterministic_rows(CampaignData d) {
+// Every field of every row but the wall times, exactly (each run's rows through the MPI codec,
+// which carries every field bit for bit), preceded by a readable line per run so that a
+// mismatch shows where.
+inline std::string deterministic_rows(const CampaignData& d) {
   std::string out;
-  auto num = [](double v) { return std::isnan(v) ? std::string("nan") : std::to_string(v); };
-  for (RunRow& r : d.runs) {
-    out += "run " + std::to_string(r.run_id) + " p" + std::to_string(r.point) + " s" + std::to_string(r.sample) +
-           " seed" + std::to_string(r.seed) + " " + to_string(r.status) + " [" + r.error + "] " +
-           (r.outcome ? to_string(*r.outcome) : "-") + " " + r.severe_reason + " " + r.golden_id + " " +
-           num(r.position_deviation_m) + " " + num(r.velocity_deviation_mps);
-    for (const auto& v : r.values) out += " " + v;
-    out += "\n";
+  for (const RunRow& row : d.runs) {
+    RunResult r;
+    r.run = row;
+    r.run.wall_time_s = 0.0;
+    for (const TrainRow& t : d.trains) if (t.run_id == row.run_id) r.trains.push_back(t);
+    for (const AttackRow& a : d.attacks) if (a.run_id == row.run_id) r.attacks.push_back(a);
+    for (const PacketRow& p : d.packets) if (p.run_id == row.run_id) r.packets.push_back(p);
+    out += "run " + std::to_string(row.run_id) + " " + to_string(row.status) + " " +
+           (row.outcome ? to_string(*row.outcome) : "-") + " [" + row.error + "]\n" + encode(r) + "\n";
   }
-  for (const TrainRow& t : d.trains) {
-    const auto& n = t.numbers;
-    out += "train " + std::to_string(t.run_id) + "/" + std::to_string(n.id) + " " + std::to_string(n.packets_sent) +
-           " " + std::to_string(n.packets_suppressed) + " " + num(n.peak_abs_position_error_m) + " " +
-           num(n.final_abs_position_error_m) + " " + num(n.min_spacing_m) + " " +
-           std::to_string(n.packets_dropped.attack) + " " + std::to_string(n.detector.true_alarms) + "\n";
-  }
-  for (const AttackRow& a : d.attacks) {
-    out += "attack " + std::to_string(a.run_id) + "/" + std::to_string(a.index) + " " + a.numbers.target + " " +
-           a.numbers.classification + " " + std::to_string(a.numbers.packets_dropped) + "\n";
-  }
-  for (const PacketRow& p : d.packets) {
-    out += "packet " + std::to_string(p.run_id) + " " + (p.sender ? std::to_string(*p.sender) : "-") + " " + p.kind +
-           " " + p.cause + " " + p.link + " " + std::to_string(p.count) + "\n";
-  }
-  for (const GoldenRow& g : d.goldens) {
-    out += "golden " + g.golden_id + " " + std::to_string(g.seed) + " " + to_string(g.status) + " " +
-           num(g.min_spacing_m) + " " + num(g.peak_abs_position_error_m) + "\n";
+  for (GoldenRow g : d.goldens) {
+    g.wall_time_s = 0.0;
+    RunResult carrier;
+    carrier.golden = g;
+    out += "golden " + g.golden_id + "\n" + encode(carrier) + "\n";
   }
   return out;
 }

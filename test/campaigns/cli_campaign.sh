@@ -91,6 +91,23 @@ if command -v chromium >/dev/null; then
   [[ $fail == 0 ]] || cat "$T/out"
 fi
 
+# merge never touches what is not its own, and brings kept run folders along.
+mkdir -p "$T/m2.partial" && echo precious >"$T/m2.partial/thesis.tex"
+"$R" merge "$T/m2" "$T/s1" "$T/s2" >/dev/null 2>&1; expect "merge next to a user's OUT.partial" 0 $?
+contains "the user's OUT.partial is untouched" "$T/m2.partial/thesis.tex" "precious"
+sed 's/^replicates: 2$/replicates: 2\nkeep: [timeseries]/' "$T/c.yaml" >"$T/k.yaml"
+"$R" campaign "$T/k.yaml" --out "$T/k1" --shard 1/2 >/dev/null 2>&1; expect "kept shard 1/2" 0 $?
+"$R" campaign "$T/k.yaml" --out "$T/k2" --shard 2/2 >/dev/null 2>&1; expect "kept shard 2/2" 0 $?
+"$R" merge "$T/km" "$T/k1" "$T/k2" >/dev/null 2>&1; expect "merge of kept shards" 0 $?
+n=$(ls "$T/km/runs" 2>/dev/null | wc -l)
+[[ "$n" == 6 && -s "$T/km/runs/000002/timeseries.csv" ]] && echo "ok: merged folder holds the 6 kept runs" || {
+  echo "FAIL: merged folder holds $n kept runs"; fail=1; }
+
+# Every run failing is an exit 1 (some failing is a result, exit 0).
+sed 's/  attacks\[0\].end: \[31, 33, 34\]/  attacks[0].end: [25, 26]/' "$T/c.yaml" >"$T/allbad.yaml"
+"$R" campaign "$T/allbad.yaml" --out "$T/allbad" >"$T/out" 2>&1; expect "every run failed" 1 $?
+contains "says so" "$T/out" "every run failed"
+
 rm "$T/j1/report.html"
 "$R" report "$T/j1" >"$T/out" 2>&1; expect "report rebuilds a campaign folder" 0 $?
 [[ -s "$T/j1/report.html" ]] || { echo "FAIL: report.html not rebuilt"; fail=1; }
@@ -102,6 +119,9 @@ if command -v mpirun >/dev/null; then
   cmp -s "$T/j1/summary.json" "$T/mpi/summary.json" || { echo "FAIL: MPI summary.json differs"; cat "$T/out"; fail=1; }
   diff <(strip_wall "$T/j1/runs.csv") <(strip_wall "$T/mpi/runs.csv") || { echo "FAIL: MPI runs.csv differs"; fail=1; }
   same_rows "mpirun -np 2 --mpi: the same rows in every table as -j 1" "$T/j1" "$T/mpi"
+  timeout 120 mpirun -np 2 "$R" campaign "$T/bad.yaml" --out "$T/mpibad" --mpi >"$T/out" 2>&1; expect "mpirun: a bad campaign file exits 2 on every rank" 2 $?
+  timeout 120 mpirun -np 2 "$R" campaign "$T/c.yaml" --out "$T/mine" --mpi >"$T/out" 2>&1; expect "mpirun: a folder refused exits 3" 3 $?
+  contains "mpirun: notes kept" "$T/mine/notes.txt" "precious"
 else
   echo "skip: mpirun not installed"
 fi

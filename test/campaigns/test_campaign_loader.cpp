@@ -235,8 +235,8 @@ TEST(CampaignLoader, AFailingValueDoesNotHideABadKeyPathAfterIt) {
 }
 
 TEST(CampaignLoader, MoreRunsThanThePlanCanNumberAreRefused) {
-  EXPECT_EQ(error_of(kBaseLine + "replicates: 2\nmonte_carlo:\n  runs: 4294967295\n  sample: {amets.gamma: {uniform: [0.1, 0.2]}}\n"),
-            "c.yaml:1:1: error: the campaign has more than 4294967295 runs; expected fewer grid values, samples or seeds");
+  EXPECT_EQ(error_of(kBaseLine + "replicates: 2\nmonte_carlo:\n  runs: 1000000\n  sample: {amets.gamma: {uniform: [0.1, 0.2]}}\n"),
+            "c.yaml:1:1: error: the campaign has more than 1000000 runs; expected fewer grid values, samples or seeds");
 }
 
 TEST(CampaignLoader, ADurationOnTheBasesEndIsRefusedAtTheKey) {
@@ -266,7 +266,7 @@ TEST(CampaignLoader, ReplicatesTogetherWithSeedsIsRefused) {
 
 TEST(CampaignLoader, ReplicatesMustBeAtLeastOne) {
   EXPECT_EQ(error_of(kBaseLine + "replicates: 0\n"),
-            "c.yaml:2:13: error: replicates = 0 is out of range; expected an integer in [1, 4294967295]");
+            "c.yaml:2:13: error: replicates = 0 is out of range; expected an integer in [1, 1000000]");
 }
 
 TEST(CampaignLoader, SeedsMustBeDistinctNonNegativeIntegers) {
@@ -325,7 +325,7 @@ TEST(CampaignLoader, AnEmptyChoiceIsRefused) {
 
 TEST(CampaignLoader, MonteCarloNeedsRunsAndSamples) {
   EXPECT_EQ(error_of(kBaseLine + "monte_carlo:\n  runs: 0\n  sample: {amets.gamma: {uniform: [0.1, 0.2]}}\n"),
-            "c.yaml:3:9: error: monte_carlo.runs = 0 is out of range; expected an integer in [1, 4294967295]");
+            "c.yaml:3:9: error: monte_carlo.runs = 0 is out of range; expected an integer in [1, 1000000]");
   EXPECT_EQ(error_of(kBaseLine + "monte_carlo:\n  runs: 3\n"),
             "c.yaml:3:3: error: missing required key 'sample' in monte_carlo; "
             "expected a mapping of key paths to distributions");

@@ -1,6 +1,10 @@
 #include "campaign_command.h"
 
+#include <stdlib.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <cmath>
@@ -71,6 +75,17 @@ void print_result(const std::string& dir, const campaigns::CampaignOutcome& o) {
   }
 }
 
+// 0, or 1 when every run of the campaign failed (a job script must see that; some failed runs
+// are results, recorded with their messages).
+int exit_status(const campaigns::CampaignOutcome& o) {
+  const campaigns::Progress& p = o.progress;
+  if (p.total > 0 && p.failed == p.total) {
+    std::cerr << "railcosim: every run failed; see runs.csv (error) for why\n";
+    return 1;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int do_campaign(const CampaignArgs& args, int argc, char** argv) {
@@ -106,8 +121,9 @@ int do_campaign(const CampaignArgs& args, int argc, char** argv) {
     const bool root = campaigns::mpi_rank() == 0;
     if (root) options.progress = [&printer](const campaigns::Progress& p) { printer(p); };
     const campaigns::CampaignOutcome o = campaigns::run_campaign_mpi(args.file, options);
-    if (root) print_result(args.out_dir, o);
-    return 0;
+    if (!root) return 0;
+    print_result(args.out_dir, o);
+    return exit_status(o);
 #else
     std::cerr << "railcosim: --mpi: this railcosim was built without MPI (install libopenmpi-dev and rebuild)\n";
     return 2;
@@ -116,12 +132,14 @@ int do_campaign(const CampaignArgs& args, int argc, char** argv) {
   options.progress = [&printer](const campaigns::Progress& p) { printer(p); };
   const campaigns::CampaignOutcome o = campaigns::run_campaign(args.file, options);
   print_result(args.out_dir, o);
-  return 0;
+  return exit_status(o);
 }
 
 int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs) {
   namespace fs = std::filesystem;
-  if (fs::exists(out_dir)) throw campaigns::NotACampaignFolderError(out_dir + " already exists; merge writes a new folder");
+  fs::path target = fs::path(out_dir).lexically_normal();
+  if (!target.has_filename() && target.has_parent_path()) target = target.parent_path();  // "out/"
+  if (fs::exists(target)) throw campaigns::NotACampaignFolderError(out_dir + " already exists; merge writes a new folder");
   std::vector<std::string> databases;
   for (const std::string& dir : inputs) {
     if (!campaigns::is_campaign_folder(dir)) {
@@ -129,19 +147,38 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
     }
     databases.push_back((fs::path(dir) / "campaign.sqlite").string());
   }
-  const fs::path tmp = fs::path(out_dir).lexically_normal().string() + ".partial";
+  // Built in a fresh folder of our own next to OUT (mkdtemp: never a name someone else uses) and
+  // renamed when complete, so OUT is whole or absent and nothing else is ever removed.
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  fs::create_directories(parent);
+  std::string name = ".";  // appended, not operator+: GCC 12's false -Wrestrict (bug 105329)
+  name += target.filename().string();
+  name += ".merge-XXXXXX";
+  std::string pattern = (parent / name).string();
+  if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a folder next to " + out_dir + ": " + std::strerror(errno));
+  const fs::path tmp = pattern;
   std::error_code ec;
-  fs::remove_all(tmp, ec);
   try {
-    fs::create_directories(tmp);
     campaigns::merge_databases((tmp / "campaign.sqlite").string(), databases);
+    // Kept run folders (keep:) come along; a run present in two shards is the same run.
+    for (const std::string& dir : inputs) {
+      const fs::path runs = fs::path(dir) / "runs";
+      if (!fs::is_directory(runs)) continue;
+      fs::create_directories(tmp / "runs");
+      for (const auto& entry : fs::directory_iterator(runs)) {
+        const std::string name = entry.path().filename().string();
+        if (!entry.is_directory() || name.front() == '.') continue;  // a .partial of an interrupted run
+        const fs::path to = tmp / "runs" / name;
+        if (!fs::exists(to)) fs::copy(entry.path(), to, fs::copy_options::recursive);
+      }
+    }
     campaigns::write_campaign_outputs(tmp.string());
-    fs::rename(tmp, out_dir);
+    fs::rename(tmp, target);
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
   }
-  const campaigns::CampaignData data = campaigns::ResultsDb::open_read_only((fs::path(out_dir) / "campaign.sqlite").string()).read_all();
+  const campaigns::CampaignData data = campaigns::ResultsDb::open_read_only((target / "campaign.sqlite").string()).read_all();
   std::cout << "merged:  " << inputs.size() << " folder(s), " << data.runs.size() << " of " << data.planned_runs
             << " runs\nresults: " << out_dir << "/ (campaign.sqlite, runs.csv, summary.json, report.html)\n";
   return 0;

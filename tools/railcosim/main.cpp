@@ -150,8 +150,8 @@ int run_under_mpi(const railcosim::cli::CampaignArgs& args, int argc, char** arg
   int code = kOk;
   try {
     code = railcosim::cli::do_campaign(args, argc, argv);
-  } catch (const railcosim::campaigns::MpiWorkerAbort&) {
-    code = kRunFailed;
+  } catch (const railcosim::campaigns::MpiWorkerAbort& e) {
+    code = e.exit_status();
   } catch (const std::exception& e) {
     if (!root) {
       std::cerr << "railcosim: MPI rank " << railcosim::campaigns::mpi_rank() << " failed: " << e.what() << "\n";
