@@ -15,6 +15,7 @@
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/results_db.h"
+#include "campaigns/statistics.h"
 #include "core/random_stream.h"
 
 namespace railcosim::campaigns {
@@ -209,6 +210,22 @@ TEST(CampaignRunner, AnAttackFreeRunIsItsOwnGoldenRunAndNonEffective) {
     EXPECT_EQ(r.position_deviation_m, 0.0);
     EXPECT_FALSE(r.golden_id.empty());
   }
+}
+
+TEST(CampaignRunner, PointsAreTheGridsEvenWhenASampledColumnHappensToBeConstant) {
+  const fs::path dir = fresh_dir("runner-point-columns");
+  // One draw per point: the sampled column is constant within each point, and still not a point column.
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [35]\n"
+                                                          "  simulation.sampling_period: [0.01]\n"
+                                                          "  attacks[0].end: [31, 33]\n"
+                                                          "monte_carlo:\n  runs: 1\n"
+                                                          "  sample:\n    attacks[0].start: {uniform: [29, 30]}\n");
+  run_campaign(file, options_for(dir / "out", 1));
+  const CampaignStats stats = compute_statistics(read(dir / "out"));
+  EXPECT_EQ(stats.point_columns,
+            (std::vector<std::string>{"simulation.duration", "simulation.sampling_period", "attacks[0].end"}));
+  EXPECT_EQ(stats.points.size(), 2u);
 }
 
 TEST(CampaignRunner, SynthesisesEachDistinctGainProblemOnce) {
