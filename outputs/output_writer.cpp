@@ -1,8 +1,8 @@
 #include "outputs/output_writer.h"
 
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
+#include <algorithm>
+
+#include "outputs/buffered_file.h"
 
 #include "core/record_table.h"
 #include "outputs/csv_streams.h"
@@ -41,20 +41,10 @@ void write_events_csv(const scenarios::Simulation& sim, std::ostream& out) {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error("cannot rename " + tmp + " to " + path);
-  }
+  // BufferedFile checks every write and the close, and removes path.tmp if anything fails.
+  BufferedFile file(path, std::min<std::size_t>(text.size() + 1, std::size_t{1} << 16));
+  file.stream() << text;
+  file.commit();
 }
 
 }  // namespace railcosim::outputs

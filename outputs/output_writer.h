@@ -24,7 +24,8 @@ void write_timeseries_csv(const scenarios::Simulation& simulation, std::ostream&
 void write_packets_csv(const scenarios::Simulation& simulation, std::ostream& out);
 void write_events_csv(const scenarios::Simulation& simulation, std::ostream& out);
 
-// Writes `text` to `path` atomically (path.tmp, then rename). Throws std::runtime_error.
+// Writes `text` to `path` atomically (path.tmp, then rename; path.tmp is removed if anything
+// fails). Throws WriteError naming the file and the reason.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace railcosim::outputs
