@@ -3,7 +3,16 @@
 // GCC 12 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329).
 #pragma GCC diagnostic ignored "-Wrestrict"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <optional>
 
@@ -13,31 +22,179 @@
 #include "scenarios/simulation.h"
 
 namespace railcosim::outputs {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr const char* kMarker = ".railcosim-run";
+
+// What is at a path, without following a symbolic link. Throws WriteError if it cannot be told.
+fs::file_status status_of(const fs::path& p) {
+  std::error_code ec;
+  const fs::file_status s = fs::symlink_status(p, ec);
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory) {
+    throw WriteError("cannot write the output folder " + p.string() + ": " + ec.message());
+  }
+  return s;
+}
+
+bool is_empty_folder(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_empty(p, ec) && !ec;
+}
+
+// A folder railcosim wrote: it holds the marker (a regular file whose text starts so).
+bool has_marker(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_regular_file(fs::symlink_status(dir / kMarker, ec))) return false;
+  std::ifstream in(dir / kMarker, std::ios::binary);
+  std::string first;
+  std::getline(in, first);
+  return first.rfind("railcosim run folder", 0) == 0;
+}
+
+const char* kind_of(const fs::file_status& s) {
+  switch (s.type()) {
+    case fs::file_type::regular: return "a plain file";
+    case fs::file_type::character: return "a character device";
+    case fs::file_type::block: return "a block device";
+    case fs::file_type::fifo: return "a FIFO";
+    case fs::file_type::socket: return "a socket";
+    default: return "not a folder";
+  }
+}
+
+// Throws OutputExistsError unless `out` is absent, or (with force) a folder railcosim run wrote or
+// an empty folder. Nothing is touched.
+void check_replaceable(const fs::path& out, bool force, const std::string& note) {
+  const fs::file_status s = status_of(out);
+  if (!fs::exists(s)) return;
+  if (!force) throw OutputExistsError(note + "output folder " + out.string() + " already exists; use --force to replace it");
+  const std::string only = "; --force replaces only a folder written by railcosim run (one holding " +
+                           std::string(kMarker) + ")";
+  if (fs::is_symlink(s)) {
+    throw OutputExistsError(out.string() + " is a symbolic link" + only + "; give --out the folder itself");
+  }
+  if (!fs::is_directory(s)) throw OutputExistsError(out.string() + " exists and is not a folder (" + kind_of(s) + ")" + only);
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(out / "campaign.sqlite", ec))) {
+    throw OutputExistsError(out.string() + " is a campaign folder (it holds campaign.sqlite), not a run folder" + only);
+  }
+  if (has_marker(out) || is_empty_folder(out)) return;
+  throw OutputExistsError(out.string() + " exists and is not a run folder (no " + kMarker + " in it)" + only +
+                          "; remove it yourself or choose another --out");
+}
+
+// Removes a hidden folder of an earlier run (.NAME.partial, or .NAME.old beside a complete NAME):
+// only if railcosim wrote it (the marker) or it is empty.
+void remove_leftover(const fs::path& p) {
+  const fs::file_status s = status_of(p);
+  if (!fs::exists(s)) return;
+  if (!fs::is_directory(s) || !(has_marker(p) || is_empty_folder(p))) {
+    throw OutputExistsError(p.string() + " is in the way and was not written by railcosim run; remove it yourself");
+  }
+  std::error_code ec;
+  fs::remove_all(p, ec);
+  if (ec) throw WriteError("cannot remove the leftover " + p.string() + ": " + ec.message());
+}
+
+// flock(2) on PARENT/.NAME.lock for the whole run: a second run into the same folder fails at once;
+// the kernel drops the lock when the process ends, however it ends. The file stays (removing it
+// would race with a process that has just opened it).
+class FolderLock {
+ public:
+  FolderLock(const fs::path& lock, const fs::path& out) {
+    fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw WriteError("cannot write the output folder " + out.string() + ": cannot create " + lock.string() + ": " +
+                       std::strerror(errno));
+    }
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      ::close(fd_);
+      fd_ = -1;
+      if (error == EWOULDBLOCK) {
+        throw RunBusyError("another railcosim run is writing " + out.string() + " (" + lock.string() +
+                           " is locked); wait for it to finish, or use another --out");
+      }
+      throw WriteError("cannot lock " + lock.string() + ": " + std::strerror(error));
+    }
+  }
+  ~FolderLock() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+void rename_or_throw(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) throw WriteError("cannot rename " + from.string() + " to " + to.string() + ": " + ec.message());
+}
+
+}  // namespace
 
 RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::RunOptions& options,
                        const RunHooks& hooks) {
-  namespace fs = std::filesystem;
   if (options.out_dir.empty()) throw std::invalid_argument("no output folder given");
   fs::path out = fs::path(options.out_dir).lexically_normal();
   // "results/run/" names the folder "run": without this its filename would be empty.
   if (!out.has_filename() && out.has_parent_path()) out = out.parent_path();
-  if (fs::exists(out) && !options.force) {
-    throw OutputExistsError("output folder " + out.string() + " already exists; use --force to replace it");
+  const std::string name = out.filename().string();
+  if (name.empty() || name == "." || name == ".." || out == out.root_path()) {
+    throw WriteError("cannot write the output folder " + options.out_dir +
+                     ": --out must name a folder (not '.', '..' or '/')");
   }
-  // Owned through a pointer so that it is gone (with its tables and network) before the report
-  // and summary.json are written: a large fleet's peak memory is then the larger of the two.
-  auto simulation = std::make_unique<scenarios::Simulation>(scenario, options.seed.value_or(scenario.simulation.seed),
-                                                            hooks.gains);
-
   const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  fs::create_directories(parent);
-  const fs::path tmp = parent / ("." + out.filename().string() + ".partial");
-  std::error_code ec;
-  fs::remove_all(tmp, ec);
+  const fs::path tmp = parent / ("." + name + ".partial");
+  const fs::path old = parent / ("." + name + ".old");
+
+  // 1. Refusals that touch nothing: an existing out without --force, or one --force must not replace.
+  check_replaceable(out, options.force, "");
+  // 2. Everything that could make the output unwritable shows now, before the simulation: the
+  // parent folder, the lock file, the temporary folder and a first file in it.
+  auto unwritable = [&](const std::string& why) {
+    throw WriteError("cannot write the output folder " + out.string() + ": " + why);
+  };
+  {
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    if (ec) unwritable("cannot create " + parent.string() + ": " + ec.message());
+  }
+  const FolderLock lock(parent / ("." + name + ".lock"), out);
+  // 3. Under the lock: finish what a killed run left. An old folder without the new one means a
+  // kill between the two renames of the commit: it is the only copy, put it back.
+  std::string note;
+  if (fs::exists(status_of(old)) && !fs::exists(status_of(out))) {
+    rename_or_throw(old, out);
+    note = "restored " + out.string() + " from " + old.string() + " (a run was killed while replacing it); ";
+    std::fprintf(stderr, "railcosim: %s\n", note.substr(0, note.size() - 2).c_str());
+  }
+  check_replaceable(out, options.force, note);
+  remove_leftover(old);  // beside a complete out: the garbage of a finished commit
+  remove_leftover(tmp);  // a run killed before its commit
+  {
+    std::error_code ec;
+    fs::create_directory(tmp, ec);
+    if (ec) unwritable("cannot create " + tmp.string() + ": " + ec.message());
+  }
   RunRecord record;
-  std::optional<ReportSeries> series;  // the report's plots, kept after the simulation is gone
   try {
-    fs::create_directory(tmp);
+    try {
+      write_file_atomically((tmp / kMarker).string(),
+                            std::string("railcosim run folder, written by railcosim ") + railcosim_version() +
+                                " (`railcosim run --force` may replace this folder; docs/outputs.md)\n");
+    } catch (const WriteError& e) {
+      unwritable(e.what());
+    }
+    // Owned through a pointer so that it is gone (with its tables and network) before the report
+    // and summary.json are written: a large fleet's peak memory is then the larger of the two.
+    auto simulation = std::make_unique<scenarios::Simulation>(
+        scenario, options.seed.value_or(scenario.simulation.seed), hooks.gains);
+    std::optional<ReportSeries> series;  // the report's plots, kept after the simulation is gone
     {
       // The CSV files stream into tmp while the run goes (their temporary names are removed by
       // the streams if anything throws).
@@ -61,12 +218,27 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
     }
     record.files.emplace_back("summary.json");
     write_summary_json(record, (tmp / "summary.json").string());
-    const fs::path old = parent / ("." + out.filename().string() + ".old");
-    fs::remove_all(old, ec);
-    if (fs::exists(out)) fs::rename(out, old);
-    fs::rename(tmp, out);
-    fs::remove_all(old, ec);
+
+    // 4. The commit (docs/outputs.md): at every moment a complete folder is at out, or at old
+    // with nothing at out (then the next run puts it back, step 3).
+    auto step = [&](int k) {
+      if (options.kill_at_commit_step == k) std::raise(SIGKILL);
+    };
+    step(1);
+    const bool replacing = fs::exists(status_of(out));
+    if (replacing) rename_or_throw(out, old);
+    step(2);
+    std::error_code ec;
+    fs::rename(tmp, out, ec);
+    if (ec) {
+      if (replacing) fs::rename(old, out, ec);
+      throw WriteError("cannot rename " + tmp.string() + " to " + out.string() + ": " + ec.message());
+    }
+    step(3);
+    if (replacing) fs::remove_all(old, ec);  // a failure leaves garbage the next run removes
+    step(4);
   } catch (...) {
+    std::error_code ec;
     fs::remove_all(tmp, ec);
     throw;
   }

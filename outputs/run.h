@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/row_sink.h"
+#include "outputs/buffered_file.h"
 #include "outputs/run_record.h"
 #include "scenarios/gain_cache.h"
 #include "scenarios/run_options.h"
@@ -16,6 +17,12 @@ namespace railcosim::outputs {
 
 // out_dir exists and RunOptions::force is not set. Thrown before anything runs.
 class OutputExistsError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Another process holds the lock of out_dir (a run into the same folder is under way).
+class RunBusyError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };

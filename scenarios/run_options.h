@@ -20,6 +20,9 @@ struct RunOptions {
   // Fault injection for tests: the run throws at this simulated time (checks that a failed run
   // leaves nothing behind).
   std::optional<double> fail_at_s;
+  // Fault injection for tests: the run raises SIGKILL at this step of its final commit
+  // (outputs/run.cpp, docs/outputs.md "The commit"; 1..4, 0: never).
+  int kill_at_commit_step = 0;
   // Simulated seconds between drains of the record tables to the output files (Simulation::run):
   // memory holds at most one slice of rows. Smaller: less memory, more calls.
   double slice_s = 1.0;
