@@ -19,9 +19,16 @@
 
 namespace railcosim::outputs {
 
-class CsvError : public std::runtime_error {
+// A damaged or incomplete run folder read back (`railcosim report DIR`, exit status 2): the text
+// is `FILE:LINE: error: ...`, or `FILE: error: ...` when no line applies (a missing file).
+class DamagedInputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+class CsvError : public DamagedInputError {
+ public:
+  using DamagedInputError::DamagedInputError;
 };
 
 class CsvReader {

@@ -60,7 +60,15 @@ std::vector<double> ticks(double lo, double hi, int target = 6) {
       break;
     }
   }
-  for (double t = std::ceil(lo / step) * step; t <= hi + step * 1e-9; t += step) out.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  // Counted, not accumulated: with a range far below the values' precision (a damaged file),
+  // t += step would not move.
+  const double first = std::ceil(lo / step) * step;
+  for (int i = 0; i <= 4 * target; ++i) {
+    const double t = first + i * step;
+    if (!(t <= hi + step * 1e-9)) break;
+    out.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  }
+  if (out.empty()) out.push_back(lo);
   return out;
 }
 
@@ -341,19 +349,34 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
 
 RunRecord read_run_record(const std::string& dir_text) {
   const fs::path path = fs::path(dir_text) / "summary.json";
+  auto damaged = [&](const std::string& where, const std::string& what) {
+    throw DamagedInputError(path.string() + where + ": error: " + what);
+  };
+  std::error_code ec;
+  if (!fs::exists(path, ec)) damaged("", "missing (is " + dir_text + " a folder written by railcosim run?)");
+  if (!fs::is_regular_file(path, ec)) damaged("", "not a regular file");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("no summary.json in " + dir_text + " (not a finished railcosim run?)");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  if (!in) damaged("", "cannot read the file");
+  const std::string text = bytes.str();
   nlohmann::json summary;
   try {
-    summary = nlohmann::json::parse(in);
+    summary = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    // The line of the byte where parsing stopped.
+    const std::size_t at = std::min<std::size_t>(e.byte, text.size());
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    damaged(":" + std::to_string(line), std::string("not valid JSON (damaged or truncated?): ") + e.what());
   } catch (const std::exception& e) {
-    throw std::runtime_error(path.string() + ": error: " + e.what());
+    damaged("", std::string("not valid JSON: ") + e.what());
   }
   try {
     return run_record_from_json(summary);
   } catch (const std::exception& e) {
-    throw std::runtime_error(path.string() + ": error: " + e.what());
+    damaged("", e.what());
   }
+  throw std::logic_error("unreachable");
 }
 
 void write_report(const std::string& dir_text) {
@@ -361,6 +384,14 @@ void write_report(const std::string& dir_text) {
   RunRecord record = read_run_record(dir_text);
   ReportSeries data(record.trains.size() + 1);
   const fs::path ts = dir / "timeseries.csv", ev = dir / "events.csv", pk = dir / "packets.csv";
+  // A file summary.json lists must be there (a folder written before `files` lists none).
+  for (const std::string& f : record.files) {
+    if (f != "timeseries.csv" && f != "events.csv" && f != "packets.csv") continue;
+    std::error_code ec;
+    if (!fs::is_regular_file(dir / f, ec)) {
+      throw DamagedInputError((dir / f).string() + ": error: missing (summary.json lists it in `files`)");
+    }
+  }
   if (fs::exists(ts)) {
     CsvReader csv(ts.string());
     data.read_timeseries(csv);

@@ -128,7 +128,10 @@ TEST(ReportOfAFolder, ABadSummaryJsonIsAnErrorNamingTheFile) {
   const std::string s = slurp(dir / "summary.json");
   put(dir / "summary.json", s.substr(0, s.size() / 2));
   const std::string e = report_error(dir);
-  EXPECT_EQ(e.rfind((dir / "summary.json").string() + ": error: ", 0), 0u) << e;
+  // FILE:LINE: the line where the JSON parser stopped (the end of the cut file).
+  const std::string at = (dir / "summary.json").string() + ":" +
+                         std::to_string(1 + std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2), '\n'));
+  EXPECT_EQ(e.rfind(at + ": error: not valid JSON", 0), 0u) << e;
 }
 
 TEST(ReportOfAFolder, ADamagedPacketsSectionIsAnErrorNamingTheFileNotACrash) {
