@@ -1,6 +1,9 @@
 # test_outputs extras: the railcosim command end to end (exit codes, run + report) and, when Debian's
 # chromium is installed, a headless-browser check of the report (tools/check-report.sh).
 if(TARGET railcosim)
+  # test_outputs runs the program itself (cli_output_faults_test.cpp: resource limits, kills, locks).
+  target_compile_definitions(test_outputs PRIVATE RAILCOSIM_CLI="$<TARGET_FILE:railcosim>")
+  add_dependencies(test_outputs railcosim)
   set(_rc_out ${PROJECT_BINARY_DIR}/test-outputs-cli)
   add_test(NAME cli_run_writes_results_and_report
     COMMAND sh -c "$<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/attack-train3 --force | grep -q 'report:  ${_rc_out}/attack-train3/report.html' && test -f ${_rc_out}/attack-train3/summary.json")
@@ -12,10 +15,10 @@ if(TARGET railcosim)
   # A run with warnings still exits 0 and says so on stderr; summary.json lists them.
   add_test(NAME cli_run_with_warnings_exits_0_and_prints_them
     COMMAND sh -c "$<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/what-if/realistic-gsmr.yaml --out ${_rc_out}/warned --force 2> ${_rc_out}-warned.err && grep -q '^railcosim: warning: diverged: The run diverged at t = ' ${_rc_out}-warned.err && grep -q '\"code\": \"queue_drops\"' ${_rc_out}/warned/summary.json")
-  # `railcosim report` on a truncated timeseries.csv: exit 1, file:line: error:, no report.
-  add_test(NAME cli_report_of_a_damaged_folder_exits_1_with_file_and_line
-    COMMAND sh -c "rm -rf ${_rc_out}/damaged && cp -r ${_rc_out}/attack-train3 ${_rc_out}/damaged && rm ${_rc_out}/damaged/report.html && head -c 5000 ${_rc_out}/attack-train3/timeseries.csv > ${_rc_out}/damaged/timeseries.csv && $<TARGET_FILE:railcosim> report ${_rc_out}/damaged 2> ${_rc_out}-damaged.err; test $? -eq 1 && grep -q '^${_rc_out}/damaged/timeseries.csv:[0-9]*: error: the file ends inside a line' ${_rc_out}-damaged.err && test ! -e ${_rc_out}/damaged/report.html")
-  set_tests_properties(cli_report_of_a_damaged_folder_exits_1_with_file_and_line PROPERTIES DEPENDS cli_run_writes_results_and_report)
+  # `railcosim report` on a truncated timeseries.csv: exit 2, file:line: error:, no report.
+  add_test(NAME cli_report_of_a_damaged_folder_exits_2_with_file_and_line
+    COMMAND sh -c "rm -rf ${_rc_out}/damaged && cp -r ${_rc_out}/attack-train3 ${_rc_out}/damaged && rm ${_rc_out}/damaged/report.html && head -c 5000 ${_rc_out}/attack-train3/timeseries.csv > ${_rc_out}/damaged/timeseries.csv && $<TARGET_FILE:railcosim> report ${_rc_out}/damaged 2> ${_rc_out}-damaged.err; test $? -eq 2 && grep -q '^${_rc_out}/damaged/timeseries.csv:[0-9]*: error: the file ends inside a line' ${_rc_out}-damaged.err && test ! -e ${_rc_out}/damaged/report.html")
+  set_tests_properties(cli_report_of_a_damaged_folder_exits_2_with_file_and_line PROPERTIES DEPENDS cli_run_writes_results_and_report)
   find_program(RAILCOSIM_CHROMIUM NAMES chromium chromium-browser)
   if(RAILCOSIM_CHROMIUM)
     add_test(NAME report_renders_in_headless_chromium

@@ -2,11 +2,16 @@
 //
 // EXIT STATUS
 //   0  success
-//   1  the run (or gain synthesis, or report) failed
-//   2  invalid input or usage: a scenario error (file:line:col: error: ...), a bad option
-//   3  the output folder exists (use --force)
+//   1  the run (or gain synthesis, or report) failed, or an output could not be written (disk
+//      full, file size limit, unwritable --out: the message names the path and the reason; the
+//      previous output folder is unchanged)
+//   2  invalid input or usage: a scenario error (file:line:col: error: ...), a bad option, a
+//      damaged run folder given to `report` (FILE:LINE: error: ...)
+//   3  the output folder exists (use --force), is not a folder railcosim wrote (--force replaces
+//      only those), is not a campaign folder, or is in use by another railcosim process
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -41,9 +46,11 @@ namespace {
 constexpr int kOk = 0, kRunFailed = 1, kInvalid = 2, kOutputExists = 3;
 
 const char* const kExitCodes =
-    "Exit status: 0 success; 1 the run, gain synthesis or report failed; 2 invalid scenario, campaign or usage "
-    "(or a campaign folder recorded with another campaign file); 3 output folder exists (use --force), is not a "
-    "campaign folder, or is in use.";
+    "Exit status: 0 success; 1 the run, gain synthesis or report failed, or an output could not be written (disk "
+    "full, file size limit, unwritable --out; the previous output folder is kept); 2 invalid scenario, campaign or "
+    "usage, a damaged run folder given to report (FILE:LINE: error), or a campaign folder recorded with another "
+    "campaign file; 3 output folder exists (use --force), is not a folder railcosim run wrote (--force replaces "
+    "only those), is not a campaign folder, or is in use by another railcosim process.";
 
 int do_validate(const std::string& path, const std::vector<std::string>& overrides) {
   const auto s = railcosim::scenarios::load_scenario(path, overrides);
@@ -168,6 +175,9 @@ int run_under_mpi(const railcosim::cli::CampaignArgs& args, int argc, char** arg
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file size limit (ulimit -f) must be a write error with a message (EFBIG), not a kill by
+  // SIGXFSZ that leaves a temporary folder behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"railcosim: discrete-event co-simulation of high-speed-train consensus control over GSM-R/RBC "
                "under DoS attack"};
   app.footer(kExitCodes);
@@ -275,6 +285,14 @@ int main(int argc, char** argv) {
   } catch (const railcosim::outputs::OutputExistsError& e) {
     std::cerr << "railcosim: " << e.what() << "\n";
     return kOutputExists;
+  } catch (const railcosim::outputs::RunBusyError& e) {
+    std::cerr << "railcosim: " << e.what() << "\n";
+    return kOutputExists;
+  } catch (const railcosim::outputs::WriteError& e) {
+    std::cerr << "railcosim: " << e.what();
+    if (*run) std::cerr << "; nothing written, " << out_dir << " is unchanged";
+    std::cerr << "\n";
+    return kRunFailed;
   } catch (const railcosim::core::EventError& e) {
     std::string cause;
     try {
@@ -284,9 +302,9 @@ int main(int argc, char** argv) {
     }
     std::cerr << "railcosim: run failed: " << e.what() << (cause.empty() ? "" : ": ") << cause << "; no output written\n";
     return kRunFailed;
-  } catch (const railcosim::outputs::CsvError& e) {
-    std::cerr << e.what() << "\n";  // file:line: error: ...
-    return kRunFailed;
+  } catch (const railcosim::outputs::DamagedInputError& e) {
+    std::cerr << e.what() << "\n";  // file:line: error: ... (CsvError included)
+    return kInvalid;
   } catch (const std::exception& e) {
     std::cerr << "railcosim: failed: " << e.what() << "\n";
     return kRunFailed;
