@@ -173,10 +173,12 @@ TEST(CliOutputFaults, AnUnwritableOutIsRefusedBeforeTheSimulation) {
 
 // ------------------------------------------------------------------ report on a damaged folder
 
-// One finished run folder (no report) shared by the damage tests: each copies it.
+// A finished run folder (no report) for the damage tests of one test: each copies it. One per
+// test, since ctest runs every test in a process of its own, in parallel.
 const fs::path& pristine() {
   static const fs::path dir = [] {
-    const fs::path d = fresh("pristine") / "run";
+    const fs::path d =
+        fresh(std::string("pristine-") + ::testing::UnitTest::GetInstance()->current_test_info()->name()) / "run";
     const Cli r = cli({"run", kScenario, "--out", d.string(), "--no-report", "--set", "simulation.duration=40"},
                       d.parent_path());
     EXPECT_TRUE(r.exited(0)) << r.how();

@@ -376,12 +376,17 @@ TEST(RunWriteErrors, EveryWriterReportsAFailedWrite) {
 
 // A full disk: a 256 KiB tmpfs (we run as root in CI; skipped where mounting is not allowed).
 TEST(RunWriteErrors, AFullDiskEndsTheRunWithThePathAndTheReasonAndKeepsTheOldFolder) {
+  const fs::path mnt = kWork / "disk-full/mnt";
+  ::umount2(mnt.c_str(), MNT_DETACH);  // left by an earlier run that stopped half-way
   const fs::path dir = fresh("disk-full");
-  const fs::path mnt = dir / "mnt";
   fs::create_directory(mnt);
   if (::mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=256k") != 0) {
     GTEST_SKIP() << "cannot mount a tmpfs here: " << std::strerror(errno);
   }
+  struct Unmount {
+    const fs::path& at;
+    ~Unmount() { ::umount2(at.c_str(), MNT_DETACH); }
+  } unmount{mnt};
   const fs::path out = mnt / "run";
   std::string message;
   {
@@ -402,7 +407,6 @@ TEST(RunWriteErrors, AFullDiskEndsTheRunWithThePathAndTheReasonAndKeepsTheOldFol
   EXPECT_NE(message.find(std::strerror(ENOSPC)), std::string::npos) << message;
   EXPECT_EQ(complete_run_seed(out), 1u);
   EXPECT_EQ(listing(mnt), (std::set<std::string>{"run", ".run.lock"}));
-  ::umount(mnt.c_str());
 }
 
 // ------------------------------------------------------------------ unwritable --out

@@ -199,6 +199,8 @@ TEST(Outputs, ARunThatFailsHalfWayLeavesNoOutputFolder) {
   EXPECT_THROW(run_scenario(s, o), core::EventError);
   EXPECT_FALSE(fs::exists(o.out_dir));
   for (const auto& e : fs::directory_iterator(kWork)) {
+    // The empty lock file stays (docs/outputs.md, "Lock"); no .failed.partial or .failed.old.
+    if (e.path().filename() == ".failed.lock") continue;
     EXPECT_EQ(e.path().filename().string().find(".failed"), std::string::npos) << e.path();
   }
 }
