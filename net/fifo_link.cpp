@@ -1,18 +1,26 @@
 #include "net/fifo_link.h"
 
 #include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace railcosim::net {
 
 core::Time serialization_time(std::uint64_t bytes, std::uint64_t rate_bps) {
   if (rate_bps == 0) return core::Time::zero();
-  // bits * 1e9 / rate, rounded half up, exactly: whole seconds first, then the remainder
-  // (rem < rate, so 2 * rem * 1e9 fits in 64 bits for any rate below 9 Gbit/s).
-  const std::uint64_t bits = bytes * 8u;
-  const std::uint64_t whole = bits / rate_bps;
-  const std::uint64_t rem = bits % rate_bps;
-  const std::uint64_t frac = (2u * rem * 1'000'000'000u + rate_bps) / (2u * rate_bps);
-  return core::Time::from_ns(static_cast<std::int64_t>(whole * 1'000'000'000u + frac));
+  // bits * 1e9 / rate, rounded half up, exactly, in 128-bit arithmetic: bits < 2^67, so
+  // bits * 1e9 < 2^97 and 2 * (that) + rate < 2^99, for every uint64 rate (no wrap of 2 * rate
+  // to 0, which divided by zero for rates >= 2^63 bit/s, and no overflow of 2 * rem * 1e9 above
+  // 9.2 Gbit/s). A result beyond core::Time's range throws instead of wrapping.
+  __extension__ using u128 = unsigned __int128;
+  const u128 scaled = static_cast<u128>(bytes) * 8u * 1'000'000'000u;
+  const u128 ns = (2u * scaled + rate_bps) / (2u * static_cast<u128>(rate_bps));
+  if (ns > static_cast<u128>(std::numeric_limits<std::int64_t>::max())) {
+    throw std::overflow_error("serialization_time: " + std::to_string(bytes) + " bytes at " + std::to_string(rate_bps) +
+                              " bit/s take longer than simulated time can hold (+-292 years)");
+  }
+  return core::Time::from_ns(static_cast<std::int64_t>(ns));
 }
 
 void FifoLink::expire(core::Time now) {

@@ -22,7 +22,9 @@
 
 namespace railcosim::net {
 
-// round_half_up(bytes * 8e9 / rate_bps) ns; zero when rate_bps == 0 (unlimited rate).
+// round_half_up(bytes * 8e9 / rate_bps) ns; zero when rate_bps == 0 (unlimited rate). Exact for
+// every uint64 bytes and rate (128-bit intermediate); throws std::overflow_error when the result
+// does not fit core::Time (int64 ns).
 core::Time serialization_time(std::uint64_t bytes, std::uint64_t rate_bps);
 
 class FifoLink {
