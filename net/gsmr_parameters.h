@@ -9,9 +9,14 @@
 namespace railcosim::net {
 namespace gsmr_param {
 
+// The radio rate is bounded to what a railway bearer can carry: GSM-R circuit/packet bearers are
+// kbit/s (ETCS CSD 4.8 kbit/s, GPRS/EDGE tens to ~200 kbit/s); LTE-R / FRMCS (5G NR) at most a
+// few hundred Mbit/s per cell. 1e10 bit/s (10 Gbit/s) leaves a wide margin and keeps
+// serialization_time (net/fifo_link.h) far from any overflow. The model takes whole bit/s: a
+// rate in (0, 1) would round to 0 (= unlimited) and is rejected by the scenario loader.
 inline constexpr core::ParamInfo radio_rate{
-    .key = "radio_rate", .unit = "bit/s", .range = core::ParamRange::non_negative(),
-    .help = "radio data rate per train and direction (ETCS CSD: 4800); 0 = unlimited"};
+    .key = "radio_rate", .unit = "bit/s", .range = core::ParamRange::closed(0.0, 1e10),
+    .help = "radio data rate per train and direction (ETCS CSD: 4800); 0 = unlimited, else >= 1 (whole bit/s)"};
 inline constexpr core::ParamInfo framing_overhead{
     .key = "framing_overhead", .unit = "byte", .range = core::ParamRange::closed(0, 1e6),
     .help = "bytes added to every message on the radio (HDLC framing)"};

@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "core/time.h"
 #include "net/topology.h"
 #include "scenarios/network_elements.h"
 #include "scenarios/overrides.h"
@@ -16,11 +17,36 @@
 #include "scenarios/sha256.h"
 #include "scenarios/yaml_emitter.h"
 #include "scenarios/yaml_reader.h"
+#include "trains/leader_profile.h"
 
 namespace railcosim::scenarios {
 namespace {
 
 namespace fs = std::filesystem;
+
+// Simulated time is whole nanoseconds in an int64 (core/time.h, about +-292 years). Every time a
+// file gives (s) must fit with room for sums (start + duration): at most kMaxTime_s (about 31.7
+// years; 2e9 s = 2e18 ns still fits), and a positive time must be at least 1 ns.
+constexpr double kMaxTime_s = 1e9;
+constexpr Range kTime = Range::closed(0.0, kMaxTime_s);               // [0, 1e9] s
+constexpr Range kPositiveTime = Range::open_closed(0.0, kMaxTime_s);  // (0, 1e9] s
+constexpr double kMaxLeaderSpeed = 150.0;                             // m/s, as trains.leader.velocity
+
+std::int64_t ns_of(double seconds) { return core::Time::from_seconds(seconds).ns(); }
+
+std::string short_text(double v) {  // for messages: 6 significant digits
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
+// A positive time that rounds to 0 ns would be a zero period or window in the run.
+void require_nanosecond(const YamlNode& node, const std::string& path, double seconds) {
+  if (ns_of(seconds) <= 0) {
+    fail(node.mark, path + " = " + node.scalar + " s rounds to 0 ns (simulated time is whole nanoseconds)",
+         "expected a time >= 1e-9 s");
+  }
+}
 
 std::string read_bytes(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -107,6 +133,11 @@ void read_simulation(const YamlNode& node, Scenario& s) {
   const Fields f = read_declared(node, "simulation", s.simulation);
   const SourceMark& at = f.has("sampling_period") ? f.get("sampling_period")->mark : node.mark;
   if (s.simulation.sampling_period_s > s.simulation.duration_s) {
+    if (!f.has("sampling_period")) {  // the default does not fit: say so at the mapping that lacks the key
+      fail(at, "the default simulation.sampling_period " + short_text(s.simulation.sampling_period_s) +
+                   " s is longer than simulation.duration (" + short_text(s.simulation.duration_s) + " s)",
+           "give simulation.sampling_period (s, >= 1e-6 and <= duration)");
+    }
     fail(at, "simulation.sampling_period is longer than the run", "expected a sampling period <= simulation.duration");
   }
   if (s.simulation.sampling_period_s < 1e-6) {
@@ -156,7 +187,8 @@ void read_leader_profile(const YamlNode& node, Scenario& s) {
       Fields e(items[i], path, allowed);
       e.require("phase", "one of: cruise, traction, coast, braking");
       LeaderPhase p;
-      p.duration_s = e.required_number("duration", Range::positive(), "s");
+      p.duration_s = e.required_number("duration", kPositiveTime, "s");
+      require_nanosecond(*e.get("duration"), path + ".duration", p.duration_s);
       if (kind == "cruise") p.kind = LeaderPhase::Kind::cruise;
       if (kind == "traction") {
         p.kind = LeaderPhase::Kind::traction;
@@ -184,7 +216,7 @@ void read_leader_profile(const YamlNode& node, Scenario& s) {
     double v_prev = s.leader.velocity_mps;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const std::string path = "leader_profile.speed_table[" + std::to_string(i) + "]";
-      const auto tv = read_numbers(rows[i], path, 2, Range::non_negative(), "[t s, v m/s]");
+      const auto tv = read_numbers(rows[i], path, 2, kTime, "[t s, v m/s]");
       if (i == 0 && (tv[0] != 0.0 || std::abs(tv[1] - s.leader.velocity_mps) > 1e-9)) {
         fail(rows[i].mark, path + " is not [0, trains.leader.velocity]",
              "expected the table to start at t = 0 with the leader's initial velocity");
@@ -233,8 +265,8 @@ void read_gusts(const YamlNode& node, Scenario& s) {
     } else {
       g.model = Gust::Model::one_minus_cos;
       g.amplitude_n = e.required_number("amplitude", Range::closed(-1e7, 1e7), "N");
-      g.start_s = e.required_number("start", Range::non_negative(), "s");
-      g.end_s = e.required_number("end", Range::non_negative(), "s");
+      g.start_s = e.required_number("start", kTime, "s");
+      g.end_s = e.required_number("end", kTime, "s");
       if (!(g.end_s > g.start_s)) fail(e.get("end")->mark, path + ".end is not after .start", "expected end > start (s)");
     }
     s.gusts.push_back(g);
@@ -282,6 +314,7 @@ void read_topology(const YamlNode& node, Scenario& s) {
 void read_controller(const YamlNode& node, Scenario& s) {
   auto& c = s.controller;
   const Fields f = read_declared(node, "controller", c, {"C", "D", "E", "F"});
+  if (c.leader_heartbeat_s) require_nanosecond(*f.get("leader_heartbeat"), "controller.leader_heartbeat", *c.leader_heartbeat_s);
   if (const YamlNode* v = f.get("C")) c.c = read_numbers(*v, "controller.C", 2, Range::any());
   if (const YamlNode* v = f.get("D")) c.d = read_matrix(*v, "controller.D", 2, 2);
   if (const YamlNode* v = f.get("E")) c.e = read_matrix(*v, "controller.E", 2, 2);
@@ -329,7 +362,12 @@ void read_detector(const YamlNode& node, Scenario& s) {
   auto& d = s.detector;
   d.guard_s = s.simulation.sampling_period_s;  // the default: one sampling period
   const Fields f = read_declared(node, "detector", d);
-  if (d.guard_s < s.simulation.sampling_period_s) {
+  for (const char* key : {"period", "guard"}) {  // declared in net/ as > 0 and >= 0: bound them to simulated time
+    if (const YamlNode* v = f.get(key)) {
+      read_number(*v, f.path_of(key), std::string(key) == "period" ? kPositiveTime : kTime, "s");
+    }
+  }
+  if (ns_of(d.guard_s) < ns_of(s.simulation.sampling_period_s)) {
     fail(f.get("guard")->mark, "detector.guard is shorter than simulation.sampling_period",
          "expected guard >= sampling_period (a value delivered at t is seen at the next sampling instant)");
   }
@@ -345,6 +383,13 @@ void read_network(const YamlNode& node, Scenario& s) {
     return;
   }
   const Fields f = read_declared(node, "network", n, {"cells", "core_links", "rbc_of"});
+  // The model takes whole bit/s (net::GsmrConfig::radio_rate_bps, rounded): a rate that rounds to
+  // 0 would mean "unlimited", the opposite of what was asked.
+  if (n.radio_rate_bps && *n.radio_rate_bps > 0.0 && *n.radio_rate_bps < 1.0) {
+    const YamlNode* v = f.get("radio_rate");
+    fail(v->mark, "network.radio_rate = " + v->scalar + " bit/s rounds to 0, which means unlimited",
+         "expected 0 (unlimited) or a rate >= 1 bit/s");
+  }
   const auto nodes = static_cast<std::int64_t>(s.followers.size() + 1);
   std::uint32_t rbcs = 1;
   if (const YamlNode* r = f.get("rbc_of")) {
@@ -415,7 +460,7 @@ void read_attacks(const YamlNode& node, Scenario& s, const std::vector<std::stri
     Fields e(items[i], path, {"target", "start", "end", "duration", "loss_probability"});
     AttackSpec a;
     a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements);
-    a.start_s = e.required_number("start", Range::non_negative(), "s");
+    a.start_s = e.required_number("start", kTime, "s");
     // The window closes at `end`, or `duration` after `start` (an energy-limited attacker's
     // budget, which a campaign can sample): exactly one of the two.
     const std::string one_of = "expected exactly one of end (s, > start) and duration (s, > 0)";
@@ -426,10 +471,14 @@ void read_attacks(const YamlNode& node, Scenario& s, const std::vector<std::stri
     }
     if (!e.has("end") && !e.has("duration")) fail(items[i].mark, path + " has neither end nor duration", one_of);
     if (e.has("duration")) {
-      a.end_s = a.start_s + e.required_number("duration", Range::positive(), "s");
+      a.end_s = a.start_s + e.required_number("duration", kPositiveTime, "s");
     } else {
-      a.end_s = e.required_number("end", Range::non_negative(), "s");
+      a.end_s = e.required_number("end", kTime, "s");
       if (!(a.end_s > a.start_s)) fail(e.get("end")->mark, path + ".end is not after .start", "expected end > start (s)");
+    }
+    if (ns_of(a.end_s) <= ns_of(a.start_s)) {  // the network needs start < end in whole ns
+      fail(e.get(e.has("end") ? "end" : "duration")->mark,
+           path + " is shorter than 1 ns (simulated time is whole nanoseconds)", "expected end - start >= 1e-9 s");
     }
     a.loss_probability = e.number("loss_probability", Range::open_closed(0.0, 1.0), "", a.loss_probability);
     s.attacks.push_back(a);
@@ -481,8 +530,8 @@ void read_set_value(const YamlNode& node, const std::string& path, const Scenari
     a.value = read_number(node, path, Range::positive());
     current.gamma = a.value;
   } else {  // amets.attack_period
-    a.value = read_number(node, path, Range::positive(), "s");
-    if (a.value < s.simulation.sampling_period_s) {
+    a.value = read_number(node, path, kPositiveTime, "s");
+    if (ns_of(a.value) < ns_of(s.simulation.sampling_period_s)) {
       fail(node.mark, path + " is shorter than simulation.sampling_period", "expected attack_period >= sampling_period (s)");
     }
     if (s.detector.enabled && !(a.value < s.detector.period_s)) {
@@ -515,7 +564,7 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
     Fields e(items[i], path, allowed);
     e.require("action", "one of: " + join(actions));
     TimelineAction a;
-    a.at_s = e.required_number("at", Range::non_negative(), "s");
+    a.at_s = e.required_number("at", kTime, "s");
     if (a.at_s < last_at) fail(e.get("at")->mark, path + ".at is before the previous action", "expected actions in time order");
     if (a.at_s > s.simulation.duration_s) {
       fail(e.get("at")->mark, path + ".at is after the end of the run", "expected a time <= simulation.duration");
@@ -540,6 +589,9 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
       const std::string opener = attack ? "an attack_start" : "a link_fail";
       const std::string closer = attack ? "attack_end" : "link_recover";
       if (opens) {
+        if (attack && ns_of(a.at_s) >= ns_of(s.simulation.duration_s)) {  // an empty window
+          fail(e.get("at")->mark, path + " starts an attack at the end of the run", "expected at < simulation.duration");
+        }
         if (open.count(a.target) != 0) {
           fail(e.get("target")->mark,
                attack ? "an attack on '" + a.target + "' is already running" : "'" + a.target + "' has already failed",
@@ -557,6 +609,10 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
           fail(e.get("target")->mark, closer + " on '" + a.target + "' without " + opener,
                "expected " + opener + " on the same target before");
         }
+        if (attack && ns_of(a.at_s) <= ns_of(windows[it->second].start_s)) {
+          fail(e.get("at")->mark, path + " ends the attack on '" + a.target + "' at the instant it started",
+               "expected attack_end after its attack_start");
+        }
         windows[it->second].end_s = a.at_s;
         open.erase(it);
       }
@@ -564,7 +620,7 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
       a.kind = TimelineAction::Kind::gust;
       a.train = read_train_index(e.require("train", "a follower index 1..N"), path + ".train", s);
       a.amplitude_n = e.required_number("amplitude", Range::closed(-1e7, 1e7), "N");
-      a.duration_s = e.required_number("duration", Range::positive(), "s");
+      a.duration_s = e.required_number("duration", kPositiveTime, "s");
       Gust g;
       g.train = a.train;
       g.model = Gust::Model::one_minus_cos;
@@ -581,13 +637,26 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
   }
 }
 
+// outputs.record_period must be k * h, k >= 1, exactly on the nanosecond grid (trains::Fleet checks
+// record_period % sampling_period == 0 ns). `given` is the record_period value in the file, or
+// null when the default (0.1 s) applies: then the error is at `where`, the place that lacks the key.
+void check_record_period(const Scenario& s, const YamlNode* given, const SourceMark& where) {
+  const std::int64_t r = ns_of(s.outputs.record_period_s);
+  const std::int64_t h = ns_of(s.simulation.sampling_period_s);
+  if (r >= h && r % h == 0) return;
+  const std::string h_text = "simulation.sampling_period (" + short_text(s.simulation.sampling_period_s) + " s)";
+  if (given == nullptr) {
+    fail(where, "the default outputs.record_period " + short_text(s.outputs.record_period_s) + " s is " +
+                    (r < h ? "shorter than " : "not a whole multiple of ") + h_text,
+         "give outputs.record_period (k * sampling_period, k >= 1)");
+  }
+  fail(given->mark, "outputs.record_period (" + given->scalar + " s) is not a whole multiple of " + h_text,
+       "expected k * sampling_period with k >= 1");
+}
+
 void read_outputs(const YamlNode& node, Scenario& s) {
   const Fields f = read_declared(node, "outputs", s.outputs, {"files"});
-  const double ratio = s.outputs.record_period_s / s.simulation.sampling_period_s;
-  if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 1.0 - 1e-9) {
-    fail(f.has("record_period") ? f.get("record_period")->mark : node.mark, "outputs.record_period is not a whole multiple of simulation.sampling_period",
-         "expected k * sampling_period with k >= 1");
-  }
+  check_record_period(s, f.get("record_period"), node.mark);
   if (const YamlNode* files = f.get("files")) {
     s.outputs.timeseries = s.outputs.packets = s.outputs.events = false;
     const auto& items = read_list(*files, "outputs.files");
@@ -596,6 +665,113 @@ void read_outputs(const YamlNode& node, Scenario& s) {
                                            {"timeseries", "packets", "events"});
       (name == "timeseries" ? s.outputs.timeseries : name == "packets" ? s.outputs.packets : s.outputs.events) = true;
     }
+  }
+}
+
+// The periods trains::Fleet checks on the nanosecond grid: amets.attack_period (ϑ) >= h and
+// detector.period (τ_I) = k h. A default that does not fit is reported at the key that makes it
+// not fit (simulation.sampling_period) or, failing that, at the mapping that lacks the key.
+void check_periods(const Fields& top, const Scenario& s) {
+  const std::int64_t h = ns_of(s.simulation.sampling_period_s);
+  const YamlNode& sim = *top.get("simulation");
+  const SourceMark& h_mark = sim.find("sampling_period") ? sim.find("sampling_period")->mark : sim.mark;
+  const std::string h_text = "simulation.sampling_period (" + short_text(s.simulation.sampling_period_s) + " s)";
+  const YamlNode* amets = top.get("amets");
+  const YamlNode* theta = amets && amets->is_map() ? amets->find("attack_period") : nullptr;
+  if (ns_of(s.amets.attack_period_s) < h) {
+    if (theta == nullptr) {
+      fail(h_mark, "the default amets.attack_period " + short_text(s.amets.attack_period_s) + " s is shorter than " + h_text,
+           "give amets.attack_period (s, >= sampling_period)");
+    }
+    fail(theta->mark, "amets.attack_period (" + theta->scalar + " s) is shorter than " + h_text,
+         "expected attack_period >= sampling_period (s)");
+  }
+  if (!s.detector.enabled) return;
+  const std::int64_t tau = ns_of(s.detector.period_s);
+  if (tau >= h && tau % h == 0) return;
+  const YamlNode* detector = top.get("detector");
+  const YamlNode* period = detector && detector->is_map() ? detector->find("period") : nullptr;
+  const std::string expected = "period = k * sampling_period (the followers relay at sampling instants)";
+  if (period == nullptr) {
+    fail(h_mark, "the default detector.period " + short_text(s.detector.period_s) + " s is not a whole multiple of " + h_text,
+         "give detector.period (" + expected + ")");
+  }
+  fail(period->mark, "detector.period (" + period->scalar + " s) is not a whole multiple of " + h_text,
+       "expected " + expected);
+}
+
+// The leader's speed over the whole profile, as the run builds it (scenarios/simulation.cpp: the
+// phases, each timeline leader_brake cutting the profile at its instant): piecewise-constant
+// accelerations, so the speed is extreme at the phase ends. It must stay in [0, 150] m/s, the
+// range of trains.leader.velocity; the error points at the phase, row or action that leaves it.
+void check_leader_profile(const Fields& top, const Scenario& s) {
+  struct Origin {
+    SourceMark mark;
+    std::string path;
+  };
+  trains::LeaderProfile profile;
+  profile.initial_velocity = s.leader.velocity_mps;
+  std::vector<Origin> origin;  // of each phase of `profile`
+  const YamlNode* lp = top.get("leader_profile");
+  for (std::size_t i = 0; i < s.leader_profile.phases.size(); ++i) {
+    const LeaderPhase& p = s.leader_profile.phases[i];
+    profile.phases.push_back({trains::LeaderPhaseKind::cruise, p.duration_s, p.accel_mps2});
+    const bool table = lp->find("phases") == nullptr;  // a speed table: phase i ends at row i + 1
+    const std::size_t item = table ? i + 1 : i;
+    origin.push_back({(table ? lp->find("speed_table") : lp->find("phases"))->items[item].mark,
+                      std::string(table ? "leader_profile.speed_table[" : "leader_profile.phases[") +
+                          std::to_string(item) + "]"});
+  }
+  const YamlNode* timeline = top.get("timeline");
+  for (std::size_t k = 0; k < s.timeline.size(); ++k) {
+    const TimelineAction& a = s.timeline[k];
+    if (a.kind != TimelineAction::Kind::leader_brake) continue;
+    const std::string path = "timeline[" + std::to_string(k) + "]";
+    const YamlNode& item = timeline->items[k];
+    const double v = profile.at(a.at_s).velocity;
+    if (a.speed_mps > v + 1e-9) {
+      fail(item.find("speed")->mark,
+           path + " brakes the leader to " + short_text(a.speed_mps) + " m/s, but at t = " + short_text(a.at_s) +
+               " s the leader runs at " + short_text(v) + " m/s",
+           "expected a speed <= " + short_text(v) + " m/s (leader_brake only slows the leader down)");
+    }
+    // Cut at `at`, then brake to `speed` (as apply_leader_brake in scenarios/simulation.cpp).
+    std::vector<trains::LeaderPhase> kept;
+    std::vector<Origin> kept_origin;
+    double start = 0.0;
+    for (std::size_t j = 0; j < profile.phases.size() && start < a.at_s; ++j) {
+      trains::LeaderPhase p = profile.phases[j];
+      p.duration = std::min(p.duration, a.at_s - start);
+      kept.push_back(p);
+      kept_origin.push_back(origin[j]);
+      start += profile.phases[j].duration;
+    }
+    if (start < a.at_s) {
+      kept.push_back({trains::LeaderPhaseKind::cruise, a.at_s - start, 0.0});
+      kept_origin.push_back({item.mark, path});
+    }
+    if (v > a.speed_mps) {
+      kept.push_back({trains::LeaderPhaseKind::braking, (v - a.speed_mps) / a.decel_mps2, -a.decel_mps2});
+      kept_origin.push_back({item.mark, path});
+    }
+    profile.phases = std::move(kept);
+    origin = std::move(kept_origin);
+  }
+  double v = profile.initial_velocity;
+  double t = 0.0;
+  for (std::size_t j = 0; j < profile.phases.size(); ++j) {
+    const trains::LeaderPhase& p = profile.phases[j];
+    const double end = v + p.acceleration * p.duration;
+    if (end > kMaxLeaderSpeed + 1e-9 || end < -1e-9) {
+      const double bound = end > kMaxLeaderSpeed ? kMaxLeaderSpeed : 0.0;
+      const double crossing = t + (bound - v) / p.acceleration;
+      fail(origin[j].mark,
+           origin[j].path + " takes the leader's speed to " + short_text(end) + " m/s (" +
+               (end > kMaxLeaderSpeed ? "above 150" : "below 0") + " m/s from t = " + short_text(crossing) + " s)",
+           "expected the leader's speed in [0, 150] m/s during the whole profile");
+    }
+    v = end;
+    t += p.duration;
   }
 }
 
@@ -623,6 +799,7 @@ Scenario scenario_from_tree(const YamlNode& root) {
   if (const YamlNode* n = top.get("gains")) read_gains(*n, s);
   s.detector.guard_s = s.simulation.sampling_period_s;
   if (const YamlNode* n = top.get("detector")) read_detector(*n, s);
+  check_periods(top, s);
   if (s.detector.enabled && !(s.amets.attack_period_s < s.detector.period_s)) {
     const YamlNode* at = top.get("amets") && top.get("amets")->find("attack_period") ? top.get("amets")->find("attack_period") : nullptr;
     fail(at ? at->mark : (top.get("detector") ? top.get("detector")->mark : root.mark),
@@ -635,9 +812,12 @@ Scenario scenario_from_tree(const YamlNode& root) {
   if (const YamlNode* n = top.get("outputs")) {
     read_outputs(*n, s);
   } else {
-    const double ratio = s.outputs.record_period_s / s.simulation.sampling_period_s;
-    if (std::abs(ratio - std::round(ratio)) > 1e-6 || ratio < 1.0 - 1e-9) s.outputs.record_period_s = s.simulation.sampling_period_s;
+    // No outputs section: the default record_period (0.1 s) must fit h; it is never replaced
+    // silently. The error is at simulation.sampling_period, the key that makes it not fit.
+    const YamlNode& sim = *top.get("simulation");
+    check_record_period(s, nullptr, sim.find("sampling_period") ? sim.find("sampling_period")->mark : sim.mark);
   }
+  check_leader_profile(top, s);
   for (std::size_t i = 0; i < s.attacks.size(); ++i) {
     if (s.attacks[i].start_s > s.simulation.duration_s) {
       const YamlNode* list = top.get("attacks");

@@ -25,6 +25,10 @@ inline constexpr std::string_view kLeaderAccelerationWords[] = {"feedforward", "
 inline constexpr std::array<core::Word<LeaderAcceleration>, 2> kLeaderAccelerations{
     {{"feedforward", LeaderAcceleration::feedforward}, {"unknown_input", LeaderAcceleration::unknown_input}}};
 
+// Simulated time is int64 nanoseconds (core/time.h, about +-292 years): a period or time given in
+// a file is at most 1e9 s (about 31.7 years), so sums such as start + duration still fit.
+inline constexpr core::ParamRange kTimeRange = core::ParamRange::open_closed(0.0, 1e9);
+
 inline constexpr core::ParamInfo duration{
     .key = "duration", .unit = "s", .range = core::ParamRange::open_closed(0.0, 1e7),
     .help = "simulated time", .required = true};
@@ -44,7 +48,7 @@ inline constexpr core::ParamInfo mode{
 inline constexpr core::ParamInfo spacing{
     .key = "spacing", .unit = "m", .range = core::ParamRange::positive(), .help = "s of eq. (4)"};
 inline constexpr core::ParamInfo attack_period{
-    .key = "attack_period", .unit = "s", .range = core::ParamRange::positive(),
+    .key = "attack_period", .unit = "s", .range = kTimeRange,
     .help = "ϑ of eq. (14): trigger period while β = 1; < detector.period"};
 inline constexpr core::ParamInfo detector{
     .key = "enabled", .unit = "", .range = {},
@@ -63,10 +67,10 @@ inline constexpr core::ParamInfo leader_velocity_tolerance{
     .key = "leader_velocity_tolerance", .unit = "m/s", .range = core::ParamRange::positive(),
     .help = "the leader broadcasts when the receivers' predicted speed would be off by more"};
 inline constexpr core::ParamInfo leader_heartbeat{
-    .key = "leader_heartbeat", .unit = "s", .range = core::ParamRange::positive(),
+    .key = "leader_heartbeat", .unit = "s", .range = kTimeRange,
     .help = "the leader broadcasts at least this often"};
 inline constexpr core::ParamInfo record_period{
-    .key = "record_period", .unit = "s", .range = core::ParamRange::positive(),
+    .key = "record_period", .unit = "s", .range = kTimeRange,
     .help = "timeseries.csv row period; a whole multiple of simulation.sampling_period"};
 
 }  // namespace fleet_param

@@ -65,7 +65,7 @@ TEST(AttackDuration, NeitherEndNorDurationIsAnErrorAtTheEntry) {
 
 TEST(AttackDuration, ADurationMustBePositive) {
   EXPECT_EQ(error_of(scenario_with("{target: \"radio:3\", start: 30, duration: 0}")),
-            "s.yaml:10:46: error: attacks[0].duration = 0 is out of range; expected a number > 0 (s)");
+            "s.yaml:10:46: error: attacks[0].duration = 0 is out of range; expected a number in (0, 1e+09] (s)");
 }
 
 TEST(AttackDuration, SettingADurationOnAnEntryWithAnEndIsRefusedAtTheArgument) {
