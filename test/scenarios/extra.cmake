@@ -22,3 +22,10 @@ add_test(NAME cli_run_set_changes_the_run
           --no-report --out ${SET_OUT}/short)
 add_test(NAME cli_params_prints_the_declared_tables
   COMMAND ${SET_CHECK} 0 "| `rho_max` | – | `0.3` | (0, 1] |" - $<TARGET_FILE:railcosim> params --markdown)
+# --seed takes a whole number in [0, 2^64 - 1]: -1 wrapped to 2^64 - 1 before (issue 10).
+add_test(NAME cli_run_negative_seed_exits_2_and_writes_nothing
+  COMMAND ${SET_CHECK} 2 "--seed: -1 is not a seed; expected a whole number in [0, 18446744073709551615]"
+          ${SET_OUT}/seed-negative $<TARGET_FILE:railcosim> run ${NO_ATTACK} --seed -1 --out ${SET_OUT}/seed-negative)
+add_test(NAME cli_run_non_integer_seed_exits_2_and_writes_nothing
+  COMMAND ${SET_CHECK} 2 "--seed: 1.5 is not a seed; expected a whole number in [0, 18446744073709551615]"
+          ${SET_OUT}/seed-fraction $<TARGET_FILE:railcosim> run ${NO_ATTACK} --seed 1.5 --out ${SET_OUT}/seed-fraction)

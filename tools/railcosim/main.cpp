@@ -7,7 +7,9 @@
 //   3  the output folder exists (use --force)
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <chrono>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -185,7 +187,19 @@ int main(int argc, char** argv) {
   run->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
   run->add_option("--out,-o", out_dir, "output folder (must not exist unless --force)")->required();
   run->add_flag("--force,-f", force, "replace an existing output folder");
-  auto* seed_opt = run->add_option("--seed", seed, "override simulation.seed");
+  // A whole number in [0, 2^64 - 1], digits only: CLI11's own conversion let "-1" wrap to 2^64 - 1.
+  const CLI::Validator seed_check(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
+          return text + " is not a seed; expected a whole number in [0, " +
+                 std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
+        }
+        return {};
+      },
+      "SEED");
+  auto* seed_opt = run->add_option("--seed", seed, "override simulation.seed (a whole number >= 0)")->check(seed_check);
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
   run->add_option("--set", overrides, set_help)->allow_extra_args(false);
   run->footer(kExitCodes);
