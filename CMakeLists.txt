@@ -18,6 +18,9 @@ option(RAILCOSIM_WERROR "Treat compiler warnings as errors" OFF)
 option(RAILCOSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RAILCOSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(RAILCOSIM_BUILD_BENCH "Build the benchmarks in tools/bench" ON)
+# libFuzzer targets (test/fuzz/, CMake preset `fuzz`, tools/fuzz.sh): needs clang. Builds only the
+# libraries the targets use (core .. outputs), instrumented for libFuzzer, ASan and UBSan.
+option(RAILCOSIM_FUZZ "Build the libFuzzer targets in test/fuzz (clang only)" OFF)
 
 add_library(railcosim_warnings INTERFACE)
 target_compile_options(railcosim_warnings INTERFACE -Wall -Wextra -Wpedantic
@@ -27,17 +30,31 @@ if(RAILCOSIM_SANITIZE)
     -fno-sanitize-recover=undefined)
   target_link_options(railcosim_warnings INTERFACE -fsanitize=address,undefined)
 endif()
+if(RAILCOSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RAILCOSIM_FUZZ needs clang++ (libFuzzer): cmake --preset fuzz")
+  endif()
+  # Every library is instrumented (coverage for libFuzzer, ASan, UBSan that aborts); the fuzz
+  # targets add -fsanitize=fuzzer at link time (test/fuzz/CMakeLists.txt).
+  target_compile_options(railcosim_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(railcosim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
-find_package(CLI11 REQUIRED)
+if(NOT RAILCOSIM_FUZZ)
+  find_package(CLI11 REQUIRED)
+endif()
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Boost 1.74 REQUIRED)
 find_package(OpenSSL 3 REQUIRED COMPONENTS Crypto)
-find_package(SQLite3 REQUIRED)
-# MPI is optional: without it `railcosim campaign --mpi` says it was built without MPI.
-find_package(MPI COMPONENTS CXX)
+if(NOT RAILCOSIM_FUZZ)
+  find_package(SQLite3 REQUIRED)
+  # MPI is optional: without it `railcosim campaign --mpi` says it was built without MPI.
+  find_package(MPI COMPONENTS CXX)
+endif()
 include(cmake/FindCSDP.cmake)
 # ns-3 is optional: only the comparison benchmark and the link-model validation use it.
 include(cmake/FindNS3.cmake)
@@ -48,6 +65,10 @@ add_subdirectory(trains)
 add_subdirectory(synthesis)
 add_subdirectory(scenarios)
 add_subdirectory(outputs)
+if(RAILCOSIM_FUZZ)
+  add_subdirectory(test/fuzz)
+  return()  # the fuzz build is the libraries up to outputs and the fuzz targets only
+endif()
 add_subdirectory(campaigns)
 add_subdirectory(tools)
 
