@@ -47,7 +47,7 @@ std::string head(const fs::path& path, std::size_t lines, std::size_t max_bytes)
   return out;
 }
 
-void messages(const fs::path& dir) {
+void write_messages(const fs::path& dir) {
   using namespace net;
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   StateSample bare{16000.0, 55.0, 0.0, std::nullopt, std::nullopt};
@@ -73,7 +73,7 @@ void messages(const fs::path& dir) {
   }
 }
 
-void scenarios(const fs::path& source, const fs::path& dir) {
+void write_scenarios(const fs::path& source, const fs::path& dir) {
   for (const char* name : {"paper/no-attack", "paper/attack-train3", "paper/fixed-threshold",
                            "what-if/link-failure-and-gust", "what-if/realistic-gsmr",
                            "what-if/redundant-cell-maintenance", "what-if/relay-attack-two-trains"}) {
@@ -82,7 +82,7 @@ void scenarios(const fs::path& source, const fs::path& dir) {
   }
 }
 
-void run_folder(const fs::path& source, const fs::path& dir) {
+void write_run_folder(const fs::path& source, const fs::path& dir) {
   const fs::path out = fs::temp_directory_path() / "railcosim-fuzz-corpus-run";
   fs::remove_all(out);
   // 40 s covers the attack (30-34 s) with its triggers, attempts and drops.
@@ -108,8 +108,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path source = argv[1], corpus = argv[2];
-  messages(corpus / "fuzz_message_codec");
-  scenarios(source, corpus / "fuzz_scenario_loader");
-  run_folder(source, corpus / "fuzz_run_folder");
+  write_messages(corpus / "fuzz_message_codec");
+  write_scenarios(source, corpus / "fuzz_scenario_loader");
+  write_run_folder(source, corpus / "fuzz_run_folder");
   return 0;
 }
