@@ -17,6 +17,7 @@ required=(
   libopenmpi-dev openmpi-bin          # campaigns across machines (mpirun ... --mpi)
   libgtest-dev libgmock-dev           # the test suite
   libsdp-dev liblapack-dev libblas-dev  # CSDP semidefinite solver for the LMI gains
+  clang libclang-rt-14-dev            # libFuzzer + ASan/UBSan runtimes (tools/fuzz.sh, CI)
 )
 optional=(
   libns3-dev                          # ns-3 3.37: scheduler benchmark and link-model validation
