@@ -272,7 +272,7 @@ TEST(ShippedCampaigns, TheirPlansHaveTheDocumentedSizes) {
     EXPECT_GE(s.attacks[0].start_s, 20.0);
     EXPECT_LT(s.attacks[0].start_s, 70.0);
   }
-  EXPECT_EQ(make_plan(load_campaign(dir + "realistic-gsmr-bearer-sampling.yaml")).runs.size(), 16u);
+  EXPECT_EQ(make_plan(load_campaign(dir + "realistic-gsmr-bearer-sampling.yaml")).runs.size(), 24u);
 }
 
 }  // namespace
