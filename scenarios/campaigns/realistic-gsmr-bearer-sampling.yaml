@@ -7,7 +7,7 @@
 # stay below the attack-time trigger period vartheta = 40 ms (the loader checks both), so 25 ms
 # is the coarsest h this base allows. 4 rates x 3 periods x 2 seeds = 24 runs.
 # MEASURED (railcosim campaign, -j 2, 0.4 s): all 24 runs diverge, between 34.7 and 55.9 s, and
-# so do their golden runs without the attack (40-42 s): neither a 13x faster bearer nor a 25x
+# so do all 24 golden runs without the attack (38.4-53.2 s): neither a 13x faster bearer nor a 25x
 # lower trigger rate keeps tracking. Past the bandwidth, the ~1.15 s end-to-end path of this
 # preset is what breaks the loop; what-if/realistic-gsmr-compensated.yaml is the way out.
 name: realistic-gsmr-bearer-sampling
