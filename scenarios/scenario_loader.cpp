@@ -23,10 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return read_yaml_file(path, SourceMark{path, 1, 1}, "'" + path + "'");
 }
 
 // Resolves `base:` recursively. `stack` holds the files being read (cycle detection).
@@ -49,12 +46,15 @@ YamlNode resolve(YamlNode tree, const std::string& file, std::vector<std::string
         fail(base->mark, "base '" + rel + "' leads back to a file already being read (a cycle)",
              "expected a chain of base files that ends");
       }
-      if (!fs::is_regular_file(base_path)) {
+      if (!fs::exists(base_path, ec)) {
         fail(base->mark, "base file '" + rel + "' does not exist (looked for " + base_path.string() + ")",
              "expected a path relative to this file's folder");
       }
       stack.push_back(canonical);
-      YamlNode base_tree = parse_yaml_file(base_path.string());
+      // Only a regular file of bounded size: a directory, device, FIFO or socket is refused by name.
+      YamlNode base_tree = parse_yaml(
+          read_yaml_file(base_path.string(), base->mark, "base file '" + rel + "'", " (looked for " + base_path.string() + ")"),
+          base_path.string());
       merged = resolve(std::move(base_tree), base_path.string(), stack, sources, bytes);
       stack.pop_back();
     }
