@@ -9,6 +9,12 @@
 
 namespace railcosim::scenarios {
 
+// The run-size budget (scenarios/run_estimate.h, docs/scenarios.md "Run size"): `railcosim run` and
+// `validate` refuse a run whose estimated output or peak memory exceeds these, before it starts
+// (--max-output-size, --max-memory).
+inline constexpr std::uint64_t kDefaultMaxOutputBytes = std::uint64_t{4} << 30;  // 4 GiB
+inline constexpr std::uint64_t kDefaultMaxMemoryBytes = std::uint64_t{8} << 30;  // 8 GiB
+
 struct RunOptions {
   std::string out_dir;                 // required: the folder the results go to
   bool force = false;                  // replace an existing out_dir

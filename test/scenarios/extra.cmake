@@ -22,3 +22,28 @@ add_test(NAME cli_run_set_changes_the_run
           --no-report --out ${SET_OUT}/short)
 add_test(NAME cli_params_prints_the_declared_tables
   COMMAND ${SET_CHECK} 0 "| `rho_max` | – | `0.3` | (0, 1] |" - $<TARGET_FILE:railcosim> params --markdown)
+# The run-size estimate (scenarios/run_estimate.h) against real runs of shipped scenarios
+# (test/scenarios/run_size_check.sh): each file within a factor 3 of the estimate, never above the bound.
+set(SIZE_CHECK bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/run_size_check.sh 3 ${PROJECT_BINARY_DIR}/test-run-size)
+foreach(name paper/no-attack paper/attack-train3 what-if/realistic-gsmr what-if/link-failure-and-gust)
+  string(REPLACE "/" "_" tag ${name})
+  add_test(NAME cli_run_size_estimate_matches_a_real_run_of_${tag}
+    COMMAND ${SIZE_CHECK}/${tag} $<TARGET_FILE:railcosim> ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml
+            --set simulation.duration=60)
+endforeach()
+add_test(NAME cli_run_refuses_an_oversized_run_before_writing
+  COMMAND ${SET_CHECK} 2 "error: the run is too large: its output is estimated at 762 GB (over --max-output-size 4.29 GB), most of it timeseries.csv (4e+09 rows, 760 GB)"
+          ${SET_OUT}/huge $<TARGET_FILE:railcosim> run ${NO_ATTACK} --set simulation.duration=1e5
+          --set simulation.sampling_period=1e-4 --set outputs.record_period=1e-4 --out ${SET_OUT}/huge)
+add_test(NAME cli_run_max_output_size_accepts_a_suffix_and_refuses_a_small_budget
+  COMMAND ${SET_CHECK} 2 "over --max-output-size 1.05 MB" ${SET_OUT}/budget $<TARGET_FILE:railcosim> run ${NO_ATTACK}
+          --set simulation.duration=60 --max-output-size 1M --out ${SET_OUT}/budget)
+add_test(NAME cli_run_max_memory_refuses_a_small_budget
+  COMMAND ${SET_CHECK} 2 "its memory is estimated at 25.2 MB (over --max-memory 10.5 MB)" ${SET_OUT}/mem
+          $<TARGET_FILE:railcosim> run ${NO_ATTACK} --set simulation.duration=60 --max-memory 10M --out ${SET_OUT}/mem)
+add_test(NAME cli_validate_prints_the_run_size_estimate
+  COMMAND ${SET_CHECK} 0 "timeseries.csv 2404 rows ~457 kB" - $<TARGET_FILE:railcosim> validate ${NO_ATTACK}
+          --set simulation.duration=60)
+add_test(NAME cli_validate_refuses_a_bad_size
+  COMMAND ${SET_CHECK} 2 "'12Q' is not a size; expected e.g. 500M, 2G or 4294967296" - $<TARGET_FILE:railcosim> validate
+          ${NO_ATTACK} --max-output-size 12Q)

@@ -31,6 +31,8 @@
 #include "outputs/report.h"
 #include "outputs/run.h"
 #include "scenarios/parameter_docs.h"
+#include "scenarios/run_estimate.h"
+#include "scenarios/run_options.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/simulation.h"
 #include "scenarios/validation_error.h"
@@ -45,11 +47,21 @@ const char* const kExitCodes =
     "(or a campaign folder recorded with another campaign file); 3 output folder exists (use --force), is not a "
     "campaign folder, or is in use.";
 
-int do_validate(const std::string& path, const std::vector<std::string>& overrides) {
+int do_validate(const std::string& path, const std::vector<std::string>& overrides,
+                const railcosim::scenarios::RunBudget& budget) {
   const auto s = railcosim::scenarios::load_scenario(path, overrides);
+  const railcosim::scenarios::RunEstimate estimate = railcosim::scenarios::estimate_run(s);
+  std::cout << estimate.to_text();
+  railcosim::scenarios::check_run_budget(s, estimate, budget);
   std::cout << path << ": ok (" << s.followers.size() << " followers, " << s.simulation.duration_s << " s, "
             << s.attacks.size() << " attack interval(s), " << s.timeline.size() << " timeline action(s))\n";
   return kOk;
+}
+
+// --max-output-size / --max-memory: a byte size with an optional k, M, G, T suffix (powers of 1024).
+std::string check_byte_size(const std::string& text) {
+  return railcosim::scenarios::parse_byte_size(text) ? std::string()
+                                                     : "'" + text + "' is not a size; expected e.g. 500M, 2G or 4294967296";
 }
 
 void print_matrix(const char* name, const Eigen::MatrixXd& m) {
@@ -84,9 +96,11 @@ int do_gains(const std::string& path, const std::vector<std::string>& overrides)
   return kOk;
 }
 
-int do_run(const std::string& path, const std::vector<std::string>& overrides, railcosim::scenarios::RunOptions options) {
+int do_run(const std::string& path, const std::vector<std::string>& overrides, railcosim::scenarios::RunOptions options,
+           const railcosim::scenarios::RunBudget& budget) {
   using namespace railcosim;
   const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
+  scenarios::check_run_budget(s, scenarios::estimate_run(s, options.slice_s), budget);  // before anything is written
   if (s.simulation.duration_s >= 10.0) {
     options.progress_interval_s = s.simulation.duration_s / 20.0;
     // Progress only for runs that take a while (more than a second of wall time).
@@ -180,6 +194,11 @@ int main(int argc, char** argv) {
       "checked like the file";
   bool force = false, no_report = false;
   std::uint64_t seed = 0;
+  std::string max_output = std::to_string(railcosim::scenarios::kDefaultMaxOutputBytes >> 30) + "G";
+  std::string max_memory = std::to_string(railcosim::scenarios::kDefaultMaxMemoryBytes >> 30) + "G";
+  const char* const max_output_help =
+      "refuse a run whose estimated output exceeds this (e.g. 500M, 2G; default 4G; docs/scenarios.md \"Run size\")";
+  const char* const max_memory_help = "refuse a run whose estimated peak memory exceeds this (default 8G)";
 
   auto* run = app.add_subcommand("run", "Validate and run a scenario; write the results and the report to --out");
   run->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
@@ -188,11 +207,15 @@ int main(int argc, char** argv) {
   auto* seed_opt = run->add_option("--seed", seed, "override simulation.seed");
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
   run->add_option("--set", overrides, set_help)->allow_extra_args(false);
+  run->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
+  run->add_option("--max-memory", max_memory, max_memory_help)->check(check_byte_size);
   run->footer(kExitCodes);
 
   auto* validate = app.add_subcommand("validate", "Check a scenario strictly without running it; writes nothing");
   validate->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
   validate->add_option("--set", overrides, set_help)->allow_extra_args(false);
+  validate->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
+  validate->add_option("--max-memory", max_memory, max_memory_help)->check(check_byte_size);
   validate->footer(kExitCodes);
 
   auto* gains = app.add_subcommand("gains", "Solve the LMIs of Theorem 2, synthesise if asked, print the gains and their check");
@@ -241,9 +264,11 @@ int main(int argc, char** argv) {
     return kInvalid;
   }
 
+  const railcosim::scenarios::RunBudget budget{*railcosim::scenarios::parse_byte_size(max_output),
+                                               *railcosim::scenarios::parse_byte_size(max_memory)};
   try {
     if (*params) return do_params(params_update);
-    if (*validate) return do_validate(scenario, overrides);
+    if (*validate) return do_validate(scenario, overrides, budget);
     if (*gains) return do_gains(scenario, overrides);
     if (*report) return do_report(report_dir);
     if (*merge) return railcosim::cli::do_merge(merge_out, merge_inputs);
@@ -259,8 +284,11 @@ int main(int argc, char** argv) {
     options.write_report = !no_report;
     if (*seed_opt) options.seed = seed;
     options.command_line.assign(argv, argv + argc);  // recorded in summary.json
-    return do_run(scenario, overrides, options);
+    return do_run(scenario, overrides, options, budget);
   } catch (const railcosim::scenarios::ValidationError& e) {
+    std::cerr << e.what() << "\n";
+    return kInvalid;
+  } catch (const railcosim::scenarios::RunTooLargeError& e) {
     std::cerr << e.what() << "\n";
     return kInvalid;
   } catch (const railcosim::campaigns::CampaignMismatchError& e) {

@@ -1,0 +1,104 @@
+// The run-size estimate and budget (scenarios/run_estimate.h): exact where the run is determined
+// by the scenario (timeseries rows, identification traffic), the issue's oversized runs refused
+// up front with the estimate and how to shrink it. Real runs: test/scenarios/run_size_check.sh.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "scenarios/run_estimate.h"
+#include "scenarios/run_options.h"
+#include "scenarios/scenario_loader.h"
+
+namespace railcosim::scenarios {
+namespace {
+
+const std::string kPaper = std::string(RAILCOSIM_SOURCE_DIR) + "/scenarios/paper/no-attack.yaml";
+const RunBudget kDefaultBudget{kDefaultMaxOutputBytes, kDefaultMaxMemoryBytes};
+
+const FileEstimate& file(const RunEstimate& e, const std::string& name) {
+  for (const FileEstimate& f : e.files) {
+    if (f.name == name) return f;
+  }
+  throw std::runtime_error("no " + name);
+}
+
+std::string budget_error(const Scenario& s, const RunBudget& budget = kDefaultBudget) {
+  try {
+    check_run_budget(s, estimate_run(s), budget);
+  } catch (const RunTooLargeError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+
+TEST(RunEstimate, TimeseriesRowsAndIdentificationTicksAreExact) {
+  const Scenario s = load_scenario(kPaper, {"simulation.duration=60"});
+  const RunEstimate e = estimate_run(s);
+  EXPECT_DOUBLE_EQ(e.sampling_instants, 60001);     // h = 1 ms
+  EXPECT_DOUBLE_EQ(e.identification_ticks, 1201);   // τ_I = 50 ms
+  EXPECT_DOUBLE_EQ(file(e, "timeseries.csv").rows, 601 * 4);  // record_period 0.1 s, 3 followers + leader
+  // The real run (60 s) writes 10 930 packet rows and 1 698 event rows.
+  EXPECT_GE(file(e, "packets.csv").rows_bound, 10930);
+  EXPECT_GE(file(e, "events.csv").rows_bound, 1698);
+  EXPECT_EQ(budget_error(s), "(accepted)");
+}
+
+TEST(RunEstimate, OnlyTheSelectedFilesAreEstimated) {
+  const Scenario s = load_scenario(kPaper, {"simulation.duration=60", "outputs.files=[timeseries]"});
+  const RunEstimate e = estimate_run(s);
+  ASSERT_EQ(e.files.size(), 1u);
+  EXPECT_EQ(e.files[0].name, "timeseries.csv");
+  EXPECT_DOUBLE_EQ(e.output_bytes, e.files[0].bytes);
+}
+
+TEST(RunEstimate, ALongRunAtTinyRecordPeriodIsRefusedWithTheEstimateAndHowToShrinkIt) {
+  // The issue: a legal 10^5-s run at h = 10^-4 s recording every h would write ~760 GB.
+  const Scenario s = load_scenario(kPaper, {"simulation.duration=1e5", "simulation.sampling_period=1e-4",
+                                            "outputs.record_period=1e-4"});
+  EXPECT_NEAR(file(estimate_run(s), "timeseries.csv").bytes, 760e9, 10e9);
+  EXPECT_EQ(budget_error(s),
+            kPaper + ": error: the run is too large: its output is estimated at 762 GB (over --max-output-size 4.29 GB), "
+                     "most of it timeseries.csv (4e+09 rows, 760 GB); expected a smaller run: a larger "
+                     "outputs.record_period, fewer outputs.files, a shorter simulation.duration, a larger "
+                     "simulation.sampling_period or detector.period, or raise the limit (--max-output-size, --max-memory)");
+}
+
+TEST(RunEstimate, ATinyIdentificationPeriodIsEstimatedRight) {
+  // The issue: τ_I = 2 µs, h = 1 µs for 2 s wrote a 306 MB packets.csv (measured: 306 392 599 bytes,
+  // peak RSS 157 MB).
+  const Scenario s = load_scenario(kPaper, {"simulation.duration=2", "simulation.sampling_period=1e-6",
+                                            "detector.period=2e-6", "amets.attack_period=1e-6"});
+  const RunEstimate e = estimate_run(s);
+  EXPECT_GT(file(e, "packets.csv").bytes, 306392599 / 2);
+  EXPECT_LT(file(e, "packets.csv").bytes, 306392599 * 2);
+  EXPECT_GE(file(e, "packets.csv").bytes_bound, 306392599);
+  EXPECT_GT(e.memory_bytes, 157e6 / 2);
+  EXPECT_LT(e.memory_bytes, 157e6 * 2);
+  // Refused by a 100 MB budget, accepted by the default.
+  EXPECT_EQ(budget_error(s), "(accepted)");
+  EXPECT_NE(budget_error(s, RunBudget{100'000'000, kDefaultMaxMemoryBytes}).find("most of it packets.csv"), std::string::npos);
+}
+
+TEST(RunEstimate, AMemoryBudgetRefusesARunWhoseSliceIsTooLarge) {
+  const Scenario s = load_scenario(kPaper, {"simulation.duration=2", "simulation.sampling_period=1e-6",
+                                            "detector.period=2e-6", "amets.attack_period=1e-6"});
+  const std::string e = budget_error(s, RunBudget{kDefaultMaxOutputBytes, 50'000'000});
+  EXPECT_NE(e.find("the run is too large: its memory is estimated at 185 MB (over --max-memory 50 MB)"), std::string::npos) << e;
+}
+
+TEST(RunEstimate, ByteSizesAcceptSuffixes) {
+  EXPECT_EQ(parse_byte_size("4294967296"), 4294967296u);
+  EXPECT_EQ(parse_byte_size("500M"), 500u << 20);
+  EXPECT_EQ(parse_byte_size("2G"), std::uint64_t{2} << 30);
+  EXPECT_EQ(parse_byte_size("2GiB"), std::uint64_t{2} << 30);
+  EXPECT_EQ(parse_byte_size("1.5g"), std::uint64_t{3} << 29);
+  EXPECT_EQ(parse_byte_size("64kB"), 65536u);
+  EXPECT_EQ(parse_byte_size("0"), std::nullopt);
+  EXPECT_EQ(parse_byte_size("-1G"), std::nullopt);
+  EXPECT_EQ(parse_byte_size("12Q"), std::nullopt);
+  EXPECT_EQ(parse_byte_size("G"), std::nullopt);
+  EXPECT_EQ(parse_byte_size("1e30"), std::nullopt);
+}
+
+}  // namespace
+}  // namespace railcosim::scenarios
