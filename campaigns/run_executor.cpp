@@ -11,6 +11,7 @@
 #include "core/record_table.h"
 #include "core/scheduler.h"
 #include "outputs/run.h"
+#include "scenarios/run_estimate.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/sha256.h"
 #include "scenarios/simulation.h"
@@ -172,6 +173,15 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
   try {
     apply_assignments(tree, run.assignments);  // errors about a value point into the campaign file
     scenario = scenarios::scenario_from_tree(tree);
+    // The budget of `railcosim run` (scenarios/run_estimate.h), per run: an oversized point is a
+    // failed run with the estimate and how to shrink it, not a machine out of memory or disk.
+    scenarios::Scenario sized = scenario;
+    const KeepSpec& k = context.campaign.keep;
+    sized.outputs.timeseries = k.timeseries;
+    sized.outputs.packets = k.packets;
+    sized.outputs.events = k.events;
+    scenarios::check_run_budget(sized, scenarios::estimate_run(sized),
+                                {scenarios::kDefaultMaxOutputBytes, scenarios::kDefaultMaxMemoryBytes});
   } catch (const std::exception& e) {
     row.status = RunStatus::failed;
     row.error = error_message(e);

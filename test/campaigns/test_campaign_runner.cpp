@@ -102,6 +102,22 @@ TEST(CampaignRunner, APointThatFailsValidationIsAFailedRunAndTheOthersComplete) 
   EXPECT_TRUE(d.runs[1].outcome.has_value());
 }
 
+TEST(CampaignRunner, APointOverTheRunBudgetIsAFailedRunWithTheEstimate) {
+  const fs::path dir = fresh_dir("runner-budget");
+  // 10^5 s at h = 0.1 ms: the estimate's memory alone is far beyond the default budget.
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("no-attack.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [2, 100000]\n"
+                                                          "  simulation.sampling_period: [0.0001]\n"
+                                                          "  outputs.record_period: [0.0001]\n"
+                                                          "keep: [timeseries]\n");
+  run_campaign(file, options_for(dir / "out", 1));
+  const CampaignData d = read(dir / "out");
+  ASSERT_EQ(d.runs.size(), 2u);
+  EXPECT_EQ(d.runs[0].status, RunStatus::completed);
+  EXPECT_EQ(d.runs[1].status, RunStatus::failed);
+  EXPECT_THAT(d.runs[1].error, HasSubstr("the run is too large"));
+}
+
 TEST(CampaignRunner, ResumeRunsOnlyWhatIsMissingAndRefusesAChangedFile) {
   const fs::path dir = fresh_dir("runner-resume");
   const std::string file = small_campaign(dir);
