@@ -1,7 +1,9 @@
 #include "campaigns/svg_plot.h"
 
 // GCC 12 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329).
+#if defined(__GNUC__) && !defined(__clang__)  // clang has no -Wrestrict (the fuzz build)
 #pragma GCC diagnostic ignored "-Wrestrict"
+#endif
 
 #include <algorithm>
 #include <cmath>
