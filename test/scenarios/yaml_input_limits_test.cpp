@@ -9,7 +9,6 @@
 #include <sys/un.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -92,9 +91,7 @@ TEST(YamlInputLimits, ADirectoryAsTheScenarioIsNamedADirectory) {
 
 TEST(YamlInputLimits, ACharacterDeviceAsTheScenarioIsRefusedWithoutReadingIt) {
   for (const std::string dev : {"/dev/zero", "/dev/urandom"}) {
-    const auto started = std::chrono::steady_clock::now();
     EXPECT_EQ(load_error(dev), dev + ":1:1: error: '" + dev + "' is a character device, not a scenario file; expected a regular file (.yaml)");
-    EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(1));
   }
 }
 
@@ -158,10 +155,8 @@ TEST(YamlInputLimits, AFileOverTheSizeLimitIsRefusedBeforeItIsRead) {
     out << "simulation: {duration: 1}\nx: [";
   }
   fs::resize_file(p, 50'000'000);  // 50 MB (sparse): must not be read, let alone parsed
-  const auto started = std::chrono::steady_clock::now();
   EXPECT_EQ(load_error(p), p + ":1:1: error: the file is 50000000 bytes, over the limit of 16777216 bytes (16 MiB); "
                                "expected a scenario file of at most 16 MiB");
-  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::milliseconds(500));
 }
 
 TEST(YamlInputLimits, AFileJustUnderTheSizeLimitIsRead) {
@@ -231,10 +226,8 @@ TEST(YamlInputLimits, DeepFlowNestingIsRefusedAtTheFirstLevelTooDeep) {
   // list per unclosed '[', so level 65 is reached at the 33rd).
   std::string open = "x: ";
   open.append(100000, '[');
-  const auto started = std::chrono::steady_clock::now();
   EXPECT_EQ(parse_error(open),
             "bad.yaml:1:36: error: nesting deeper than 64 levels; expected at most 64 nested lists or mappings");
-  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(1));
 }
 
 TEST(YamlInputLimits, DeepBlockNestingIsRefused) {
@@ -247,7 +240,9 @@ TEST(YamlInputLimits, SixtyFourLevelsAreAccepted) {
   EXPECT_NO_THROW(parse_yaml("x: " + std::string(63, '[') + std::string(63, ']') + "\n", "ok.yaml"));
 }
 
-TEST(YamlInputLimits, AnAliasBombIsRefusedFastAtTheAlias) {
+// Not timed (speed is for benchmarks): a return of the unbounded reads or expansions below would
+// hang the test until CTest's timeout, and the fuzz targets' 10 s timeout catches them too.
+TEST(YamlInputLimits, AnAliasBombIsRefusedAtTheAlias) {
   // "billion laughs": 10 levels of 10 aliases each = 10^10 nodes once expanded.
   std::string text = "a0: &a0 [lol, lol, lol, lol, lol, lol, lol, lol, lol, lol]\n";
   for (int i = 1; i <= 9; ++i) {
@@ -256,12 +251,10 @@ TEST(YamlInputLimits, AnAliasBombIsRefusedFastAtTheAlias) {
     for (int k = 0; k < 10; ++k) text.append(k ? ", " : "").append(prev);
     text += "]\n";
   }
-  const auto started = std::chrono::steady_clock::now();
   // a1..a4 copy 10 x 11, 10 x 111, 10 x 1111 nodes (12330), then the 8th alias of a4 (11111
   // nodes each) passes 100000.
   EXPECT_EQ(parse_error(text), "bad.yaml:5:45: error: the aliases expand to more than 100000 nodes (a YAML alias bomb?); "
                                "expected aliases that copy at most 100000 nodes in all (and at most 500000 nodes in the file)");
-  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::milliseconds(300));
 }
 
 TEST(YamlInputLimits, AModestAliasIsExpanded) {
@@ -278,7 +271,10 @@ TEST(YamlInputLimits, TooManyNodesAreRefused) {
   EXPECT_NE(e.find("error: the file has more than 500000 nodes; expected a scenario of at most 500000 nodes"), std::string::npos) << e;
 }
 
-TEST(YamlInputLimits, ADuplicateKeyInALargeMappingIsFoundQuickly) {
+// (It took over 20 s before the duplicate check became linear; the cost is not timed here:
+// a timed unit test fails on a slow or sanitized build, and the fuzz target's 10 s timeout
+// catches a quadratic return.)
+TEST(YamlInputLimits, ADuplicateKeyInALargeMappingIsFoundAtItsLine) {
   std::string text;
   for (int i = 0; i < 100000; ++i) {
     text += 'k';
@@ -286,9 +282,7 @@ TEST(YamlInputLimits, ADuplicateKeyInALargeMappingIsFoundQuickly) {
     text += ": 1\n";
   }
   text += "k7: 2\n";
-  const auto started = std::chrono::steady_clock::now();
   EXPECT_EQ(parse_error(text).substr(0, 57), "bad.yaml:100001:1: error: duplicate key 'k7' (first given");
-  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(2));
 }
 
 // ---- tags ------------------------------------------------------------------------------------
