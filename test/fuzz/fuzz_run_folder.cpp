@@ -41,8 +41,10 @@ void read_summary(const std::string& text) {
   nlohmann::json json;
   try {
     json = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    return;  // not JSON: read_run_record reports it with the file's name
+  } catch (const nlohmann::json::exception&) {
+    // Not JSON, or a number out of double's range (out_of_range 406, thrown by the parser too):
+    // read_run_record reports either as a damaged file with its name.
+    return;
   }
   RunRecord record;
   try {

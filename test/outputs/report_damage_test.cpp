@@ -134,6 +134,20 @@ TEST(ReportOfAFolder, ABadSummaryJsonIsAnErrorNamingTheFile) {
   EXPECT_EQ(e.rfind(at + ": error: not valid JSON", 0), 0u) << e;
 }
 
+// Found by fuzz_run_folder in CI: the JSON parser throws out_of_range (not parse_error) for a
+// number beyond double; it is a damaged file like any other.
+TEST(ReportOfAFolder, ANumberBeyondDoubleInSummaryJsonIsADamagedFile) {
+  const fs::path dir = fresh_run("number-overflow");
+  std::string s = slurp(dir / "summary.json");
+  const std::string key = "\"wall_time_s\": ";
+  const std::size_t at = s.find(key);
+  ASSERT_NE(at, std::string::npos);
+  s.insert(at + key.size(), "0.82754471e57066083, \"x\": ");
+  put(dir / "summary.json", s);
+  const std::string e = report_error(dir);
+  EXPECT_EQ(e.rfind((dir / "summary.json").string() + ": error: not valid JSON", 0), 0u) << e;
+}
+
 TEST(ReportOfAFolder, ADamagedPacketsSectionIsAnErrorNamingTheFileNotACrash) {
   const fs::path dir = fresh_run("bad-packets");
   const nlohmann::ordered_json good = nlohmann::ordered_json::parse(slurp(dir / "summary.json"));
