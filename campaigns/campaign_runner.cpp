@@ -49,6 +49,13 @@ CampaignIdentity identity_of(const CampaignContext& context) {
   return id;
 }
 
+void count_recorded(Progress& p, bool failed, std::uint64_t ran, double elapsed_s) {
+  ++p.recorded;
+  if (failed) ++p.failed;
+  p.elapsed_s = elapsed_s;
+  p.eta_s = elapsed_s / static_cast<double>(ran) * static_cast<double>(p.total - p.recorded);
+}
+
 std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& runs) {
   const std::set<std::uint64_t> failed = db.failed_run_ids();
   std::uint64_t n = 0;
@@ -112,12 +119,8 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
           std::lock_guard lock(db_mutex);
           if (stop) return;
           db.record(result);
-          ++outcome.ran;
-          ++progress.recorded;
-          if (result.run.status == RunStatus::failed) ++progress.failed;
-          progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
-          const std::uint64_t left = progress.total - progress.recorded;
-          progress.eta_s = progress.elapsed_s / static_cast<double>(outcome.ran) * static_cast<double>(left);
+          count_recorded(progress, result.run.status == RunStatus::failed, ++outcome.ran,
+                         std::chrono::duration<double>(clock::now() - started).count());
           if (options.progress) options.progress(progress);
         } catch (...) {  // the database is the campaign: stop rather than lose runs
           std::lock_guard lock(fatal_mutex);

@@ -67,6 +67,10 @@ struct CampaignContext;
 // What the database records of the campaign: file, sha256, names, columns, planned runs.
 CampaignIdentity identity_of(const CampaignContext& context);
 
+// After a run is recorded (`ran` of them by this invocation, `elapsed_s` since it started):
+// the counts, the elapsed time and the ETA at this invocation's pace. Threads and MPI alike.
+void count_recorded(Progress& progress, bool failed, std::uint64_t ran, double elapsed_s);
+
 // Of `runs`, how many the database holds as failed (a resumed shard counts only its own).
 std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& runs);
 

@@ -137,12 +137,8 @@ CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const Campaig
       try {
         const RunResult result = decode_run_result(bytes);
         db->record(result);
-        ++outcome.ran;
-        ++progress.recorded;
-        if (result.run.status == RunStatus::failed) ++progress.failed;
-        progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
-        progress.eta_s = progress.elapsed_s / static_cast<double>(outcome.ran) *
-                         static_cast<double>(progress.total - progress.recorded);
+        count_recorded(progress, result.run.status == RunStatus::failed, ++outcome.ran,
+                       std::chrono::duration<double>(clock::now() - started).count());
         if (options.progress) options.progress(progress);
       } catch (...) {
         fatal = std::current_exception();  // stop handing out work; the workers still get their stop

@@ -124,6 +124,14 @@ GoldenRun run_golden(const scenarios::YamlNode& tree, const std::string& id, std
   return g;
 }
 
+// The run's scenario with the output files the campaign keeps (none unless keep: asks).
+scenarios::Scenario with_kept_outputs(scenarios::Scenario s, const KeepSpec& keep) {
+  s.outputs.timeseries = keep.timeseries;
+  s.outputs.packets = keep.packets;
+  s.outputs.events = keep.events;
+  return s;
+}
+
 }  // namespace
 
 CampaignContext make_campaign_context(Campaign campaign, std::string out_dir) {
@@ -175,11 +183,7 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
     scenario = scenarios::scenario_from_tree(tree);
     // The budget of `railcosim run` (scenarios/run_estimate.h), per run: an oversized point is a
     // failed run with the estimate and how to shrink it, not a machine out of memory or disk.
-    scenarios::Scenario sized = scenario;
-    const KeepSpec& k = context.campaign.keep;
-    sized.outputs.timeseries = k.timeseries;
-    sized.outputs.packets = k.packets;
-    sized.outputs.events = k.events;
+    const scenarios::Scenario sized = with_kept_outputs(scenario, context.campaign.keep);
     scenarios::check_run_budget(sized, scenarios::estimate_run(sized),
                                 {scenarios::kDefaultMaxOutputBytes, scenarios::kDefaultMaxMemoryBytes});
   } catch (const std::exception& e) {
@@ -199,10 +203,7 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
   outputs::RunRecord record;
   try {
     if (keep.any()) {
-      scenarios::Scenario kept = scenario;
-      kept.outputs.timeseries = keep.timeseries;
-      kept.outputs.packets = keep.packets;
-      kept.outputs.events = keep.events;
+      const scenarios::Scenario kept = with_kept_outputs(scenario, keep);
       scenarios::RunOptions options;
       options.out_dir = kept_run_dir(context.out_dir, run.run_id);
       options.force = true;  // a folder left by an interrupted attempt at this very run
