@@ -1,5 +1,7 @@
 #include "campaigns/campaign_results.h"
 
+#include <charconv>
+
 namespace railcosim::campaigns {
 
 const char* to_string(RunStatus status) {
@@ -19,6 +21,12 @@ const char* to_string(OutcomeClass outcome) {
     case OutcomeClass::severe: return "severe";
   }
   return "?";
+}
+
+std::string shortest_decimal(double v) {
+  char buf[64];  // the longest double (-2.2250738585072014e-308) is 24 characters
+  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, end);
 }
 
 std::vector<PacketRow> packet_rows(std::uint64_t run_id, const nlohmann::json& packets) {

@@ -89,6 +89,10 @@ struct RunResult {
   std::optional<GoldenRow> golden;  // recorded with the run unless the database has it already
 };
 
+// The shortest decimal text that reads back as the same double (std::to_chars without a
+// format): database values, drawn Monte-Carlo values and messages all print numbers so.
+std::string shortest_decimal(double v);
+
 // The packet rows of one run from its summary.json-style `packets` section (outputs/packet_accounting.h).
 std::vector<PacketRow> packet_rows(std::uint64_t run_id, const nlohmann::json& packets);
 

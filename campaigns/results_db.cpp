@@ -26,12 +26,7 @@ using sqlite::quote_identifier;
 constexpr int kSchemaVersion = 1;
 constexpr int kBusyTimeoutMs = 60'000;  // another process (a report, a merge) may hold the lock a while
 
-// Shortest text that reads back as the same double (std::to_chars without a format).
-std::string shortest(double v) {
-  char buf[64];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
+std::string shortest(double v) { return shortest_decimal(v); }
 
 
 template <class T>

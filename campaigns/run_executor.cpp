@@ -41,12 +41,6 @@ std::string error_message(const std::exception& e) {
   return text;
 }
 
-std::string shortest(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // A run without files: the tables are drained every slice (the time series to `series`, the
 // rest forgotten), so memory does not grow with simulated time.
 outputs::RunRecord simulate(const scenarios::Scenario& scenario, std::uint64_t seed, core::RowSink& series,
@@ -81,7 +75,7 @@ double peak_position_error(const outputs::RunRecord& r) {
   return m;
 }
 
-std::string divergence_text(const outputs::RunRecord& r) { return "diverged at " + shortest(r.diverged_at_s) + " s"; }
+std::string divergence_text(const outputs::RunRecord& r) { return "diverged at " + shortest_decimal(r.diverged_at_s) + " s"; }
 
 // The golden run's scenario: the run's tree without its attacks (the attacks list and the
 // timeline's attack_start/attack_end actions); link failures, gusts and everything else stay.

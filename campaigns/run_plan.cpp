@@ -1,8 +1,8 @@
 #include "campaigns/run_plan.h"
 
-#include <charconv>
 #include <stdexcept>
 
+#include "campaigns/campaign_results.h"
 #include "core/random_stream.h"
 #include "scenarios/overrides.h"
 #include "scenarios/yaml_emitter.h"
@@ -15,12 +15,10 @@ using scenarios::YamlNode;
 // The shortest decimal that reads back to `v` (std::to_chars), so a database value and the
 // scenario a run read are the same number.
 YamlNode number_node(double v, const scenarios::SourceMark& mark) {
-  char buf[64];
-  const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
   YamlNode node;
   node.kind = YamlNode::Kind::scalar;
   node.mark = mark;
-  node.scalar = ec == std::errc() ? std::string(buf, end) : std::string("nan");
+  node.scalar = shortest_decimal(v);
   return node;
 }
 
