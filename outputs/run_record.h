@@ -40,6 +40,7 @@ struct Provenance {
   std::string scenario;         // path as given
   std::string scenario_name;
   std::string scenario_sha256;  // of the file and its base: chain
+  std::string scenario_description;  // `description` of the scenario (may be empty)
 };
 
 // Dropped copies by cause (net::DropCause): failure = an element denied by a timeline link_fail.
@@ -101,17 +102,47 @@ struct Condition31 {
   bool holds = true;
 };
 
+// One condition of Theorem 1 as `railcosim gains` checks it (synthesis::verify): the data
+// conditions (27), (28), (31), the gain conditions (29), (30) as printed / corrected and the
+// closed-loop eigenvalue checks, in verify's order.
+struct GainCheck {
+  std::string name;    // e.g. "(29) per mode", "A - BK"
+  bool holds = false;  // informational checks ("[info]") count as holding
+  double margin = 0.0; // the condition's margin (NaN when it has none, e.g. an eigenvalue check)
+};
+
+// synthesis::verify of the gains the run used against the scenario's Theorem 1 problem.
+struct GainsVerification {
+  bool gains_accepted = false;        // corrected (29)+(30) certified and every required check Hurwitz
+  bool data_conditions_hold = false;  // (27), (28), (31)
+  std::string summary;                // verify's one-line summary
+  std::vector<GainCheck> checks;
+};
+
 struct GainsUsed {
   std::vector<double> L, K;  // L = [l1, l2]ᵀ, K = [k1, k2]
   bool synthesized = false;
+  // Absent in folders written before it existed.
+  std::optional<GainsVerification> verification;
   // From the synthesis' own check (Theorem 1) when the gains were synthesised; unknown otherwise
   // (`railcosim gains SCENARIO` checks given gains).
   std::optional<bool> gains_accepted;
   std::optional<bool> data_conditions_hold;
 };
 
+// One action of the scenario's timeline, as the report lists it.
+struct TimelineEntry {
+  double at_s = 0.0;
+  std::string action;  // leader_brake, attack_start, attack_end, gust, link_fail, link_recover, set
+  std::string detail;  // what it does, in words with units (e.g. "to 50 m/s at 0.5 m/s^2", "train 2, 2000 N for 5 s")
+};
+
 struct RunRecord {
   Provenance provenance;
+  // One line describing the network model and its main parameters (e.g. "ideal (every copy
+  // delivered at once)" or "gsmr: 2 cells, 1 RBC, radio 9.6 kbit/s, ...").
+  std::string network_summary;
+  std::vector<TimelineEntry> timeline;
   double wall_time_s = 0.0;  // the simulation, not the writing
   double duration_s = 0.0, sampling_period_s = 0.0, record_period_s = 0.0;
   std::string network;

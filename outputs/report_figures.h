@@ -1,0 +1,23 @@
+#pragma once
+// `railcosim report DIR --figures OUT`: every plot of a run folder's report as a standalone SVG
+// file, named after the paper's figure where one corresponds (fig04-velocity-error.svg, ...;
+// docs/outputs.md lists them), plus a PDF and a PNG of each when librsvg's rsvg-convert is on
+// PATH. The same plots as report.html, from the same data (outputs/report_plots.h).
+#include <string>
+#include <vector>
+
+namespace railcosim::outputs {
+
+struct FigureFiles {
+  std::vector<std::string> written;  // paths, in the order written
+  std::string note;                  // e.g. "rsvg-convert not found: SVG only"; empty otherwise
+};
+
+// Reads the run folder like write_report(dir) (DamagedInputError for a damaged folder, before
+// anything is written) and writes the figures into `out_dir`. `out_dir` may not exist yet, be
+// an empty folder, or a folder railcosim wrote figures into before (it holds the marker
+// `.railcosim-figures`), whose figures are then replaced; anything else is refused with
+// OutputExistsError and left as it is. The folder is built beside it and renamed when complete.
+FigureFiles write_figures(const std::string& run_dir, const std::string& out_dir);
+
+}  // namespace railcosim::outputs
