@@ -14,7 +14,7 @@
 #include <set>
 #include <sstream>
 
-#include "campaigns/svg_plot.h"
+#include "outputs/svg_plot.h"
 #include "outputs/report_table.h"
 #include "scenarios/parameter_docs.h"
 
@@ -23,6 +23,7 @@ namespace {
 
 using outputs::html_escape;
 using outputs::ReportTable;
+namespace svg = outputs::svg;
 using svg::number;
 
 constexpr std::size_t kMaxListed = 100;      // failed runs in the table (as summary.json)

@@ -1,6 +1,7 @@
 #include "outputs/report_series.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 
 #include "outputs/csv_reader.h"
@@ -22,6 +23,16 @@ constexpr const char* kTableColumns[] = {"position_error", "velocity_error", "po
                                          "accel_demand", "beta", "threshold"};
 constexpr const char* kCsvColumns[] = {"position_error_m", "velocity_error_mps", "position_m", "velocity_mps",
                                        "accel_demand_mps2", "beta", "threshold"};
+
+// Buckets 2j and 2j+1 become bucket j.
+void merge_even(std::vector<double>& v, double (*combine)(double, double)) {
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < v.size(); i += 2) v[j++] = i + 1 < v.size() ? combine(v[i], v[i + 1]) : v[i];
+  v.resize(j);
+}
+
+double smaller(double a, double b) { return std::fmin(a, b); }
+double larger(double a, double b) { return std::fmax(a, b); }
 
 }  // namespace
 
@@ -74,6 +85,8 @@ void ReportSeries::kept(ThinnedSeries& s) {
   if (s.t.size() < 2 * series_cap_) return;
   keep_even(s.t);
   for (auto& y : s.y) keep_even(y);
+  for (auto& v : s.low) merge_even(v, smaller);
+  for (auto& v : s.high) merge_even(v, larger);
   s.stride *= 2;
 }
 
@@ -84,6 +97,25 @@ void ReportSeries::kept(ThinnedPoints& p) {
   p.stride *= 2;
 }
 
+template <class TimeOf>
+void ReportSeries::offer(ThinnedSeries& s, TimeOf time_of,
+                         const std::array<double, static_cast<std::size_t>(Plotted::count)>& v) {
+  if (!take(s.offered, s.stride)) {
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      s.low[k].back() = std::fmin(s.low[k].back(), v[k]);
+      s.high[k].back() = std::fmax(s.high[k].back(), v[k]);
+    }
+    return;
+  }
+  s.t.push_back(time_of());
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    s.y[k].push_back(v[k]);
+    s.low[k].push_back(v[k]);
+    s.high[k].push_back(v[k]);
+  }
+  kept(s);
+}
+
 void ReportSeries::SeriesSink::row(const core::RecordTable& table, std::size_t r) {
   if (!known) {
     t = table.column_index("t");
@@ -91,14 +123,13 @@ void ReportSeries::SeriesSink::row(const core::RecordTable& table, std::size_t r
     for (std::size_t k = 0; k < columns.size(); ++k) columns[k] = table.column_index(kTableColumns[k]);
     known = true;
   }
-  ThinnedSeries& s = self->series_[table.at(r, train).integer];
-  if (!take(s.offered, s.stride)) return;
-  s.t.push_back(as_read(core::Time::from_ns(table.at(r, t).integer)));
+  std::array<double, static_cast<std::size_t>(Plotted::count)> v{};
   for (std::size_t k = 0; k < columns.size(); ++k) {
     const core::Cell c = table.at(r, columns[k]);
-    s.y[k].push_back(table.columns()[columns[k]].kind == core::ColumnKind::real ? c.real : static_cast<double>(c.integer));
+    v[k] = table.columns()[columns[k]].kind == core::ColumnKind::real ? c.real : static_cast<double>(c.integer);
   }
-  self->kept(s);
+  const std::int64_t ns = table.at(r, t).integer;
+  self->offer(self->series_[table.at(r, train).integer], [ns] { return as_read(core::Time::from_ns(ns)); }, v);
 }
 
 void ReportSeries::EventsSink::row(const core::RecordTable& table, std::size_t r) {
@@ -133,11 +164,10 @@ void ReportSeries::read_timeseries(CsvReader& csv) {
     for (std::size_t c = 0; c < csv.header().size(); ++c) {
       if (c != ctrain) csv.number(c);
     }
-    ThinnedSeries& s = series_[csv.integer(ctrain)];
-    if (!take(s.offered, s.stride)) continue;
-    s.t.push_back(csv.number(ct));
-    for (std::size_t k = 0; k < cols.size(); ++k) s.y[k].push_back(csv.number(cols[k]));
-    kept(s);
+    std::array<double, static_cast<std::size_t>(Plotted::count)> v{};
+    for (std::size_t k = 0; k < cols.size(); ++k) v[k] = csv.number(cols[k]);
+    const double t = csv.number(ct);
+    offer(series_[csv.integer(ctrain)], [t] { return t; }, v);
   }
 }
 

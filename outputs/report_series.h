@@ -21,9 +21,12 @@ enum class Plotted : std::size_t {
   position_error, velocity_error, position, velocity, accel_demand, beta, threshold, count
 };
 
+// Point i stands for the rows offered from its own to the next kept one (a bucket of `stride`
+// rows): y is the bucket's first value, low and high its smallest and largest (NaN ignored), so
+// a fast oscillation thinned away still shows as an envelope.
 struct ThinnedSeries {
   std::vector<double> t;
-  std::array<std::vector<double>, static_cast<std::size_t>(Plotted::count)> y;
+  std::array<std::vector<double>, static_cast<std::size_t>(Plotted::count)> y, low, high;
   std::uint64_t offered = 0;  // points offered so far
   std::uint64_t stride = 1;
 };
@@ -78,6 +81,10 @@ class ReportSeries {
   };
   // Whether the next point of this series is kept (counts it either way).
   static bool take(std::uint64_t& offered, std::uint64_t stride) { return offered++ % stride == 0; }
+  // One row of a train: a new point (at time_of(), called only then: formatting a time is not
+  // free) or into the last point's bucket.
+  template <class TimeOf>
+  void offer(ThinnedSeries& s, TimeOf time_of, const std::array<double, static_cast<std::size_t>(Plotted::count)>& v);
   void kept(ThinnedSeries& s);
   void kept(ThinnedPoints& p);
 

@@ -20,7 +20,8 @@ std::string html_escape(const std::string& text) {
 
 std::string ReportTable::html(const std::string& id) const {
   std::ostringstream o;
-  o << "<table" << (id.empty() ? "" : " id=\"" + html_escape(id) + "\"") << "><thead><tr>";
+  // A table wider than the page scrolls inside its box instead of widening the page.
+  o << "<div class=\"table\" style=\"overflow-x:auto;max-width:100%\"><table" << (id.empty() ? "" : " id=\"" + html_escape(id) + "\"") << "><thead><tr>";
   for (const auto& h : header) o << "<th>" << html_escape(h) << "</th>";
   o << "</tr></thead><tbody>\n";
   for (const auto& r : rows) {
@@ -28,7 +29,7 @@ std::string ReportTable::html(const std::string& id) const {
     for (const auto& c : r) o << "<td>" << html_escape(c) << "</td>";
     o << "</tr>\n";
   }
-  o << "</tbody></table>\n";
+  o << "</tbody></table></div>\n";
   return o.str();
 }
 

@@ -13,7 +13,8 @@ std::string html_escape(const std::string& text);
 struct ReportTable {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
-  // <table> with a thead and a tbody; `id` (optional) becomes the table's id attribute.
+  // <table> with a thead and a tbody, in a box that scrolls sideways when the table is wider than
+  // the page; `id` (optional) becomes the table's id attribute.
   std::string html(const std::string& id = "") const;
   // A pipe table followed by a blank line.
   std::string md() const;

@@ -134,7 +134,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::str
   const trains::FleetSummary& fs = sim.summary();
   const net::PacketLog& log = sim.packet_log();
   RunRecord r;
-  r.provenance = {railcosim_version(), std::move(command_line), sim.seed(), s.file, s.name, s.sha256};
+  r.provenance = {railcosim_version(), std::move(command_line), sim.seed(), s.file, s.name, s.sha256, s.description};
   r.wall_time_s = sim.wall_time_s();
   r.duration_s = s.simulation.duration_s;
   r.sampling_period_s = s.simulation.sampling_period_s;

@@ -22,6 +22,7 @@ required=(
 optional=(
   libns3-dev                          # ns-3 3.37: scheduler benchmark and link-model validation
   chromium                            # headless check of report.html
+  librsvg2-bin                        # rsvg-convert: PDF and PNG of the report figures (report --figures)
 )
 
 packages=("${required[@]}")

@@ -10,10 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "campaigns/svg_plot.h"
+#include "outputs/svg_plot.h"
 
 namespace railcosim::campaigns {
 namespace {
+namespace svg = outputs::svg;
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;

@@ -222,8 +222,9 @@ TEST(Report, TheReportOfAFinishedRunShadesTheAttackIntervalsOnEveryTimePlot) {
     const std::string svg = html.substr(at, html.find("</svg>", at) - at);
     std::size_t rects = 0;
     for (std::size_t k = svg.find("class=\"attack\""); k != std::string::npos; k = svg.find("class=\"attack\"", k + 1)) ++rects;
-    EXPECT_EQ(rects, 3u) << svg.substr(0, 200);
-    shaded += rects == 3 ? 1 : 0;
+    // Each of the 3 intervals once per plot area (a plot of small multiples shades every panel).
+    EXPECT_TRUE(rects >= 3 && rects % 3 == 0) << rects << " in " << svg.substr(0, 200);
+    shaded += rects >= 3 && rects % 3 == 0 ? 1 : 0;
     EXPECT_NE(svg.find("[s]"), std::string::npos);  // time axis with unit
   }
   EXPECT_GE(plots, 8u);
