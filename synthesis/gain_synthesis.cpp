@@ -475,11 +475,15 @@ VerifyResult verify(const GainProblem& p, const Mat& L, const Mat& K) {
   r.eigen_checks.push_back(eig_check("A - BK", p.A - p.B * K));
   for (Eigen::Index k = 0; k < lam.size(); ++k)
     r.eigen_checks.push_back(eig_check("A - lambda*L*C, lambda=" + fmt(lam(k)), p.A - lam(k) * L * p.C));
+  // A cut-off train's observer (15) runs on its held memory sample and neighbour estimates, which
+  // are constants, with its own control input u_i = −K x̂_i: the estimate's own dynamics are
+  // A − BK − l̄_ii LC (not A − l̄_ii LC, which leaves out the input the train keeps applying).
   for (Eigen::Index i = 0; i < N; ++i)
     r.eigen_checks.push_back(eig_check("attacked train " + std::to_string(i + 1) +
-                                           ": A - lbar_ii*L*C (memory observer, neighbour estimates held), lbar_ii=" +
+                                           ": A - BK - lbar_ii*L*C (cut-off observer: memory sample and neighbour "
+                                           "estimates held, own input u = -K xhat), lbar_ii=" +
                                            fmt(p.laplacian(i, i)),
-                                       p.A - p.laplacian(i, i) * L * p.C));
+                                       p.A - p.B * K - p.laplacian(i, i) * L * p.C));
   r.eigen_checks.push_back(eig_check("open-loop predictor A (cut-off observer without correction)", p.A, false));
 
   // LMI conditions with the problem's fixed scalars.

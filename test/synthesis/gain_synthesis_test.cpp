@@ -95,6 +95,25 @@ TEST(GainSynthesis, VerifyRejectsPaperPrintedGains) {
   EXPECT_NE(v.summary.find("REJECTED"), std::string::npos);
 }
 
+// Issue 14: a cut-off train keeps applying u = −K x̂ to its observer, so the check is
+// A − BK − l̄_ii LC. With the paper's K sign-flipped and a fast L, A − l̄_33 LC is stable but the
+// right matrix has an eigenvalue at +3.85 (the run diverges at 33.1 s); verify must say so.
+TEST(GainSynthesis, TheCutOffObserverCheckIncludesTheControlInput) {
+  Mat L(2, 1), K(1, 2);
+  L << 41.09, 3.150;
+  K << 864.8314, 767.2462;
+  const rt::GainProblem p = rt::paper_example();
+  const auto v = rt::verify(p, L, K);
+  const auto* train3 = find_check(v, "attacked train 3");
+  ASSERT_NE(train3, nullptr);
+  EXPECT_NE(train3->name.find("A - BK - lbar_ii*L*C"), std::string::npos) << train3->name;
+  EXPECT_FALSE(train3->hurwitz);
+  EXPECT_NEAR(train3->max_real, 3.854, 0.005);
+  EXPECT_NEAR(train3->max_real, max_real_eig(p.A - p.B * K - p.laplacian(2, 2) * L * p.C), 1e-9);
+  EXPECT_LT(max_real_eig(p.A - p.laplacian(2, 2) * L * p.C), 0.0);  // what the old check looked at
+  EXPECT_FALSE(v.gains_accepted);
+}
+
 TEST(GainSynthesis, VerifyRejectsPrintedGainsUnderEitherSign) {
   const auto p = rt::paper_example();
   // Flipping K's sign stabilises A − BK (with |K| in the hundreds), but the observer stays unstable
