@@ -209,13 +209,13 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   table(html, md, detection, "detection_delays");
 
   // The packet accounting (with the record's `packets` section: every run since it exists).
-  heading(html, md, "packets", "Packet accounting");
-  if (record.packets.is_object() && record.packets.contains("by_cause")) {
+  if (record.packets.is_object() && record.packets.contains("by_cause")) {  // it has its own heading
     // The record keeps the section as nlohmann::json; the renderers take ordered_json: one copy.
     const nlohmann::ordered_json packets = nlohmann::ordered_json::parse(record.packets.dump());
     html << packet_accounting_html(packets);
     md << packet_accounting_markdown(packets);
   } else if (!record.link_drops.empty() || packets_recorded) {
+    heading(html, md, "packets", "Packets");
     note(html, md, "This folder was written before the packet accounting existed: dropped copies per link, from packets.csv.");
     ReportTable links{{"link", "attack", "loss", "queue", "failure"}, {}};
     for (const LinkDrops& l : record.link_drops) {
@@ -224,6 +224,7 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
     }
     table(html, md, links, "link_drops");
   } else {
+    heading(html, md, "packets", "Packets");
     note(html, md, "Not recorded: this folder has neither the packet accounting (summary.json `packets`) nor packets.csv.");
   }
 
