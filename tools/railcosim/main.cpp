@@ -37,6 +37,7 @@
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
 #include "outputs/run.h"
+#include "outputs/run_result_text.h"
 #include "scenarios/parameter_docs.h"
 #include "scenarios/run_estimate.h"
 #include "scenarios/run_options.h"
@@ -123,11 +124,13 @@ int do_run(const std::string& path, const std::vector<std::string>& overrides, r
     };
   }
   const outputs::RunRecord r = outputs::run_scenario(s, options);
+  // The run succeeded (exit 0), but the reader must know: also in summary.json and the report.
+  for (const outputs::Warning& w : r.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
+  std::cout << outputs::run_result_text(r);
+  // Only what is in the folder: outputs.files and --no-report leave some files out.
   std::cout << "results: " << r.out_dir << "/ (";
   for (std::size_t i = 0; i < r.files.size(); ++i) std::cout << (i ? ", " : "") << r.files[i];
   std::cout << ")\n";
-  // The run succeeded (exit 0), but the reader must know: also in summary.json and the report.
-  for (const outputs::Warning& w : r.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
   if (!r.report_html.empty()) std::cout << "report:  " << r.report_html << "\n";
   return kOk;
 }
