@@ -37,6 +37,7 @@
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
 #include "outputs/run.h"
+#include "outputs/run_record.h"
 #include "outputs/run_result_text.h"
 #include "scenarios/parameter_docs.h"
 #include "scenarios/run_estimate.h"
@@ -200,6 +201,9 @@ int main(int argc, char** argv) {
   CLI::App app{"railcosim: discrete-event co-simulation of high-speed-train consensus control over GSM-R/RBC "
                "under DoS attack"};
   app.footer(kExitCodes);
+  // The same version as summary.json's railcosim_version (git describe of the source tree).
+  app.set_version_flag("--version", std::string("railcosim ") + railcosim::outputs::railcosim_version(),
+                       "print the version (git describe of the source tree it was built from) and exit");
   app.require_subcommand(1);
 
   std::string scenario, out_dir, report_dir, params_update;
@@ -285,6 +289,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
