@@ -8,7 +8,8 @@
 //   2  invalid input or usage: a scenario error (file:line:col: error: ...), a bad option, a
 //      damaged run folder given to `report` (FILE:LINE: error: ...)
 //   3  the output folder exists (use --force), is not a folder railcosim wrote (--force replaces
-//      only those), is not a campaign folder, or is in use by another railcosim process
+//      only those), is not a campaign folder, or is in use by another railcosim process; the
+//      folder of `report --figures` holds files --figures did not write
 #include <CLI/CLI.hpp>
 
 #include <charconv>
@@ -36,6 +37,7 @@
 #include "outputs/csv_reader.h"
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
+#include "outputs/report_figures.h"
 #include "outputs/run.h"
 #include "outputs/run_record.h"
 #include "outputs/run_result_text.h"
@@ -56,7 +58,8 @@ const char* const kExitCodes =
     "full, file size limit, unwritable --out; the previous output folder is kept); 2 invalid scenario, campaign or "
     "usage, a damaged run folder given to report (FILE:LINE: error), or a campaign folder recorded with another "
     "campaign file; 3 output folder exists (use --force), is not a folder railcosim run wrote (--force replaces "
-    "only those), is not a campaign folder, or is in use by another railcosim process.";
+    "only those), is not a campaign folder, or is in use by another railcosim process, or the folder of report "
+    "--figures holds files --figures did not write.";
 
 int do_validate(const std::string& path, const std::vector<std::string>& overrides,
                 const railcosim::scenarios::RunBudget& budget) {
@@ -136,6 +139,18 @@ int do_run(const std::string& path, const std::vector<std::string>& overrides, r
   return kOk;
 }
 
+// `report DIR --figures OUT`: the plots as files (outputs/report_figures.h); report.html stays as it is.
+int do_figures(const std::string& dir, const std::string& out_dir) {
+  if (railcosim::campaigns::is_campaign_folder(dir)) {
+    std::cerr << "railcosim: " << dir << " is a campaign folder; --figures needs a folder written by `railcosim run`\n";
+    return kInvalid;
+  }
+  const railcosim::outputs::FigureFiles f = railcosim::outputs::write_figures(dir, out_dir);
+  for (const std::string& path : f.written) std::cout << "figure:  " << path << "\n";
+  if (!f.note.empty()) std::cout << "note:    " << f.note << "\n";
+  return kOk;
+}
+
 int do_report(const std::string& dir) {
   if (railcosim::campaigns::is_campaign_folder(dir)) return railcosim::cli::do_campaign_report(dir);
   const railcosim::outputs::RunRecord r = railcosim::outputs::read_run_record(dir);
@@ -206,7 +221,7 @@ int main(int argc, char** argv) {
                        "print the version (git describe of the source tree it was built from) and exit");
   app.require_subcommand(1);
 
-  std::string scenario, out_dir, report_dir, params_update;
+  std::string scenario, out_dir, report_dir, figures_dir, params_update;
   std::vector<std::string> overrides;
   const char* const set_help =
       "override one scenario key after base: (repeatable), e.g. --set amets.rho_max=0.2 --set attacks[0].end=40; "
@@ -275,8 +290,13 @@ int main(int argc, char** argv) {
   merge->footer(kExitCodes);
 
   auto* report = app.add_subcommand("report", "Write report.html and report.md for a finished run folder (or the "
-                                              "report, summary.json and runs.csv of a campaign folder)");
+                                              "report, summary.json and runs.csv of a campaign folder); with "
+                                              "--figures, the run's plots as files instead");
   report->add_option("DIR", report_dir, "a folder written by `railcosim run` or `railcosim campaign`")->required();
+  auto* figures_opt = report->add_option("--figures", figures_dir,
+                     "instead of the report, write every plot of a run folder as an SVG file (and PDF and PNG "
+                     "with rsvg-convert) into this folder: new, empty, or one --figures wrote (its figures are "
+                     "replaced); report.html is not rewritten")->type_name("OUT");
   report->footer(kExitCodes);
 
   auto* params = app.add_subcommand("params", "Print every declared scenario parameter (key, unit, default, range) as Markdown");
@@ -303,7 +323,7 @@ int main(int argc, char** argv) {
     if (*params) return do_params(params_update);
     if (*validate) return do_validate(scenario, overrides, budget);
     if (*gains) return do_gains(scenario, overrides);
-    if (*report) return do_report(report_dir);
+    if (*report) return *figures_opt ? do_figures(report_dir, figures_dir) : do_report(report_dir);
     if (*merge) return railcosim::cli::do_merge(merge_out, merge_inputs);
     if (*campaign) {
 #ifdef RAILCOSIM_HAVE_MPI
