@@ -66,7 +66,7 @@ TEST(ShippedScenarios, EveryShippedScenarioRunsWithBoundedFinalErrors) {
       continue;
     }
     EXPECT_FALSE(summary["diverged"].get<bool>());
-    ASSERT_EQ(summary["trains"].size(), 3u);
+    ASSERT_EQ(summary["trains"].size(), s.followers.size());
     // h = 0.2 s there: fewer samples to suppress (its header).
     const double min_suppressed = f.stem() == "realistic-gsmr-compensated" ? 0.65 : 0.85;
     for (const auto& t : summary["trains"]) {
