@@ -5,8 +5,21 @@ if(TARGET railcosim)
   target_compile_definitions(test_outputs PRIVATE RAILCOSIM_CLI="$<TARGET_FILE:railcosim>")
   add_dependencies(test_outputs railcosim)
   set(_rc_out ${PROJECT_BINARY_DIR}/test-outputs-cli)
+  # The attack on train 3, whose folder and stdout (${_rc_out}-attack-train3.out) the tests below read.
   add_test(NAME cli_run_writes_results_and_report
-    COMMAND sh -c "$<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/attack-train3 --force | grep -q 'report:  ${_rc_out}/attack-train3/report.html' && test -f ${_rc_out}/attack-train3/summary.json")
+    COMMAND sh -c "$<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/attack-train3 --force > ${_rc_out}-attack-train3.out && grep -q '^report:  ${_rc_out}/attack-train3/report.html$' ${_rc_out}-attack-train3.out && test -f ${_rc_out}/attack-train3/summary.json")
+  set_tests_properties(cli_run_writes_results_and_report PROPERTIES FIXTURES_SETUP rc_attack_train3)
+  # stdout: the five lines of the result (outputs/run_result_text.h) in order, then the files.
+  add_test(NAME cli_run_prints_the_five_line_result_then_the_files
+    COMMAND sh -c "test \"$(cut -d: -f1 ${_rc_out}-attack-train3.out | tr '\\n' ' ')\" = 'outcome errors packets drops detection results report ' && grep -q '^outcome: completed, 100 s simulated, 3 followers, ideal network; warnings: none$' ${_rc_out}-attack-train3.out && grep -q '^detection: 1 of 1 cut-off detected (delay 0.002 s), 0 missed; 0 false alarms$' ${_rc_out}-attack-train3.out")
+  set_tests_properties(cli_run_prints_the_five_line_result_then_the_files PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
+  # --version: the version summary.json records.
+  add_test(NAME cli_version_is_the_one_in_summary_json
+    COMMAND sh -c "out=\"$($<TARGET_FILE:railcosim> --version)\" && v=\"$(echo \"$out\" | sed -n 's/^railcosim \\([^ ][^ ]*\\)$/\\1/p')\" && test -n \"$v\" && grep -q \"^  .railcosim_version.: .$v.,$\" ${_rc_out}/attack-train3/summary.json")
+  set_tests_properties(cli_version_is_the_one_in_summary_json PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
+  # outputs.files and --no-report: only the files written are listed.
+  add_test(NAME cli_run_lists_only_the_files_it_wrote
+    COMMAND sh -c "$<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/no-attack.yaml --set simulation.duration=5 --set 'outputs.files=[timeseries]' --no-report --out ${_rc_out}/fewer --force > ${_rc_out}-fewer.out && grep -q '^results: ${_rc_out}/fewer/ (timeseries.csv, scenario.yaml, summary.json)$' ${_rc_out}-fewer.out && ! grep -q 'packets.csv\\|events.csv\\|report.html\\|report.md\\|^report:' ${_rc_out}-fewer.out && test ! -e ${_rc_out}/fewer/packets.csv")
   add_test(NAME cli_existing_output_exits_3
     COMMAND sh -c "mkdir -p ${_rc_out}/exists; $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/no-attack.yaml --out ${_rc_out}/exists; test $? -eq 3")
   add_test(NAME cli_invalid_scenario_exits_2_and_writes_nothing
@@ -18,12 +31,23 @@ if(TARGET railcosim)
   # `railcosim report` on a truncated timeseries.csv: exit 2, file:line: error:, no report.
   add_test(NAME cli_report_of_a_damaged_folder_exits_2_with_file_and_line
     COMMAND sh -c "rm -rf ${_rc_out}/damaged && cp -r ${_rc_out}/attack-train3 ${_rc_out}/damaged && rm ${_rc_out}/damaged/report.html && head -c 5000 ${_rc_out}/attack-train3/timeseries.csv > ${_rc_out}/damaged/timeseries.csv && $<TARGET_FILE:railcosim> report ${_rc_out}/damaged 2> ${_rc_out}-damaged.err; test $? -eq 2 && grep -q '^${_rc_out}/damaged/timeseries.csv:[0-9]*: error: the file ends inside a line' ${_rc_out}-damaged.err && test ! -e ${_rc_out}/damaged/report.html")
-  set_tests_properties(cli_report_of_a_damaged_folder_exits_2_with_file_and_line PROPERTIES DEPENDS cli_run_writes_results_and_report)
+  set_tests_properties(cli_report_of_a_damaged_folder_exits_2_with_file_and_line PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
+  # `report DIR --figures OUT`: the files it lists exist, and report.html is left as it was.
+  add_test(NAME cli_report_figures_lists_the_files_and_leaves_the_report
+    COMMAND sh -c "rm -rf ${_rc_out}/figures-run ${_rc_out}/figures && cp -r ${_rc_out}/attack-train3 ${_rc_out}/figures-run && cp ${_rc_out}/figures-run/report.html ${_rc_out}-figures-report.html && $<TARGET_FILE:railcosim> report ${_rc_out}/figures-run --figures ${_rc_out}/figures > ${_rc_out}-figures.out && grep -q '^figure:  ${_rc_out}/figures/.*[.]svg$' ${_rc_out}-figures.out && for f in $(sed -n 's/^figure:  //p' ${_rc_out}-figures.out); do test -s $f || exit 1; done && cmp -s ${_rc_out}-figures-report.html ${_rc_out}/figures-run/report.html")
+  set_tests_properties(cli_report_figures_lists_the_files_and_leaves_the_report PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
   find_program(RAILCOSIM_CHROMIUM NAMES chromium chromium-browser)
   if(RAILCOSIM_CHROMIUM)
     add_test(NAME report_renders_in_headless_chromium
       COMMAND ${PROJECT_SOURCE_DIR}/tools/check-report.sh ${_rc_out}/attack-train3/report.html)
-    set_tests_properties(report_renders_in_headless_chromium PROPERTIES DEPENDS cli_run_writes_results_and_report TIMEOUT 300)
+    set_tests_properties(report_renders_in_headless_chromium PROPERTIES FIXTURES_REQUIRED rc_attack_train3 TIMEOUT 300)
+    # The report of 50 trains (scenarios/what-if/fifty-trains.yaml) must fit the page as well.
+    add_test(NAME cli_run_fifty_trains
+      COMMAND $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/what-if/fifty-trains.yaml --out ${_rc_out}/fifty-trains --force)
+    set_tests_properties(cli_run_fifty_trains PROPERTIES FIXTURES_SETUP rc_fifty_trains TIMEOUT 300)
+    add_test(NAME report_of_fifty_trains_renders_in_headless_chromium
+      COMMAND ${PROJECT_SOURCE_DIR}/tools/check-report.sh ${_rc_out}/fifty-trains/report.html)
+    set_tests_properties(report_of_fifty_trains_renders_in_headless_chromium PROPERTIES FIXTURES_REQUIRED rc_fifty_trains TIMEOUT 300)
   endif()
 endif()
 # A line of 10^4 followers (sparse network, linear set-up): the scenario validates and runs with
