@@ -196,6 +196,13 @@ TEST(RunResultText, IsTheSameFromTheRunsRecordAndFromItsSummaryJsonReadBack) {
   const std::string text = run_result_text(r);
   EXPECT_EQ(run_result_text(run_record_from_json(nlohmann::json::parse(in))), text);
   EXPECT_EQ(line(text, 4), "detection: 1 of 1 cut-off detected (delay 0.002 s), 0 missed; 0 false alarms");
+  // The drops line is the run's one packet accounting (summary.json `packets`).
+  const auto& totals = r.packets["totals"];
+  const std::string copies = std::to_string(totals["copies"].get<std::uint64_t>());
+  const std::string dropped = std::to_string(totals["dropped"]["total"].get<std::uint64_t>());
+  ASSERT_EQ(copies.size(), 4u);  // 1 000 to 9 999 copies in 40 s: grouped as "d ddd"
+  EXPECT_EQ(line(text, 3).substr(0, line(text, 3).find(" (")),
+            "drops: " + dropped + " of " + copies.substr(0, 1) + " " + copies.substr(1) + " copies");
 }
 
 }  // namespace
