@@ -6,7 +6,7 @@
 //   outcome: completed, 100 s simulated, 3 followers, ideal network; warnings: none
 //   errors: |position| final 0.172 m (train 3), peak 18.5 m (train 3); |velocity| final 0.0643 m/s (train 3), peak 10 m/s (train 3)
 //   packets: 300 000 samples, 99.4 % suppressed (lowest 99.3 %, train 2); 1 887 sent
-//   drops: 500 of 17 344 copies (2.9 %): attack 500, loss 0, queue 0, failure 0
+//   drops: 500 of 15 344 copies (3.3 %): attack 500, loss 0, queue 0, failure 0
 //   detection: 1 of 1 cut-off detected (delay 0.002 s), 0 missed; 0 false alarms
 //
 // outcome: completed, or diverged at t; the warning codes (their sentences are on stderr and in
@@ -19,7 +19,7 @@
 // detection: over the (train, cut-off interval) pairs of the ground truth: how many the detector
 //   flagged and after what delay, how many it missed; its false alarms; with the trains concerned.
 // Numbers: 3 significant digits (times 4; larger values whole, never an exponent), counts in
-// groups of three digits ("17 344"), a share below 100 % never rounded up to 100 %.
+// groups of three digits ("15 344"), a share below 100 % never rounded up to 100 %.
 #include <string>
 
 #include "outputs/run_record.h"
