@@ -29,36 +29,57 @@ std::string gain_problem_key(const synthesis::GainProblem& p) {
   return key;
 }
 
-std::shared_ptr<const synthesis::SynthesisResult> GainCache::synthesize(const synthesis::GainProblem& problem) {
-  const std::string key = gain_problem_key(problem);
-  std::promise<std::shared_ptr<const synthesis::SynthesisResult>> promise;
-  Entry entry;
+std::string gain_check_key(const synthesis::GainProblem& p, const Eigen::MatrixXd& L, const Eigen::MatrixXd& K) {
+  std::string key = gain_problem_key(p);
+  append(key, L);
+  append(key, K);
+  return key;
+}
+
+template <class T, class Compute>
+std::shared_ptr<const T> GainCache::get(Memo<T>& memo, const std::string& key, const Compute& compute) {
+  std::promise<std::shared_ptr<const T>> promise;
+  std::shared_future<std::shared_ptr<const T>> entry;
   {
     std::lock_guard lock(mutex_);
-    auto it = entries_.find(key);
-    if (it != entries_.end()) {
+    auto it = memo.entries.find(key);
+    if (it != memo.entries.end()) {
       entry = it->second;
     } else {
-      entries_.emplace(key, promise.get_future().share());
-      ++solved_;
+      memo.entries.emplace(key, promise.get_future().share());
+      ++memo.computed;
     }
   }
-  if (entry.valid()) return entry.get();  // solved or being solved by another caller
+  if (entry.valid()) return entry.get();  // computed or being computed by another caller
   try {
-    auto result = std::make_shared<const synthesis::SynthesisResult>(synthesis::synthesize(problem));
+    auto result = std::make_shared<const T>(compute());
     promise.set_value(result);
     return result;
   } catch (...) {
     promise.set_exception(std::current_exception());
     std::lock_guard lock(mutex_);
-    entries_.erase(key);  // the next caller tries again
+    memo.entries.erase(key);  // the next caller tries again
     throw;
   }
 }
 
+std::shared_ptr<const synthesis::SynthesisResult> GainCache::synthesize(const synthesis::GainProblem& problem) {
+  return get(syntheses_, gain_problem_key(problem), [&] { return synthesis::synthesize(problem); });
+}
+
 std::size_t GainCache::solved() const {
   std::lock_guard lock(mutex_);
-  return solved_;
+  return syntheses_.computed;
+}
+
+std::shared_ptr<const synthesis::VerifyResult> GainCache::verify(const synthesis::GainProblem& problem,
+                                                                 const Eigen::MatrixXd& L, const Eigen::MatrixXd& K) {
+  return get(verifications_, gain_check_key(problem, L, K), [&] { return synthesis::verify(problem, L, K); });
+}
+
+std::size_t GainCache::verified() const {
+  std::lock_guard lock(mutex_);
+  return verifications_.computed;
 }
 
 }  // namespace railcosim::scenarios
