@@ -58,7 +58,7 @@ outputs::RunRecord simulate(const scenarios::Scenario& scenario, std::uint64_t s
   sim.run(scenarios::RunOptions{}, drain);
   drain();
   sim.packet_log().drain_all([](const net::CopyRow&) {});
-  return outputs::make_run_record(sim);
+  return outputs::make_run_record(sim, {}, &gains);
 }
 
 double min_spacing(const outputs::RunRecord& r) {

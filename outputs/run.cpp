@@ -204,7 +204,7 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
       streams.set_series_observer(hooks.series_observer);
       simulation->run(options, [&streams] { streams.drain(); });
       streams.finish();
-      record = make_run_record(*simulation, options.command_line);
+      record = make_run_record(*simulation, options.command_line, hooks.gains);
       record.files = streams.files();
       series.emplace(streams.take_report_series());
     }

@@ -34,7 +34,7 @@ using RunResult = RunRecord;
 struct RunHooks {
   // Sees every row of the fleet's time-series table as it is streamed (train 0 included).
   core::RowSink* series_observer = nullptr;
-  // Shared gain syntheses (scenarios/gain_cache.h); nullptr: synthesise for this run alone.
+  // Shared gain syntheses and verifications (scenarios/gain_cache.h); nullptr: for this run alone.
   scenarios::GainCache* gains = nullptr;
 };
 

@@ -15,7 +15,9 @@
 
 #include "outputs/buffered_file.h"
 #include "outputs/packet_accounting.h"
+#include "outputs/scenario_text.h"
 #include "outputs/version.h"
+#include "scenarios/gain_cache.h"
 #include "scenarios/simulation.h"
 
 namespace railcosim::outputs {
@@ -40,6 +42,41 @@ std::string short_num(double v) {
 
 Json drops_json(const DropCounts& d) {
   return {{"attack", d.attack}, {"loss", d.loss}, {"queue", d.queue}, {"failure", d.failure}};
+}
+
+Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+// The checks in verify's order: data conditions, gain conditions, closed-loop eigenvalues (no
+// margin; an informational one holds).
+GainsVerification gains_verification(const synthesis::VerifyResult& v) {
+  GainsVerification g;
+  g.gains_accepted = v.gains_accepted;
+  g.data_conditions_hold = v.data_conditions_hold;
+  g.summary = v.summary;
+  for (const auto* conditions : {&v.data_conditions, &v.gain_conditions}) {
+    for (const synthesis::ConditionReport& c : *conditions) g.checks.push_back({c.name, c.holds, c.margin});
+  }
+  for (const synthesis::EigenCheck& e : v.eigen_checks) {
+    g.checks.push_back({e.name, e.hurwitz || !e.required, std::numeric_limits<double>::quiet_NaN()});
+  }
+  return g;
+}
+
+// The synthesis' own check, or verify() of the gains the run used (through the cache if any).
+// Empty if verify throws: the run itself is fine (run_record.h).
+std::optional<GainsVerification> verify_gains(const scenarios::Simulation& sim, scenarios::GainCache* cache) {
+  if (sim.synthesis()) return gains_verification(sim.synthesis()->verification);
+  try {
+    const trains::ControlGains& g = sim.fleet_config().gains;
+    Eigen::MatrixXd L(2, 1), K(1, 2);
+    L << g.l[0], g.l[1];
+    K << g.k[0], g.k[1];
+    const synthesis::GainProblem problem = scenarios::make_gain_problem(sim.scenario());
+    if (cache) return gains_verification(*cache->verify(problem, L, K));
+    return gains_verification(synthesis::verify(problem, L, K));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
 }
 
 // --- reading summary.json back --------------------------------------------------------------
@@ -106,12 +143,18 @@ void get(const nlohmann::json& j, const char* key, std::vector<T>& v, const std:
     }
   }
 }
-const nlohmann::json& array_at(const nlohmann::json& j, const char* key) {
+const nlohmann::json& array_at(const nlohmann::json& j, const char* key, const std::string& at = "") {
   static const nlohmann::json kEmpty = nlohmann::json::array();
   const nlohmann::json* m = member(j, key);
   if (m == nullptr || m->is_null()) return kEmpty;
-  if (!m->is_array()) bad(key, "an array");
+  if (!m->is_array()) bad(at + key, "an array");
   return *m;
+}
+// The i-th element of an array read with array_at, which must be an object.
+const nlohmann::json& object_at(const nlohmann::json& array, std::size_t i, const std::string& name) {
+  const nlohmann::json& e = array[i];
+  if (!e.is_object()) bad(name + "[" + std::to_string(i) + "]", "an object");
+  return e;
 }
 void get(const nlohmann::json& j, const char* key, DropCounts& d, const std::string& at) {
   const nlohmann::json* m = member(j, key);
@@ -129,17 +172,20 @@ const char* railcosim_version() { return kRailcosimVersion; }
 
 const char* to_string(Outcome outcome) { return outcome == Outcome::diverged ? "diverged" : "completed"; }
 
-RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::string> command_line) {
+RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::string> command_line,
+                          scenarios::GainCache* gains) {
   const scenarios::Scenario& s = sim.scenario();
   const trains::FleetSummary& fs = sim.summary();
   const net::PacketLog& log = sim.packet_log();
   RunRecord r;
-  r.provenance = {railcosim_version(), std::move(command_line), sim.seed(), s.file, s.name, s.sha256};
+  r.provenance = {railcosim_version(), std::move(command_line), sim.seed(), s.file, s.name, s.sha256, s.description};
   r.wall_time_s = sim.wall_time_s();
   r.duration_s = s.simulation.duration_s;
   r.sampling_period_s = s.simulation.sampling_period_s;
   r.record_period_s = s.outputs.record_period_s;
   r.network = s.network.model;
+  r.network_summary = network_summary(s);
+  for (const scenarios::TimelineAction& a : s.timeline) r.timeline.push_back({a.at_s, to_string(a.kind), timeline_detail(a)});
   r.outcome = fs.diverged ? Outcome::diverged : Outcome::completed;
   r.diverged_at_s = fs.diverged ? fs.diverged_at : 0.0;
   r.divergence_limit_m = sim.fleet_config().effective_divergence_limit();
@@ -210,6 +256,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::str
     r.gains.gains_accepted = sim.synthesis()->verification.gains_accepted;
     r.gains.data_conditions_hold = sim.synthesis()->verification.data_conditions_hold;
   }
+  r.gains.verification = verify_gains(sim, gains);
   r.packets = nlohmann::json::parse(packet_accounting_json(log).dump());
   r.warnings = warnings_of(r);
   return r;
@@ -256,9 +303,10 @@ std::vector<Warning> warnings_of(const RunRecord& r) {
 
 Json to_json(const RunRecord& r) {
   Json j;
-  // The keys summary.json always had, in their order; new keys follow.
+  // The keys summary.json always had keep their order; a new key goes beside its kin or last.
   j["scenario"] = r.provenance.scenario;
   j["scenario_name"] = r.provenance.scenario_name;
+  j["scenario_description"] = r.provenance.scenario_description;
   j["scenario_sha256"] = r.provenance.scenario_sha256;
   j["seed"] = r.provenance.seed;
   j["railcosim_version"] = r.provenance.railcosim_version;
@@ -267,6 +315,7 @@ Json to_json(const RunRecord& r) {
   j["sampling_period_s"] = r.sampling_period_s;
   j["record_period_s"] = r.record_period_s;
   j["network"] = r.network;
+  j["network_summary"] = r.network_summary;
   j["diverged"] = r.diverged();
   j["diverged_at_s"] = r.diverged() ? Json(r.diverged_at_s) : Json(nullptr);
   j["divergence_limit_m"] = r.divergence_limit_m;
@@ -311,6 +360,9 @@ Json to_json(const RunRecord& r) {
     attacks.push_back(std::move(o));
   }
   j["attacks"] = std::move(attacks);
+  Json timeline = Json::array();
+  for (const TimelineEntry& e : r.timeline) timeline.push_back({{"t_s", e.at_s}, {"action", e.action}, {"detail", e.detail}});
+  j["timeline"] = std::move(timeline);
   j["condition31"] = {{"max_attempts", r.condition31.max_attempts},
                       {"rate_per_s", r.condition31.rate_per_s},
                       {"bound_per_s", r.condition31.bound_per_s},
@@ -330,7 +382,18 @@ Json to_json(const RunRecord& r) {
                 {"K", r.gains.K},
                 {"synthesized", r.gains.synthesized},
                 {"gains_accepted", optional_bool(r.gains.gains_accepted)},
-                {"data_conditions_hold", optional_bool(r.gains.data_conditions_hold)}};
+                {"data_conditions_hold", optional_bool(r.gains.data_conditions_hold)},
+                {"verification", nullptr}};
+  if (const std::optional<GainsVerification>& v = r.gains.verification) {
+    Json checks = Json::array();
+    for (const GainCheck& c : v->checks) {
+      checks.push_back({{"name", c.name}, {"holds", c.holds}, {"margin", finite_or_null(c.margin)}});
+    }
+    j["gains"]["verification"] = {{"gains_accepted", v->gains_accepted},
+                                  {"data_conditions_hold", v->data_conditions_hold},
+                                  {"summary", v->summary},
+                                  {"checks", std::move(checks)}};
+  }
   Json warnings = Json::array();
   for (const Warning& w : r.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
   j["warnings"] = std::move(warnings);
@@ -350,6 +413,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   RunRecord r;
   get(j, "scenario", r.provenance.scenario, "");
   get(j, "scenario_name", r.provenance.scenario_name, "");
+  get(j, "scenario_description", r.provenance.scenario_description, "");
   get(j, "scenario_sha256", r.provenance.scenario_sha256, "");
   get(j, "seed", r.provenance.seed, "");
   get(j, "railcosim_version", r.provenance.railcosim_version, "");
@@ -359,6 +423,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   get(j, "sampling_period_s", r.sampling_period_s, "");
   get(j, "record_period_s", r.record_period_s, "");
   get(j, "network", r.network, "");
+  get(j, "network_summary", r.network_summary, "");
   bool diverged = false;
   get(j, "diverged", diverged, "");
   r.outcome = diverged ? Outcome::diverged : Outcome::completed;
@@ -420,6 +485,16 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(a, "packets_dropped", n.packets_dropped, at);
     r.attacks.push_back(std::move(n));
   }
+  const nlohmann::json& timeline = array_at(j, "timeline");
+  for (std::size_t i = 0; i < timeline.size(); ++i) {
+    const nlohmann::json& e = object_at(timeline, i, "timeline");
+    const std::string at = "timeline[" + std::to_string(i) + "].";
+    TimelineEntry t;
+    get(e, "t_s", t.at_s, at);
+    get(e, "action", t.action, at);
+    get(e, "detail", t.detail, at);
+    r.timeline.push_back(std::move(t));
+  }
   const nlohmann::json& links = array_at(j, "link_drops");
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string at = "link_drops[" + std::to_string(i) + "].";
@@ -451,6 +526,25 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(*g, "synthesized", r.gains.synthesized, "gains.");
     get(*g, "gains_accepted", r.gains.gains_accepted, "gains.");
     get(*g, "data_conditions_hold", r.gains.data_conditions_hold, "gains.");
+    if (const nlohmann::json* v = member(*g, "verification"); v != nullptr && !v->is_null()) {
+      if (!v->is_object()) bad("gains.verification", "an object or null");
+      const std::string at = "gains.verification.";
+      GainsVerification gv;
+      get(*v, "gains_accepted", gv.gains_accepted, at);
+      get(*v, "data_conditions_hold", gv.data_conditions_hold, at);
+      get(*v, "summary", gv.summary, at);
+      const nlohmann::json& checks = array_at(*v, "checks", at);
+      for (std::size_t i = 0; i < checks.size(); ++i) {
+        const nlohmann::json& c = object_at(checks, i, at + "checks");
+        const std::string cat = at + "checks[" + std::to_string(i) + "].";
+        GainCheck check;
+        get(c, "name", check.name, cat);
+        get(c, "holds", check.holds, cat);
+        get(c, "margin", check.margin, cat);
+        gv.checks.push_back(std::move(check));
+      }
+      r.gains.verification = std::move(gv);
+    }
   }
   const nlohmann::json& warnings = array_at(j, "warnings");
   for (std::size_t i = 0; i < warnings.size(); ++i) {

@@ -4,7 +4,8 @@
 // one per run. It holds numbers only: no reference into the Simulation that produced it.
 //
 // Built in two steps: make_run_record() reads a finished Simulation (outcome, per-train and
-// leader numbers, attack intervals, condition (31), gains, provenance, warnings); run_scenario()
+// leader numbers, attack intervals, condition (31), gains and their Theorem 1 check, the network
+// and the timeline in words, provenance, warnings); run_scenario()
 // then fills in the folder and the files it wrote. `railcosim report DIR` reads one back with
 // run_record_from_json().
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 namespace railcosim::scenarios {
+class GainCache;
 class Simulation;
 }
 
@@ -111,7 +113,10 @@ struct GainCheck {
   double margin = 0.0; // the condition's margin (NaN when it has none, e.g. an eigenvalue check)
 };
 
-// synthesis::verify of the gains the run used against the scenario's Theorem 1 problem.
+// synthesis::verify of the gains the run used against the scenario's Theorem 1 problem
+// (scenarios::make_gain_problem, what `railcosim gains SCENARIO` checks). Synthesised gains: the
+// synthesis' own verification, against the problem with the scalars it certified them under
+// (synthesis::SynthesisResult::certified), not verified a second time.
 struct GainsVerification {
   bool gains_accepted = false;        // corrected (29)+(30) certified and every required check Hurwitz
   bool data_conditions_hold = false;  // (27), (28), (31)
@@ -122,7 +127,9 @@ struct GainsVerification {
 struct GainsUsed {
   std::vector<double> L, K;  // L = [l1, l2]ᵀ, K = [k1, k2]
   bool synthesized = false;
-  // Absent in folders written before it existed.
+  // Absent in folders written before it existed, and when verify threw (e.g. a directed
+  // topology: Theorem 1's analysis needs a symmetric L-bar); that is not an error of the run and
+  // adds no warning.
   std::optional<GainsVerification> verification;
   // From the synthesis' own check (Theorem 1) when the gains were synthesised; unknown otherwise
   // (`railcosim gains SCENARIO` checks given gains).
@@ -169,8 +176,11 @@ struct RunRecord {
   bool diverged() const { return outcome == Outcome::diverged; }
 };
 
-// Everything but out_dir/report_html/files, from a Simulation after run().
-RunRecord make_run_record(const scenarios::Simulation& simulation, std::vector<std::string> command_line = {});
+// Everything but out_dir/report_html/files, from a Simulation after run(). The gains'
+// verification goes through `gains` when given (a campaign verifies each distinct problem and
+// gains once), else is computed for this record alone (~50 ms).
+RunRecord make_run_record(const scenarios::Simulation& simulation, std::vector<std::string> command_line = {},
+                          scenarios::GainCache* gains = nullptr);
 // The warnings a record's numbers call for (make_run_record sets them).
 std::vector<Warning> warnings_of(const RunRecord& record);
 

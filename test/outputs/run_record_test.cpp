@@ -4,7 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -52,14 +54,17 @@ std::vector<std::string> keys(const nlohmann::ordered_json& j) {
   return out;
 }
 
-TEST(RunRecord, SummaryJsonKeepsEveryOldKeyInItsOrderAndAppendsTheNewOnes) {
+TEST(RunRecord, SummaryJsonKeepsEveryOldKeyInItsOrderWithTheNewOnesBesideTheirKin) {
   const RunRecord r = run_into(scenario("paper/attack-train3.yaml", 20), "keys");
   const nlohmann::ordered_json j = nlohmann::ordered_json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
   EXPECT_EQ(keys(j), (std::vector<std::string>{
-                         "scenario", "scenario_name", "scenario_sha256", "seed", "railcosim_version", "wall_time_s",
-                         "duration_s", "sampling_period_s", "record_period_s", "network", "diverged", "diverged_at_s",
-                         "divergence_limit_m", "trains", "attacks", "condition31", "outcome", "leader", "link_drops",
-                         "packets", "gains", "warnings", "command_line", "files"}));
+                         "scenario", "scenario_name", "scenario_description", "scenario_sha256", "seed",
+                         "railcosim_version", "wall_time_s", "duration_s", "sampling_period_s", "record_period_s",
+                         "network", "network_summary", "diverged", "diverged_at_s", "divergence_limit_m", "trains",
+                         "attacks", "timeline", "condition31", "outcome", "leader", "link_drops", "packets", "gains",
+                         "warnings", "command_line", "files"}));
+  EXPECT_EQ(keys(j["gains"]), (std::vector<std::string>{"L", "K", "synthesized", "gains_accepted",
+                                                         "data_conditions_hold", "verification"}));
   EXPECT_EQ(j["outcome"], "completed");
   EXPECT_EQ(j["files"], (nlohmann::ordered_json{"timeseries.csv", "packets.csv", "events.csv", "scenario.yaml",
                                                  "report.html", "report.md", "summary.json"}));
@@ -77,14 +82,77 @@ TEST(RunRecord, ReadingSummaryJsonBackGivesTheSameRecord) {
   EXPECT_EQ(to_json(run_record_from_json(j)).dump(), to_json(r).dump());
 }
 
-TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
-  nlohmann::json j = {{"trains", {{{"id", 1}, {"samples", "many"}}}}};
+TEST(RunRecord, ATimelineAndAGainsCheckReadBackAreTheSame) {
+  const RunRecord r = run_into(scenario("what-if/link-failure-and-gust.yaml", 50), "roundtrip-timeline");
+  ASSERT_EQ(r.timeline.size(), 3u);
+  ASSERT_TRUE(r.gains.verification.has_value());
+  const nlohmann::json j = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  const RunRecord back = run_record_from_json(j);
+  EXPECT_EQ(to_json(back).dump(), to_json(r).dump());
+  EXPECT_EQ(back.provenance.scenario_description, r.provenance.scenario_description);
+  EXPECT_EQ(back.network_summary, r.network_summary);
+  ASSERT_EQ(back.timeline.size(), 3u);
+  EXPECT_EQ(back.timeline[1].at_s, 41.0);
+  EXPECT_EQ(back.timeline[1].detail, "train 3, 30000 N for 4 s");
+  ASSERT_TRUE(back.gains.verification.has_value());
+  EXPECT_EQ(back.gains.verification->checks.size(), r.gains.verification->checks.size());
+  EXPECT_EQ(back.gains.verification->summary, r.gains.verification->summary);
+}
+
+TEST(RunRecord, AMarginThatIsNotFiniteIsWrittenAsNullAndReadBackAsNaN) {
+  RunRecord r;
+  r.gains.verification = GainsVerification{false, true, "REJECTED: ...",
+                                           {{"(29) per mode", false, -std::numeric_limits<double>::infinity()},
+                                            {"A - BK", true, std::numeric_limits<double>::quiet_NaN()},
+                                            {"(31) attack-rate bound", true, 1.5}}};
+  const nlohmann::ordered_json j = to_json(r);
+  const nlohmann::ordered_json& checks = j["gains"]["verification"]["checks"];
+  EXPECT_TRUE(checks[0]["margin"].is_null());
+  EXPECT_TRUE(checks[1]["margin"].is_null());
+  EXPECT_EQ(checks[2]["margin"], 1.5);
+  const RunRecord back = run_record_from_json(nlohmann::json::parse(j.dump()));
+  ASSERT_TRUE(back.gains.verification.has_value());
+  EXPECT_TRUE(std::isnan(back.gains.verification->checks[0].margin));
+  EXPECT_EQ(back.gains.verification->checks[2].margin, 1.5);
+  EXPECT_EQ(to_json(back).dump(), j.dump());
+}
+
+TEST(RunRecord, AFolderWrittenBeforeTheNewKeysReadsWithTheirDefaults) {
+  const RunRecord r = run_record_from_json(nlohmann::json{{"scenario_name", "old"}, {"gains", {{"L", {2, 2}}}}});
+  EXPECT_EQ(r.provenance.scenario_description, "");
+  EXPECT_EQ(r.network_summary, "");
+  EXPECT_TRUE(r.timeline.empty());
+  EXPECT_FALSE(r.gains.verification.has_value());
+  EXPECT_FALSE(run_record_from_json(nlohmann::json{{"gains", {{"verification", nullptr}}}}).gains.verification);
+}
+
+std::string error_reading(const nlohmann::json& j) {
   try {
     run_record_from_json(j);
-    FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_STREQ(e.what(), "summary.json: 'trains[0].samples' is not a non-negative integer");
+    return e.what();
   }
+  return "(no error)";
+}
+
+TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
+  EXPECT_EQ(error_reading({{"trains", {{{"id", 1}, {"samples", "many"}}}}}),
+            "summary.json: 'trains[0].samples' is not a non-negative integer");
+  EXPECT_EQ(error_reading({{"scenario_description", 3}}), "summary.json: 'scenario_description' is not a string");
+  EXPECT_EQ(error_reading({{"network_summary", {1}}}), "summary.json: 'network_summary' is not a string");
+  EXPECT_EQ(error_reading({{"timeline", "none"}}), "summary.json: 'timeline' is not an array");
+  EXPECT_EQ(error_reading({{"timeline", {7}}}), "summary.json: 'timeline[0]' is not an object");
+  EXPECT_EQ(error_reading({{"timeline", {{{"t_s", "31"}}}}}), "summary.json: 'timeline[0].t_s' is not a number");
+  EXPECT_EQ(error_reading({{"timeline", {{{"t_s", 31}, {"action", "gust"}, {"detail", false}}}}}),
+            "summary.json: 'timeline[0].detail' is not a string");
+  EXPECT_EQ(error_reading({{"gains", {{"verification", "yes"}}}}),
+            "summary.json: 'gains.verification' is not an object or null");
+  EXPECT_EQ(error_reading({{"gains", {{"verification", {{"gains_accepted", 1}}}}}}),
+            "summary.json: 'gains.verification.gains_accepted' is not true or false");
+  EXPECT_EQ(error_reading({{"gains", {{"verification", {{"checks", {{"name", "x"}}}}}}}}),
+            "summary.json: 'gains.verification.checks' is not an array");
+  EXPECT_EQ(error_reading({{"gains", {{"verification", {{"checks", {{{"name", "x"}, {"margin", "big"}}}}}}}}}),
+            "summary.json: 'gains.verification.checks[0].margin' is not a number");
 }
 
 TEST(Provenance, TheVersionIsTheBuildsGitDescriptionNotAFixedString) {
@@ -122,13 +190,128 @@ TEST(Provenance, TheResolvedScenarioIsWrittenAsScenarioYamlWhenKnown) {
 TEST(Provenance, SynthesisedGainsAreRecordedWithTheirCheck) {
   Scenario s = scenario("paper/no-attack.yaml", 1);
   s.gains.synthesize = true;
-  Simulation sim(s, 1);
+  GainCache cache;
+  Simulation sim(s, 1, &cache);
   sim.run(RunOptions{});
-  const RunRecord r = make_run_record(sim);
+  const RunRecord r = make_run_record(sim, {}, &cache);
   EXPECT_TRUE(r.gains.synthesized);
   ASSERT_TRUE(r.gains.gains_accepted.has_value());
   EXPECT_TRUE(*r.gains.gains_accepted);
   EXPECT_EQ(r.gains.K, (std::vector<double>{sim.fleet_config().gains.k[0], sim.fleet_config().gains.k[1]}));
+  // The synthesis' own check, not a second verification.
+  ASSERT_TRUE(r.gains.verification.has_value());
+  EXPECT_EQ(r.gains.verification->summary, sim.synthesis()->verification.summary);
+  EXPECT_TRUE(r.gains.verification->gains_accepted);
+  EXPECT_EQ(cache.verified(), 0u);
+}
+
+// The record of a short run of `rel` (a record's words and gains check do not depend on the length).
+RunRecord record_of(const Scenario& s, GainCache* cache = nullptr) {
+  Simulation sim(s, 1, cache);
+  sim.run(RunOptions{});
+  return make_run_record(sim, {}, cache);
+}
+
+const GainCheck* check_named(const GainsVerification& v, const std::string& name) {
+  for (const GainCheck& c : v.checks) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
+}
+
+TEST(RunRecord, ThePaperAttackRecordHasItsDescriptionNetworkAndTheRejectedGainsCheck) {
+  const RunRecord r = record_of(scenario("paper/attack-train3.yaml", 1));
+  EXPECT_EQ(r.provenance.scenario_description,
+            "Paper section 4, communication interruption attack on train 3 (figs. 8-10, 13)");
+  EXPECT_EQ(r.network_summary, "ideal: every copy delivered at once, no loss (attacks still deny elements)");
+  EXPECT_TRUE(r.timeline.empty());  // its attack is in `attacks`, not in a timeline
+  // As `railcosim gains scenarios/paper/attack-train3.yaml` prints it: REJECTED, (28) fails.
+  ASSERT_TRUE(r.gains.verification.has_value());
+  const GainsVerification& v = *r.gains.verification;
+  EXPECT_FALSE(v.gains_accepted);
+  EXPECT_FALSE(v.data_conditions_hold);
+  EXPECT_EQ(v.summary.rfind("REJECTED: corrected (29)+(30) not certified", 0), 0u) << v.summary;
+  EXPECT_EQ(v.checks.size(), 3u + 5u + 9u);  // data, gain and eigenvalue checks
+  EXPECT_EQ(v.checks.front().name, "(27) G*Lbar + Lbar'*G >= lambda_min*I");
+  const GainCheck* joint = check_named(v, "(29)+(30) per mode, common P1, P2");
+  ASSERT_NE(joint, nullptr);
+  EXPECT_FALSE(joint->holds);
+  EXPECT_NEAR(joint->margin, -97.567, 0.01);
+  const GainCheck* d28 = check_named(v, "(28) mu > 0 (then zeta >= 1 + H2*lmax(F'F)/lmin(mu))");
+  ASSERT_NE(d28, nullptr);
+  EXPECT_FALSE(d28->holds);
+  const GainCheck* closed_loop = check_named(v, "A - BK");
+  ASSERT_NE(closed_loop, nullptr);
+  EXPECT_TRUE(closed_loop->holds);
+  EXPECT_TRUE(std::isnan(closed_loop->margin));  // an eigenvalue check has no margin
+  // Informational: not Hurwitz, but it holds.
+  const GainCheck* predictor = check_named(v, "open-loop predictor A (cut-off observer without correction)");
+  ASSERT_NE(predictor, nullptr);
+  EXPECT_TRUE(predictor->holds);
+  // Given gains: the synthesis fields stay unknown.
+  EXPECT_FALSE(r.gains.gains_accepted.has_value());
+}
+
+TEST(RunRecord, EveryTimelineActionIsAnEntryInWords) {
+  const RunRecord failure = record_of(scenario("what-if/link-failure-and-gust.yaml", 1));
+  ASSERT_EQ(failure.timeline.size(), 3u);
+  EXPECT_EQ(failure.timeline[0].at_s, 40.0);
+  EXPECT_EQ(failure.timeline[0].action, "link_fail");
+  EXPECT_EQ(failure.timeline[0].detail, "relay:2->3");
+  EXPECT_EQ(failure.timeline[1].action, "gust");
+  EXPECT_EQ(failure.timeline[1].detail, "train 3, 30000 N for 4 s");
+  EXPECT_EQ(failure.timeline[2].at_s, 45.0);
+  EXPECT_EQ(failure.timeline[2].action, "link_recover");
+  EXPECT_EQ(failure.timeline[2].detail, "relay:2->3");
+  const RunRecord brake = record_of(scenario("what-if/emergency-brake-under-attack.yaml", 1));
+  ASSERT_EQ(brake.timeline.size(), 1u);
+  EXPECT_EQ(brake.timeline[0].at_s, 31.0);
+  EXPECT_EQ(brake.timeline[0].action, "leader_brake");
+  EXPECT_EQ(brake.timeline[0].detail, "to 30 m/s at 0.9 m/s^2");
+  EXPECT_EQ(brake.provenance.scenario_description,
+            "Leader emergency braking (0.9 m/s^2 to 30 m/s) during the attack on train 3");
+}
+
+TEST(RunRecord, TimelineSetsAndAttacksAreEntriesToo) {
+  const Scenario s = load_scenario((kSource / "scenarios/paper/no-attack.yaml").string(),
+                                   {"simulation.duration=2",
+                                    "timeline=[{at: 0.5, action: attack_start, target: \"radio:3\"}, "
+                                    "{at: 1, action: set, parameter: amets.rho_max, value: 0.9}, "
+                                    "{at: 1.5, action: attack_end, target: \"radio:3\"}]"});
+  const RunRecord r = record_of(s);
+  ASSERT_EQ(r.timeline.size(), 3u);
+  EXPECT_EQ(r.timeline[0].action, "attack_start");
+  EXPECT_EQ(r.timeline[0].detail, "radio:3");
+  EXPECT_EQ(r.timeline[1].action, "set");
+  EXPECT_EQ(r.timeline[1].detail, "amets.rho_max = 0.9");
+  EXPECT_EQ(r.timeline[2].at_s, 1.5);
+  EXPECT_EQ(r.timeline[2].action, "attack_end");
+}
+
+TEST(RunRecord, RunsSharingAGainCacheVerifyTheirGainsOnce) {
+  GainCache cache;
+  const Scenario s = scenario("paper/attack-train3.yaml", 1);
+  const RunRecord first = record_of(s, &cache);
+  const RunRecord second = record_of(s, &cache);
+  EXPECT_EQ(cache.verified(), 1u);
+  ASSERT_TRUE(second.gains.verification.has_value());
+  EXPECT_EQ(to_json(second)["gains"].dump(), to_json(first)["gains"].dump());
+  Scenario other = s;
+  other.gains.k = {0.5, 1.0};
+  record_of(other, &cache);
+  EXPECT_EQ(cache.verified(), 2u);
+}
+
+TEST(RunRecord, AGainsCheckThatThrowsLeavesTheVerificationEmptyAndTheRunFine) {
+  // A directed chain (each follower hears only its predecessor): L-bar is not symmetric, which
+  // Theorem 1's analysis (and so synthesis::verify) refuses; the run itself is fine.
+  Scenario s = scenario("paper/attack-train3.yaml", 1);
+  s.topology.kind = TopologySpec::Kind::explicit_adjacency;
+  s.topology.adjacency = {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}};
+  const RunRecord r = record_of(s);
+  EXPECT_FALSE(r.gains.verification.has_value());
+  EXPECT_TRUE(r.warnings.empty());
+  EXPECT_TRUE(to_json(r)["gains"]["verification"].is_null());
 }
 
 TEST(Warnings, ADivergedOverloadedRunThatBreaksCondition31SaysSoButSucceeds) {
