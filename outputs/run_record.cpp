@@ -63,9 +63,10 @@ GainsVerification gains_verification(const synthesis::VerifyResult& v) {
 }
 
 // The synthesis' own check, or verify() of the gains the run used (through the cache if any).
-// Empty if verify throws: the run itself is fine (run_record.h).
+// Empty for a large fleet or if verify throws: the run itself is fine (run_record.h).
 std::optional<GainsVerification> verify_gains(const scenarios::Simulation& sim, scenarios::GainCache* cache) {
   if (sim.synthesis()) return gains_verification(sim.synthesis()->verification);
+  if (sim.scenario().followers.size() > kMaxFollowersVerified) return std::nullopt;
   try {
     const trains::ControlGains& g = sim.fleet_config().gains;
     Eigen::MatrixXd L(2, 1), K(1, 2);

@@ -8,6 +8,7 @@
 // and the timeline in words, provenance, warnings); run_scenario()
 // then fills in the folder and the files it wrote. `railcosim report DIR` reads one back with
 // run_record_from_json().
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -127,9 +128,9 @@ struct GainsVerification {
 struct GainsUsed {
   std::vector<double> L, K;  // L = [l1, l2]ᵀ, K = [k1, k2]
   bool synthesized = false;
-  // Absent in folders written before it existed, and when verify threw (e.g. a directed
-  // topology: Theorem 1's analysis needs a symmetric L-bar); that is not an error of the run and
-  // adds no warning.
+  // Absent in folders written before it existed, when verify threw (e.g. a directed topology:
+  // Theorem 1's analysis needs a symmetric L-bar) and for fleets of more than
+  // kMaxFollowersVerified followers; neither is an error of the run nor adds a warning.
   std::optional<GainsVerification> verification;
   // From the synthesis' own check (Theorem 1) when the gains were synthesised; unknown otherwise
   // (`railcosim gains SCENARIO` checks given gains).
@@ -176,9 +177,14 @@ struct RunRecord {
   bool diverged() const { return outcome == Outcome::diverged; }
 };
 
+// verify's cost grows with the fleet (one LMI block per eigenvalue of L-bar, dense N x N
+// matrices): ~50 ms for the paper's 3 followers, ~1 s for 100, ~50 s for 1000. Larger fleets get
+// no verification in their record (`railcosim gains SCENARIO` still checks them).
+inline constexpr std::size_t kMaxFollowersVerified = 100;
+
 // Everything but out_dir/report_html/files, from a Simulation after run(). The gains'
 // verification goes through `gains` when given (a campaign verifies each distinct problem and
-// gains once), else is computed for this record alone (~50 ms).
+// gains once), else is computed for this record alone.
 RunRecord make_run_record(const scenarios::Simulation& simulation, std::vector<std::string> command_line = {},
                           scenarios::GainCache* gains = nullptr);
 // The warnings a record's numbers call for (make_run_record sets them).

@@ -302,6 +302,21 @@ TEST(RunRecord, RunsSharingAGainCacheVerifyTheirGainsOnce) {
   EXPECT_EQ(cache.verified(), 2u);
 }
 
+TEST(RunRecord, AFleetTooLargeToVerifyCheaplyHasNoVerification) {
+  Scenario s = scenario("paper/attack-train3.yaml", 0.05);
+  const std::size_t n = kMaxFollowersVerified + 1;
+  const TrainSpec follower = s.followers.front();
+  s.followers.assign(n, follower);
+  for (std::size_t i = 0; i < n; ++i) s.followers[i].position_m = static_cast<double>(n - 1 - i) * s.spacing_m;
+  s.leader.position_m = static_cast<double>(n) * s.spacing_m;
+  GainCache cache;
+  const RunRecord r = record_of(s, &cache);
+  EXPECT_EQ(r.trains.size(), n);
+  EXPECT_FALSE(r.gains.verification.has_value());
+  EXPECT_EQ(cache.verified(), 0u);
+  EXPECT_TRUE(r.warnings.empty());
+}
+
 TEST(RunRecord, AGainsCheckThatThrowsLeavesTheVerificationEmptyAndTheRunFine) {
   // A directed chain (each follower hears only its predecessor): L-bar is not symmetric, which
   // Theorem 1's analysis (and so synthesis::verify) refuses; the run itself is fine.
