@@ -4,9 +4,11 @@
 // one per run. It holds numbers only: no reference into the Simulation that produced it.
 //
 // Built in two steps: make_run_record() reads a finished Simulation (outcome, per-train and
-// leader numbers, attack intervals, condition (31), gains, provenance, warnings); run_scenario()
+// leader numbers, attack intervals, condition (31), gains and their Theorem 1 check, the network
+// and the timeline in words, provenance, warnings); run_scenario()
 // then fills in the folder and the files it wrote. `railcosim report DIR` reads one back with
 // run_record_from_json().
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -15,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 namespace railcosim::scenarios {
+class GainCache;
 class Simulation;
 }
 
@@ -111,7 +114,10 @@ struct GainCheck {
   double margin = 0.0; // the condition's margin (NaN when it has none, e.g. an eigenvalue check)
 };
 
-// synthesis::verify of the gains the run used against the scenario's Theorem 1 problem.
+// synthesis::verify of the gains the run used against the scenario's Theorem 1 problem
+// (scenarios::make_gain_problem, what `railcosim gains SCENARIO` checks). Synthesised gains: the
+// synthesis' own verification, against the problem with the scalars it certified them under
+// (synthesis::SynthesisResult::certified), not verified a second time.
 struct GainsVerification {
   bool gains_accepted = false;        // corrected (29)+(30) certified and every required check Hurwitz
   bool data_conditions_hold = false;  // (27), (28), (31)
@@ -122,7 +128,9 @@ struct GainsVerification {
 struct GainsUsed {
   std::vector<double> L, K;  // L = [l1, l2]ᵀ, K = [k1, k2]
   bool synthesized = false;
-  // Absent in folders written before it existed.
+  // Absent in folders written before it existed, when verify threw (e.g. a directed topology:
+  // Theorem 1's analysis needs a symmetric L-bar) and for fleets of more than
+  // kMaxFollowersVerified followers; neither is an error of the run nor adds a warning.
   std::optional<GainsVerification> verification;
   // From the synthesis' own check (Theorem 1) when the gains were synthesised; unknown otherwise
   // (`railcosim gains SCENARIO` checks given gains).
@@ -169,8 +177,16 @@ struct RunRecord {
   bool diverged() const { return outcome == Outcome::diverged; }
 };
 
-// Everything but out_dir/report_html/files, from a Simulation after run().
-RunRecord make_run_record(const scenarios::Simulation& simulation, std::vector<std::string> command_line = {});
+// verify's cost grows with the fleet (one LMI block per eigenvalue of L-bar, dense N x N
+// matrices): ~50 ms for the paper's 3 followers, ~1 s for 100, ~50 s for 1000. Larger fleets get
+// no verification in their record (`railcosim gains SCENARIO` still checks them).
+inline constexpr std::size_t kMaxFollowersVerified = 100;
+
+// Everything but out_dir/report_html/files, from a Simulation after run(). The gains'
+// verification goes through `gains` when given (a campaign verifies each distinct problem and
+// gains once), else is computed for this record alone.
+RunRecord make_run_record(const scenarios::Simulation& simulation, std::vector<std::string> command_line = {},
+                          scenarios::GainCache* gains = nullptr);
 // The warnings a record's numbers call for (make_run_record sets them).
 std::vector<Warning> warnings_of(const RunRecord& record);
 
