@@ -131,7 +131,10 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   md << gains_line << "\n\n";
   if (g.verification) {
     const GainsVerification& v = *g.verification;
-    const std::string verdict = std::string("Verify: ") + (v.gains_accepted ? "accepted" : "not certified") +
+    // Synthesised gains carry the synthesis' own check, made under the scalars it certified them for.
+    const std::string verdict = std::string("Verify") +
+                                (g.synthesized ? " (under the scalars the synthesis certified, see `railcosim gains`)" : "") +
+                                ": " + (v.gains_accepted ? "accepted" : "not certified") +
                                 "; data conditions (27), (28), (31) " + (v.data_conditions_hold ? "hold" : "do not all hold") +
                                 ". " + v.summary;
     html << "<p id=\"verify\"" << (v.gains_accepted ? "" : " class=\"warning\"") << ">" << html_escape(verdict) << "</p>\n";
@@ -140,8 +143,10 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
     for (const GainCheck& c : v.checks) checks.rows.push_back({c.name, yes_no(c.holds), f(c.margin, 6)});
     table(html, md, checks, "gain_checks");
   } else {
-    note(html, md, "The check of the gains against Theorem 1 was not recorded (a folder written before it was); "
-                   "`railcosim gains SCENARIO` prints it.");
+    note(html, md, "No check of the gains against Theorem 1 in this record: it is made for fleets of up to " +
+                       std::to_string(kMaxFollowersVerified) +
+                       " followers (its LMIs grow with the fleet), and folders written before it existed lack it; "
+                       "`railcosim gains SCENARIO` prints it.");
   }
 
   heading(html, md, "condition31", "Attack-rate condition (31)");

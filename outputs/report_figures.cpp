@@ -69,20 +69,25 @@ void convert(const std::string& rsvg, const fs::path& svg, const fs::path& out, 
 
 }  // namespace
 
-FigureFiles write_figures(const std::string& run_dir, const std::string& out_text) {
-  const RunFolder folder = read_run_folder(run_dir);  // a damaged folder: nothing written
+void check_figures_folder(const std::string& out_text) {
   const fs::path out = fs::absolute(fs::path(out_text)).lexically_normal();
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(out, ec);
-  if (fs::exists(st)) {
-    if (!fs::is_directory(st)) {
-      throw OutputExistsError(out_text + " exists and is not a folder; give a new folder for the figures");
-    }
-    if (!ours_or_empty(out)) {
-      throw OutputExistsError(out_text + " is a folder railcosim did not write figures into (no " + std::string(kMarker) +
-                              "); give a new or empty folder");
-    }
+  if (!fs::exists(st)) return;
+  if (!fs::is_directory(st)) {
+    throw OutputExistsError(out_text + " exists and is not a folder; give a new folder for the figures");
   }
+  if (!ours_or_empty(out)) {
+    throw OutputExistsError(out_text + " is a folder railcosim did not write figures into (no " + std::string(kMarker) +
+                            "); give a new or empty folder");
+  }
+}
+
+FigureFiles write_figures(const std::string& run_dir, const std::string& out_text) {
+  const RunFolder folder = read_run_folder(run_dir);  // a damaged folder: nothing written
+  check_figures_folder(out_text);
+  const fs::path out = fs::absolute(fs::path(out_text)).lexically_normal();
+  std::error_code ec;
   const fs::path parent = out.parent_path();
   fs::create_directories(parent, ec);
   if (ec) throw std::runtime_error("cannot create " + parent.string() + ": " + ec.message());

@@ -20,4 +20,8 @@ struct FigureFiles {
 // OutputExistsError and left as it is. The folder is built beside it and renamed when complete.
 FigureFiles write_figures(const std::string& run_dir, const std::string& out_dir);
 
+// The check write_figures makes of `out_dir` first (OutputExistsError), for a caller that wants
+// to refuse it before a run (`railcosim run --figures`).
+void check_figures_folder(const std::string& out_dir);
+
 }  // namespace railcosim::outputs

@@ -36,6 +36,10 @@ if(TARGET railcosim)
   add_test(NAME cli_report_figures_lists_the_files_and_leaves_the_report
     COMMAND sh -c "rm -rf ${_rc_out}/figures-run ${_rc_out}/figures && cp -r ${_rc_out}/attack-train3 ${_rc_out}/figures-run && cp ${_rc_out}/figures-run/report.html ${_rc_out}-figures-report.html && $<TARGET_FILE:railcosim> report ${_rc_out}/figures-run --figures ${_rc_out}/figures > ${_rc_out}-figures.out && grep -q '^figure:  ${_rc_out}/figures/.*[.]svg$' ${_rc_out}-figures.out && for f in $(sed -n 's/^figure:  //p' ${_rc_out}-figures.out); do test -s $f || exit 1; done && cmp -s ${_rc_out}-figures-report.html ${_rc_out}/figures-run/report.html")
   set_tests_properties(cli_report_figures_lists_the_files_and_leaves_the_report PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
+  # One command for the paper's figure set of a scenario: `run --figures`; a folder that is not
+  # ours is refused before the run (exit 3, no run folder, the folder untouched).
+  add_test(NAME cli_run_figures_writes_the_papers_figure_set_in_one_command
+    COMMAND sh -c "rm -rf ${_rc_out}/fig-run ${_rc_out}/fig-set ${_rc_out}/fig-mine ${_rc_out}/fig-run2 && $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/fig-run --figures ${_rc_out}/fig-set > /dev/null && for f in fig09-velocity-error fig10-position-error fig11-velocity fig12-position fig13-trigger-interval; do test -s ${_rc_out}/fig-set/$f.svg || exit 1; done && mkdir -p ${_rc_out}/fig-mine && echo mine > ${_rc_out}/fig-mine/notes.txt && { $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/fig-run2 --figures ${_rc_out}/fig-mine 2> ${_rc_out}-fig-mine.err; test $? -eq 3; } && test ! -e ${_rc_out}/fig-run2 && test \"$(cat ${_rc_out}/fig-mine/notes.txt)\" = mine && grep -q 'did not write figures into' ${_rc_out}-fig-mine.err")
   find_program(RAILCOSIM_CHROMIUM NAMES chromium chromium-browser)
   if(RAILCOSIM_CHROMIUM)
     add_test(NAME report_renders_in_headless_chromium
@@ -56,6 +60,6 @@ endif()
 if(TARGET railcosim AND TARGET scale_benchmark)
   set(_big ${PROJECT_BINARY_DIR}/test-outputs-cli/chain-10000)
   add_test(NAME cli_ten_thousand_followers_validate_and_run
-    COMMAND sh -c "$<TARGET_FILE:scale_benchmark> --write-scenario 10000 --duration 2 --sampling-period 0.1 --record-period 1 > ${_big}.yaml && $<TARGET_FILE:railcosim> validate ${_big}.yaml | grep -q '10000 followers' && $<TARGET_FILE:railcosim> run ${_big}.yaml --no-report --out ${_big} --force > /dev/null && grep -q '\"outcome\": \"completed\"' ${_big}/summary.json && test $(grep -c '\"samples\": 20,' ${_big}/summary.json) -ge 10000")
+    COMMAND sh -c "mkdir -p ${PROJECT_BINARY_DIR}/test-outputs-cli && $<TARGET_FILE:scale_benchmark> --write-scenario 10000 --duration 2 --sampling-period 0.1 --record-period 1 > ${_big}.yaml && $<TARGET_FILE:railcosim> validate ${_big}.yaml | grep -q '10000 followers' && $<TARGET_FILE:railcosim> run ${_big}.yaml --no-report --out ${_big} --force > /dev/null && grep -q '\"outcome\": \"completed\"' ${_big}/summary.json && test $(grep -c '\"samples\": 20,' ${_big}/summary.json) -ge 10000")
   set_tests_properties(cli_ten_thousand_followers_validate_and_run PROPERTIES TIMEOUT 300)
 endif()

@@ -40,7 +40,8 @@ std::string slurp(const fs::path& p) {
 const RunRecord& attack_run() {
   static const RunRecord r = [] {
     scenarios::RunOptions o;
-    o.out_dir = (kWork / "attack-train3").string();
+    // One folder per test: ctest runs the tests of this file in parallel processes.
+    o.out_dir = (kWork / (std::string("attack-train3-") + testing::UnitTest::GetInstance()->current_test_info()->name())).string();
     o.force = true;
     return run_scenario(scenarios::load_scenario((kSource / "scenarios/paper/attack-train3.yaml").string()), o);
   }();
@@ -225,7 +226,7 @@ TEST(ReportPlots, DropChartsSayWhetherNothingWasDroppedOrNothingWasRecorded) {
 }
 
 TEST(ReportFigures, WritesEveryPlotAsAStandaloneSvgNamedAfterThePaper) {
-  const fs::path out = kWork / "figures";
+  const fs::path out = kWork / "figures-of-attack-train3";
   fs::remove_all(out);
   const FigureFiles files = write_figures(attack_run().out_dir, out.string());
   EXPECT_TRUE(fs::exists(out / ".railcosim-figures"));
@@ -246,7 +247,9 @@ TEST(ReportFigures, WritesEveryPlotAsAStandaloneSvgNamedAfterThePaper) {
   write_figures(attack_run().out_dir, out.string());
   EXPECT_FALSE(fs::exists(out / "fig99-stale.svg"));
   std::size_t beside = 0;
-  for (const auto& e : fs::directory_iterator(kWork)) beside += e.path().filename().string().rfind(".figures.", 0) == 0;
+  for (const auto& e : fs::directory_iterator(kWork)) {
+    beside += e.path().filename().string().rfind(".figures-of-attack-train3.", 0) == 0;
+  }
   EXPECT_EQ(beside, 0u);
 }
 

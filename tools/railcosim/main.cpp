@@ -110,11 +110,14 @@ int do_gains(const std::string& path, const std::vector<std::string>& overrides)
   return kOk;
 }
 
+int do_figures(const std::string& dir, const std::string& out_dir);
+
 int do_run(const std::string& path, const std::vector<std::string>& overrides, railcosim::scenarios::RunOptions options,
-           const railcosim::scenarios::RunBudget& budget) {
+           const railcosim::scenarios::RunBudget& budget, const std::string& figures_dir) {
   using namespace railcosim;
   const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
   scenarios::check_run_budget(s, scenarios::estimate_run(s, options.slice_s), budget);  // before anything is written
+  if (!figures_dir.empty()) outputs::check_figures_folder(figures_dir);  // refused before the run, not after
   if (s.simulation.duration_s >= 10.0) {
     options.progress_interval_s = s.simulation.duration_s / 20.0;
     // Progress only for runs that take a while (more than a second of wall time).
@@ -136,7 +139,7 @@ int do_run(const std::string& path, const std::vector<std::string>& overrides, r
   for (std::size_t i = 0; i < r.files.size(); ++i) std::cout << (i ? ", " : "") << r.files[i];
   std::cout << ")\n";
   if (!r.report_html.empty()) std::cout << "report:  " << r.report_html << "\n";
-  return kOk;
+  return figures_dir.empty() ? kOk : do_figures(r.out_dir, figures_dir);
 }
 
 // `report DIR --figures OUT`: the plots as files (outputs/report_figures.h); report.html stays as it is.
@@ -221,7 +224,7 @@ int main(int argc, char** argv) {
                        "print the version (git describe of the source tree it was built from) and exit");
   app.require_subcommand(1);
 
-  std::string scenario, out_dir, report_dir, figures_dir, params_update;
+  std::string scenario, out_dir, report_dir, figures_dir, run_figures_dir, params_update;
   std::vector<std::string> overrides;
   const char* const set_help =
       "override one scenario key after base: (repeatable), e.g. --set amets.rho_max=0.2 --set attacks[0].end=40; "
@@ -252,6 +255,9 @@ int main(int argc, char** argv) {
       "SEED");
   auto* seed_opt = run->add_option("--seed", seed, "override simulation.seed (a whole number >= 0)")->check(seed_check);
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
+  run->add_option("--figures", run_figures_dir,
+                  "also write the run's plots as figure files (as `report DIR --figures`) into this folder: new, "
+                  "empty, or one --figures wrote; checked before the run");
   run->add_option("--set", overrides, set_help)->allow_extra_args(false);
   run->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
   run->add_option("--max-memory", max_memory, max_memory_help)->check(check_byte_size);
@@ -337,7 +343,7 @@ int main(int argc, char** argv) {
     options.write_report = !no_report;
     if (*seed_opt) options.seed = seed;
     options.command_line.assign(argv, argv + argc);  // recorded in summary.json
-    return do_run(scenario, overrides, options, budget);
+    return do_run(scenario, overrides, options, budget, run_figures_dir);
   } catch (const railcosim::scenarios::ValidationError& e) {
     std::cerr << e.what() << "\n";
     return kInvalid;
