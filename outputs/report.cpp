@@ -82,7 +82,7 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
           "padding:0 8px;color:#222}table{border-collapse:collapse;margin:0.5em 0;font-size:0.8em}"
           "td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}th{background:#eee}td:first-child{text-align:left}"
           "figure{margin:0.5em 0}h2{border-bottom:1px solid #ccc}.note{color:#555;font-size:0.9em}"
-          ".warning{color:#a00}code{overflow-wrap:anywhere}p,li{overflow-wrap:anywhere}</style></head><body>\n";
+          ".warning{color:#a00}h1,h2,h3,p,li,code{overflow-wrap:anywhere}</style></head><body>\n";
   html << "<h1>railcosim report: " << html_escape(name) << "</h1>\n";
   md << "# railcosim report: " << name << "\n\n";
   if (!p.scenario_description.empty()) {

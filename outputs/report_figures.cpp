@@ -1,5 +1,10 @@
 #include "outputs/report_figures.h"
 
+// GCC 12 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329).
+#if defined(__GNUC__) && !defined(__clang__)  // clang has no -Wrestrict (the fuzz build)
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -26,12 +31,27 @@ namespace fs = std::filesystem;
 constexpr const char* kMarker = ".railcosim-figures";
 constexpr const char* kMarkerText = "railcosim figures folder";
 
+// OUT as a folder path: absolute, without "." or a trailing "/" (its name is what gets renamed).
+fs::path folder_path(const std::string& text) {
+  fs::path p = fs::absolute(fs::path(text)).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  return p;
+}
+
+// Empty, or ours: the marker and nothing but figure files beside it (a file of the user's, or a
+// folder, would be deleted with it, so such a folder is not ours to replace).
 bool ours_or_empty(const fs::path& dir) {
   std::error_code ec;
   if (fs::is_empty(dir, ec) && !ec) return true;
   std::ifstream in(dir / kMarker);
   std::string line;
-  return std::getline(in, line) && line.rfind(kMarkerText, 0) == 0;
+  if (!std::getline(in, line) || line.rfind(kMarkerText, 0) != 0) return false;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string ext = e.path().extension().string();
+    if (e.path().filename() == kMarker) continue;
+    if (!e.is_regular_file(ec) || e.is_symlink(ec) || (ext != ".svg" && ext != ".pdf" && ext != ".png")) return false;
+  }
+  return !ec;
 }
 
 // rsvg-convert (librsvg, Debian's librsvg2-bin) on PATH: SVG → PDF / PNG without a browser.
@@ -55,8 +75,16 @@ void convert(const std::string& rsvg, const fs::path& svg, const fs::path& out, 
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
+  // cairo writes the time into a PDF unless SOURCE_DATE_EPOCH fixes it: the same figures give the
+  // same bytes (a date the user set is kept).
+  std::vector<std::string> env_text;
+  for (char** e = environ; *e != nullptr; ++e) env_text.emplace_back(*e);
+  if (std::getenv("SOURCE_DATE_EPOCH") == nullptr) env_text.emplace_back("SOURCE_DATE_EPOCH=0");
+  std::vector<char*> env;
+  for (std::string& e : env_text) env.push_back(e.data());
+  env.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = ::posix_spawn(&pid, rsvg.c_str(), nullptr, nullptr, argv.data(), environ);
+  const int rc = ::posix_spawn(&pid, rsvg.c_str(), nullptr, nullptr, argv.data(), env.data());
   if (rc != 0) throw std::runtime_error("cannot run " + rsvg + ": " + std::strerror(rc));
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
@@ -70,7 +98,7 @@ void convert(const std::string& rsvg, const fs::path& svg, const fs::path& out, 
 }  // namespace
 
 void check_figures_folder(const std::string& out_text) {
-  const fs::path out = fs::absolute(fs::path(out_text)).lexically_normal();
+  const fs::path out = folder_path(out_text);
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(out, ec);
   if (!fs::exists(st)) return;
@@ -79,14 +107,14 @@ void check_figures_folder(const std::string& out_text) {
   }
   if (!ours_or_empty(out)) {
     throw OutputExistsError(out_text + " is a folder railcosim did not write figures into (no " + std::string(kMarker) +
-                            "); give a new or empty folder");
+                            ", or files beside the figures that are not ours); give a new or empty folder");
   }
 }
 
 FigureFiles write_figures(const std::string& run_dir, const std::string& out_text) {
   const RunFolder folder = read_run_folder(run_dir);  // a damaged folder: nothing written
   check_figures_folder(out_text);
-  const fs::path out = fs::absolute(fs::path(out_text)).lexically_normal();
+  const fs::path out = folder_path(out_text);
   std::error_code ec;
   const fs::path parent = out.parent_path();
   fs::create_directories(parent, ec);
@@ -101,7 +129,11 @@ FigureFiles write_figures(const std::string& run_dir, const std::string& out_tex
     write_file_atomically((tmp / kMarker).string(), std::string(kMarkerText) + ", written by railcosim " +
                                                         railcosim_version() + " from " + run_dir + "\n");
     const std::string rsvg = find_on_path("rsvg-convert");
-    if (rsvg.empty()) result.note = "rsvg-convert not found (Debian package librsvg2-bin): SVG only, no PDF or PNG";
+    std::vector<std::string> notes;
+    if (rsvg.empty()) notes.push_back("rsvg-convert not found (Debian package librsvg2-bin): SVG only, no PDF or PNG");
+    if (!folder.series.has_timeseries) notes.push_back("no time plots: the run folder has no timeseries.csv (outputs.files)");
+    if (!folder.series.has_events) notes.push_back("no trigger-interval plot: the run folder has no events.csv (outputs.files)");
+    for (const std::string& n : notes) result.note += (result.note.empty() ? "" : "; ") + n;
     std::vector<std::string> names;
     for (const ReportPlot& plot : report_plots(folder.record, folder.series, folder.packets_recorded)) {
       const fs::path svg = tmp / (plot.file + ".svg");

@@ -16,8 +16,10 @@ struct FigureFiles {
 // Reads the run folder like write_report(dir) (DamagedInputError for a damaged folder, before
 // anything is written) and writes the figures into `out_dir`. `out_dir` may not exist yet, be
 // an empty folder, or a folder railcosim wrote figures into before (it holds the marker
-// `.railcosim-figures`), whose figures are then replaced; anything else is refused with
-// OutputExistsError and left as it is. The folder is built beside it and renamed when complete.
+// `.railcosim-figures` and nothing but .svg/.pdf/.png files), whose figures are then replaced;
+// anything else is refused with OutputExistsError and left as it is. The folder is built beside
+// it and renamed when complete. `note` also says which plots a folder without timeseries.csv or
+// events.csv cannot have.
 FigureFiles write_figures(const std::string& run_dir, const std::string& out_dir);
 
 // The check write_figures makes of `out_dir` first (OutputExistsError), for a caller that wants

@@ -237,14 +237,18 @@ std::vector<ReportPlot> report_plots(const RunRecord& record, const ReportSeries
                            static_cast<double>(record.attacks[i].packets_dropped));
   }
   const std::string section = "Packet drops";
+  const std::string copies = "dropped copies [copies]";
+  std::vector<std::string> node_colors_list{kLeaderColor};
+  for (const TrainNumbers& t : record.trains) node_colors_list.push_back(colors.color_of(t.id));
   plots.push_back({"drops_by_train", "drops-by-train", section,
-                   svg::bar_chart("drops_by_train", "Dropped copies by sending node", "copies", by_train, none)});
+                   svg::bar_chart("drops_by_train", "Dropped copies by sending node", copies, "sending node [-]", by_train,
+                                  none, node_colors_list)});
   plots.push_back({"drops_by_cause", "drops-by-cause", section,
-                   svg::bar_chart("drops_by_cause", "Dropped copies by cause", "copies", by_cause, none)});
+                   svg::bar_chart("drops_by_cause", "Dropped copies by cause", copies, "cause [-]", by_cause, none)});
   plots.push_back({"drops_by_link", "drops-by-link", section,
-                   svg::bar_chart("drops_by_link", "Dropped copies by link", "copies", by_link, none)});
+                   svg::bar_chart("drops_by_link", "Dropped copies by link", copies, "link [-]", by_link, none)});
   plots.push_back({"drops_by_attack", "drops-by-attack", section,
-                   svg::bar_chart("drops_by_attack", "Dropped copies by attack interval", "copies", by_attack,
+                   svg::bar_chart("drops_by_attack", "Dropped copies by attack interval", copies, "interval [#]", by_attack,
                                   record.attacks.empty() ? "the run had no attack or failure interval" : none)});
   return plots;
 }

@@ -297,27 +297,34 @@ std::string strip_plot(const std::string& id, const std::string& title, const st
   return o.str();
 }
 
-std::string bar_chart(const std::string& id, const std::string& title, const std::string& unit,
-                      const std::vector<std::pair<std::string, double>>& values, const std::string& empty) {
-  const double W = 860, row = 20, L = 200, R = 90;
+std::string bar_chart(const std::string& id, const std::string& title, const std::string& xlabel,
+                      const std::string& ylabel, const std::vector<std::pair<std::string, double>>& values,
+                      const std::string& empty, const std::vector<std::string>& colors) {
+  const double W = 860, row = 20, L = 200, R = 90, top = 28;
   double vmax = 0;
   for (const auto& [k, v] : values) vmax = std::max(vmax, v);
   const bool none = !(vmax > 0);
-  const double H = 40 + row * static_cast<double>(none ? 1 : values.size());
+  const double rows = static_cast<double>(none ? 1 : values.size());
+  const double H = top + row * rows + 40;
   std::ostringstream o;
-  o << svg_open(id, title + " [" + unit + "]", W, H, "bars");
+  o << svg_open(id, title, W, H, "bars");
   if (none) {
-    o << "<text x=\"" << L << "\" y=\"40\" font-size=\"11\" fill=\"#555\">" << html_escape(empty) << "</text>\n";
+    o << "<text x=\"" << L << "\" y=\"" << top + 13 << "\" font-size=\"11\" fill=\"#555\">" << html_escape(empty) << "</text>\n";
   } else {
     for (std::size_t i = 0; i < values.size(); ++i) {
-      const double y = 28 + row * static_cast<double>(i);
+      const double y = top + row * static_cast<double>(i);
       const double w = values[i].second / vmax * (W - L - R);
+      const std::string& fill = i < colors.size() ? colors[i] : std::string("#0072B2");
       o << "<text x=\"" << L - 6 << "\" y=\"" << y + 13 << "\" text-anchor=\"end\" font-size=\"11\">"
         << html_escape(shorten(values[i].first, 30)) << "</text><rect x=\"" << L << "\" y=\"" << y + 2 << "\" width=\"" << c(w)
-        << "\" height=\"" << row - 6 << "\" fill=\"#0072B2\"/><text x=\"" << c(L + w + 6) << "\" y=\"" << y + 13
+        << "\" height=\"" << row - 6 << "\" fill=\"" << fill << "\"/><text x=\"" << c(L + w + 6) << "\" y=\"" << y + 13
         << "\" font-size=\"11\">" << number(values[i].second, 10) << "</text>\n";
     }
   }
+  o << "<text class=\"xlabel\" x=\"" << L + (W - L - R) / 2 << "\" y=\"" << H - 10
+    << "\" text-anchor=\"middle\" font-size=\"12\">" << html_escape(xlabel) << "</text>\n"
+    << "<text class=\"ylabel\" transform=\"translate(14," << top + row * rows / 2
+    << ") rotate(-90)\" text-anchor=\"middle\" font-size=\"12\">" << html_escape(ylabel) << "</text>\n";
   o << "</svg>";
   return o.str();
 }

@@ -72,8 +72,11 @@ std::string strip_plot(const std::string& id, const std::string& title, const st
                        double x0, double x1);
 
 // Horizontal bars of labelled counts; `empty` is shown when there are no values or all are 0.
-std::string bar_chart(const std::string& id, const std::string& title, const std::string& unit,
-                      const std::vector<std::pair<std::string, double>>& values, const std::string& empty);
+// Labels with units: xlabel for the counts ("dropped copies [copies]"), ylabel for the bars.
+// `colors` (optional, one per value): e.g. each sending node's colour; else one blue.
+std::string bar_chart(const std::string& id, const std::string& title, const std::string& xlabel,
+                      const std::string& ylabel, const std::vector<std::pair<std::string, double>>& values,
+                      const std::string& empty, const std::vector<std::string>& colors = {});
 
 // `v` with `precision` significant digits (whole when larger, never an exponent above 1); "-" when not finite.
 std::string number(double v, int precision = 4);

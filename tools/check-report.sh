@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Renders a railcosim report.html in headless Chromium and checks that it loads without errors,
 # shows its plots and fits the page: the rendered DOM must hold SVG plots with their series, bar
-# charts and tables; every plot (<svg class="plot">) must have an x and a y axis label
+# charts and tables; every plot and bar chart (<svg class="plot">, <svg class="bars">) must have an x and a y axis label
 # (<text class="xlabel">, <text class="ylabel">) with a unit in square brackets ("time t [s]",
 # "[m/s]", "[-]"), and shade the attack intervals when the run had any; nothing may be wider than
 # a 1000 px window; Chromium must log no JavaScript or resource-loading error. A full-page
@@ -29,15 +29,17 @@ timeout 120 "$browser" "${flags[@]}" --window-size="$width,1000" --dump-dom "fil
 probe="$profile/plots.js"
 cat >"$probe" <<'EOF'
 var unlabelled = [], unshaded = [], plots = document.querySelectorAll("svg.plot");
-plots.forEach(function (svg, i) {
-  var id = svg.id || "plot " + (i + 1), why = [];
+document.querySelectorAll("svg.plot, svg.bars").forEach(function (svg, i) {
+  var id = svg.id || "chart " + (i + 1), why = [];
   ["xlabel", "ylabel"].forEach(function (axis) {
     var label = svg.querySelector("text." + axis);
     if (!label) why.push("no " + axis);
     else if (!/\[[^\[\]]+\]/.test(label.textContent)) why.push(axis + " \"" + label.textContent.trim() + "\" has no [unit]");
   });
   if (why.length) unlabelled.push(id + " (" + why.join(", ") + ")");
-  if (!svg.querySelector(".attack, .failure")) unshaded.push(id);
+});
+plots.forEach(function (svg, i) {
+  if (!svg.querySelector(".attack, .failure")) unshaded.push(svg.id || "plot " + (i + 1));
 });
 put("plots", plots.length);
 put("unlabelled", unlabelled.join("; "));

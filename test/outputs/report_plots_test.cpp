@@ -236,7 +236,7 @@ TEST(ReportFigures, WritesEveryPlotAsAStandaloneSvgNamedAfterThePaper) {
     EXPECT_EQ(svg.rfind("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<svg ", 0), 0u) << name;
     EXPECT_NE(svg.find("xmlns=\"http://www.w3.org/2000/svg\""), std::string::npos) << name;
   }
-  const bool converter = files.note.empty();
+  const bool converter = files.note.find("rsvg-convert not found") == std::string::npos;
   EXPECT_EQ(files.written.size(), converter ? 36u : 12u);
   if (converter) {
     EXPECT_EQ(slurp(out / "fig10-position-error.pdf").rfind("%PDF", 0), 0u);
@@ -265,6 +265,77 @@ TEST(ReportFigures, RefusesAFolderItDidNotWriteAndLeavesItAsItIs) {
   std::ofstream(file) << "x";
   EXPECT_THROW(write_figures(attack_run().out_dir, file.string()), OutputExistsError);
   EXPECT_EQ(slurp(file), "x");
+}
+
+TEST(ReportFigures, AFiguresFolderWithAFileOfTheUsersIsNotOursToReplace) {
+  const fs::path out = kWork / "figures-with-notes";
+  fs::remove_all(out);
+  write_figures(attack_run().out_dir, out.string());
+  std::ofstream(out / "my-notes.txt") << "keep";
+  EXPECT_THROW(write_figures(attack_run().out_dir, out.string()), OutputExistsError);
+  EXPECT_EQ(slurp(out / "my-notes.txt"), "keep");
+  fs::remove(out / "my-notes.txt");
+  fs::create_directories(out / "sub");
+  EXPECT_THROW(write_figures(attack_run().out_dir, out.string()), OutputExistsError);
+  EXPECT_TRUE(fs::exists(out / "sub"));
+}
+
+TEST(ReportFigures, AFolderNamedWithATrailingSlashIsTheFolder) {
+  const fs::path out = kWork / "figures-slash";
+  fs::remove_all(out);
+  write_figures(attack_run().out_dir, out.string() + "/");
+  EXPECT_TRUE(fs::exists(out / "fig10-position-error.svg"));
+  write_figures(attack_run().out_dir, out.string() + "/");  // ours: replaced in place
+  EXPECT_TRUE(fs::exists(out / "fig10-position-error.svg"));
+}
+
+TEST(ReportFigures, TheSameRunGivesTheSameBytesPdfIncluded) {
+  const fs::path a = kWork / "figures-a", b = kWork / "figures-b";
+  fs::remove_all(a);
+  fs::remove_all(b);
+  const FigureFiles fa = write_figures(attack_run().out_dir, a.string());
+  write_figures(attack_run().out_dir, b.string());
+  for (const std::string& path : fa.written) {
+    const fs::path name = fs::path(path).filename();
+    EXPECT_EQ(slurp(a / name), slurp(b / name)) << name;
+  }
+}
+
+TEST(ReportFigures, AFolderWithoutTimeseriesSaysWhichPlotsItCannotHave) {
+  const fs::path run = kWork / "no-csv";
+  fs::remove_all(run);
+  fs::copy(attack_run().out_dir, run, fs::copy_options::recursive);
+  fs::remove(run / "timeseries.csv");
+  fs::remove(run / "events.csv");
+  // summary.json lists them: a folder that says it has them but has not is damaged, so take
+  // them out of `files` as a run with outputs.files would.
+  std::string summary = slurp(run / "summary.json");
+  for (const char* f : {"\"timeseries.csv\",", "\"events.csv\","}) {
+    const auto at = summary.find(f);
+    ASSERT_NE(at, std::string::npos) << f;
+    summary.erase(at, std::string(f).size());
+  }
+  std::ofstream(run / "summary.json", std::ios::trunc) << summary;
+  const fs::path out = kWork / "figures-no-csv";
+  fs::remove_all(out);
+  const FigureFiles files = write_figures(run.string(), out.string());
+  EXPECT_NE(files.note.find("no time plots: the run folder has no timeseries.csv"), std::string::npos) << files.note;
+  EXPECT_NE(files.note.find("no trigger-interval plot"), std::string::npos) << files.note;
+  EXPECT_FALSE(fs::exists(out / "fig10-position-error.svg"));
+  EXPECT_TRUE(fs::exists(out / "drops-by-cause.svg"));
+}
+
+TEST(ReportPlots, TheDropChartBySenderUsesEachNodesColour) {
+  const RunFolder folder = read_run_folder(attack_run().out_dir);
+  for (const ReportPlot& p : report_plots(folder.record, folder.series)) {
+    if (p.id != "drops_by_train") continue;
+    EXPECT_NE(p.svg.find("fill=\"#000000\""), std::string::npos);  // the leader's bar
+    EXPECT_NE(p.svg.find("fill=\"#009E73\""), std::string::npos);  // train 3's
+    EXPECT_NE(p.svg.find("<text class=\"xlabel\""), std::string::npos);
+    EXPECT_NE(p.svg.find("dropped copies [copies]"), std::string::npos);
+    return;
+  }
+  FAIL() << "no drops_by_train chart";
 }
 
 TEST(ReportFigures, ADamagedRunFolderWritesNothing) {

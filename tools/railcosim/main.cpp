@@ -35,6 +35,7 @@
 #include "campaigns/results_db.h"
 #include "core/scheduler.h"
 #include "outputs/csv_reader.h"
+#include "outputs/gains_json.h"
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
 #include "outputs/report_figures.h"
@@ -87,9 +88,14 @@ void print_matrix(const char* name, const Eigen::MatrixXd& m) {
   std::cout << "]\n";
 }
 
-int do_gains(const std::string& path, const std::vector<std::string>& overrides) {
+int do_gains(const std::string& path, const std::vector<std::string>& overrides, bool json) {
   using namespace railcosim;
   const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
+  if (json) {
+    bool feasible = true;
+    std::cout << outputs::gains_json(s, feasible).dump(2) << "\n";
+    return feasible ? kOk : kRunFailed;
+  }
   const synthesis::GainProblem problem = scenarios::make_gain_problem(s);
   std::cout << "== Theorem 2, LMIs (51)-(52) as printed\n" << synthesis::theorem2(problem).to_text() << "\n";
   Eigen::MatrixXd L(2, 1), K(1, 2);
@@ -229,7 +235,7 @@ int main(int argc, char** argv) {
   const char* const set_help =
       "override one scenario key after base: (repeatable), e.g. --set amets.rho_max=0.2 --set attacks[0].end=40; "
       "checked like the file";
-  bool force = false, no_report = false;
+  bool force = false, no_report = false, gains_json = false;
   std::uint64_t seed = 0;
   std::string max_output = std::to_string(railcosim::scenarios::kDefaultMaxOutputBytes >> 30) + "G";
   std::string max_memory = std::to_string(railcosim::scenarios::kDefaultMaxMemoryBytes >> 30) + "G";
@@ -273,6 +279,7 @@ int main(int argc, char** argv) {
   auto* gains = app.add_subcommand("gains", "Solve the LMIs of Theorem 2, synthesise if asked, print the gains and their check");
   gains->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
   gains->add_option("--set", overrides, set_help)->allow_extra_args(false);
+  gains->add_flag("--json", gains_json, "print the results as one JSON document (keys: docs/model.md, 3.4)");
   gains->footer(kExitCodes);
 
   railcosim::cli::CampaignArgs campaign_args;
@@ -328,7 +335,7 @@ int main(int argc, char** argv) {
   try {
     if (*params) return do_params(params_update);
     if (*validate) return do_validate(scenario, overrides, budget);
-    if (*gains) return do_gains(scenario, overrides);
+    if (*gains) return do_gains(scenario, overrides, gains_json);
     if (*report) return *figures_opt ? do_figures(report_dir, figures_dir) : do_report(report_dir);
     if (*merge) return railcosim::cli::do_merge(merge_out, merge_inputs);
     if (*campaign) {

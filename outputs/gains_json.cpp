@@ -1,0 +1,82 @@
+#include "outputs/gains_json.h"
+
+#include <cmath>
+
+#include "scenarios/simulation.h"
+#include "synthesis/gain_synthesis.h"
+
+namespace railcosim::outputs {
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+Json number(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json vector_of(const Eigen::MatrixXd& m) {
+  Json out = Json::array();
+  for (Eigen::Index i = 0; i < m.size(); ++i) out.push_back(number(m.data()[i]));
+  return out;
+}
+
+Json checks_of(const synthesis::VerifyResult& v) {
+  Json checks = Json::array();
+  for (const auto& [kind, list] : {std::pair{"data", &v.data_conditions}, std::pair{"gain", &v.gain_conditions}}) {
+    for (const synthesis::ConditionReport& c : *list) {
+      checks.push_back({{"kind", kind}, {"name", c.name}, {"holds", c.holds}, {"value", number(c.margin)},
+                        {"detail", c.detail}});
+    }
+  }
+  for (const synthesis::EigenCheck& e : v.eigen_checks) {
+    Json eig = Json::array();
+    for (const std::complex<double>& z : e.eigenvalues) eig.push_back({number(z.real()), number(z.imag())});
+    // value: the largest real part (Hurwitz: < 0); an informational check (required false) holds.
+    checks.push_back({{"kind", "eigenvalues"}, {"name", e.name}, {"holds", e.hurwitz || !e.required},
+                      {"value", number(e.max_real)}, {"required", e.required}, {"eigenvalues", eig}});
+  }
+  return checks;
+}
+
+}  // namespace
+
+Json gains_json(const scenarios::Scenario& s, bool& feasible) {
+  const synthesis::GainProblem problem = scenarios::make_gain_problem(s);
+  const synthesis::Theorem2Result t2 = synthesis::theorem2(problem);
+  Json out;
+  out["scenario"] = s.file;
+  out["theorem2"] = {{"feasible", t2.feasible},
+                     {"margin", number(t2.margin)},
+                     {"status", synthesis::to_string(t2.status)},
+                     {"structural_obstruction", t2.structural_obstruction},
+                     {"reason", t2.reason}};
+  Eigen::MatrixXd L(2, 1), K(1, 2);
+  L << s.gains.l[0], s.gains.l[1];
+  K << s.gains.k[0], s.gains.k[1];
+  feasible = true;
+  out["synthesis"] = nullptr;
+  if (s.gains.synthesize) {
+    const synthesis::SynthesisResult r = synthesis::synthesize(problem);
+    out["synthesis"] = {{"feasible", r.feasible},
+                        {"L", r.feasible ? vector_of(r.L) : Json(nullptr)},
+                        {"K", r.feasible ? vector_of(r.K) : Json(nullptr)},
+                        {"certified_rho_M", r.feasible ? number(r.certified.rho_M) : Json(nullptr)},
+                        {"max_certified_rho_M", number(r.max_certified_rho_M)},
+                        {"paper_rho_M", number(r.paper_rho_M)},
+                        {"peak_accel_bound_mps2", number(r.peak_accel_bound)},
+                        {"message", r.message}};
+    feasible = r.feasible;
+    if (r.feasible) L = r.L, K = r.K;
+  }
+  out["gains"] = {{"L", vector_of(L)}, {"K", vector_of(K)}, {"synthesized", s.gains.synthesize}};
+  if (!feasible) {
+    out["verify"] = nullptr;
+    return out;
+  }
+  const synthesis::VerifyResult v = synthesis::verify(problem, L, K);
+  out["verify"] = {{"gains_accepted", v.gains_accepted},
+                   {"data_conditions_hold", v.data_conditions_hold},
+                   {"summary", v.summary},
+                   {"checks", checks_of(v)}};
+  return out;
+}
+
+}  // namespace railcosim::outputs
