@@ -66,6 +66,15 @@ std::string cell(const nlohmann::ordered_json& v) {
 
 using Table = ReportTable;
 
+// A number of summary.json is 0 (absent counts as 0). Compared as a double: value<int>() of a
+// float beyond int's range (a damaged file, 8e74) is undefined behaviour; a value that is not a
+// number throws type_error (the section is damaged).
+bool is_zero(const nlohmann::ordered_json& o, const char* key) {
+  if (!o.is_object()) return o.at(key).get<double>() == 0.0;  // throws type_error: not an object
+  const auto it = o.find(key);
+  return it == o.end() || it->get<double>() == 0.0;
+}
+
 // The sender x kind columns of one Counts object (after the leading key columns).
 std::vector<std::string> counts_cells(const nlohmann::ordered_json& c) {
   std::vector<std::string> r{cell(c.at("broadcasts")), cell(c.at("copies")), cell(c.at("delivered"))};
@@ -96,8 +105,8 @@ Tables make_tables(const nlohmann::ordered_json& p) {
   t.senders.header = {"train", "kind", "broadcasts", "copies", "delivered", "attack", "loss",
                     "queue", "failure", "in flight", "p50 s", "p90 s", "p99 s", "max s"};
   for (const auto& s : p.at("by_sender")) {
-    if (s.value("broadcasts", 0) == 0 && s.value("copies", 0) == 0) continue;  // kind not used
-    std::vector<std::string> r{cell(s.at("train")) + (s.value("train", 0) == 0 ? " (leader)" : ""),
+    if (is_zero(s, "broadcasts") && is_zero(s, "copies")) continue;  // kind not used
+    std::vector<std::string> r{cell(s.at("train")) + (is_zero(s, "train") ? " (leader)" : ""),
                                cell(s.at("kind"))};
     for (auto& c : counts_cells(s)) r.push_back(std::move(c));
     t.senders.rows.push_back(std::move(r));

@@ -169,6 +169,23 @@ TEST(ReportOfAFolder, ADamagedPacketsSectionIsAnErrorNamingTheFileNotACrash) {
   EXPECT_FALSE(fs::exists(dir / "report.html.tmp"));
 }
 
+// Found by a 1 h run of fuzz_run_folder (test/fuzz/regressions/fuzz_run_folder/huge-float-count.json):
+// a count beyond uint64 is read as a double, and value("broadcasts", 0) converted it to int —
+// undefined behaviour (UBSan aborts the asan suite here before the fix). Shown as the number.
+TEST(ReportOfAFolder, ACountBeyondIntegerRangeInPacketsIsShownNotConverted) {
+  const fs::path dir = fresh_run("huge-count");
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(slurp(dir / "summary.json"));
+  ASSERT_FALSE(j["packets"]["by_sender"].empty());
+  std::string s = j.dump(2);
+  const std::string key = "\"broadcasts\": " + j["packets"]["by_sender"][0]["broadcasts"].dump();
+  const std::size_t at = s.find(key);
+  ASSERT_NE(at, std::string::npos);
+  s.replace(at, key.size(), "\"broadcasts\": 802222222222222222222222222222222222222222222222222222222222222222");
+  put(dir / "summary.json", s);
+  write_report(dir.string());
+  EXPECT_NE(slurp(dir / "report.md").find("8.02222222222222"), std::string::npos);
+}
+
 TEST(ReportOfAFolder, ANullNumberInSummaryJsonIsShownAsMissingNotACrash) {
   const fs::path dir = fresh_run("null-number");
   std::string s = slurp(dir / "summary.json");
