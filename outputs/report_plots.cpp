@@ -112,11 +112,10 @@ NodeColors node_colors(const RunRecord& record) {
     }
   }
   for (std::uint32_t id : pick) {
-    out.colors.push_back(kFollowerColors[out.drawn.size() % kColors]);
+    // All drawn: follower i keeps colour i − 1 (ids are 1..N); a subset takes them in id order.
+    const std::size_t slot = out.subset ? out.drawn.size() : id + kColors - 1;
+    out.colors.push_back(kFollowerColors[slot % kColors]);
     out.drawn.push_back(id);
-  }
-  if (n <= kColors) {  // follower i keeps colour i − 1 (ids are 1..N)
-    for (std::size_t k = 0; k < out.drawn.size(); ++k) out.colors[k] = kFollowerColors[(out.drawn[k] + kColors - 1) % kColors];
   }
   return out;
 }

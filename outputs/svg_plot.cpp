@@ -97,6 +97,37 @@ void draw_keys(std::ostringstream& o, const Frame& f, const std::vector<Key>& ke
   }
 }
 
+// The y range of a plot's traces and bands (finite values), widened by `margin` of itself on
+// each side; a flat range is opened around its value. False if there is no finite value (the
+// range is then [0, 1] before the margin).
+bool fit_y(Frame& f, const TimePlot& p, double margin) {
+  f.y0 = INFINITY, f.y1 = -INFINITY;
+  auto widen = [&](double v) {
+    if (std::isfinite(v)) f.y0 = std::min(f.y0, v), f.y1 = std::max(f.y1, v);
+  };
+  for (const Trace& t : p.traces) {
+    for (double v : t.y) widen(v);
+  }
+  for (const Band& b : p.bands) {
+    for (std::size_t i = 0; i < b.x.size(); ++i) widen(b.low[i]), widen(b.high[i]);
+  }
+  const bool any = std::isfinite(f.y0);
+  if (!any) f.y0 = 0, f.y1 = 1;
+  if (f.y1 - f.y0 <= std::max(std::abs(f.y1), std::abs(f.y0)) * 1e-12) {
+    const double pad = std::max(1e-9, std::abs(f.y0) * 0.05 + 0.5);
+    f.y0 -= pad, f.y1 += pad;
+  }
+  const double pad = (f.y1 - f.y0) * margin;
+  f.y0 -= pad, f.y1 += pad;
+  return any;
+}
+
+// The one line under the title (which trains a plot draws).
+void draw_note(std::ostringstream& o, const std::string& note) {
+  if (note.empty()) return;
+  o << "<text class=\"note\" x=\"4\" y=\"33\" font-size=\"11\" fill=\"#555\">" << html_escape(note) << "</text>\n";
+}
+
 }  // namespace
 
 std::string figure(const std::string& svg) { return "<figure>" + svg + "</figure>\n"; }
@@ -105,30 +136,12 @@ std::string standalone(const std::string& svg) { return "<?xml version=\"1.0\" e
 
 std::string time_plot(const TimePlot& p) {
   Frame f{860, 310, 72, 170, p.note.empty() ? 30.0 : 42.0, 45, p.x0, p.x1, INFINITY, -INFINITY};
-  auto widen = [&](double v) {
-    if (std::isfinite(v)) f.y0 = std::min(f.y0, v), f.y1 = std::max(f.y1, v);
-  };
-  for (const Trace& t : p.traces) {
-    for (std::size_t i = 0; i < t.y.size(); ++i) widen(t.y[i]);
-  }
-  for (const Band& b : p.bands) {
-    for (std::size_t i = 0; i < b.x.size(); ++i) widen(b.low[i]), widen(b.high[i]);
-  }
-  const bool empty = !std::isfinite(f.y0);
-  if (empty) f.y0 = 0, f.y1 = 1;
-  if (f.y1 - f.y0 <= std::max(std::abs(f.y1), std::abs(f.y0)) * 1e-12) {
-    const double pad = std::max(1e-9, std::abs(f.y0) * 0.05 + 0.5);
-    f.y0 -= pad, f.y1 += pad;
-  }
-  const double ypad = (f.y1 - f.y0) * 0.05;
-  f.y0 -= ypad, f.y1 += ypad;
+  const bool empty = !fit_y(f, p, 0.05);
   if (!(f.x1 > f.x0)) f.x1 = f.x0 + 1;
 
   std::ostringstream o;
   o << svg_open(p.id, p.title, f.W, f.H);
-  if (!p.note.empty()) {
-    o << "<text class=\"note\" x=\"4\" y=\"33\" font-size=\"11\" fill=\"#555\">" << html_escape(p.note) << "</text>\n";
-  }
+  draw_note(o, p.note);
   draw_frame(o, f);
   draw_shades(o, f, p.shades);
   const std::vector<double> yt = ticks(f.y0 / p.y_scale, f.y1 / p.y_scale, 5);
@@ -189,28 +202,11 @@ std::string panels_plot(const TimePlot& p) {
   const double n = static_cast<double>(std::max<std::size_t>(1, p.traces.size()));
   const double top = p.note.empty() ? 30.0 : 42.0;
   Frame whole{860, top + n * (panel + gap) - gap + 45, 72, 170, top, 45, p.x0, p.x1 > p.x0 ? p.x1 : p.x0 + 1, INFINITY, -INFINITY};
-  auto widen = [&](double v) {
-    if (std::isfinite(v)) whole.y0 = std::min(whole.y0, v), whole.y1 = std::max(whole.y1, v);
-  };
-  for (const Trace& t : p.traces) {
-    for (double v : t.y) widen(v);
-  }
-  for (const Band& b : p.bands) {
-    for (std::size_t i = 0; i < b.x.size(); ++i) widen(b.low[i]), widen(b.high[i]);
-  }
-  if (!std::isfinite(whole.y0)) whole.y0 = 0, whole.y1 = 1;
-  if (whole.y1 - whole.y0 <= std::max(std::abs(whole.y1), std::abs(whole.y0)) * 1e-12) {
-    const double pad = std::max(1e-9, std::abs(whole.y0) * 0.05 + 0.5);
-    whole.y0 -= pad, whole.y1 += pad;
-  }
-  const double ypad = (whole.y1 - whole.y0) * 0.08;
-  whole.y0 -= ypad, whole.y1 += ypad;
+  fit_y(whole, p, 0.08);
 
   std::ostringstream o;
   o << svg_open(p.id, p.title, whole.W, whole.H);
-  if (!p.note.empty()) {
-    o << "<text class=\"note\" x=\"4\" y=\"33\" font-size=\"11\" fill=\"#555\">" << html_escape(p.note) << "</text>\n";
-  }
+  draw_note(o, p.note);
   const std::vector<double> yt = ticks(whole.y0 / p.y_scale, whole.y1 / p.y_scale, 3);
   const double ys = yt.size() > 1 ? yt[1] - yt[0] : 1;
   for (std::size_t k = 0; k < p.traces.size(); ++k) {
