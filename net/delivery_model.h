@@ -29,6 +29,14 @@ class DeliveryModel {
     (void)follower;
     return true;
   }
+  // Ground truth for the `paper` information model (trains::InformationModel): whether a message
+  // from `from` to its listener `to` would pass every element right now (radios, cells, core
+  // links, the relay from -> to), queues and random loss aside. The ideal network always says yes.
+  virtual bool link_up(NodeId from, NodeId to) const {
+    (void)from;
+    (void)to;
+    return true;
+  }
 
   // Optional accounting: when set, every copy a model sends is opened in the log and then
   // delivered or dropped with a cause (see net/packet_log.h). The log must outlive the model.

@@ -575,7 +575,7 @@ void GsmrNetwork::publish(std::size_t a) {
 // are removed: BFS from 0 over topology edges j -> i whose radios, some covering cell, some core
 // link of their RBC and the relay j -> i are up.
 template <class Down>
-std::vector<bool> GsmrNetwork::reach(const Down& down) const {
+std::vector<bool> GsmrNetwork::reach(const Down& down, std::vector<bool>* node_up) const {
   std::vector<bool> ok(nodes_, false);
   for (std::size_t n = 0; n < nodes_; ++n) {
     if (down(radio_[n])) continue;
@@ -587,6 +587,7 @@ std::vector<bool> GsmrNetwork::reach(const Down& down) const {
     }
     ok[n] = cell_ok && core_ok;
   }
+  if (node_up != nullptr) *node_up = ok;
   std::vector<bool> reached(nodes_, false);
   std::vector<NodeId> frontier;
   if (ok[0]) {
@@ -612,7 +613,7 @@ std::vector<bool> GsmrNetwork::reach(const Down& down) const {
 // The ground truth under every active denial; recomputed only after a link-state change.
 const std::vector<bool>& GsmrNetwork::reachable() const {
   if (reach_dirty_) {
-    reach_cache_ = reach([](const Element& el) { return el.denied > 0; });
+    reach_cache_ = reach([](const Element& el) { return el.denied > 0; }, &node_up_cache_);
     reach_dirty_ = false;
   }
   return reach_cache_;
@@ -621,6 +622,16 @@ const std::vector<bool>& GsmrNetwork::reachable() const {
 bool GsmrNetwork::reaches_leader(NodeId follower) const {
   if (follower >= nodes_) throw std::out_of_range("gsmr: no follower " + std::to_string(follower));
   return reachable()[follower];
+}
+
+bool GsmrNetwork::link_up(NodeId from, NodeId to) const {
+  if (from >= nodes_ || to >= nodes_) {
+    throw std::out_of_range("gsmr: no link " + std::to_string(from) + " -> " + std::to_string(to));
+  }
+  reachable();  // refreshes node_up_cache_
+  if (!node_up_cache_[from] || !node_up_cache_[to]) return false;
+  const auto e = topology_.edge_index(from, to);
+  return e && relay_[*e].denied == 0;  // a node that does not listen to `from` gets nothing
 }
 
 std::vector<NodeId> GsmrNetwork::cut_off_followers() const {

@@ -153,6 +153,8 @@ class GsmrNetwork final : public DeliveryModel {
   // A message with size_bytes == 0 gets config().sizes.bytes(kind).
   std::uint64_t broadcast(Message message) override;
   bool reaches_leader(NodeId follower) const override;
+  // O(1) after the same cached search as reaches_leader(), plus the edge lookup.
+  bool link_up(NodeId from, NodeId to) const override;
 
   // Schedules every window as two Phase::link_state events (onset, end). Call set_packet_log()
   // first if the intervals should appear in the log. Returns the first attack index.
@@ -220,8 +222,9 @@ class GsmrNetwork final : public DeliveryModel {
   const Element& element(const AttackTarget& target) const;
   void onset(std::size_t attack);
   void finish(std::size_t attack);
+  // node_up, if given, receives per node whether its radio, some cell and some core link are up.
   template <class Down>
-  std::vector<bool> reach(const Down& down) const;
+  std::vector<bool> reach(const Down& down, std::vector<bool>* node_up = nullptr) const;
   const std::vector<bool>& reachable() const;
   void reclassify();
   void close_interval(std::size_t a, NodeId i);
@@ -252,6 +255,7 @@ class GsmrNetwork final : public DeliveryModel {
   std::vector<Flight> flights_;
   std::vector<std::uint32_t> free_flights_;
   mutable std::vector<bool> reach_cache_;
+  mutable std::vector<bool> node_up_cache_;  // radio, some cell and some core link up, per node
   mutable bool reach_dirty_ = true;
   std::uint64_t next_id_ = 1;
 };

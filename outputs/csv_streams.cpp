@@ -111,7 +111,7 @@ void EventsCsv::row(const core::RecordTable& ev, std::size_t r) {
   const std::int64_t train = ev.at(r, ctrain_).integer;
   const std::string& kind = ev.symbol_text(ev.at(r, ckind_).integer);
   std::string value, detail;
-  if (kind == "trigger" || kind == "attempt" || kind == "hello") {
+  if (kind == "trigger" || kind == "attempt" || kind == "hello" || kind == "heartbeat") {
     auto [it, first] = last_send_.try_emplace(train, t);
     if (!first) {
       value = (t - it->second).to_string();

@@ -140,7 +140,7 @@ void ReportSeries::EventsSink::row(const core::RecordTable& table, std::size_t r
     known = true;
   }
   const std::string& k = table.symbol_text(table.at(r, kind).integer);
-  if (k != "trigger" && k != "attempt" && k != "hello") return;
+  if (k != "trigger" && k != "attempt" && k != "hello" && k != "heartbeat") return;
   const std::int64_t id = table.at(r, train).integer;
   const core::Time now = core::Time::from_ns(table.at(r, t).integer);
   auto [it, first] = last_send.try_emplace(id, now);
@@ -179,7 +179,7 @@ void ReportSeries::read_events(CsvReader& csv) {
     const double t = csv.number(ct);
     const std::string& e = csv.field(ce);
     if (e.empty()) csv.fail("column 'event' is empty");
-    if ((e != "trigger" && e != "attempt") || csv.field(cv).empty()) continue;
+    if ((e != "trigger" && e != "attempt" && e != "heartbeat") || csv.field(cv).empty()) continue;
     const double value = csv.number(cv);
     ThinnedPoints& p = inter_event_[csv.integer(ctrain)];
     if (!take(p.offered, p.stride)) continue;

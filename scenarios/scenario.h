@@ -106,6 +106,9 @@ struct TopologySpec {
 struct ControllerParams {
   std::string disturbance_observer = "local";           // local | literal | none
   std::string leader_acceleration = "feedforward";      // feedforward | unknown_input
+  std::string information = "network";                 // network | paper (trains::InformationModel)
+  std::optional<double> max_sample_age_s;               // unset: the model's (2.5 s)
+  std::optional<double> follower_heartbeat_s;           // unset: the model's (1 s)
   std::vector<double> c = as_vector(trains::ControlGains{}.c);              // C (1x2)
   std::vector<std::vector<double>> d = as_rows(trains::ControlGains{}.d);  // D (2x2)
   std::vector<std::vector<double>> e = as_rows(trains::ControlGains{}.e);  // E (2x2)

@@ -315,6 +315,8 @@ void read_controller(const YamlNode& node, Scenario& s) {
   auto& c = s.controller;
   const Fields f = read_declared(node, "controller", c, {"C", "D", "E", "F"});
   if (c.leader_heartbeat_s) require_nanosecond(*f.get("leader_heartbeat"), "controller.leader_heartbeat", *c.leader_heartbeat_s);
+  if (c.max_sample_age_s) require_nanosecond(*f.get("max_sample_age"), "controller.max_sample_age", *c.max_sample_age_s);
+  if (c.follower_heartbeat_s) require_nanosecond(*f.get("follower_heartbeat"), "controller.follower_heartbeat", *c.follower_heartbeat_s);
   if (const YamlNode* v = f.get("C")) c.c = read_numbers(*v, "controller.C", 2, Range::any());
   if (const YamlNode* v = f.get("D")) c.d = read_matrix(*v, "controller.D", 2, 2);
   if (const YamlNode* v = f.get("E")) c.e = read_matrix(*v, "controller.E", 2, 2);

@@ -89,6 +89,9 @@ void describe(Archive& a, ControllerParams& c) {
   a(trains::fleet_param::leader_position_tolerance, c.leader_position_tolerance_m);
   a(trains::fleet_param::leader_velocity_tolerance, c.leader_velocity_tolerance_mps);
   a(trains::fleet_param::leader_heartbeat, c.leader_heartbeat_s);
+  a(trains::fleet_param::information, c.information);
+  a(trains::fleet_param::max_sample_age, c.max_sample_age_s);
+  a(trains::fleet_param::follower_heartbeat, c.follower_heartbeat_s);
 }
 
 template <class Archive>

@@ -190,6 +190,8 @@ trains::FleetConfig make_fleet_config(const Scenario& s) {
   c.leader_acceleration = s.controller.leader_acceleration == "unknown_input"
                               ? trains::LeaderAcceleration::unknown_input
                               : trains::LeaderAcceleration::feedforward;
+  c.information = s.controller.information == "paper" ? trains::InformationModel::paper
+                                                      : trains::InformationModel::network;
   c.amets = amets_params(s.amets, s.controller);
   c.sampling_period = seconds(s.simulation.sampling_period_s);
   c.hybrid_period = seconds(s.amets.attack_period_s);
@@ -205,6 +207,8 @@ trains::FleetConfig make_fleet_config(const Scenario& s) {
   if (s.controller.leader_position_tolerance_m) c.leader_position_tolerance = *s.controller.leader_position_tolerance_m;
   if (s.controller.leader_velocity_tolerance_mps) c.leader_velocity_tolerance = *s.controller.leader_velocity_tolerance_mps;
   if (s.controller.leader_heartbeat_s) c.leader_heartbeat = seconds(*s.controller.leader_heartbeat_s);
+  if (s.controller.max_sample_age_s) c.max_sample_age = seconds(*s.controller.max_sample_age_s);
+  if (s.controller.follower_heartbeat_s) c.follower_heartbeat = seconds(*s.controller.follower_heartbeat_s);
   return c;
 }
 

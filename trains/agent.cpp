@@ -54,8 +54,23 @@ Agent& Agent::operator=(Agent&&) noexcept = default;
 Agent::~Agent() = default;
 
 
+void Agent::take_a0(double a0, std::optional<core::Time> at) {
+  // â0 with the newest leader stamp wins.
+  if (params_.model.feedforward && at && (!state_.a0_at || *at > *state_.a0_at)) {
+    state_.a0 = a0;
+    state_.a0_at = at;
+  }
+}
+
 void Agent::receive(core::Time now, const net::Message& m) {
-  const bool ff = params_.model.feedforward;
+  if (params_.paper_information) {
+    // θ_i and the estimates come from inform(); only the detector listens to messages.
+    if (identification_ && !std::holds_alternative<net::Estimate>(m.body) &&
+        !std::holds_alternative<net::LeaderState>(m.body)) {
+      identification_->receive(now, m);
+    }
+    return;
+  }
   // The newest sample of a source; a reordered older one is dropped.
   auto take_sample = [&](double pos, double vel, double acc) {
     for (std::size_t k = 0; k < params_.sources.size(); ++k) {
@@ -65,13 +80,6 @@ void Agent::receive(core::Time now, const net::Message& m) {
       if (!ns.valid) ++state_.heard;
       ns = {true, m.sampled_at, pos, vel, acc};
       return;
-    }
-  };
-  // â0 with the newest leader stamp wins.
-  auto take_a0 = [&](double a0, std::optional<core::Time> at) {
-    if (ff && at && (!state_.a0_at || *at > *state_.a0_at)) {
-      state_.a0 = a0;
-      state_.a0_at = at;
     }
   };
   if (const auto* s = std::get_if<net::StateSample>(&m.body)) {
@@ -96,11 +104,24 @@ void Agent::receive(core::Time now, const net::Message& m) {
   }
 }
 
+void Agent::inform(core::Time t, std::size_t k, const SourceValue& v) {
+  NeighbourSample& ns = state_.latest.at(k);
+  if (!ns.valid) ++state_.heard;
+  ns = {true, t, v.position, v.velocity, v.acceleration};
+  take_a0(v.acceleration, v.acceleration_at);
+  const FollowerLayout& ly = model_->layout();
+  if (params_.model.feedforward) state_.z(ly.a0()) = state_.a0;
+  if (slot_of_source_[k] >= 0 && v.estimate) {
+    const auto slot = static_cast<std::size_t>(slot_of_source_[k]);
+    state_.z(ly.neighbour(slot_of_source_[k])) = (*v.estimate)[0];
+    state_.z(ly.neighbour(slot_of_source_[k]) + 1) = (*v.estimate)[1];
+    state_.applied_at[slot] = t;
+  }
+}
 
-Vec2 Agent::theta(core::Time t) const {
-  const Eigen::VectorXd& z = state_.z;
+Vec2 Agent::theta(core::Time t, const Vec2& own) const {
   const double degree = params_.model.degree;
-  Vec2 th{degree * z(0), degree * z(1)};
+  Vec2 th{degree * own[0], degree * own[1]};
   for (const NeighbourSample& ns : state_.latest) {
     const double tau = (t - ns.at).seconds();
     th[0] -= ns.pos + ns.vel * tau + 0.5 * ns.acc * tau * tau;
@@ -110,6 +131,14 @@ Vec2 Agent::theta(core::Time t) const {
 }
 
 bool Agent::heard_every_source() const { return state_.heard == state_.latest.size(); }
+
+bool Agent::sample_missing(core::Time t) const {
+  if (params_.max_sample_age <= core::Time::zero()) return false;
+  for (const NeighbourSample& ns : state_.latest) {
+    if (t - ns.at > params_.max_sample_age) return true;
+  }
+  return false;
+}
 
 bool Agent::evaluates_detector() const {
   return identification_ && state_.hello && heard_every_source();
@@ -175,25 +204,38 @@ std::optional<Decision::BetaChange> Agent::evaluate_detector(core::Time t, bool 
 Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid_period,
                        bool truly_cut_off) {
   Decision d;
+  FollowerSummary& s = stats_.summary;
+  const Vec2 own{state_.z(0), state_.z(1)};
   if (!state_.hello) {
+    // t_0: the first sample of (12)-(14) is always taken and sent. Its θ_i(t_0) fills the
+    // memory (eq. 13) now if the sources' values of t_0 are known (paper model), otherwise once
+    // their t_0 samples have arrived (below).
     d.action = Decision::Action::hello;
     d.sample = sample_now(t);
     d.estimate = net::Estimate{state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
     count_sent(t);
+    ++s.samples;
     state_.hello = true;
+    state_.x_start = own;
+    if (heard_every_source()) {
+      const Vec2 th = theta(t, own);
+      fill_memory(th, amets);
+      d.threshold = state_.threshold = trigger_threshold(amets, th);
+    }
     return d;
   }
   if (!heard_every_source()) return d;  // nothing to compare with yet
-  const Vec2 th = theta(t);
+  if (!state_.started) fill_memory(theta(params_.start, state_.x_start), amets);
+  const Vec2 th = theta(t, own);
   if (identification_) d.beta_change = evaluate_detector(t, truly_cut_off);
-  FollowerSummary& s = stats_.summary;
   ++s.samples;
+  // β_i = 1, or a source's sample too old to compare with: the periodic attempts of (14), the
+  // memory frozen at the last success.
+  const bool interrupted = state_.beta || sample_missing(t);
   bool fire = false;
   bool attempt = false;
-  if (!state_.started) {
-    fire = true;
-    state_.threshold = trigger_threshold(amets, th);
-  } else if (state_.beta) {
+  bool heartbeat = false;
+  if (interrupted) {
     fire = t - state_.last_sent >= hybrid_period;
     attempt = fire;
     state_.threshold = trigger_threshold(amets, th);
@@ -202,6 +244,9 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     fire = ev.fire;
     d.h = ev.h;
     state_.threshold = ev.threshold;
+    if (!fire && params_.heartbeat > core::Time::zero() && t - state_.last_sent >= params_.heartbeat) {
+      fire = heartbeat = true;
+    }
   }
   d.threshold = state_.threshold;
   if (!fire) {
@@ -209,14 +254,21 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     d.action = Decision::Action::suppressed;
     return d;
   }
-  d.action = attempt ? Decision::Action::attempt : Decision::Action::trigger;
+  d.action = attempt     ? Decision::Action::attempt
+             : heartbeat ? Decision::Action::heartbeat
+                         : Decision::Action::trigger;
   d.sample = sample_now(t);
   d.estimate = net::Estimate{state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
   count_sent(t);
   if (attempt) ++s.attempts;
-  state_.started = true;
-  if (!state_.beta) store(th, amets);
+  if (heartbeat) ++s.heartbeats;
+  if (!interrupted) store(th, amets);
   return d;
+}
+
+void Agent::fill_memory(const Vec2& th, const AmetsParams& amets) {
+  store(th, amets);  // the first store fills every slot
+  state_.started = true;
 }
 
 void Agent::store(const Vec2& th, const AmetsParams& amets) {

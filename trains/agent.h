@@ -44,7 +44,18 @@ class Agent {
   // estimates received since the last instant (predicted to t) and the newest â0.
   void propagate(core::Time t, bool step);
   // A message delivered at `now` (from any source; those the agent does not use are ignored).
+  // With params().paper_information only identification content is used.
   void receive(core::Time now, const net::Message& message);
+  // The `paper` information model: source `index` (into params().sources) as it is at instant t,
+  // taken as if delivered instantly; called after propagate(t) and before decide(t) for every
+  // source whose link is up. A follower source also gives its estimate x̂_j(t).
+  struct SourceValue {
+    double position = 0.0, velocity = 0.0;  // x_j(t) (the leader: S_0, v_0)
+    double acceleration = 0.0;              // â0 as the source knows it (0 without feed-forward)
+    std::optional<core::Time> acceleration_at;  // the leader instant â0 comes from
+    std::optional<Vec2> estimate;           // x̂_j(t), followers only
+  };
+  void inform(core::Time t, std::size_t index, const SourceValue& value);
   // Tracking statistics against the leader's true kinematics at this instant; `ahead` is the
   // position S_{i-1} of the train ahead and becomes this train's S_i. Returns false if the state
   // is not finite or |S_i + i s - S_0| > divergence_limit (then nothing is recorded).
@@ -77,7 +88,12 @@ class Agent {
 
  private:
   bool heard_every_source() const;
-  Vec2 theta(core::Time t) const;
+  // Some source's sample is older than params().max_sample_age: θ_i counts as missing.
+  bool sample_missing(core::Time t) const;
+  // θ_i (eq. 10) at t with the train's own x_i = own and every source's sample predicted to t.
+  Vec2 theta(core::Time t, const Vec2& own) const;
+  void take_a0(double a0, std::optional<core::Time> at);
+  void fill_memory(const Vec2& theta, const AmetsParams& amets);
   net::StateSample sample_now(core::Time t);
   void count_sent(core::Time t);
   std::optional<Decision::BetaChange> evaluate_detector(core::Time t, bool truly_cut_off);

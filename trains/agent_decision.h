@@ -13,9 +13,10 @@ struct Decision {
   enum class Action : std::uint8_t {
     none,        // no AMETS evaluation: not every source heard yet
     suppressed,  // evaluated, no trigger (a discarded packet)
-    hello,       // the first instant: the state is announced unconditionally
-    trigger,     // eq. (12) fired (or the first sample)
-    attempt,     // periodic attempt while β_i = 1 (eq. 14)
+    hello,       // t_0: the first sample, always sent (its θ_i(t_0) fills the memory)
+    trigger,     // eq. (12) fired
+    attempt,     // periodic attempt while β_i = 1 or a source's sample is missing (eq. 14)
+    heartbeat,   // nothing sent for FleetConfig::follower_heartbeat (network model); stored
   };
   Action action = Action::none;
   // Set iff sends(): the state sample, then the estimate, both sampled at the instant.
@@ -33,7 +34,8 @@ struct Decision {
   std::optional<BetaChange> beta_change;
 
   bool sends() const {
-    return action == Action::hello || action == Action::trigger || action == Action::attempt;
+    return action == Action::hello || action == Action::trigger || action == Action::attempt ||
+           action == Action::heartbeat;
   }
 };
 

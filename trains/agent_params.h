@@ -34,6 +34,11 @@ struct AgentParams {
   core::Time detector_armed_from;
   // AttackObserver::open_loop: while β_i = 1 the state observer runs without correction.
   bool open_loop_under_attack = false;
+  // InformationModel::paper: the driver calls Agent::inform() at every instant; delivered
+  // samples, leader states and estimates are then ignored (identification is still used).
+  bool paper_information = false;
+  core::Time max_sample_age;  // 0: no limit (FleetConfig::max_sample_age)
+  core::Time heartbeat;       // 0: none (FleetConfig::follower_heartbeat)
 };
 
 }  // namespace railcosim::trains

@@ -36,8 +36,9 @@ struct AgentState {
   std::optional<core::Time> a0_at;          // the leader sample it comes from
   TriggerMemory memory;
   bool beta = false;     // β_i at the last evaluation
-  bool hello = false;    // the first state sample (at the first instant) was sent
-  bool started = false;  // the first AMETS sample was taken (it always fires)
+  bool hello = false;    // the first state sample (at the first instant t_0) was sent
+  bool started = false;  // the memory holds θ_i(t_0) (eq. 13: filled at t_0)
+  Vec2 x_start{0.0, 0.0};  // x_i(t_0), for θ_i(t_0) once the sources' t_0 samples arrived
   bool any_sent = false;
   core::Time last_sent;  // instant of the last state sample broadcast
   double threshold = 0.0;  // ϱ_i at the last evaluation

@@ -27,6 +27,14 @@ const char* to_string(AttackObserver mode) {
   return "unknown";
 }
 
+const char* to_string(InformationModel mode) {
+  switch (mode) {
+    case InformationModel::network: return "network";
+    case InformationModel::paper: return "paper";
+  }
+  return "unknown";
+}
+
 net::IdentificationParams FleetConfig::default_identification() {
   net::IdentificationParams p;
   p.policy = net::RelayPolicy::always;
@@ -108,6 +116,9 @@ void FleetConfig::validate() const {
       leader_heartbeat <= core::Time::zero()) {
     throw std::invalid_argument("fleet: leader tolerances and heartbeat must be > 0");
   }
+  if (max_sample_age < core::Time::zero() || follower_heartbeat < core::Time::zero()) {
+    throw std::invalid_argument("fleet: max_sample_age and follower_heartbeat must be >= 0 (0 = off)");
+  }
   amets.validate();
   leader.validate();
   line.validate();
@@ -156,6 +167,9 @@ AgentParams agent_params(const FleetConfig& cf, net::NodeId follower, core::Time
   p.initial_velocity = fc.initial_velocity;
   p.initial_disturbance = {fc.harmonic.d0[0], fc.harmonic.d0[1]};
   p.memory = cf.amets.memory();
+  p.paper_information = cf.information == InformationModel::paper;
+  p.max_sample_age = cf.max_sample_age;
+  p.heartbeat = p.paper_information ? core::Time::zero() : cf.follower_heartbeat;
   if (cf.detector) {
     p.identification = cf.identification;
     const int relays = hops != nullptr ? (*hops)[follower] : cf.topology.hops_from_leader()[follower];
@@ -290,7 +304,9 @@ struct Fleet::Impl {
     outbox.log_sent(ag.id(), net::MessageKind::estimate, outbox.last());
     outbox.log_sent(ag.id(), net::MessageKind::state_sample, sample);
     if (d.action == Decision::Action::hello) {
-      event(t, ag.id(), "hello", 0.0, 0.0);
+      event(t, ag.id(), "hello", 0.0, d.threshold);
+    } else if (d.action == Decision::Action::heartbeat) {
+      event(t, ag.id(), "heartbeat", d.h, d.threshold);
     } else {
       event(t, ag.id(), d.action == Decision::Action::attempt ? "attempt" : "trigger", d.h,
             d.threshold);
@@ -318,6 +334,33 @@ struct Fleet::Impl {
     }
   }
 
+  // The paper information model: every follower gets its sources' current values over the links
+  // that are up (all agents have been propagated to t, so this is one consistent snapshot).
+  void inform(core::Time t, const LeaderKinematics& lk) {
+    for (Agent& ag : agents) {
+      const std::vector<net::NodeId>& sources = ag.params().sources;
+      for (std::size_t k = 0; k < sources.size(); ++k) {
+        const net::NodeId j = sources[k];
+        if (!network.link_up(j, ag.id())) continue;
+        Agent::SourceValue v;
+        if (j == net::kLeader) {
+          v.position = lk.position;
+          v.velocity = lk.velocity;
+          v.acceleration = ff ? lk.acceleration : 0.0;
+          v.acceleration_at = t;
+        } else {
+          const AgentState& sj = agents[j - 1].state();
+          v.position = sj.z(0);
+          v.velocity = sj.z(1);
+          v.acceleration = ff ? sj.a0 : 0.0;
+          v.acceleration_at = sj.a0_at;
+          v.estimate = Vec2{sj.z(FollowerLayout::xhat), sj.z(FollowerLayout::xhat + 1)};
+        }
+        ag.inform(t, k, v);
+      }
+    }
+  }
+
   void apply_staged() {
     amets = staged->amets;
     hybrid_period = staged->hybrid_period;
@@ -337,6 +380,7 @@ struct Fleet::Impl {
     if (staged) apply_staged();
     for (Agent& ag : agents) ag.propagate(t, k > 0);
     const LeaderKinematics lk = cfg.leader.at((t - start).seconds());
+    if (cfg.information == InformationModel::paper) inform(t, lk);
     leader_step(t, lk);
     double ahead = lk.position;
     const double limit = cfg.effective_divergence_limit();

@@ -67,6 +67,14 @@ enum class AttackObserver {
 };
 const char* to_string(AttackObserver mode);
 
+// Where θ_i (eq. 10) and the neighbours' estimates in θ̂_i (below eq. 15) come from.
+enum class InformationModel {
+  network,  // only what messages deliver: samples at the neighbours' triggers, predicted (default)
+  paper,    // the paper's analysis: the sources' current values at every sampling instant, over
+            // every link that is up (DeliveryModel::link_up); a cut link cuts the information
+};
+const char* to_string(InformationModel mode);
+
 struct FollowerConfig {
   TrainParams train;
   double initial_position = 0.0;  // S_i(0), m (the paper's "x_i(0)" first entry, see docs)
@@ -97,6 +105,17 @@ struct FleetConfig {
   core::Time sampling_period = core::milliseconds(1);  // h: AMETS evaluation grid
   core::Time hybrid_period = core::milliseconds(40);   // ϑ of eq. (14), paper section 4
   AttackObserver attack_observer = AttackObserver::memory;
+  InformationModel information = InformationModel::network;
+  // A source's sample older than this counts as missing: θ_i is not evaluated on it (AMETS
+  // falls back to the periodic attempts of eq. (14), the memory stays frozen) until a newer one
+  // arrives. Default 2.5 s: the leader's 1 s heartbeat, plus one GSM-R transmission interference
+  // period (< 1 s, SUBSET-093) and a 0.5 s transfer delay (docs/model.md §2.2). 0 = no limit.
+  core::Time max_sample_age = core::milliseconds(2500);
+  // network model: a follower that has sent nothing for this long sends its state (a
+  // `heartbeat`, stored like a trigger). 0 = none (default: measured, it costs 48 % more packets
+  // on the example and overloads a 4.8 kbit/s bearer; docs/model.md §2.2). Not used by the paper
+  // model (its information does not depend on messages).
+  core::Time follower_heartbeat = core::Time::zero();
   // AMETS parameter changes during the run, in time order, each scheduled as a Phase::control
   // engine event at start + at (before the sampling process, so a change at a sampling instant
   // t applies at t). Each must pass the same checks as amets / hybrid_period, with C unchanged.

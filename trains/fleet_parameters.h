@@ -69,6 +69,21 @@ inline constexpr core::ParamInfo leader_velocity_tolerance{
 inline constexpr core::ParamInfo leader_heartbeat{
     .key = "leader_heartbeat", .unit = "s", .range = kTimeRange,
     .help = "the leader broadcasts at least this often"};
+inline constexpr std::string_view kInformationWords[] = {"network", "paper"};
+inline constexpr std::array<core::Word<InformationModel>, 2> kInformationModels{
+    {{"network", InformationModel::network}, {"paper", InformationModel::paper}}};
+inline constexpr core::ParamInfo information{
+    .key = "information", .unit = "", .range = {},
+    .help = "network: θ_i and neighbour estimates only from delivered messages; paper: the sources' "
+            "current values at every sampling instant over the links that are up (eqs. 10, 15)",
+    .choices = kInformationWords};
+inline constexpr core::ParamInfo max_sample_age{
+    .key = "max_sample_age", .unit = "s", .range = core::ParamRange::closed(0.0, 1e9),
+    .help = "a neighbour sample older than this counts as missing: periodic attempts (eq. 14), "
+            "no trigger evaluation and no memory update on it; 0 = no limit"};
+inline constexpr core::ParamInfo follower_heartbeat{
+    .key = "follower_heartbeat", .unit = "s", .range = core::ParamRange::closed(0.0, 1e9),
+    .help = "network information model: a follower sends its state at least this often; 0 = never"};
 inline constexpr core::ParamInfo record_period{
     .key = "record_period", .unit = "s", .range = kTimeRange,
     .help = "timeseries.csv row period; a whole multiple of simulation.sampling_period"};
@@ -90,6 +105,9 @@ void describe(Archive& a, FleetConfig& p) {
   a(fleet_param::leader_position_tolerance, p.leader_position_tolerance);
   a(fleet_param::leader_velocity_tolerance, p.leader_velocity_tolerance);
   a(fleet_param::leader_heartbeat, p.leader_heartbeat);
+  a(fleet_param::information, p.information, fleet_param::kInformationModels);
+  a(fleet_param::max_sample_age, p.max_sample_age);
+  a(fleet_param::follower_heartbeat, p.follower_heartbeat);
   a(fleet_param::record_period, p.record_period);
   a.group("amets", [&](auto& sub) { describe(sub, p.amets); });
   a.group("identification", [&](auto& sub) { describe(sub, p.identification); });

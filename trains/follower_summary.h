@@ -21,10 +21,11 @@ struct CutOffInterval {
 
 struct FollowerSummary {
   net::NodeId train = 0;
-  std::uint64_t samples = 0;      // AMETS evaluations (sampling instants after the hello)
-  std::uint64_t sent = 0;         // state_sample broadcasts (triggers + attempts + hello)
+  std::uint64_t samples = 0;      // AMETS decisions (the hello at t_0 and every evaluation)
+  std::uint64_t sent = 0;         // state_sample broadcasts (hello + triggers + heartbeats + attempts)
   std::uint64_t suppressed = 0;   // samples that did not trigger
-  std::uint64_t attempts = 0;     // of the sent ones: periodic attempts while β_i = 1 (14)
+  std::uint64_t attempts = 0;     // of the sent ones: periodic attempts (14), β_i = 1 or a sample missing
+  std::uint64_t heartbeats = 0;   // of the sent ones: FleetConfig::follower_heartbeat
   std::uint64_t estimates_sent = 0;
   double discarded_share = 0.0;   // suppressed / samples
   double min_inter_event = 0.0;   // s, between consecutive state_sample broadcasts

@@ -176,6 +176,30 @@ TEST(GsmrNetwork, AttackOnARedundantCellIsMaintenanceAndOnTheOnlyCellIsInterrupt
   EXPECT_EQ(log.check(), "");
 }
 
+TEST(GsmrNetwork, LinkUpFollowsTheDeniedRadiosAndRelaysOfOneLink) {
+  core::Scheduler s;
+  core::RandomStreams streams(1);
+  GsmrNetwork net(s, streams, Topology::chain(3), deterministic());
+  net.schedule_attacks({
+      AttackWindow{AttackTarget::radio(2), core::whole_seconds(1), core::whole_seconds(2)},
+      AttackWindow{AttackTarget::relay(2, 3), core::whole_seconds(3), core::whole_seconds(4)},
+  });
+  EXPECT_TRUE(net.link_up(1, 2));
+  EXPECT_TRUE(net.link_up(2, 3));
+  EXPECT_FALSE(net.link_up(1, 3));  // train 3 does not listen to train 1 on a chain
+  s.run_until(milliseconds(1500));
+  EXPECT_FALSE(net.link_up(1, 2));  // train 2's radio is down: nothing in, nothing out
+  EXPECT_FALSE(net.link_up(2, 1));
+  EXPECT_FALSE(net.link_up(2, 3));
+  EXPECT_TRUE(net.link_up(0, 1));
+  s.run_until(milliseconds(3500));
+  EXPECT_FALSE(net.link_up(2, 3));  // only the relay 2 -> 3
+  EXPECT_TRUE(net.link_up(3, 2));
+  EXPECT_TRUE(net.link_up(1, 2));
+  s.run();
+  EXPECT_TRUE(net.link_up(2, 3));
+}
+
 TEST(GsmrNetwork, EachAttackIsJudgedByItselfAndReJudgedAtEveryLinkStateChange) {
   core::Scheduler s;
   core::RandomStreams streams(1);

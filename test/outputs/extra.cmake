@@ -55,11 +55,12 @@ if(TARGET railcosim)
   endif()
 endif()
 # A line of 10^4 followers (sparse network, linear set-up): the scenario validates and runs with
-# the command line, and every train is in summary.json. The scenario comes from scale_benchmark,
+# the command line, and every train is in summary.json with 21 decisions (the hello at t = 0 and
+# the 20 evaluations at 0.1 .. 2 s). The scenario comes from scale_benchmark,
 # which is built in the release presets only.
 if(TARGET railcosim AND TARGET scale_benchmark)
   set(_big ${PROJECT_BINARY_DIR}/test-outputs-cli/chain-10000)
   add_test(NAME cli_ten_thousand_followers_validate_and_run
-    COMMAND sh -c "mkdir -p ${PROJECT_BINARY_DIR}/test-outputs-cli && $<TARGET_FILE:scale_benchmark> --write-scenario 10000 --duration 2 --sampling-period 0.1 --record-period 1 > ${_big}.yaml && $<TARGET_FILE:railcosim> validate ${_big}.yaml | grep -q '10000 followers' && $<TARGET_FILE:railcosim> run ${_big}.yaml --no-report --out ${_big} --force > /dev/null && grep -q '\"outcome\": \"completed\"' ${_big}/summary.json && test $(grep -c '\"samples\": 20,' ${_big}/summary.json) -ge 10000")
+    COMMAND sh -c "mkdir -p ${PROJECT_BINARY_DIR}/test-outputs-cli && $<TARGET_FILE:scale_benchmark> --write-scenario 10000 --duration 2 --sampling-period 0.1 --record-period 1 > ${_big}.yaml && $<TARGET_FILE:railcosim> validate ${_big}.yaml | grep -q '10000 followers' && $<TARGET_FILE:railcosim> run ${_big}.yaml --no-report --out ${_big} --force > /dev/null && grep -q '\"outcome\": \"completed\"' ${_big}/summary.json && test $(grep -c '\"samples\": 21,' ${_big}/summary.json) -ge 10000")
   set_tests_properties(cli_ten_thousand_followers_validate_and_run PROPERTIES TIMEOUT 300)
 endif()

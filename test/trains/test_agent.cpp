@@ -137,7 +137,7 @@ net::Message leader_state(Time t, double pos, double vel, double acc) {
   return net::Message::make(net::kLeader, t, net::LeaderState{pos, vel, acc});
 }
 
-TEST(Agent, ScriptedMessagesDriveHelloWaitFirstTriggerAndSuppression) {
+TEST(Agent, ScriptedMessagesDriveHelloWaitMemoryFillAtTimeZeroAndSuppression) {
   const FleetConfig config = single();
   Agent agent = first_follower(config);
   ASSERT_EQ(agent.params().sources, std::vector<net::NodeId>{net::kLeader});
@@ -165,18 +165,26 @@ TEST(Agent, ScriptedMessagesDriveHelloWaitFirstTriggerAndSuppression) {
   agent.propagate(h * 2, true);
   EXPECT_TRUE(agent.evaluates_detector());
   d = agent.decide(h * 2, config.amets, config.hybrid_period, false);
-  EXPECT_EQ(d.action, Decision::Action::trigger);  // the first sample always fires
-  EXPECT_EQ(d.sample->leader_acceleration, 0.25);
-  EXPECT_EQ(d.sample->leader_acceleration_at, h);  // â0 is relayed with its stamp
-  EXPECT_EQ(agent.state().memory.stored(), 1u);
-  // One period later θ has barely moved: eq. (12) does not fire.
-  agent.propagate(h * 3, true);
-  d = agent.decide(h * 3, config.amets, config.hybrid_period, false);
+  // The memory now holds θ_1(0) (eq. 13: filled at t_0, the hello): the own x_1(0) minus the
+  // leader's sample predicted back to t = 0 with its â0.
+  ASSERT_EQ(agent.state().memory.stored(), 1u);
+  const double hs = h.seconds();
+  EXPECT_NEAR(agent.state().memory.newest()[0], -0.5 * 0.25 * hs * hs, 1e-9);
+  EXPECT_NEAR(agent.state().memory.newest()[1], 55.0 - (60.0 - 0.25 * hs), 1e-12);
+  // θ has barely moved since t_0: eq. (12) does not fire.
   EXPECT_EQ(d.action, Decision::Action::suppressed);
   EXPECT_GT(d.threshold, 0.0);
+  // A leader sample that moves θ by far more than the threshold allows fires it.
+  agent.receive(h * 2, leader_state(h * 2, 24000.0 + 60.0 * 2 * hs + 50.0, 60.0, 0.25));
+  agent.propagate(h * 3, true);
+  d = agent.decide(h * 3, config.amets, config.hybrid_period, false);
+  EXPECT_EQ(d.action, Decision::Action::trigger);
+  EXPECT_EQ(d.sample->leader_acceleration, 0.25);
+  EXPECT_EQ(d.sample->leader_acceleration_at, h * 2);  // â0 is relayed with its stamp
+  EXPECT_EQ(agent.state().memory.stored(), 2u);
   const FollowerSummary s = agent.summary(h * 3);
-  EXPECT_EQ(s.sent, 2u);
-  EXPECT_EQ(s.samples, 2u);
+  EXPECT_EQ(s.sent, 2u);  // the hello and the trigger
+  EXPECT_EQ(s.samples, 3u);  // the hello counts: sent + suppressed = samples
   EXPECT_EQ(s.suppressed, 1u);
 }
 
