@@ -109,7 +109,7 @@ struct FleetConfig {
   // A source's sample older than this counts as missing: θ_i is not evaluated on it (AMETS
   // falls back to the periodic attempts of eq. (14), the memory stays frozen) until a newer one
   // arrives. Default 2.5 s: the leader's 1 s heartbeat, plus one GSM-R transmission interference
-  // period (< 1 s, SUBSET-093) and a 0.5 s transfer delay (docs/model.md §2.2). 0 = no limit.
+  // period (< 1 s for 99 %, SUBSET-093) and a 0.5 s transfer delay (99 %; docs/sources.md §5). 0 = no limit.
   core::Time max_sample_age = core::milliseconds(2500);
   // network model: a follower that has sent nothing for this long sends its state (a
   // `heartbeat`, stored like a trigger). 0 = none (default: measured, it costs 48 % more packets
