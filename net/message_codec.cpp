@@ -24,7 +24,7 @@ constexpr std::uint8_t kKnownFlags = kHasLeaderAccelerationAt | kHasIdentificati
 
 constexpr std::size_t kStateSampleBytes = 41;
 constexpr std::size_t kLeaderStateBytes = 24;
-constexpr std::size_t kEstimateBytes = 16;
+constexpr std::size_t kEstimateBytes = 24;
 constexpr std::size_t kIdentificationBytes = 8;
 
 // Byte order is written out explicitly, so the format does not depend on the host.
@@ -133,6 +133,7 @@ std::vector<std::uint8_t> encode(const Message& m) {
     void operator()(const Estimate& e) const {
       w.f64(e.position);
       w.f64(e.velocity);
+      w.f64(e.correction_input);
     }
     void operator()(const Identification& i) const { w.f64(i.value); }
   };
@@ -192,6 +193,7 @@ DecodeResult decode(std::span<const std::uint8_t> bytes) {
       Estimate e;
       e.position = in.f64();
       e.velocity = in.f64();
+      e.correction_input = in.f64();
       m.body = e;
       break;
     }

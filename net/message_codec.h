@@ -2,11 +2,11 @@
 // The wire format of net::Message: the bytes a live mode puts in one UDP datagram. Versioned,
 // fixed layout per body kind, no padding, independent of the host (docs/wire-format.md).
 //
-// LAYOUT (version 1). Integers are little-endian, fixed width; reals are IEEE-754 binary64 in
+// LAYOUT (version 2; version 1 had no Estimate::correction_input). Integers are little-endian, fixed width; reals are IEEE-754 binary64 in
 // little-endian byte order, bit for bit (NaN payloads, infinities and -0.0 survive); times are
 // signed int64 nanoseconds (core::Time::ns()).
 //   offset size  field
-//   0      1     version       = kWireVersion (1)
+//   0      1     version       = kWireVersion (2)
 //   1      1     body kind     1 StateSample, 2 LeaderState, 3 Estimate, 4 Identification
 //   2      4     source        u32 NodeId (0 = leader)
 //   6      4     destination   u32 NodeId (0 for a message not yet delivered)
@@ -21,7 +21,7 @@
 //     +25 8  leader_acceleration_at i64 ns (0 when absent)
 //     +33 8  identification f64 (+0.0 bits when absent)
 //   LeaderState (24 bytes, total 58): position f64, velocity f64, acceleration f64
-//   Estimate (16 bytes, total 50): position f64, velocity f64
+//   Estimate (24 bytes, total 58): position f64, velocity f64, correction_input f64
 //   Identification (8 bytes, total 42): value f64
 // Not on the wire: Message::kind (it follows from the body, kind_of()) and Message::size_bytes
 // (the modelled ETCS on-air size; decode() leaves it 0).
@@ -36,7 +36,7 @@
 
 namespace railcosim::net {
 
-constexpr std::uint8_t kWireVersion = 1;
+constexpr std::uint8_t kWireVersion = 2;
 constexpr std::size_t kWireHeaderBytes = 34;
 
 // The body kind byte (not MessageKind: a LeaderState and a StateSample share one ETCS class).

@@ -38,10 +38,14 @@ struct LeaderState {
   friend bool operator==(const LeaderState&, const LeaderState&) = default;
 };
 
-// A follower's observer estimate x̂_i (needed by its neighbours' θ̂, eq. 15).
+// A follower's observer estimate x̂_i (needed by its neighbours' θ̂, eq. 15), and what its
+// neighbours need to predict it between messages: its observer correction is
+// L C (θ_mem,i − θ̂_i) = L (correction_input − l̄_ii C x̂_i) with
+// correction_input = C (θ_mem,i + Σ_j a_ij x̂_j) at the send time (docs/model.md §2.3).
 struct Estimate {
   double position = 0.0;  // m
   double velocity = 0.0;  // m/s
+  double correction_input = 0.0;  // C (θ_mem,i + Σ_j a_ij x̂_j), m + m/s weighted by C
 
   friend bool operator==(const Estimate&, const Estimate&) = default;
 };

@@ -107,6 +107,7 @@ struct ControllerParams {
   std::string disturbance_observer = "local";           // local | literal | none
   std::string leader_acceleration = "feedforward";      // feedforward | unknown_input
   std::string information = "network";                 // network | paper (trains::InformationModel)
+  std::string estimate_prediction = "closed_loop";      // closed_loop | nominal
   std::optional<double> max_sample_age_s;               // unset: the model's (2.5 s)
   std::optional<double> follower_heartbeat_s;           // unset: the model's (1 s)
   std::vector<double> c = as_vector(trains::ControlGains{}.c);              // C (1x2)

@@ -90,6 +90,7 @@ void describe(Archive& a, ControllerParams& c) {
   a(trains::fleet_param::leader_velocity_tolerance, c.leader_velocity_tolerance_mps);
   a(trains::fleet_param::leader_heartbeat, c.leader_heartbeat_s);
   a(trains::fleet_param::information, c.information);
+  a(trains::fleet_param::estimate_prediction, c.estimate_prediction);
   a(trains::fleet_param::max_sample_age, c.max_sample_age_s);
   a(trains::fleet_param::follower_heartbeat, c.follower_heartbeat_s);
 }

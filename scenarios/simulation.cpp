@@ -192,6 +192,8 @@ trains::FleetConfig make_fleet_config(const Scenario& s) {
                               : trains::LeaderAcceleration::feedforward;
   c.information = s.controller.information == "paper" ? trains::InformationModel::paper
                                                       : trains::InformationModel::network;
+  c.estimate_prediction = s.controller.estimate_prediction == "nominal" ? trains::EstimatePrediction::nominal
+                                                                        : trains::EstimatePrediction::closed_loop;
   c.amets = amets_params(s.amets, s.controller);
   c.sampling_period = seconds(s.simulation.sampling_period_s);
   c.hybrid_period = seconds(s.amets.attack_period_s);

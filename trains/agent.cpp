@@ -25,6 +25,21 @@ Agent::Agent(AgentParams params, FollowerModelCache* cache) : params_(std::move(
   closed_loop_(1, 0) -= params_.model.gains.k[0];
   closed_loop_(1, 1) -= params_.model.gains.k[1];
   closed_loop_h_ = matrix_exponential(closed_loop_ * h);
+  if (params_.predict_neighbour_correction && !params_.paper_information && slots > 0) {
+    const ControlGains& g = params_.model.gains;
+    for (int j = 0; j < slots; ++j) {
+      Eigen::Matrix3d gen = Eigen::Matrix3d::Zero();
+      gen.topLeftCorner<2, 2>() = closed_loop_;
+      const double deg = params_.source_degrees.at(static_cast<std::size_t>(j));
+      for (int r = 0; r < 2; ++r) {
+        for (int c = 0; c < 2; ++c) gen(r, c) -= deg * g.l[r] * g.c[c];
+        gen(r, 2) = g.l[r];
+      }
+      predictor_.push_back(gen);
+      predictor_h_.push_back(matrix_exponential(Eigen::MatrixXd(gen * h)));
+    }
+    state_.predicted.resize(static_cast<std::size_t>(slots));
+  }
 
   state_.latest.resize(params_.sources.size());
   state_.pending.resize(static_cast<std::size_t>(slots));
@@ -96,7 +111,7 @@ void Agent::receive(core::Time now, const net::Message& m) {
       PendingEstimate& p = state_.pending[slot];
       if (p.pending && m.sampled_at < p.at) break;
       if (m.sampled_at < state_.applied_at[slot]) break;
-      p = {true, m.sampled_at, e->position, e->velocity};
+      p = {true, m.sampled_at, e->position, e->velocity, e->correction_input};
       break;
     }
   } else if (identification_) {
@@ -130,6 +145,31 @@ Vec2 Agent::theta(core::Time t, const Vec2& own) const {
   return th;
 }
 
+void Agent::propagate_predicted(core::Time t, bool step) {
+  Eigen::VectorXd& z = state_.z;
+  const FollowerLayout& ly = model_->layout();
+  for (std::size_t j = 0; j < state_.pending.size(); ++j) {
+    PendingEstimate& p = state_.pending[j];
+    PredictedEstimate& pe = state_.predicted[j];
+    if (p.pending) {
+      const core::Time tau = t - p.at;
+      const Eigen::Matrix3d phi = tau == params_.sampling_period
+                                      ? predictor_h_[j]
+                                      : Eigen::Matrix3d(matrix_exponential(Eigen::MatrixXd(predictor_[j] * tau.seconds())));
+      pe.x = phi * Eigen::Vector3d(p.x0, p.x1, p.q);
+      pe.active = true;
+      state_.applied_at[j] = p.at;
+      p.pending = false;
+    } else if (pe.active && step) {
+      pe.x = predictor_h_[j] * pe.x;
+    }
+    if (!pe.active) continue;
+    // The model moved the slot with A − BK over the period; the prediction replaces it.
+    z(ly.neighbour(static_cast<int>(j))) = pe.x(0);
+    z(ly.neighbour(static_cast<int>(j)) + 1) = pe.x(1);
+  }
+}
+
 bool Agent::heard_every_source() const { return state_.heard == state_.latest.size(); }
 
 bool Agent::sample_missing(core::Time t) const {
@@ -153,6 +193,15 @@ net::StateSample Agent::sample_now(core::Time t) {
   s.leader_acceleration_at = state_.a0_at;
   if (identification_) s.identification = identification_->piggyback(t);
   return s;
+}
+
+net::Estimate Agent::estimate_now() const {
+  const Eigen::VectorXd& z = state_.z;
+  const FollowerLayout& ly = model_->layout();
+  const Vec2& c = params_.model.gains.c;
+  double q = c[0] * z(ly.theta_mem()) + c[1] * z(ly.theta_mem() + 1);
+  for (int j = 0; j < ly.n_neighbours; ++j) q += c[0] * z(ly.neighbour(j)) + c[1] * z(ly.neighbour(j) + 1);
+  return net::Estimate{z(FollowerLayout::xhat), z(FollowerLayout::xhat + 1), q};
 }
 
 void Agent::count_sent(core::Time t) {
@@ -212,7 +261,7 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     // their t_0 samples have arrived (below).
     d.action = Decision::Action::hello;
     d.sample = sample_now(t);
-    d.estimate = net::Estimate{state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
+    d.estimate = estimate_now();
     count_sent(t);
     ++s.samples;
     state_.hello = true;
@@ -258,7 +307,7 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
              : heartbeat ? Decision::Action::heartbeat
                          : Decision::Action::trigger;
   d.sample = sample_now(t);
-  d.estimate = net::Estimate{state_.z(FollowerLayout::xhat), state_.z(FollowerLayout::xhat + 1)};
+  d.estimate = estimate_now();
   count_sent(t);
   if (attempt) ++s.attempts;
   if (heartbeat) ++s.heartbeats;

@@ -88,6 +88,8 @@ class Agent {
 
  private:
   bool heard_every_source() const;
+  // propagate()'s neighbour-estimate part with predict_neighbour_correction.
+  void propagate_predicted(core::Time t, bool step);
   // Some source's sample is older than params().max_sample_age: θ_i counts as missing.
   bool sample_missing(core::Time t) const;
   // θ_i (eq. 10) at t with the train's own x_i = own and every source's sample predicted to t.
@@ -95,6 +97,7 @@ class Agent {
   void take_a0(double a0, std::optional<core::Time> at);
   void fill_memory(const Vec2& theta, const AmetsParams& amets);
   net::StateSample sample_now(core::Time t);
+  net::Estimate estimate_now() const;
   void count_sent(core::Time t);
   std::optional<Decision::BetaChange> evaluate_detector(core::Time t, bool truly_cut_off);
   void store(const Vec2& theta, const AmetsParams& amets);
@@ -105,6 +108,9 @@ class Agent {
   std::vector<int> slot_of_source_;           // observer slot of each source (-1: the leader)
   Eigen::Matrix2d closed_loop_;               // A - B K
   Eigen::Matrix2d closed_loop_h_;             // e^{(A - BK) h}
+  // Per slot, with predict_neighbour_correction: G_j = [[A − BK − l̄_jj LC, L], [0, 0]] (3×3,
+  // state [x̂_j; q_j]) and e^{G_j h}.
+  std::vector<Eigen::Matrix3d> predictor_, predictor_h_;
   AgentState state_;
   std::optional<net::IdentificationNode> identification_;
   AgentStatistics stats_;
@@ -119,6 +125,11 @@ inline void Agent::propagate(core::Time t, bool step) {
     (state_.beta && model_cut_ ? *model_cut_ : *model_).step(z, t_prev);
   }
   const FollowerLayout& ly = model_->layout();
+  if (!predictor_.empty()) {
+    propagate_predicted(t, step);
+    if (params_.model.feedforward) z(ly.a0()) = state_.a0;
+    return;
+  }
   for (std::size_t j = 0; j < state_.pending.size(); ++j) {
     PendingEstimate& p = state_.pending[j];
     if (!p.pending) continue;

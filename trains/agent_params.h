@@ -37,6 +37,11 @@ struct AgentParams {
   // InformationModel::paper: the driver calls Agent::inform() at every instant; delivered
   // samples, leader states and estimates are then ignored (identification is still used).
   bool paper_information = false;
+  // network information: neighbour estimates are predicted with the neighbour's closed loop
+  // including its correction (A − BK − l̄_jj LC, input L q_j) instead of e^{(A−BK)τ} alone;
+  // source_degrees[slot] = l̄_jj of that follower source.
+  bool predict_neighbour_correction = false;
+  std::vector<double> source_degrees;
   core::Time max_sample_age;  // 0: no limit (FleetConfig::max_sample_age)
   core::Time heartbeat;       // 0: none (FleetConfig::follower_heartbeat)
 };

@@ -24,6 +24,14 @@ struct PendingEstimate {
   bool pending = false;
   core::Time at;
   double x0 = 0.0, x1 = 0.0;
+  double q = 0.0;  // net::Estimate::correction_input
+};
+
+// A neighbour's estimate as predicted with its closed loop including the correction
+// (AgentParams::predict_neighbour_correction), from its last message on.
+struct PredictedEstimate {
+  bool active = false;
+  Eigen::Vector3d x{0.0, 0.0, 0.0};  // x̂_j and the held correction input q_j
 };
 
 struct AgentState {
@@ -32,6 +40,7 @@ struct AgentState {
   std::size_t heard = 0;                 // how many of them are valid (θ needs all)
   std::vector<PendingEstimate> pending;  // one per follower source (observer slot)
   std::vector<core::Time> applied_at;    // sample instant of the estimate in each slot
+  std::vector<PredictedEstimate> predicted;  // one per slot (closed-loop prediction only)
   double a0 = 0.0;                          // â0, the newest leader acceleration known
   std::optional<core::Time> a0_at;          // the leader sample it comes from
   TriggerMemory memory;

@@ -35,6 +35,14 @@ const char* to_string(InformationModel mode) {
   return "unknown";
 }
 
+const char* to_string(EstimatePrediction mode) {
+  switch (mode) {
+    case EstimatePrediction::closed_loop: return "closed_loop";
+    case EstimatePrediction::nominal: return "nominal";
+  }
+  return "unknown";
+}
+
 net::IdentificationParams FleetConfig::default_identification() {
   net::IdentificationParams p;
   p.policy = net::RelayPolicy::always;
@@ -168,6 +176,10 @@ AgentParams agent_params(const FleetConfig& cf, net::NodeId follower, core::Time
   p.initial_disturbance = {fc.harmonic.d0[0], fc.harmonic.d0[1]};
   p.memory = cf.amets.memory();
   p.paper_information = cf.information == InformationModel::paper;
+  p.predict_neighbour_correction = cf.estimate_prediction == EstimatePrediction::closed_loop;
+  for (net::NodeId src : p.sources) {
+    if (src != net::kLeader) p.source_degrees.push_back(cf.topology.leader_degree(src));
+  }
   p.max_sample_age = cf.max_sample_age;
   p.heartbeat = p.paper_information ? core::Time::zero() : cf.follower_heartbeat;
   if (cf.detector) {

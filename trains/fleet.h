@@ -75,6 +75,13 @@ enum class InformationModel {
 };
 const char* to_string(InformationModel mode);
 
+// How the network model predicts a neighbour's estimate x̂_j between its messages.
+enum class EstimatePrediction {
+  closed_loop,  // A − BK − l̄_jj LC with the correction input q_j sent with x̂_j (default)
+  nominal,      // A − BK: the neighbour's correction term dropped (before issue 14)
+};
+const char* to_string(EstimatePrediction mode);
+
 struct FollowerConfig {
   TrainParams train;
   double initial_position = 0.0;  // S_i(0), m (the paper's "x_i(0)" first entry, see docs)
@@ -106,6 +113,8 @@ struct FleetConfig {
   core::Time hybrid_period = core::milliseconds(40);   // ϑ of eq. (14), paper section 4
   AttackObserver attack_observer = AttackObserver::memory;
   InformationModel information = InformationModel::network;
+  // network model: how a neighbour's estimate x̂_j moves between its messages.
+  EstimatePrediction estimate_prediction = EstimatePrediction::closed_loop;
   // A source's sample older than this counts as missing: θ_i is not evaluated on it (AMETS
   // falls back to the periodic attempts of eq. (14), the memory stays frozen) until a newer one
   // arrives. Default 2.5 s: the leader's 1 s heartbeat, plus one GSM-R transmission interference

@@ -77,6 +77,14 @@ inline constexpr core::ParamInfo information{
     .help = "network: θ_i and neighbour estimates only from delivered messages; paper: the sources' "
             "current values at every sampling instant over the links that are up (eqs. 10, 15)",
     .choices = kInformationWords};
+inline constexpr std::string_view kEstimatePredictionWords[] = {"closed_loop", "nominal"};
+inline constexpr std::array<core::Word<EstimatePrediction>, 2> kEstimatePredictions{
+    {{"closed_loop", EstimatePrediction::closed_loop}, {"nominal", EstimatePrediction::nominal}}};
+inline constexpr core::ParamInfo estimate_prediction{
+    .key = "estimate_prediction", .unit = "", .range = {},
+    .help = "network information model: a neighbour's estimate between its messages moves with "
+            "closed_loop: A - BK - l̄_jj LC and its sent correction input; nominal: A - BK only",
+    .choices = kEstimatePredictionWords};
 inline constexpr core::ParamInfo max_sample_age{
     .key = "max_sample_age", .unit = "s", .range = core::ParamRange::closed(0.0, 1e9),
     .help = "a neighbour sample older than this counts as missing: periodic attempts (eq. 14), "
@@ -106,6 +114,7 @@ void describe(Archive& a, FleetConfig& p) {
   a(fleet_param::leader_velocity_tolerance, p.leader_velocity_tolerance);
   a(fleet_param::leader_heartbeat, p.leader_heartbeat);
   a(fleet_param::information, p.information, fleet_param::kInformationModels);
+  a(fleet_param::estimate_prediction, p.estimate_prediction, fleet_param::kEstimatePredictions);
   a(fleet_param::max_sample_age, p.max_sample_age);
   a(fleet_param::follower_heartbeat, p.follower_heartbeat);
   a(fleet_param::record_period, p.record_period);

@@ -43,7 +43,8 @@ struct SameBody {
   }
   bool operator()(const Estimate& e) const {
     const auto& o = std::get<Estimate>(other);
-    return same(e.position, o.position) && same(e.velocity, o.velocity);
+    return same(e.position, o.position) && same(e.velocity, o.velocity) &&
+           same(e.correction_input, o.correction_input);
   }
   bool operator()(const Identification& i) const { return same(i.value, std::get<Identification>(other).value); }
 };
@@ -82,7 +83,7 @@ TEST(MessageCodec, RoundTripsEveryKindWithSpecialReals) {
     s.leader_acceleration_at.reset();
     expect_round_trip(envelope(s));
     expect_round_trip(envelope(LeaderState{v, v, -v}));
-    expect_round_trip(envelope(Estimate{-v, v}));
+    expect_round_trip(envelope(Estimate{-v, v, v}));
     expect_round_trip(envelope(Identification{v}));
   }
 }
@@ -113,7 +114,7 @@ TEST(MessageCodec, EncodedLengthIsIndependentOfTheModelledOnAirSize) {
   m.size_bytes = 1000;
   EXPECT_EQ(encode(m).size(), 75u);
   EXPECT_EQ(encoded_size(LeaderState{}), 58u);
-  EXPECT_EQ(encoded_size(Estimate{}), 50u);
+  EXPECT_EQ(encoded_size(Estimate{}), 58u);
   EXPECT_EQ(encoded_size(Identification{}), 42u);
 }
 
@@ -130,7 +131,7 @@ TEST(MessageCodec, PinsTheExactBytesOfAStateSample) {
   m.destination = 0x01020304;
   m.sent_at = nanoseconds(-1);
   const std::vector<std::uint8_t> expected = {
-      0x01, 0x01,                                      // version 1, StateSample
+      0x02, 0x01,                                      // version 2, StateSample
       0x02, 0x00, 0x00, 0x00,                          // source 2
       0x04, 0x03, 0x02, 0x01,                          // destination
       0x88, 0x77, 0x66, 0x55, 0x44, 0x33, 0x22, 0x11,  // id
@@ -158,7 +159,7 @@ TEST(MessageCodec, RejectsEveryMalformedInputWithItsError) {
   std::vector<std::uint8_t> longer = good;
   longer.push_back(0);
   EXPECT_EQ(decode(longer).error, DecodeError::trailing_bytes);
-  for (int v : {0, 2, 255}) {
+  for (int v : {0, 1, 3, 255}) {
     std::vector<std::uint8_t> b = good;
     b[0] = static_cast<std::uint8_t>(v);
     EXPECT_EQ(decode(b).error, DecodeError::wrong_version) << v;

@@ -282,3 +282,48 @@ TEST(NetworkInformationModel, NoSampleOlderThanTheMaximumAgeEntersTheMemory) {
 
 }  // namespace
 }  // namespace railcosim::trains
+
+namespace railcosim::trains {
+namespace {
+
+// The mean |x̂_1(t) − train 2's prediction of it| over [1 s, seconds] of the example on the
+// ideal network (network information model), sampled at every instant. (Before train 1's first
+// trigger at 0.65 s both predictions start from the hello's estimate of t = 0, sent before the
+// memory held anything.)
+double mean_prediction_error(EstimatePrediction prediction, double seconds, const ControlGains& gains) {
+  FleetConfig c = example(InformationModel::network, seconds);
+  c.estimate_prediction = prediction;
+  c.gains = gains;
+  core::SimContext ctx(1);
+  net::IdealNetwork network(ctx.scheduler, c.topology);
+  Fleet fleet(ctx, network, c);
+  const int slot = 0;  // train 2 listens to trains 1 and 3: train 1 is its first observer slot
+  const int at = FollowerLayout{}.neighbour(slot);
+  double sum = 0.0;
+  long n = 0;
+  for (core::Time t = core::whole_seconds(1); t <= c.duration; t += c.sampling_period) {
+    ctx.scheduler.run_until(t);
+    sum += std::abs(fleet.state(2)(at) - fleet.state(1)(FollowerLayout::xhat));
+    ++n;
+  }
+  return sum / static_cast<double>(n);
+}
+
+TEST(NetworkInformationModel, TheClosedLoopPredictionOfANeighboursEstimateIncludesItsCorrection) {
+  // Nominal: x̂_j moves with A − BK between messages and drifts by the neighbour's correction
+  // L C (θ_mem,j − θ̂_j); closed loop: the correction is predicted from the sent input q_j.
+  ControlGains slow;  // L = [2, 2]
+  ControlGains fast;  // the certified observer of docs/model.md §3.5 (issue 3): L = [41.09, 3.150]
+  fast.k = {0.0158114, 0.112468};
+  fast.l = {41.0939, 3.15002};
+  for (const ControlGains& g : {slow, fast}) {
+    const double nominal = mean_prediction_error(EstimatePrediction::nominal, 20.0, g);
+    const double closed = mean_prediction_error(EstimatePrediction::closed_loop, 20.0, g);
+    std::printf("L = [%g, %g]: mean |x̂_1 - train 2's prediction| over 1-20 s: nominal %g m, closed loop %g m\n",
+                g.l[0], g.l[1], nominal, closed);
+    EXPECT_LT(closed, 0.9 * nominal) << "L = " << g.l[0] << ", " << g.l[1];
+  }
+}
+
+}  // namespace
+}  // namespace railcosim::trains
