@@ -237,6 +237,7 @@ struct Build {
   bool free_weights = false;
   double p_lo = 1e-6, p_hi = 1e6, w_min = 1e-3, w_max = 1e5;
   bool L_free = false;
+  double qt_max = std::numeric_limits<double>::infinity();  // |entries of Qt = P1·L| (L free only)
 };
 
 struct BuiltSolution {
@@ -250,7 +251,10 @@ BuiltSolution build_and_solve(const GainProblem& p, const Mat& L, const Mat& K, 
   MarginProblem mp;
   const AffineMatrix P1 = mp.symmetric("P1", n, b.p_lo, b.p_hi);
   const AffineMatrix P2 = mp.symmetric("P2", n, b.p_lo, b.p_hi);
+  const int first_qt = mp.lmi.variable_count();
   const AffineMatrix Qt = b.L_free ? mp.lmi.add_matrix("Qt", n, q) : P1 * L;
+  if (b.L_free && std::isfinite(b.qt_max))
+    for (int v = first_qt; v < mp.lmi.variable_count(); ++v) mp.lmi.add_bounds(v, -b.qt_max, b.qt_max);
   const Weights w = b.free_weights ? mp.free_weights(b.w_min, b.w_max) : fixed_weights(p);
   if (b.with29)
     for (const auto& [lam, lsq] : b.modes29)
@@ -458,11 +462,11 @@ VerifyResult verify(const GainProblem& p, const Mat& L, const Mat& K) {
   {
     ConditionReport c;
     c.name = "(31) attack-rate bound";
-    const double rhs = (p.epsilon - p.sigma) / ((p.epsilon + p.Lambda) * p.vartheta);
+    const AttackBound bound = attack_rate_bound(p.epsilon, p.sigma, p.Lambda, p.vartheta);
     c.holds = p.sigma > 0 && p.sigma < p.epsilon && p.vartheta > 0;
-    c.margin = rhs;
-    c.detail = "admissible retry rate n/(t-t0) <= " + fmt(rhs) + " 1/s, i.e. at most " + fmt(100.0 * rhs * p.vartheta) +
-               " % of the time under communication-interruption attack";
+    c.margin = bound.retries_per_s;
+    c.detail = "admissible retry rate n/(t-t0) <= " + fmt(bound.retries_per_s) + " 1/s, i.e. at most " +
+               fmt(100.0 * bound.time_share) + " % of the time under communication-interruption attack";
     r.data_conditions.push_back(c);
   }
   // Disturbance-observer error dynamics (26) with per-train χ_i: blkdiag(χ̌_i) − L̄⊗ED.
@@ -561,132 +565,263 @@ std::string VerifyResult::to_text() const {
 
 // ---------------------------------------------------------------------------------------------
 
+AttackBound attack_rate_bound(double epsilon, double sigma, double Lambda, double vartheta) {
+  AttackBound b;
+  b.time_share = (epsilon - sigma) / (epsilon + Lambda);
+  b.retries_per_s = b.time_share / vartheta;
+  return b;
+}
+
 namespace {
 
-// (29) at λmin and λmax (per mode) with free Young weights; L free (Qt variable) or fixed.
-BuiltSolution decrease_condition(const GainProblem& p, const Mat& L, const Mat& K, double eps, double rho_M,
-                                 bool L_free, const SynthesisOptions& o) {
+// Free Young weights and the normalisation P ⪰ I (the problems below are homogeneous in
+// (P, Q, weights) when the weights are free).
+Build synthesis_build(const GainProblem& p, const SynthesisOptions& o) {
   Build b;
-  b.modes29 = modes_ends(laplacian_eigenvalues(p));
-  b.eps = eps;
-  b.rho_M = rho_M;
-  b.free_weights = true;
-  b.p_lo = 1.0;  // the problem is homogeneous in (P, Q, weights): normalise P ⪰ I
-  b.p_hi = 1e4;
-  b.w_min = o.weight_min;
-  b.w_max = o.weight_max;
-  b.L_free = L_free;
-  return build_and_solve(p, L, K, b);
-}
-
-double max_rho(const GainProblem& p, const Mat& L, const Mat& K, double eps, bool L_free, const SynthesisOptions& o) {
-  double lo = 1e-6;
-  if (!decrease_condition(p, L, K, eps, lo, L_free, o).sol.holds) return 0.0;
-  double hi = 1.0;
-  if (decrease_condition(p, L, K, eps, hi, L_free, o).sol.holds) return hi;
-  for (int it = 0; it < 14; ++it) {
-    const double mid = std::sqrt(lo * hi);
-    if (decrease_condition(p, L, K, eps, mid, L_free, o).sol.holds)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return lo;
-}
-
-}  // namespace
-
-SynthesisResult synthesize(const GainProblem& problem, const SynthesisOptions& o) {
-  check_dimensions(problem);
-  SynthesisResult r;
-  r.paper_rho_M = problem.rho_M;
-  if (problem.B.cols() != 1 || problem.A.rows() != 2)
-    throw std::invalid_argument("synthesize: the K search is written for the 2-state, 1-input train model");
-  const double k1max = o.accel_max / o.position_ref, k2max = o.accel_max / o.velocity_ref;
-  std::vector<Mat> candidates;
-  const int g = std::max(2, o.grid);
-  for (int i = 0; i < g; ++i)
-    for (int j = 0; j < g; ++j) {
-      const double k1 = k1max * std::pow(10.0, -3.0 * (g - 1 - i) / (g - 1));
-      const double k2 = k2max * std::pow(10.0, -1.5 * (g - 1 - j) / (g - 1));
-      if (k1 * o.position_ref + k2 * o.velocity_ref > o.accel_max * (1 + 1e-12)) continue;
-      Mat K(1, 2);
-      K << k1, k2;
-      candidates.push_back(K);
-    }
-
-  double eps = problem.epsilon;
-  Mat bestK;
-  double best_rho = 0.0;
-  const Mat noL = Mat::Zero(2, problem.C.rows());
-  for (; eps >= o.min_epsilon; eps *= 0.5) {
-    for (const Mat& K : candidates) {
-      ++r.candidates_tried;
-      const double rho = max_rho(problem, noL, K, eps, true, o);
-      if (rho > best_rho) {
-        best_rho = rho;
-        bestK = K;
-      }
-    }
-    if (best_rho > 0.0) break;
-  }
-  if (best_rho <= 0.0) {
-    r.message = "no K in the capped family certifies (29) for any rho_M >= 1e-6 and epsilon >= " + fmt(o.min_epsilon);
-    return r;
-  }
-  // Gains at ϱ_c = safety · ϱ*(K).
-  const double rho_c = o.rho_safety * best_rho;
-  const BuiltSolution withL = decrease_condition(problem, noL, bestK, eps, rho_c, true, o);
-  r.K = bestK;
-  r.L = withL.L;
-  r.peak_accel_bound = std::abs(bestK(0, 0)) * o.position_ref + std::abs(bestK(0, 1)) * o.velocity_ref;
-  r.max_certified_rho_M = max_rho(problem, r.L, r.K, eps, false, o);
-
-  // Joint (29)+(30) certificate with L, K fixed; weights (X's, ρ's) free; Λ raised if needed.
-  Build b;
-  const Vec lam = laplacian_eigenvalues(problem);
+  const Vec lam = laplacian_eigenvalues(p);
+  // λmin and λmax imply every eigenvalue in between (docs/model.md §3.5.1), for (30) as for (29).
   b.modes29 = modes_ends(lam);
   b.modes30 = modes_ends(lam);
-  b.with30 = true;
-  b.eps = eps;
-  b.rho_M = rho_c;
+  b.eps = p.epsilon;
+  b.rho_M = p.rho_M;
+  b.Lambda = p.Lambda;
   b.free_weights = true;
   b.p_lo = 1.0;
   b.p_hi = 1e4;
   b.w_min = o.weight_min;
   b.w_max = o.weight_max;
-  BuiltSolution joint;
-  double Lambda = problem.Lambda;
-  for (; Lambda <= 1e3; Lambda *= 2.0) {
-    b.Lambda = Lambda;
-    joint = build_and_solve(problem, r.L, r.K, b);
-    if (joint.sol.holds) break;
+  // P1 ⪰ I gives ‖L‖₂ = ‖P1⁻¹Qt‖₂ <= ‖Qt‖_F <= √(nq)·max|Qt_ij|: this keeps ‖L‖₂ <= observer_gain_max.
+  b.qt_max = o.observer_gain_max / std::sqrt(static_cast<double>(p.A.rows() * p.C.rows()));
+  return b;
+}
+
+// (29) at λmin and λmax with free Young weights; L free (Qt variable) or fixed.
+BuiltSolution decrease_condition(const GainProblem& p, const Mat& L, const Mat& K, double eps, double rho_M,
+                                 bool L_free, const SynthesisOptions& o) {
+  Build b = synthesis_build(p, o);
+  b.eps = eps;
+  b.rho_M = rho_M;
+  b.L_free = L_free;
+  return build_and_solve(p, L, K, b);
+}
+
+// The largest x in [lo, hi] with ok(x), for ok true below some threshold and false above, by
+// geometric bisection (`iterations` halvings of log(hi/lo)). 0 if ok(lo) fails.
+template <class Ok>
+double largest_feasible(const Ok& ok, double lo, double hi, int iterations) {
+  if (!ok(lo)) return 0.0;
+  if (ok(hi)) return hi;
+  for (int it = 0; it < iterations; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (ok(mid) ? lo : hi) = mid;
   }
-  r.certified = joint.weights;
-  r.certified.epsilon = eps;
-  r.certified.rho_M = rho_c;
-  r.certified.Lambda = Lambda;
-  r.verification = verify(r.certified, r.L, r.K);
-  r.feasible = joint.sol.holds && r.verification.gains_accepted;
+  return lo;
+}
+
+// Largest ϱ_M certified by (29); with `above` > 0 only if it exceeds `above` (else 0), which
+// costs one solve for a candidate that cannot beat the best so far.
+double max_rho(const GainProblem& p, const Mat& L, const Mat& K, double eps, bool L_free, const SynthesisOptions& o,
+               double above = 0.0) {
+  const auto ok = [&](double rho) { return decrease_condition(p, L, K, eps, rho, L_free, o).sol.holds; };
+  return largest_feasible(ok, above > 0.0 ? above * (1.0 + 1e-3) : 1e-6, 1.0, 12);
+}
+
+bool admissible(const GainProblem& p, const Mat& K, const SynthesisOptions& o) {
+  if (K(0, 0) <= 0.0 || K(0, 1) <= 0.0) return false;
+  if (o.accel_max && std::abs(K(0, 0)) * o.position_ref + std::abs(K(0, 1)) * o.velocity_ref > *o.accel_max * (1 + 1e-12))
+    return false;
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Mat>(p.A - p.B * K, false).eigenvalues();
+  return ev.cwiseAbs().maxCoeff() <= o.pole_max * (1 + 1e-12);
+}
+
+Mat gain(double log_k1, double log_k2) {
+  Mat K(1, 2);
+  K << std::pow(10.0, log_k1), std::pow(10.0, log_k2);
+  return K;
+}
+
+struct SearchResult {
+  Mat K;
+  double rho = 0.0;
+  int tried = 0;
+};
+
+// Coarse log grid over the bounded K family, then local refinement around the best point.
+SearchResult search_K(const GainProblem& p, double eps, const SynthesisOptions& o) {
+  double k1max = o.pole_max * o.pole_max, k2max = 2.0 * o.pole_max;  // |s| <= pole_max implies these
+  if (o.accel_max) {
+    k1max = std::min(k1max, *o.accel_max / o.position_ref);
+    k2max = std::min(k2max, *o.accel_max / o.velocity_ref);
+  }
+  const int g = std::max(2, o.grid);
+  const double span1 = 4.0, span2 = 2.5;  // decades below the largest k1, k2
+  double d1 = span1 / (g - 1), d2 = span2 / (g - 1);
+  const Mat noL = Mat::Zero(p.A.rows(), p.C.rows());
+  SearchResult best;
+  double u = 0.0, v = 0.0;  // log10 of the best K
+  const auto consider = [&](double lu, double lv) {
+    const Mat K = gain(lu, lv);
+    if (!admissible(p, K, o)) return;
+    ++best.tried;
+    const double rho = max_rho(p, noL, K, eps, true, o, best.rho);
+    if (rho > best.rho) best = {K, rho, best.tried}, u = lu, v = lv;
+  };
+  for (int i = 0; i < g; ++i)
+    for (int j = 0; j < g; ++j) consider(std::log10(k1max) - span1 + i * d1, std::log10(k2max) - span2 + j * d2);
+  for (int r = 0; r < o.refinements && best.rho > 0.0; ++r) {
+    d1 *= 0.5;
+    d2 *= 0.5;
+    const double cu = u, cv = v;
+    for (int i = -1; i <= 1; ++i)
+      for (int j = -1; j <= 1; ++j)
+        if (i || j) consider(cu + i * d1, cv + j * d2);
+  }
+  return best;
+}
+
+}  // namespace
+
+double max_certifiable_rho_M(const GainProblem& p, const Mat& K, double eps, const SynthesisOptions& o) {
+  check_dimensions(p);
+  return max_rho(p, Mat::Zero(p.A.rows(), p.C.rows()), K, eps, true, o);
+}
+
+bool joint_certificate_exists(const GainProblem& p, const Mat& L, const Mat& K, const SynthesisOptions& o,
+                              GainProblem* weights) {
+  check_dimensions(p);
+  Build b = synthesis_build(p, o);
+  b.with30 = true;
+  const BuiltSolution s = build_and_solve(p, L, K, b);
+  if (s.sol.holds && weights) *weights = s.weights;
+  return s.sol.holds;
+}
+
+Certificate certify(const GainProblem& p, const Mat& L, const Mat& K, const SynthesisOptions& o) {
+  check_dimensions(p);
+  Certificate c;
+  c.scalars = p;
+  c.max_rho_M = max_rho(p, L, K, p.epsilon, false, o);
+  if (c.max_rho_M <= 0.0) {
+    c.message = "(29) does not hold with these gains at epsilon = " + fmt(p.epsilon) + " for any rho_M >= 1e-6";
+    return c;
+  }
+  // Certified below the largest ϱ_M (where the margin is 0), never above the problem's ϱ_M.
+  c.rho_M = std::min(p.rho_M, o.rho_safety * c.max_rho_M);
+  GainProblem q = p;
+  q.rho_M = c.rho_M;
+  const auto ok_eps = [&](double eps) { return decrease_condition(q, L, K, eps, c.rho_M, false, o).sol.holds; };
+  c.max_epsilon = largest_feasible(ok_eps, 1e-4, 1e3, 14);
+  // Smallest Λ: (30) gets easier as Λ grows (−ΛP terms), so double until it holds, then bisect.
+  const auto ok_lambda = [&](double Lambda, GainProblem* w) {
+    q.Lambda = Lambda;
+    return joint_certificate_exists(q, L, K, o, w);
+  };
+  double hi = 1e-2;
+  while (hi <= o.Lambda_max && !ok_lambda(hi, nullptr)) hi *= 2.0;
+  if (hi > o.Lambda_max) {
+    c.message = "(29)+(30) do not hold jointly at rho_M = " + fmt(c.rho_M) + " for any Lambda <= " + fmt(o.Lambda_max);
+    return c;
+  }
+  double lo = hi * 0.5;
+  for (int it = 0; it < 16 && hi > 1e-2; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (ok_lambda(mid, nullptr) ? hi : lo) = mid;
+  }
+  c.Lambda_min = hi;
+  ok_lambda(hi, &c.scalars);
+  c.scalars.rho_M = c.rho_M;
+  c.scalars.Lambda = c.Lambda_min;
+  c.attack = attack_rate_bound(p.epsilon, p.sigma, c.Lambda_min, p.vartheta);
+  c.certified = verify(c.scalars, L, K).gains_accepted;
+  std::ostringstream m;
+  m << (c.certified ? "certified" : "NOT certified (verify rejects the certificate's scalars)") << ": rho_M = "
+    << fmt(c.rho_M) << " (largest " << fmt(c.max_rho_M) << "), largest epsilon at that rho_M " << fmt(c.max_epsilon)
+    << ", smallest Lambda for (30) " << fmt(c.Lambda_min) << " -> (31) admits " << fmt(c.attack.retries_per_s)
+    << " retries/s, " << fmt(100.0 * c.attack.time_share) << " % of the time under attack";
+  c.message = m.str();
+  return c;
+}
+
+SynthesisResult synthesize(const GainProblem& problem, const SynthesisOptions& o) {
+  check_dimensions(problem);
+  SynthesisResult r;
+  r.options = o;
+  r.paper_rho_M = problem.rho_M;
+  if (problem.B.cols() != 1 || problem.A.rows() != 2)
+    throw std::invalid_argument("synthesize: the K search is written for the 2-state, 1-input train model");
+  if (o.accel_max && !(*o.accel_max > 0.0)) throw std::invalid_argument("synthesize: accel_max must be positive");
+  if (!(o.pole_max > 0.0)) throw std::invalid_argument("synthesize: pole_max must be positive");
+
+  double eps = problem.epsilon;
+  SearchResult best;
+  for (; eps >= o.min_epsilon; eps *= 0.5) {
+    best = search_K(problem, eps, o);
+    r.candidates_tried += best.tried;
+    if (best.rho > 0.0) break;
+  }
+  if (best.rho <= 0.0) {
+    r.message = "no K within the bounds certifies (29) for any rho_M >= 1e-6 and epsilon >= " + fmt(o.min_epsilon);
+    return r;
+  }
+  r.best_rho_M = best.rho;
+  const double rho_c = o.rho_safety * best.rho;
+  const Mat noL = Mat::Zero(2, problem.C.rows());
+  r.K = best.K;
+  r.L = decrease_condition(problem, noL, best.K, eps, rho_c, true, o).L;
+  r.peak_accel_bound = std::abs(r.K(0, 0)) * o.position_ref + std::abs(r.K(0, 1)) * o.velocity_ref;
+
+  GainProblem at = problem;
+  at.epsilon = eps;
+  at.rho_M = rho_c;
+  r.certificate = certify(at, r.L, r.K, o);
+  r.max_certified_rho_M = r.certificate.max_rho_M;
+  r.certified = r.certificate.scalars;
+  if (r.certificate.Lambda_min > 0.0) r.verification = verify(r.certified, r.L, r.K);
+  r.feasible = r.certificate.Lambda_min > 0.0 && r.verification.gains_accepted;
   std::ostringstream msg;
-  msg << (r.feasible ? "certified" : "NOT certified") << ": epsilon = " << fmt(eps) << ", rho_M = " << fmt(rho_c)
-      << " (max certifiable with these gains " << fmt(r.max_certified_rho_M) << ", paper uses " << fmt(problem.rho_M)
-      << "), Lambda = " << fmt(Lambda);
+  msg << (r.feasible ? "certified" : "NOT certified") << ": epsilon = " << fmt(eps) << ", rho_M = "
+      << fmt(r.certified.rho_M) << " (largest with these gains " << fmt(r.max_certified_rho_M)
+      << ", largest with any K in the bounds " << fmt(r.best_rho_M) << ", the problem asks " << fmt(problem.rho_M)
+      << "), smallest Lambda for (30) = " << fmt(r.certificate.Lambda_min);
   r.message = msg.str();
   return r;
+}
+
+std::string Certificate::to_text() const {
+  std::ostringstream o;
+  o << "  (29): largest certified rho_M with these gains " << fmt(max_rho_M) << " at epsilon = " << fmt(scalars.epsilon)
+    << "; certificate at rho_M = " << fmt(rho_M) << ", where the largest decay rate epsilon is " << fmt(max_epsilon) << "\n";
+  if (Lambda_min > 0.0) {
+    o << "  (30): smallest Lambda = " << fmt(Lambda_min) << " (bisection; the paper uses 5)\n";
+    o << "  (31) with that Lambda: n/(t-t0) <= (eps-sigma)/((eps+Lambda)*vartheta) = " << fmt(attack.retries_per_s)
+      << " retries/s, i.e. at most " << fmt(100.0 * attack.time_share, 4) << " % of the time under attack ("
+      << fmt(attack.time_share * 100.0, 4) << " s per 100 s)\n";
+    o << "  scalars: eps = " << fmt(scalars.epsilon) << ", rho_M = " << fmt(scalars.rho_M) << ", Lambda = "
+      << fmt(scalars.Lambda) << ", X1 = " << fmt(scalars.X1) << ", X2 = " << fmt(scalars.X2) << ", H1 = "
+      << fmt(scalars.H1) << ", H2 = " << fmt(scalars.H2) << ", rho1 = " << fmt(scalars.rho1) << ", rho2 = "
+      << fmt(scalars.rho2) << ", sigma = " << fmt(scalars.sigma) << ", vartheta = " << fmt(scalars.vartheta) << "\n";
+  }
+  o << "  " << message << "\n";
+  return o.str();
 }
 
 std::string SynthesisResult::to_text() const {
   std::ostringstream o;
   o << "synthesize: " << message << "\n";
+  o << "  bounds on K: poles of A - BK within |s| <= " << fmt(options.pole_max) << " 1/s";
+  if (options.accel_max)
+    o << ", |k1|*" << fmt(options.position_ref) << " m + |k2|*" << fmt(options.velocity_ref)
+      << " m/s <= " << fmt(*options.accel_max) << " m/s^2";
+  else
+    o << ", no acceleration bound";
+  o << "\n";
   if (K.size() > 0) {
-    o << "  K = " << fmt_mat(K) << "   (u = -K*xhat; demanded |K*xi| <= " << fmt(peak_accel_bound) << " m/s^2 in the reference box)\n";
+    o << "  largest certifiable rho_M for this problem (any K in the bounds, L free): " << fmt(best_rho_M)
+      << " (the problem asks " << fmt(paper_rho_M) << ")\n";
+    o << "  K = " << fmt_mat(K) << "   (u = -K*xhat; |K*xi| <= " << fmt(peak_accel_bound) << " m/s^2 for |ds| <= "
+      << fmt(options.position_ref) << " m, |dv| <= " << fmt(options.velocity_ref) << " m/s)\n";
     o << "  L = " << fmt_mat(L) << "   (correction + L*C*(theta_mem - theta_hat))\n";
-    o << "  certified scalars: eps = " << fmt(certified.epsilon) << ", rho_M = " << fmt(certified.rho_M)
-      << ", Lambda = " << fmt(certified.Lambda) << ", X1 = " << fmt(certified.X1) << ", X2 = " << fmt(certified.X2)
-      << ", H1 = " << fmt(certified.H1) << ", H2 = " << fmt(certified.H2) << ", rho1 = " << fmt(certified.rho1)
-      << ", rho2 = " << fmt(certified.rho2) << "\n";
-    o << "  largest certified rho_M for these gains: " << fmt(max_certified_rho_M) << " (paper: " << fmt(paper_rho_M) << ")\n";
+    o << certificate.to_text();
     o << "  K candidates tried: " << candidates_tried << "\n";
     o << verification.to_text();
   }

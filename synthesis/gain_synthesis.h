@@ -13,6 +13,7 @@
 #include <Eigen/Dense>
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -96,35 +97,91 @@ struct VerifyResult {
 // they are solved maximising the margin, then re-checked with Eigen.
 VerifyResult verify(const GainProblem& problem, const Eigen::MatrixXd& L, const Eigen::MatrixXd& K);
 
+// Bounds and resolution of the design search (synthesize). K = [k1 k2] of the 2-state train.
 struct SynthesisOptions {
-  // Physical cap on K: the demanded acceleration |K ξ| for |Δs| ≤ position_ref and
-  // |Δv| ≤ velocity_ref must not exceed accel_max (a real high-speed train manages ~1 m/s²).
-  double accel_max = 1.0;       // m/s²
-  double velocity_ref = 5.0;    // m/s
-  double position_ref = 20.0;   // m
-  int grid = 7;                 // K candidates per axis (log-spaced inside the cap)
-  double min_epsilon = 0.005;   // ε is halved from problem.epsilon down to this if needed
-  double rho_safety = 0.5;      // the certified problem uses ϱ_M = rho_safety · ϱ_M*(K)
-  double weight_min = 1e-3, weight_max = 1e5;  // bounds of the free Young weights
+  // Optional explicit bound on the demanded acceleration: |k1|·position_ref + |k2|·velocity_ref
+  // <= accel_max, i.e. |K ξ| <= accel_max for |Δs| <= position_ref and |Δv| <= velocity_ref.
+  // None (the default): only pole_max bounds K.
+  std::optional<double> accel_max;  // m/s²
+  double position_ref = 20.0;       // m
+  double velocity_ref = 5.0;        // m/s
+  // Always applied: both eigenvalues of A − BK satisfy |s| <= pole_max. Without it the search has
+  // no maximum: the certifiable ϱ_M keeps growing (slowly, towards ≈ 0.015 on the paper example)
+  // along k1 ≈ k2 → ∞, while the demanded acceleration grows in proportion to K. 5 /s: on the
+  // paper example ϱ_M* is 0.0098 there and 0.0106 at 10 /s, for half the demanded acceleration.
+  double pole_max = 5.0;  // 1/s
+  // Always applied to the synthesized L: ‖L‖₂ <= observer_gain_max. Unbounded, the search returns
+  // L in the tens of thousands (observer poles far beyond what a 1 ms sampling grid resolves),
+  // and (30) then needs a Λ beyond any bound.
+  double observer_gain_max = 50.0;
+  int grid = 6;            // K candidates per axis of the coarse log grid
+  int refinements = 3;     // local refinements around the best grid point (step halved each time)
+  double min_epsilon = 0.005;   // ε is halved from problem.epsilon down to this if no K is feasible
+  double rho_safety = 0.5;      // L is recovered at ϱ_M = rho_safety · (best certifiable ϱ_M)
+  double weight_min = 1e-3, weight_max = 1e5;  // bounds of the free Young weights X1, X2, H1, H2, ρ1, ρ2
+  double Lambda_max = 1e5;      // largest Λ the smallest-Λ bisection tries
+  bool operator==(const SynthesisOptions&) const = default;
 };
+
+// (31): the admissible retry rate n(t0,t)/(t−t0) <= (ε−σ)/((ε+Λ)ϑ) (1/s) and the share of time
+// under attack it admits, n·ϑ/(t−t0) <= (ε−σ)/(ε+Λ).
+struct AttackBound {
+  double retries_per_s = 0.0;
+  double time_share = 0.0;  // 0..1
+};
+AttackBound attack_rate_bound(double epsilon, double sigma, double Lambda, double vartheta);
+
+// What Theorem 1 (corrected, free Young weights) certifies for fixed L, K with the problem's ε,
+// σ, ϑ, graph and data; the input to the (29)/(30)/(31) trade-off.
+struct Certificate {
+  bool certified = false;         // joint (29)+(30) at rho_M and Lambda_min, and verify accepts
+  double rho_M = 0.0;             // ϱ_M of the certificate
+  double max_rho_M = 0.0;         // largest ϱ_M for which (29) alone holds with these L, K
+  double max_epsilon = 0.0;       // largest decay rate ε for which (29) holds at rho_M
+  double Lambda_min = 0.0;        // smallest Λ for which the joint (29)+(30) holds at rho_M (bisection)
+  AttackBound attack;             // (31) with Lambda_min
+  GainProblem scalars;            // the problem with every scalar of the certificate (weights, Λ, ϱ_M)
+  std::string message;
+  [[nodiscard]] std::string to_text() const;
+};
+
+// Whether the corrected (29)+(30) (every eigenvalue of L̄, common P1, P2) hold for L, K with the
+// problem's ε, ϱ_M and Λ and some Young weights in [weight_min, weight_max]; the weights found go
+// into *weights (if given).
+bool joint_certificate_exists(const GainProblem& problem, const Eigen::MatrixXd& L, const Eigen::MatrixXd& K,
+                              const SynthesisOptions& options = {}, GainProblem* weights = nullptr);
+
+// The certificate of L, K at rho_M = min(problem.rho_M, largest certifiable ϱ_M) with the
+// problem's ε: the largest ϱ_M and ε, the smallest Λ and its (31) bound.
+Certificate certify(const GainProblem& problem, const Eigen::MatrixXd& L, const Eigen::MatrixXd& K,
+                    const SynthesisOptions& options = {});
+
+// Largest ϱ_M for which the corrected (29) holds for K with L free at decay rate eps (0: none).
+double max_certifiable_rho_M(const GainProblem& problem, const Eigen::MatrixXd& K, double eps,
+                             const SynthesisOptions& options = {});
 
 struct SynthesisResult {
   bool feasible = false;
   Eigen::MatrixXd L, K;
   GainProblem certified;        // the scalars under which (L, K) are certified (ε, ϱ_M, X's, ρ's, Λ)
-  double max_certified_rho_M = 0.0;  // bisection on ϱ_M with these L, K (Young weights free)
+  double best_rho_M = 0.0;           // largest certifiable ϱ_M over the K family (L free): the design limit
+  double max_certified_rho_M = 0.0;  // largest ϱ_M certifiable with the chosen L, K (Young weights free)
   double paper_rho_M = 0.0;          // the input problem's ϱ_M, for comparison
   double peak_accel_bound = 0.0;     // |k1|·position_ref + |k2|·velocity_ref
+  Certificate certificate;      // ϱ_M, largest ε, smallest Λ and (31) of the chosen gains
+  SynthesisOptions options;     // the bounds the search used
   int candidates_tried = 0;
   VerifyResult verification;    // verify(certified, L, K) — must accept for feasible == true
   std::string message;
   [[nodiscard]] std::string to_text() const;
 };
 
-// Corrected synthesis (derivation in docs/model.md §3): search K on a capped log grid; for
-// each K the corrected condition (29) (observer block at λmin and λmax, trigger term with λ²)
-// is an LMI in P1, P2, Q = P1·L and the Young weights; pick the K with the largest certifiable
-// ϱ_M, recover L = P1⁻¹Q, then certify (29)+(30) jointly and re-verify with Eigen.
+// Corrected synthesis (derivation and search in docs/model.md §3.5): search K on a log grid inside
+// the bounds of `options` (then refine locally); for each K the corrected condition (29) (observer
+// block at λmin and λmax, trigger term with λ²) is an LMI in P1, P2, Q = P1·L and the Young
+// weights; pick the K with the largest certifiable ϱ_M at the problem's ε (halved if no K is
+// feasible), recover L = P1⁻¹Q at rho_safety of it, then certify: largest ϱ_M and ε, smallest Λ
+// for (30), (31) with that Λ, and re-verify with Eigen.
 SynthesisResult synthesize(const GainProblem& problem, const SynthesisOptions& options = {});
 
 }  // namespace railcosim::synthesis

@@ -177,16 +177,80 @@ TEST(GainSynthesis, SynthesizedClosedLoopIsHurwitz) {
   EXPECT_LT(max_real_eig(big), 0.0);
 }
 
-TEST(GainSynthesis, SynthesizedControllerDemandsPhysicallySensibleAcceleration) {
+TEST(GainSynthesis, TheSearchWithoutAnAccelerationBoundKeepsThePolesOfABKWithinPoleMax) {
   const auto& s = synthesized();
   ASSERT_TRUE(s.feasible) << s.message;
   const rt::SynthesisOptions o;
-  EXPECT_LE(s.peak_accel_bound, o.accel_max + 1e-12);
-  // 10 m/s velocity error -> O(1) m/s², not hundreds.
-  Eigen::Vector2d xi(0.0, 10.0);
-  EXPECT_LT(std::abs((s.K * xi)(0)), 2.0 * o.accel_max);
+  EXPECT_FALSE(o.accel_max.has_value());  // no hidden cap: only the documented pole bound
+  const auto p = rt::paper_example();
+  const Eigen::VectorXcd ev = Eigen::EigenSolver<Mat>(p.A - p.B * s.K, false).eigenvalues();
+  EXPECT_LE(ev.cwiseAbs().maxCoeff(), o.pole_max * (1 + 1e-9));
   EXPECT_GT(s.K(0, 0), 0.0);
   EXPECT_GT(s.K(0, 1), 0.0);
+  EXPECT_LE(s.L.norm(), o.observer_gain_max * (1 + 1e-9));
+  EXPECT_TRUE(s.K.allFinite() && s.L.allFinite());
+}
+
+TEST(GainSynthesis, AnAccelerationBoundWhenGivenIsRespected) {
+  rt::SynthesisOptions o;
+  o.accel_max = 2.0;  // m/s² for |Δs| <= 20 m, |Δv| <= 5 m/s
+  const auto s = rt::synthesize(rt::paper_example(), o);
+  ASSERT_TRUE(s.feasible) << s.message;
+  EXPECT_LE(std::abs(s.K(0, 0)) * o.position_ref + std::abs(s.K(0, 1)) * o.velocity_ref, *o.accel_max * (1 + 1e-9));
+  EXPECT_NEAR(s.peak_accel_bound, std::abs(s.K(0, 0)) * o.position_ref + std::abs(s.K(0, 1)) * o.velocity_ref, 1e-12);
+  EXPECT_TRUE(rt::verify(s.certified, s.L, s.K).gains_accepted);
+  // A tighter bound cannot certify more than the unbounded search.
+  EXPECT_LT(s.best_rho_M, synthesized().best_rho_M);
+}
+
+TEST(GainSynthesis, TheSearchCertifiesFarMoreThanTheOldCappedSynthesis) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  // The synthesis before the search (7x7 grid under |k1|·20 + |k2|·5 <= 1 m/s²) certified at most
+  // ϱ_M = 1.877e-4 with its gains (docs/model.md §3.5.2 before issue 14).
+  const double old_max_certified = 1.877e-4;
+  EXPECT_GT(s.max_certified_rho_M, 20.0 * old_max_certified);
+  EXPECT_GT(s.certified.rho_M, 10.0 * old_max_certified);
+  EXPECT_GE(s.best_rho_M, 0.5 * s.max_certified_rho_M);  // the chosen L comes from the best K
+  EXPECT_LE(s.certified.rho_M, s.max_certified_rho_M);
+  EXPECT_GT(s.certificate.max_epsilon, s.certified.epsilon);  // ε certified with slack
+}
+
+TEST(GainSynthesis, TheSmallestLambdaForCondition30IsMinimal) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  const double lambda_min = s.certificate.Lambda_min;
+  ASSERT_GT(lambda_min, 0.0);
+  rt::GainProblem q = s.certified;
+  q.Lambda = lambda_min;
+  EXPECT_TRUE(rt::joint_certificate_exists(q, s.L, s.K));
+  q.Lambda = 0.99 * lambda_min;
+  EXPECT_FALSE(rt::joint_certificate_exists(q, s.L, s.K));
+  EXPECT_DOUBLE_EQ(s.certified.Lambda, lambda_min);  // the certificate verify accepts uses it
+}
+
+TEST(GainSynthesis, TheAttackBoundIsFormula31WithTheSmallestLambda) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  const rt::GainProblem& c = s.certified;
+  const double rate = (c.epsilon - c.sigma) / ((c.epsilon + s.certificate.Lambda_min) * c.vartheta);
+  EXPECT_NEAR(s.certificate.attack.retries_per_s, rate, 1e-12 * rate);
+  EXPECT_NEAR(s.certificate.attack.time_share, rate * c.vartheta, 1e-12);
+  const rt::AttackBound paper = rt::attack_rate_bound(0.25, 0.005, 5.0, 0.04);
+  EXPECT_NEAR(paper.retries_per_s, 0.245 / (5.25 * 0.04), 1e-12);
+  EXPECT_NEAR(paper.time_share, 0.245 / 5.25, 1e-12);  // 4.67 % (docs/model.md §3.6, 10.)
+}
+
+TEST(GainSynthesis, CertifyFindsTheLargestRhoOfGivenGainsBelowThePapersValue) {
+  const auto& s = synthesized();
+  ASSERT_TRUE(s.feasible) << s.message;
+  // The paper's ϱ_M = 0.3 is beyond every K: certify falls back to half the largest.
+  const rt::Certificate c = rt::certify(rt::paper_example(), s.L, s.K);
+  EXPECT_GT(c.max_rho_M, 0.0);
+  EXPECT_LT(c.max_rho_M, 0.3);
+  EXPECT_DOUBLE_EQ(c.rho_M, 0.5 * c.max_rho_M);
+  EXPECT_TRUE(c.certified) << c.message;
+  EXPECT_TRUE(rt::verify(c.scalars, s.L, s.K).gains_accepted);
 }
 
 TEST(GainSynthesis, SynthesisReportsMaxCertifiedRhoBelowThePapersValue) {
@@ -195,6 +259,7 @@ TEST(GainSynthesis, SynthesisReportsMaxCertifiedRhoBelowThePapersValue) {
   EXPECT_GT(s.max_certified_rho_M, 0.0);
   EXPECT_GE(s.max_certified_rho_M, s.certified.rho_M);
   EXPECT_LT(s.max_certified_rho_M, s.paper_rho_M);
+  EXPECT_LT(s.best_rho_M, s.paper_rho_M);
   // The paper's printed scalars cannot certify these gains either.
   EXPECT_FALSE(rt::verify(rt::paper_example(), s.L, s.K).gains_accepted);
 }
