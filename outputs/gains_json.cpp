@@ -36,6 +36,44 @@ Json checks_of(const synthesis::VerifyResult& v) {
   return checks;
 }
 
+// The (29)/(30)/(31) trade-off of fixed gains (synthesis::certify).
+Json certificate_of(const synthesis::Certificate& c) {
+  const bool has_lambda = c.Lambda_min > 0.0;
+  return {{"certified", c.certified},
+          {"rho_M", number(c.rho_M)},
+          {"max_rho_M", number(c.max_rho_M)},
+          {"epsilon", number(c.scalars.epsilon)},
+          {"max_epsilon", number(c.max_epsilon)},
+          {"Lambda_min", has_lambda ? number(c.Lambda_min) : Json(nullptr)},
+          {"attack_retries_per_s", has_lambda ? number(c.attack.retries_per_s) : Json(nullptr)},
+          {"attack_time_share", has_lambda ? number(c.attack.time_share) : Json(nullptr)},
+          {"scalars", has_lambda ? Json{{"X1", number(c.scalars.X1)}, {"X2", number(c.scalars.X2)},
+                                        {"H1", number(c.scalars.H1)}, {"H2", number(c.scalars.H2)},
+                                        {"rho1", number(c.scalars.rho1)}, {"rho2", number(c.scalars.rho2)},
+                                        {"sigma", number(c.scalars.sigma)}, {"vartheta", number(c.scalars.vartheta)}}
+                                 : Json(nullptr)},
+          {"message", c.message}};
+}
+
+Json synthesis_of(const synthesis::SynthesisResult& r) {
+  const synthesis::SynthesisOptions& o = r.options;
+  return {{"feasible", r.feasible},
+          {"L", r.feasible ? vector_of(r.L) : Json(nullptr)},
+          {"K", r.feasible ? vector_of(r.K) : Json(nullptr)},
+          {"certified_rho_M", r.feasible ? number(r.certified.rho_M) : Json(nullptr)},
+          {"max_certified_rho_M", number(r.max_certified_rho_M)},
+          {"best_rho_M", number(r.best_rho_M)},
+          {"paper_rho_M", number(r.paper_rho_M)},
+          {"peak_accel_bound_mps2", number(r.peak_accel_bound)},
+          {"bounds", {{"accel_max_mps2", o.accel_max ? number(*o.accel_max) : Json(nullptr)},
+                      {"position_ref_m", number(o.position_ref)},
+                      {"velocity_ref_mps", number(o.velocity_ref)},
+                      {"pole_max_per_s", number(o.pole_max)},
+                      {"observer_gain_max", number(o.observer_gain_max)}}},
+          {"certificate", r.K.size() > 0 ? certificate_of(r.certificate) : Json(nullptr)},
+          {"message", r.message}};
+}
+
 }  // namespace
 
 Json gains_json(const scenarios::Scenario& s, bool& feasible) {
@@ -53,24 +91,22 @@ Json gains_json(const scenarios::Scenario& s, bool& feasible) {
   K << s.gains.k[0], s.gains.k[1];
   feasible = true;
   out["synthesis"] = nullptr;
+  // The design search runs for every scenario (what `gains: synthesize` would choose).
+  const synthesis::SynthesisOptions options = scenarios::make_synthesis_options(s);
+  const synthesis::SynthesisResult r = synthesis::synthesize(problem, options);
+  out["design"] = synthesis_of(r);
   if (s.gains.synthesize) {
-    const synthesis::SynthesisResult r = synthesis::synthesize(problem);
-    out["synthesis"] = {{"feasible", r.feasible},
-                        {"L", r.feasible ? vector_of(r.L) : Json(nullptr)},
-                        {"K", r.feasible ? vector_of(r.K) : Json(nullptr)},
-                        {"certified_rho_M", r.feasible ? number(r.certified.rho_M) : Json(nullptr)},
-                        {"max_certified_rho_M", number(r.max_certified_rho_M)},
-                        {"paper_rho_M", number(r.paper_rho_M)},
-                        {"peak_accel_bound_mps2", number(r.peak_accel_bound)},
-                        {"message", r.message}};
+    out["synthesis"] = out["design"];
     feasible = r.feasible;
     if (r.feasible) L = r.L, K = r.K;
   }
   out["gains"] = {{"L", vector_of(L)}, {"K", vector_of(K)}, {"synthesized", s.gains.synthesize}};
   if (!feasible) {
+    out["certificate"] = nullptr;
     out["verify"] = nullptr;
     return out;
   }
+  out["certificate"] = certificate_of(synthesis::certify(problem, L, K, options));
   const synthesis::VerifyResult v = synthesis::verify(problem, L, K);
   out["verify"] = {{"gains_accepted", v.gains_accepted},
                    {"data_conditions_hold", v.data_conditions_hold},

@@ -29,6 +29,19 @@ std::string gain_problem_key(const synthesis::GainProblem& p) {
   return key;
 }
 
+std::string gain_design_key(const synthesis::GainProblem& p, const synthesis::SynthesisOptions& o) {
+  std::string key = gain_problem_key(p);
+  append(key, o.accel_max ? 1.0 : 0.0);
+  append(key, o.accel_max.value_or(0.0));
+  for (double v : {o.position_ref, o.velocity_ref, o.pole_max, o.observer_gain_max, o.min_epsilon, o.rho_safety,
+                   o.weight_min, o.weight_max, o.Lambda_max}) {
+    append(key, v);
+  }
+  append(key, static_cast<double>(o.grid));
+  append(key, static_cast<double>(o.refinements));
+  return key;
+}
+
 std::string gain_check_key(const synthesis::GainProblem& p, const Eigen::MatrixXd& L, const Eigen::MatrixXd& K) {
   std::string key = gain_problem_key(p);
   append(key, L);
@@ -63,8 +76,9 @@ std::shared_ptr<const T> GainCache::get(Memo<T>& memo, const std::string& key, c
   }
 }
 
-std::shared_ptr<const synthesis::SynthesisResult> GainCache::synthesize(const synthesis::GainProblem& problem) {
-  return get(syntheses_, gain_problem_key(problem), [&] { return synthesis::synthesize(problem); });
+std::shared_ptr<const synthesis::SynthesisResult> GainCache::synthesize(const synthesis::GainProblem& problem,
+                                                                        const synthesis::SynthesisOptions& options) {
+  return get(syntheses_, gain_design_key(problem, options), [&] { return synthesis::synthesize(problem, options); });
 }
 
 std::size_t GainCache::solved() const {

@@ -19,9 +19,10 @@ namespace railcosim::scenarios {
 
 class GainCache {
  public:
-  // The synthesis of `problem`. If it throws, every waiter gets the exception and the next call
-  // tries again.
-  std::shared_ptr<const synthesis::SynthesisResult> synthesize(const synthesis::GainProblem& problem);
+  // The synthesis of `problem` within the bounds of `options`. If it throws, every waiter gets the
+  // exception and the next call tries again.
+  std::shared_ptr<const synthesis::SynthesisResult> synthesize(const synthesis::GainProblem& problem,
+                                                               const synthesis::SynthesisOptions& options = {});
   // Distinct problems solved so far (successfully or not).
   std::size_t solved() const;
   // synthesis::verify(problem, L, K), with the same sharing and the same rule for exceptions.
@@ -48,6 +49,8 @@ class GainCache {
 // Every number of the problem, bit for bit: two problems share a key exactly when synthesis
 // would get the same input.
 std::string gain_problem_key(const synthesis::GainProblem& problem);
+// The same for a problem and the bounds of its design search (what synthesize depends on).
+std::string gain_design_key(const synthesis::GainProblem& problem, const synthesis::SynthesisOptions& options);
 // The same for a problem with given gains (what verify depends on).
 std::string gain_check_key(const synthesis::GainProblem& problem, const Eigen::MatrixXd& L, const Eigen::MatrixXd& K);
 

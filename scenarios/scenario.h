@@ -131,6 +131,10 @@ struct LmiParams {  // Theorem 2 and condition (31)
   double x1 = 1.0, x2 = 21.0, h1 = 10.0, h2 = 1.65;
   double epsilon = 0.25, varphi = 0.001, lambda = 5.0, sigma = 0.005;
   double rho1 = 1.0, rho2 = 1.0;  // ρ1, ρ2 of (30), not given in the paper
+  // Bounds of the design search (synthesis::SynthesisOptions, `gains: synthesize` and the design
+  // `railcosim gains` reports): demanded acceleration (none: unbounded) and poles of A − BK.
+  std::optional<double> accel_max_mps2;
+  double pole_max_per_s = 5.0;  // = synthesis::SynthesisOptions{}.pole_max (static_assert in simulation.cpp)
   bool operator==(const LmiParams&) const = default;
 };
 

@@ -48,6 +48,13 @@ inline constexpr core::ParamInfo lmi_rho1{
     .key = "rho1", .unit = "", .range = core::ParamRange::positive(), .help = "ρ1 of (30), not given in the paper"};
 inline constexpr core::ParamInfo lmi_rho2{
     .key = "rho2", .unit = "", .range = core::ParamRange::positive(), .help = "ρ2 of (30), not given in the paper"};
+inline constexpr core::ParamInfo lmi_accel_max{
+    .key = "accel_max", .unit = "m/s^2", .range = core::ParamRange::positive(),
+    .help = "design search: bound on |k1|*20 m + |k2|*5 m/s (the demanded acceleration); absent: none",
+    .default_note = "none"};
+inline constexpr core::ParamInfo lmi_pole_max{
+    .key = "pole_max", .unit = "1/s", .range = core::ParamRange::positive(),
+    .help = "design search: both poles of A - BK within |s| <= pole_max (always applied)"};
 
 }  // namespace scenario_param
 
@@ -113,6 +120,8 @@ void describe(Archive& a, LmiParams& l) {
   a(scenario_param::lmi_sigma, l.sigma);
   a(scenario_param::lmi_rho1, l.rho1);
   a(scenario_param::lmi_rho2, l.rho2);
+  a(scenario_param::lmi_accel_max, l.accel_max_mps2);
+  a(scenario_param::lmi_pole_max, l.pole_max_per_s);
 }
 
 template <class Archive>

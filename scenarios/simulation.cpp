@@ -138,6 +138,15 @@ synthesis::GainProblem make_gain_problem(const Scenario& s) {
   return p;
 }
 
+static_assert(LmiParams{}.pole_max_per_s == synthesis::SynthesisOptions{}.pole_max);
+
+synthesis::SynthesisOptions make_synthesis_options(const Scenario& s) {
+  synthesis::SynthesisOptions o;
+  o.accel_max = s.lmi.accel_max_mps2;
+  o.pole_max = s.lmi.pole_max_per_s;
+  return o;
+}
+
 trains::FleetConfig make_fleet_config(const Scenario& s) {
   trains::FleetConfig c;
   c.topology = scenario_topology(s);
@@ -311,7 +320,8 @@ Simulation::Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* 
   std::optional<synthesis::SynthesisResult> synthesized;
   if (s.gains.synthesize) {
     const synthesis::GainProblem problem = make_gain_problem(s);
-    synthesized = gains ? *gains->synthesize(problem) : synthesis::synthesize(problem);
+    const synthesis::SynthesisOptions options = make_synthesis_options(s);
+    synthesized = gains ? *gains->synthesize(problem, options) : synthesis::synthesize(problem, options);
     const synthesis::SynthesisResult& r = *synthesized;
     if (!r.feasible) throw std::runtime_error("gain synthesis failed: " + r.message);
     s.gains.k = {r.K(0, 0), r.K(0, 1)};

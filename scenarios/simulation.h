@@ -24,6 +24,8 @@ namespace railcosim::scenarios {
 
 // The pieces, exposed so that tests and `railcosim gains` see exactly what a run uses.
 synthesis::GainProblem make_gain_problem(const Scenario& scenario);
+// The bounds of the design search (lmi.accel_max, lmi.pole_max; the rest SynthesisOptions' defaults).
+synthesis::SynthesisOptions make_synthesis_options(const Scenario& scenario);
 // The fleet configuration; `gains` replaces scenario.gains (after synthesis).
 trains::FleetConfig make_fleet_config(const Scenario& scenario);
 net::GsmrConfig make_network_config(const Scenario& scenario);

@@ -805,7 +805,7 @@ std::string Certificate::to_text() const {
   return o.str();
 }
 
-std::string SynthesisResult::to_text() const {
+std::string SynthesisResult::to_text(bool with_verification) const {
   std::ostringstream o;
   o << "synthesize: " << message << "\n";
   o << "  bounds on K: poles of A - BK within |s| <= " << fmt(options.pole_max) << " 1/s";
@@ -823,7 +823,7 @@ std::string SynthesisResult::to_text() const {
     o << "  L = " << fmt_mat(L) << "   (correction + L*C*(theta_mem - theta_hat))\n";
     o << certificate.to_text();
     o << "  K candidates tried: " << candidates_tried << "\n";
-    o << verification.to_text();
+    if (with_verification) o << verification.to_text();
   }
   return o.str();
 }

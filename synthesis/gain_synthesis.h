@@ -173,7 +173,8 @@ struct SynthesisResult {
   int candidates_tried = 0;
   VerifyResult verification;    // verify(certified, L, K) — must accept for feasible == true
   std::string message;
-  [[nodiscard]] std::string to_text() const;
+  // with_verification: append verification.to_text() (the full verify report).
+  [[nodiscard]] std::string to_text(bool with_verification = true) const;
 };
 
 // Corrected synthesis (derivation and search in docs/model.md §3.5): search K on a log grid inside

@@ -2,6 +2,7 @@
 // Theorem 2's verdict and every Theorem 1 check; the cut-off observer check of issue 14 in it.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -58,6 +59,44 @@ TEST(GainsJson, TheCutOffObserverOfTrain3IsUnstableForTheSignFlippedPaperGains) 
   EXPECT_EQ((*train3)["kind"], "eigenvalues");
   EXPECT_FALSE((*train3)["holds"].get<bool>());
   EXPECT_NEAR((*train3)["value"].get<double>(), 3.85, 0.01);  // the largest real part
+}
+
+// Issue 14.4: the design search and the (29)/(30)/(31) trade-off are in the document for every
+// scenario, also one that gives its gains.
+TEST(GainsJson, TheDesignSearchAndTheCertificateOfTheGainsAreReported) {
+  const auto [out, status] = run("gains " + kSource + "/scenarios/paper/no-attack.yaml --json");
+  ASSERT_EQ(status, 0);
+  const nlohmann::json doc = nlohmann::json::parse(out);
+  const nlohmann::json& design = doc["design"];
+  ASSERT_TRUE(design.is_object());
+  EXPECT_TRUE(design["feasible"].get<bool>());
+  EXPECT_EQ(design["K"].size(), 2u);
+  const double best = design["best_rho_M"].get<double>();
+  EXPECT_GT(best, 0.0);
+  EXPECT_LT(best, design["paper_rho_M"].get<double>());  // ϱ_M = 0.3 is beyond any K in the bounds
+  EXPECT_GE(design["max_certified_rho_M"].get<double>(), design["certified_rho_M"].get<double>());
+  EXPECT_TRUE(design["bounds"]["accel_max_mps2"].is_null());  // no hidden cap
+  for (const nlohmann::json* c : {&design["certificate"], &doc["certificate"]}) {
+    ASSERT_TRUE(c->is_object());
+    const double eps = (*c)["epsilon"].get<double>(), Lambda = (*c)["Lambda_min"].get<double>();
+    const double sigma = (*c)["scalars"]["sigma"].get<double>(), vartheta = (*c)["scalars"]["vartheta"].get<double>();
+    const double rate = (eps - sigma) / ((eps + Lambda) * vartheta);
+    EXPECT_NEAR((*c)["attack_retries_per_s"].get<double>(), rate, 1e-12 * rate);
+    EXPECT_NEAR((*c)["attack_time_share"].get<double>(), rate * vartheta, 1e-12);
+    EXPECT_LE((*c)["rho_M"].get<double>(), (*c)["max_rho_M"].get<double>());
+  }
+}
+
+TEST(GainsJson, AnAccelerationBoundInTheScenarioBoundsTheDesign) {
+  const auto [out, status] = run("gains " + kSource + "/scenarios/paper/no-attack.yaml --json --set lmi.accel_max=2");
+  ASSERT_EQ(status, 0);
+  const nlohmann::json doc = nlohmann::json::parse(out);
+  const nlohmann::json& design = doc["design"];
+  EXPECT_DOUBLE_EQ(design["bounds"]["accel_max_mps2"].get<double>(), 2.0);
+  const double k1 = design["K"][0].get<double>(), k2 = design["K"][1].get<double>();
+  EXPECT_LE(std::abs(k1) * design["bounds"]["position_ref_m"].get<double>() +
+                std::abs(k2) * design["bounds"]["velocity_ref_mps"].get<double>(),
+            2.0 * (1 + 1e-9));
 }
 
 }  // namespace

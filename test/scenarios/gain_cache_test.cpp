@@ -47,5 +47,31 @@ TEST(GainCache, AVerificationThatThrowsIsTriedAgainByTheNextCaller) {
   EXPECT_THROW(cache.verify(p, column(2, 2), row(0.25, 1)), std::invalid_argument);
 }
 
+// The design search depends on its bounds too: another accel_max is another synthesis. The key
+// is compared, not solved (a synthesis costs about a second).
+TEST(GainCache, TheDesignKeyTellsSearchBoundsApart) {
+  const synthesis::GainProblem p = paper_problem();
+  synthesis::SynthesisOptions bounded;
+  bounded.accel_max = 2.0;
+  synthesis::SynthesisOptions slower;
+  slower.pole_max = 2.0;
+  EXPECT_EQ(gain_design_key(p, {}), gain_design_key(p, {}));
+  EXPECT_NE(gain_design_key(p, {}), gain_design_key(p, bounded));
+  EXPECT_NE(gain_design_key(p, {}), gain_design_key(p, slower));
+  bounded.accel_max = 3.0;
+  EXPECT_NE(gain_design_key(p, bounded), gain_design_key(p, synthesis::SynthesisOptions{.accel_max = 2.0}));
+}
+
+TEST(GainCache, TheScenarioBoundsReachTheSearchOptions) {
+  Scenario s = load_scenario(std::string(RAILCOSIM_SOURCE_DIR) + "/scenarios/paper/attack-train3.yaml",
+                             {"lmi.accel_max=2", "lmi.pole_max=3"});
+  const synthesis::SynthesisOptions o = make_synthesis_options(s);
+  ASSERT_TRUE(o.accel_max.has_value());
+  EXPECT_DOUBLE_EQ(*o.accel_max, 2.0);
+  EXPECT_DOUBLE_EQ(o.pole_max, 3.0);
+  EXPECT_FALSE(make_synthesis_options(load_scenario(std::string(RAILCOSIM_SOURCE_DIR) + "/scenarios/paper/attack-train3.yaml"))
+                   .accel_max.has_value());
+}
+
 }  // namespace
 }  // namespace railcosim::scenarios

@@ -101,18 +101,24 @@ int do_gains(const std::string& path, const std::vector<std::string>& overrides,
   Eigen::MatrixXd L(2, 1), K(1, 2);
   L << s.gains.l[0], s.gains.l[1];
   K << s.gains.k[0], s.gains.k[1];
+  // The design search runs for every scenario: it shows what the corrected Theorem 1 can certify
+  // with the scenario's data, whatever gains the scenario gives.
+  const synthesis::SynthesisResult r = synthesis::synthesize(problem, scenarios::make_synthesis_options(s));
   if (s.gains.synthesize) {
-    std::cout << "== synthesis (gains: synthesize)\n";
-    const synthesis::SynthesisResult r = synthesis::synthesize(problem);
-    std::cout << r.to_text() << "\n";
+    std::cout << "== synthesis (gains: synthesize): the best certified design\n" << r.to_text() << "\n";
     if (!r.feasible) return kRunFailed;
     L = r.L;
     K = r.K;
+  } else {
+    std::cout << "== design search (what `gains: synthesize` would choose; the scenario gives its gains)\n"
+              << r.to_text(false) << "\n";
   }
   std::cout << "== gains the run uses\n";
   print_matrix("L", L);
   print_matrix("K", K);
-  std::cout << "\n== check against Theorem 1\n" << synthesis::verify(problem, L, K).to_text() << "\n";
+  std::cout << "\n== their certificate: corrected Theorem 1 with free Young weights, trade-off (29)/(30)/(31)\n"
+            << synthesis::certify(problem, L, K, scenarios::make_synthesis_options(s)).to_text();
+  std::cout << "\n== check against Theorem 1 (the scenario's scalars)\n" << synthesis::verify(problem, L, K).to_text() << "\n";
   return kOk;
 }
 
