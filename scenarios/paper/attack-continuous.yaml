@@ -1,6 +1,9 @@
 # Figures 11 and 12: attacks during continuous operation, in the traction phase, at the
 # traction/idle transition and at the coast/braking transition (times follow
 # continuous-operation.yaml: traction 10-35 s, cruise 35-50 s, coast 50-70 s, braking 70-90 s).
+# Theorem 1 with the gains of no-attack.yaml: as for attack-train3.yaml, (31) with the Lambda = 313
+# that (30) needs cannot admit these 4 s of attack. Measured (100 s): final |position error|
+# 4.7e-5 / 9.0e-5 / 1.5e-4 m (trains 1-3), peak demanded acceleration 37.4 m/s^2.
 base: continuous-operation.yaml
 name: attack-continuous
 description: Paper section 4, interruption attacks during continuous operation (figs. 11-12)

@@ -1,5 +1,7 @@
 # Figures 6 and 7: the leader in continuous operation, traction, cruise (idle), coasting and
 # braking; no attack. The paper gives no numbers for the phases: these stay within CRH380 limits.
+# Gains and Theorem 1: no-attack.yaml. Measured (100 s): final |position error| 3.0e-5 / 5.8e-5 /
+# 9.4e-5 m (trains 1-3), peak demanded acceleration 37.4 m/s^2 (at the start, not from the profile).
 base: no-attack.yaml
 name: continuous-operation
 description: Paper section 4, continuous operation (traction, idle, braking), no attack (figs. 6-7)

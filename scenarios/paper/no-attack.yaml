@@ -40,14 +40,36 @@ amets:
   threshold: adaptive
   attack_period: 0.04    # s, vartheta
 
+# Theorem 1's scalars as printed in section 4 (rho1, rho2 are not given: 1, 1), kept because the
+# run records' condition (31) and the campaigns use them. With them Theorem 1 certifies nothing
+# here, whatever the gains (`railcosim gains` shows each check and the trade-off):
+#  * (28) fails for the paper's D, E independently of L, K: ED is not symmetric, lambda_min of
+#    sym(mu) = -0.0074;
+#  * (29) cannot hold for the trigger's rho_M = amets.rho_max = 0.3: the largest rho_M that the
+#    corrected (29) certifies for any K with the poles of A - BK within 5 /s is 0.0098 (towards
+#    0.015 as K grows without bound), 30 times less;
+#  * (30) needs Lambda >= 313 for the gains below (the paper's 5 is far too small), and (31) with
+#    Lambda = 313 admits (0.25 - 0.005)/((0.25 + 313) * 0.04) = 0.0196 retries/s, 0.078 % of the
+#    time under attack: not the 4 s attack of attack-train3.yaml (4 %; with Lambda = 5, 4.67 %).
+# The gains below are certified (verify ACCEPTED; joint (29)+(30) margin 1.90, (29) per mode
+# 138, (30) per mode 1.96) for a trigger bound rho_M <= 0.0049 with the scalars the search found:
+#   railcosim gains scenarios/paper/no-attack.yaml --set amets.rho_min=0.001
+#     --set amets.rho_max=0.0049 --set lmi.X1=1e5 --set lmi.X2=12506 --set lmi.H1=1e5
+#     --set lmi.H2=1e5 --set lmi.Lambda=313 --set lmi.rho1=17145 --set lmi.rho2=849
+# (that trigger sends about 4 times the messages, 29 574 instead of 6 742, and converges as well).
 lmi: {X1: 1, X2: 21, H1: 10, H2: 1.65, epsilon: 0.25, varphi: 0.001, Lambda: 5, sigma: 0.005}
 
-# The paper prints L = [-1.2269, 0.2324], K = [-864.8314, -767.2462] as the solution of LMIs
-# (51)-(52); with u = -K x_hat that K makes A - BK unstable (`railcosim gains` shows the check).
-# These gains stabilise both A - BK and A - lambda L C for the eigenvalues of L-bar.
+# The design search of `railcosim gains` (docs/model.md 3.5: the scenario's data, no acceleration
+# bound, the poles of A - BK within 5 /s) rounded: K = [4.988 5.623], L = [40.55; 27.03]. The
+# paper prints L = [-1.2269, 0.2324], K = [-864.8314, -767.2462] as the solution of LMIs (51)-(52);
+# with u = -K x_hat that K makes A - BK unstable. Measured here (100 s): final |position error|
+# 3.3e-5 / 6.8e-5 / 1.0e-4 m (trains 1-3); peak demanded acceleration 37.4 m/s^2 (train 1 at the
+# start: k2 * 5 m/s plus the gust), far more than a train can brake or pull. No certified design
+# within about 10 m/s^2 reaches 1 mm in 100 s from the paper's 5-10 m/s initial velocity errors
+# (docs/model.md 3.5.3: with lmi.accel_max = 40, 10.3 m/s^2 peak, continuous operation ends 3 mm off).
 gains:
-  K: [0.25, 1.0]
-  L: [2.0, 2.0]
+  K: [5.0, 5.6]
+  L: [40.5, 27.0]
 
 detector:
   alpha: 2

@@ -4,11 +4,13 @@
 # only one another, 26 trains cut off from the leader. The paper's gains and AMETS as in
 # no-attack.yaml; the paper's gusts act on trains 1-3 only. Also the 50-train report rendered by
 # test/outputs/extra.cmake (tools/check-report.sh).
-# MEASURED (seed 1, 1.6 s of wall time): completed; all 26 cut-offs detected, train 25 after
-# 0.002 s and each train further down tau_I = 0.05 s later (train 50 after 1.2 s), no false
-# alarm; 938 copies dropped by the attack; 99.5 % of the samples suppressed (lowest 98.5 %,
-# train 3). At 100 s the largest position error is 3.7 m (trains 46-48; peak 4.0 m, train 50);
-# without the attack (--set 'attacks=[]') 1.0 m (peak 2.9 m, train 50, from the starting speeds).
+# MEASURED (seed 1, 0.8 s of wall time, the certified gains of no-attack.yaml since issue 14):
+# completed; all 26 cut-offs detected, train 25 after 0.002 s and each train further down
+# tau_I = 0.05 s later (train 50 after 1.2 s), no false alarm; 968 copies dropped by the attack;
+# 98.4 % of the samples suppressed (lowest 97.0 %, train 5). At 100 s the largest position error
+# is 0.063 m (trains 47-50; peak 0.42 m, train 2); without the attack (--set 'attacks=[]')
+# 0.078 m (train 50). With the earlier hand-picked gains K = [0.25, 1], L = [2, 2]: 3.7 m
+# (peak 4.0 m, train 50), without the attack 1.0 m.
 base: ../paper/no-attack.yaml
 name: fifty-trains
 description: 50 followers on a chain; the radio of train 25 denied for 4 s cuts off trains 25-50

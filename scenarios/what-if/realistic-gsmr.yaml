@@ -13,7 +13,13 @@
 # The observer predicts neighbour samples to "now" from their sampled_at stamps, which copes with
 # a constant 1.02 s latency (measured: final errors <= 4.3 m at h = 0.1 s) but not with 2-4 s:
 # with a constant 2.02 s latency it diverges at 68.7 s. See realistic-gsmr-compensated.yaml.
+# GAINS: the hand-picked K = [0.25, 1.0], L = [2.0, 2.0] the paper scenarios used before issue 14
+# (closed-loop poles -0.5, -0.5), kept here because every number above was measured with them.
+# The certified gains of paper/no-attack.yaml (K = [5.0, 5.6]) fail sooner over this network:
+# diverged at t = 12.15 s (velocity error 15 780 m/s), 3 222 of 3 710 copies dropped at full
+# queues: faster gains act harder on samples seconds old.
 base: ../paper/attack-train3.yaml
 name: realistic-gsmr
 description: The attack on train 3 over the realistic GSM-R network (4.8 kbit/s CSD, ~1.15 s end to end)
 network: {model: gsmr}
+gains: {K: [0.25, 1.0], L: [2.0, 2.0]}

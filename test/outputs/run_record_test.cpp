@@ -69,7 +69,7 @@ TEST(RunRecord, SummaryJsonKeepsEveryOldKeyInItsOrderWithTheNewOnesBesideTheirKi
   EXPECT_EQ(j["files"], (nlohmann::ordered_json{"timeseries.csv", "packets.csv", "events.csv", "scenario.yaml",
                                                  "report.html", "report.md", "summary.json"}));
   EXPECT_EQ(j["packets"]["balanced"], true);
-  EXPECT_EQ(j["gains"]["K"], (nlohmann::ordered_json{0.25, 1.0}));
+  EXPECT_EQ(j["gains"]["K"], (nlohmann::ordered_json{5.0, 5.6}));  // scenarios/paper/no-attack.yaml
   EXPECT_EQ(j["gains"]["synthesized"], false);
   EXPECT_TRUE(j["gains"]["gains_accepted"].is_null());
   // The record returned is the one written.
@@ -236,7 +236,7 @@ TEST(RunRecord, ThePaperAttackRecordHasItsDescriptionNetworkAndTheRejectedGainsC
   const GainCheck* joint = check_named(v, "(29)+(30) per mode, common P1, P2");
   ASSERT_NE(joint, nullptr);
   EXPECT_FALSE(joint->holds);
-  EXPECT_NEAR(joint->margin, -97.567, 0.01);
+  EXPECT_NEAR(joint->margin, -43.467, 0.01);  // for the gains of paper/no-attack.yaml, K = [5.0 5.6]
   const GainCheck* d28 = check_named(v, "(28) mu > 0 (then zeta >= 1 + H2*lmax(F'F)/lmin(mu))");
   ASSERT_NE(d28, nullptr);
   EXPECT_FALSE(d28->holds);

@@ -200,9 +200,9 @@ TEST(RunResultText, IsTheSameFromTheRunsRecordAndFromItsSummaryJsonReadBack) {
   const auto& totals = r.packets["totals"];
   const std::string copies = std::to_string(totals["copies"].get<std::uint64_t>());
   const std::string dropped = std::to_string(totals["dropped"]["total"].get<std::uint64_t>());
-  ASSERT_EQ(copies.size(), 4u);  // 1 000 to 9 999 copies in 40 s: grouped as "d ddd"
+  ASSERT_EQ(copies.size(), 5u);  // 10 000 to 99 999 copies in 40 s (11 376): grouped as "dd ddd"
   EXPECT_EQ(line(text, 3).substr(0, line(text, 3).find(" (")),
-            "drops: " + dropped + " of " + copies.substr(0, 1) + " " + copies.substr(1) + " copies");
+            "drops: " + dropped + " of " + copies.substr(0, 2) + " " + copies.substr(2) + " copies");
 }
 
 }  // namespace
