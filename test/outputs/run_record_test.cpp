@@ -205,6 +205,20 @@ TEST(Provenance, SynthesisedGainsAreRecordedWithTheirCheck) {
   EXPECT_EQ(cache.verified(), 0u);
 }
 
+// `gains: synthesize` searches within the scenario's bounds (lmi.accel_max, lmi.pole_max).
+TEST(Provenance, SynthesisedGainsRespectTheScenariosAccelerationBound) {
+  Scenario s = scenario("paper/no-attack.yaml", 1);
+  s.gains.synthesize = true;
+  s.lmi.accel_max_mps2 = 40.0;
+  Simulation sim(s, 1);
+  const auto& k = sim.fleet_config().gains.k;
+  ASSERT_TRUE(sim.synthesis().has_value());
+  EXPECT_TRUE(sim.synthesis()->feasible);
+  EXPECT_LE(std::abs(k[0]) * sim.synthesis()->options.position_ref + std::abs(k[1]) * sim.synthesis()->options.velocity_ref,
+            40.0 * (1 + 1e-9));
+  EXPECT_EQ(sim.synthesis()->options, make_synthesis_options(s));
+}
+
 // The record of a short run of `rel` (a record's words and gains check do not depend on the length).
 RunRecord record_of(const Scenario& s, GainCache* cache = nullptr) {
   Simulation sim(s, 1, cache);
