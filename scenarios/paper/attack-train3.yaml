@@ -3,7 +3,7 @@
 # 4 s of attack alone gives n(t0,t) = 4/0.04 = 100 fixed-period attempts in 100 s, below the bound
 # of condition (31), (epsilon - sigma)/((epsilon + Lambda) vartheta) = 1.17 per second; detector
 # false alarms add attempts: summary.json's condition31 reports the count of the run.
-# That bound uses the paper's Lambda = 5; the gains of no-attack.yaml need Lambda >= 313 for (30),
+# That bound uses the paper's Lambda = 5; the gains of no-attack.yaml need Lambda >= 312.6 for (30),
 # and then (31) admits 0.0196 retries/s (0.078 % of the time): Theorem 1 cannot cover this 4 s
 # attack with them (see no-attack.yaml). Measured (100 s): final |position error| 2.7e-6 /
 # 1.6e-6 / 4.0e-5 m (trains 1-3), peak demanded acceleration 37.4 m/s^2.

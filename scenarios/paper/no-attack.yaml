@@ -48,7 +48,7 @@ amets:
 #  * (29) cannot hold for the trigger's rho_M = amets.rho_max = 0.3: the largest rho_M that the
 #    corrected (29) certifies for any K with the poles of A - BK within 5 /s is 0.0098 (towards
 #    0.015 as K grows without bound), 30 times less;
-#  * (30) needs Lambda >= 313 for the gains below (the paper's 5 is far too small), and (31) with
+#  * (30) needs Lambda >= 312.6 for the gains below (the paper's 5 is far too small), and (31) with
 #    Lambda = 313 admits (0.25 - 0.005)/((0.25 + 313) * 0.04) = 0.0196 retries/s, 0.078 % of the
 #    time under attack: not the 4 s attack of attack-train3.yaml (4 %; with Lambda = 5, 4.67 %).
 # The gains below are certified (verify ACCEPTED; joint (29)+(30) margin 1.90, (29) per mode
