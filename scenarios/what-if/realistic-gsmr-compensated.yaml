@@ -7,11 +7,14 @@
 #     L = [0.5, 0.5] (A - lambda L C Hurwitz for every lambda > 0): a larger delay margin for the
 #     1.15-2.6 s the samples are old when used. These gains are hand-picked, not certified by the
 #     LMIs (`railcosim gains` shows the Theorem 1 check).
-# MEASURED (seed 1): not diverged; 0 queue drops; latency 1.15-2.58 s (median 1.26 s); final
-# position errors 3.5 / 6.5 / 7.2 m, peak 14 / 35 / 47 m, minimum spacing 7968 m; train 3's
-# attack detected after 0.8 s; 6 + 4 false alarms (trains 2, 3: interference periods longer than
-# the guard). Costs: only 70-82 % of the samples are suppressed (the paper claims > 85 %), and with
-# vartheta = 0.5 s condition (31)'s bound falls to 0.093 attempts per s, below the 0.14 measured.
+#   * estimate_prediction: nominal. With samples 1.2-2.6 s old when used, predicting a neighbour's
+#     estimate with its closed loop and the correction input it sent (the default) does worse:
+#     final errors 14.5 / 27.6 / 29.5 m instead of 0.6 / 1.1 / 1.2 m (measured, seed 1).
+# MEASURED (seed 1, issue 14 model: memory at t_0, maximum sample age 2.5 s): not diverged; 0
+# queue drops; final position errors 0.60 / 1.12 / 1.18 m, peak 14 / 36 / 49 m; 5 + 4 false
+# alarms (trains 2, 3: interference periods longer than the guard). Costs: only 69-74 % of the
+# samples are suppressed (the paper claims > 85 %), and with vartheta = 0.5 s condition (31)'s
+# bound falls to 0.093 attempts per s, below the rate measured.
 base: ../paper/attack-train3.yaml
 name: realistic-gsmr-compensated
 description: The attack on train 3 over realistic GSM-R, with h, tau_I and gains chosen for a 4.8 kbit/s bearer
@@ -21,3 +24,4 @@ outputs: {record_period: 0.2}
 detector: {period: 1, guard: 0.5}
 amets: {attack_period: 0.5}
 gains: {K: [0.04, 0.4], L: [0.5, 0.5]}
+controller: {estimate_prediction: nominal}

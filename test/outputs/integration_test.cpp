@@ -81,10 +81,10 @@ TEST(Divergence, TheCompensatedRealisticGsmrRunKeepsTracking) {
 TEST(Divergence, AScenarioDivergenceLimitReplacesTheDefault) {
   Scenario s = load_scenario(scenario_path("paper/no-attack.yaml"));
   s.simulation.duration_s = 5.0;
-  s.simulation.divergence_limit_m = 5.0;  // the example's velocity errors of 5-10 m/s exceed 5 m within 5 s
+  s.simulation.divergence_limit_m = 1.0;  // the example's velocity errors of 5-10 m/s exceed 1 m within 5 s
   const nlohmann::ordered_json j = summary_of(s);
   EXPECT_TRUE(j["diverged"].get<bool>());
-  EXPECT_DOUBLE_EQ(j["divergence_limit_m"].get<double>(), 5.0);
+  EXPECT_DOUBLE_EQ(j["divergence_limit_m"].get<double>(), 1.0);
 }
 
 TEST(DetectorStatistics, SummaryNumbersComeExactlyFromTheDetectorRecordsAndTheGroundTruth) {
