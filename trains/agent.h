@@ -4,6 +4,7 @@
 // identification protocol (section 3.1). It never touches a network or a scheduler: a driver
 // (trains::Fleet, a test, a live endpoint) calls, at every sampling instant t = start + k h,
 //   agent.propagate(t, k > 0);                   // z from t - h to t, received estimates applied
+//   agent.inform(t, k, value);                   // paper information model only: each source
 //   agent.observe(leader, ahead, limit);         // statistics, divergence check (optional)
 //   Decision d = agent.decide(t, amets, ϑ, cut_off);   // what to send, what to record
 //   if (relay opportunity) relay = agent.identification_relay(t);  // τ_I ticks (on_change: all)

@@ -15,13 +15,16 @@
 //
 // WHAT HAPPENS AT ONE SAMPLING INSTANT t = k h (one Phase::control event for the whole fleet):
 //   1. every follower propagates its augmented state from t - h to t (follower_dynamics.h) and
-//      applies the estimates received since the last instant (predicted to t);
+//      applies the estimates received since the last instant (predicted to t); with
+//      InformationModel::paper it then gets its sources' current states and estimates instead
+//      (Agent::inform, over the links DeliveryModel::link_up says are up);
 //   2. the leader broadcasts its state [S0, v0, a0] if its receivers' prediction would be off
 //      by more than the tolerances or the heartbeat period has elapsed;
 //   3. every follower measures x_i(t), forms θ_i(t) (eq. 10) from its latest neighbour samples
-//      predicted to t, evaluates β_i(t) (detector), and decides by AMETS (12)-(14); a trigger
-//      stores θ_i in the memory (only while β_i = 0) and sends a net::StateSample
-//      {x_i, â0 and its stamp, I_i if piggy-backed} and a net::Estimate {x̂_i};
+//      predicted to t, evaluates β_i(t) (detector), and decides by AMETS (12)-(14) (t_0: the
+//      hello, whose θ_i(t_0) fills the memory); a trigger stores θ_i in the memory (only while
+//      β_i = 0 and no sample is older than max_sample_age) and sends a net::StateSample
+//      {x_i, â0 and its stamp, I_i if piggy-backed} and a net::Estimate {x̂_i, q_i};
 //   4. the held inputs θ_mem, ψ, â0 of the next interval are set;
 //   5. at a τ_I tick, the leader's I0 and the followers' relays (net/identification_node.h).
 // Each follower is a trains::Agent (agent.h) that decides without touching the network; the
