@@ -327,3 +327,44 @@ TEST(NetworkInformationModel, TheClosedLoopPredictionOfANeighboursEstimateInclud
 
 }  // namespace
 }  // namespace railcosim::trains
+
+namespace railcosim::trains {
+namespace {
+
+TEST(PaperInformationModel, AtEveryInstantThetaUsesTheCurrentStatesAndThetaHatTheCurrentEstimates) {
+  // Cause 1 (θ_i from samples extrapolated since the neighbour's last trigger) and cause 2
+  // (neighbour estimates predicted open-loop between messages) are gone: stepping the example
+  // instant by instant, every source sample is of this instant and equals the source's state,
+  // and every observer slot holds the neighbour's current estimate.
+  const FleetConfig c = example(InformationModel::paper, 2.0);
+  core::SimContext ctx(1);
+  net::IdealNetwork network(ctx.scheduler, c.topology);
+  Fleet fleet(ctx, network, c);
+  int checked = 0;
+  for (core::Time t = core::Time::zero(); t <= c.duration; t += c.sampling_period) {
+    ctx.scheduler.run_until(t);
+    for (net::NodeId i = 1; i <= 3; ++i) {
+      const Agent& ag = fleet.agent(i);
+      int slot = 0;
+      for (std::size_t k = 0; k < ag.params().sources.size(); ++k) {
+        const net::NodeId j = ag.params().sources[k];
+        const NeighbourSample& ns = ag.state().latest[k];
+        ASSERT_EQ(ns.at, t);
+        if (j == net::kLeader) {
+          EXPECT_DOUBLE_EQ(ns.pos, c.leader.at(t.seconds()).position);
+          continue;
+        }
+        EXPECT_EQ(ns.pos, fleet.state(j)(0));
+        EXPECT_EQ(ns.vel, fleet.state(j)(1));
+        const int at = FollowerLayout{}.neighbour(slot++);
+        EXPECT_EQ(fleet.state(i)(at), fleet.state(j)(FollowerLayout::xhat));
+        EXPECT_EQ(fleet.state(i)(at + 1), fleet.state(j)(FollowerLayout::xhat + 1));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 2001 * 4);  // 2001 instants, 4 follower-to-follower links of the chain
+}
+
+}  // namespace
+}  // namespace railcosim::trains
