@@ -180,7 +180,9 @@ AgentParams agent_params(const FleetConfig& cf, net::NodeId follower, core::Time
   for (net::NodeId src : p.sources) {
     if (src != net::kLeader) p.source_degrees.push_back(cf.topology.leader_degree(src));
   }
-  p.max_sample_age = cf.max_sample_age;
+  // Both are network-model remedies; the paper model is the paper's equations (a cut link holds
+  // the source's last value, as eq. (15) holds the memory).
+  p.max_sample_age = p.paper_information ? core::Time::zero() : cf.max_sample_age;
   p.heartbeat = p.paper_information ? core::Time::zero() : cf.follower_heartbeat;
   if (cf.detector) {
     p.identification = cf.identification;

@@ -118,7 +118,7 @@ struct FleetConfig {
   InformationModel information = InformationModel::network;
   // network model: how a neighbour's estimate x̂_j moves between its messages.
   EstimatePrediction estimate_prediction = EstimatePrediction::closed_loop;
-  // A source's sample older than this counts as missing: θ_i is not evaluated on it (AMETS
+  // network model: a source's sample older than this counts as missing: θ_i is not evaluated on it (AMETS
   // falls back to the periodic attempts of eq. (14), the memory stays frozen) until a newer one
   // arrives. Default 2.5 s: the leader's 1 s heartbeat, plus one GSM-R transmission interference
   // period (< 1 s for 99 %, SUBSET-093) and a 0.5 s transfer delay (99 %; docs/sources.md §5). 0 = no limit.

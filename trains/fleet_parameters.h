@@ -87,8 +87,8 @@ inline constexpr core::ParamInfo estimate_prediction{
     .choices = kEstimatePredictionWords};
 inline constexpr core::ParamInfo max_sample_age{
     .key = "max_sample_age", .unit = "s", .range = core::ParamRange::closed(0.0, 1e9),
-    .help = "a neighbour sample older than this counts as missing: periodic attempts (eq. 14), "
-            "no trigger evaluation and no memory update on it; 0 = no limit"};
+    .help = "network information model: a neighbour sample older than this counts as missing: "
+            "periodic attempts (eq. 14), no trigger evaluation and no memory update on it; 0 = no limit"};
 inline constexpr core::ParamInfo follower_heartbeat{
     .key = "follower_heartbeat", .unit = "s", .range = core::ParamRange::closed(0.0, 1e9),
     .help = "network information model: a follower sends its state at least this often; 0 = never"};
