@@ -106,7 +106,9 @@ Json gains_json(const scenarios::Scenario& s, bool& feasible) {
     out["verify"] = nullptr;
     return out;
   }
-  out["certificate"] = certificate_of(synthesis::certify(problem, L, K, options));
+  // Synthesized gains: the search's own certificate (it may have lowered ε to find them);
+  // certifying them again at the problem's ε would contradict it.
+  out["certificate"] = certificate_of(s.gains.synthesize ? r.certificate : synthesis::certify(problem, L, K, options));
   const synthesis::VerifyResult v = synthesis::verify(problem, L, K);
   out["verify"] = {{"gains_accepted", v.gains_accepted},
                    {"data_conditions_hold", v.data_conditions_hold},

@@ -203,6 +203,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::str
     t.packets_dropped = drops_of(c);
     t.attempts_under_attack = f.attempts;
     t.heartbeats = f.heartbeats;
+    t.attempts_sample_missing = f.missing_attempts;
     t.min_inter_event_s = f.min_inter_event;
     t.mean_inter_event_s = f.mean_inter_event;
     t.peak_abs_position_error_m = f.peak_abs_position_error;
@@ -332,6 +333,7 @@ Json to_json(const RunRecord& r) {
     t["packets_delivered"] = f.packets_delivered;
     t["packets_dropped"] = drops_json(f.packets_dropped);
     t["attempts_under_attack"] = f.attempts_under_attack;
+    t["attempts_sample_missing"] = f.attempts_sample_missing;
     t["heartbeats"] = f.heartbeats;
     t["min_inter_event_s"] = f.min_inter_event_s;
     t["mean_inter_event_s"] = f.mean_inter_event_s;
@@ -447,6 +449,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(t, "packets_delivered", n.packets_delivered, at);
     get(t, "packets_dropped", n.packets_dropped, at);
     get(t, "attempts_under_attack", n.attempts_under_attack, at);
+    get(t, "attempts_sample_missing", n.attempts_sample_missing, at);
     get(t, "heartbeats", n.heartbeats, at);
     get(t, "min_inter_event_s", n.min_inter_event_s, at);
     get(t, "mean_inter_event_s", n.mean_inter_event_s, at);

@@ -66,7 +66,8 @@ struct TrainNumbers {
   std::uint64_t packets_copies = 0;  // copies of its messages (one per listener)
   std::uint64_t packets_delivered = 0;
   DropCounts packets_dropped;
-  std::uint64_t attempts_under_attack = 0;  // periodic attempts (14): β = 1 or a sample missing
+  std::uint64_t attempts_under_attack = 0;  // periodic attempts (14) while β = 1 (condition 31)
+  std::uint64_t attempts_sample_missing = 0;  // periodic attempts while β = 0: a source sample missing
   std::uint64_t heartbeats = 0;  // network model: sent because nothing was sent for follower_heartbeat
   double min_inter_event_s = 0.0, mean_inter_event_s = 0.0;
   double peak_abs_position_error_m = 0.0, final_abs_position_error_m = 0.0;

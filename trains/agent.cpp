@@ -261,26 +261,53 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     // their t_0 samples have arrived (below).
     d.action = Decision::Action::hello;
     d.sample = sample_now(t);
-    d.estimate = estimate_now();
     count_sent(t);
     ++s.samples;
     state_.hello = true;
+    state_.hello_at = t;
     state_.x_start = own;
     if (heard_every_source()) {
       const Vec2 th = theta(t, own);
       fill_memory(th, amets);
       d.threshold = state_.threshold = trigger_threshold(amets, th);
     }
+    d.estimate = estimate_now();  // after the fill: its correction input holds θ_mem
     return d;
   }
-  if (!heard_every_source()) return d;  // nothing to compare with yet
-  if (!state_.started) fill_memory(theta(params_.start, state_.x_start), amets);
+  if (!heard_every_source()) {
+    // Nothing to compare with yet. A source still unheard max_sample_age after t_0 (its hello was
+    // lost) counts as missing: periodic attempts announce this train, so that neighbours waiting
+    // for it can start (otherwise two trains whose hellos were lost wait for each other forever).
+    if (params_.max_sample_age <= core::Time::zero() || t - state_.hello_at <= params_.max_sample_age) return d;
+    ++s.samples;
+    if (t - state_.last_sent < hybrid_period) {
+      ++s.suppressed;
+      d.action = Decision::Action::suppressed;
+      return d;
+    }
+    d.action = Decision::Action::attempt;
+    d.sample = sample_now(t);
+    d.estimate = estimate_now();
+    count_sent(t);
+    ++s.missing_attempts;
+    return d;
+  }
+  bool filled_now = false;
+  if (!state_.started) {
+    // θ_i(t_0) from the sources' t_0 samples if those are what arrived (and not too late);
+    // otherwise this instant is the first sample.
+    bool from_t0 = params_.max_sample_age <= core::Time::zero() || t - state_.hello_at <= params_.max_sample_age;
+    for (const NeighbourSample& ns : state_.latest) from_t0 = from_t0 && ns.at == state_.hello_at;
+    fill_memory(from_t0 ? theta(state_.hello_at, state_.x_start) : theta(t, own), amets);
+    filled_now = true;
+  }
   const Vec2 th = theta(t, own);
   if (identification_) d.beta_change = evaluate_detector(t, truly_cut_off);
   ++s.samples;
   // β_i = 1, or a source's sample too old to compare with: the periodic attempts of (14), the
   // memory frozen at the last success.
-  const bool interrupted = state_.beta || sample_missing(t);
+  const bool missing = !state_.beta && sample_missing(t);
+  const bool interrupted = state_.beta || missing;
   bool fire = false;
   bool attempt = false;
   bool heartbeat = false;
@@ -296,6 +323,10 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     if (!fire && params_.heartbeat > core::Time::zero() && t - state_.last_sent >= params_.heartbeat) {
       fire = heartbeat = true;
     }
+    // The memory was just filled (after the hello, network model): the neighbours' predictions
+    // of x̂_i need the new θ_mem in the correction input, so this instant sends (a trigger whose
+    // sample is the fill itself: nothing more is stored).
+    if (filled_now && params_.predict_neighbour_correction) fire = true;
   }
   d.threshold = state_.threshold;
   if (!fire) {
@@ -307,11 +338,11 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
              : heartbeat ? Decision::Action::heartbeat
                          : Decision::Action::trigger;
   d.sample = sample_now(t);
-  d.estimate = estimate_now();
   count_sent(t);
-  if (attempt) ++s.attempts;
+  if (attempt) ++(missing ? s.missing_attempts : s.attempts);
   if (heartbeat) ++s.heartbeats;
-  if (!interrupted) store(th, amets);
+  if (!interrupted && !filled_now) store(th, amets);
+  d.estimate = estimate_now();  // after the store: its correction input holds the new θ_mem
   return d;
 }
 

@@ -47,6 +47,7 @@ struct AgentState {
   bool beta = false;     // β_i at the last evaluation
   bool hello = false;    // the first state sample (at the first instant t_0) was sent
   bool started = false;  // the memory holds θ_i(t_0) (eq. 13: filled at t_0)
+  core::Time hello_at;     // t_0
   Vec2 x_start{0.0, 0.0};  // x_i(t_0), for θ_i(t_0) once the sources' t_0 samples arrived
   bool any_sent = false;
   core::Time last_sent;  // instant of the last state sample broadcast

@@ -253,6 +253,7 @@ struct Fleet::Impl {
   FollowerModelCache model_cache;  // linear parts shared by followers with equal inputs
   net::PacketLog* log = nullptr;
   std::vector<Agent> agents;
+  std::vector<std::pair<double, std::optional<core::Time>>> a0_snapshot;  // paper model: â0 per agent
   Outbox outbox;
   core::Time start;
   bool ff = true;
@@ -349,13 +350,17 @@ struct Fleet::Impl {
   }
 
   // The paper information model: every follower gets its sources' current values over the links
-  // that are up (all agents have been propagated to t, so this is one consistent snapshot).
+  // that are up, at t_0 over every link (the initial states are known before departure). All
+  // agents have been propagated to t; â0 is taken from a copy made before any agent is informed,
+  // so the snapshot does not depend on the train numbering.
   void inform(core::Time t, const LeaderKinematics& lk) {
+    a0_snapshot.resize(agents.size());
+    for (std::size_t j = 0; j < agents.size(); ++j) a0_snapshot[j] = {agents[j].state().a0, agents[j].state().a0_at};
     for (Agent& ag : agents) {
       const std::vector<net::NodeId>& sources = ag.params().sources;
       for (std::size_t k = 0; k < sources.size(); ++k) {
         const net::NodeId j = sources[k];
-        if (!network.link_up(j, ag.id())) continue;
+        if (t != start && !network.link_up(j, ag.id())) continue;
         Agent::SourceValue v;
         if (j == net::kLeader) {
           v.position = lk.position;
@@ -366,8 +371,8 @@ struct Fleet::Impl {
           const AgentState& sj = agents[j - 1].state();
           v.position = sj.z(0);
           v.velocity = sj.z(1);
-          v.acceleration = ff ? sj.a0 : 0.0;
-          v.acceleration_at = sj.a0_at;
+          v.acceleration = ff ? a0_snapshot[j - 1].first : 0.0;
+          v.acceleration_at = a0_snapshot[j - 1].second;
           v.estimate = Vec2{sj.z(FollowerLayout::xhat), sj.z(FollowerLayout::xhat + 1)};
         }
         ag.inform(t, k, v);

@@ -24,7 +24,8 @@ struct FollowerSummary {
   std::uint64_t samples = 0;      // AMETS decisions (the hello at t_0 and every evaluation)
   std::uint64_t sent = 0;         // state_sample broadcasts (hello + triggers + heartbeats + attempts)
   std::uint64_t suppressed = 0;   // samples that did not trigger
-  std::uint64_t attempts = 0;     // of the sent ones: periodic attempts (14), β_i = 1 or a sample missing
+  std::uint64_t attempts = 0;     // of the sent ones: periodic attempts while β_i = 1 (14), counted by (31)
+  std::uint64_t missing_attempts = 0;  // periodic attempts while β_i = 0 but a source sample is missing
   std::uint64_t heartbeats = 0;   // of the sent ones: FleetConfig::follower_heartbeat
   std::uint64_t estimates_sent = 0;
   double discarded_share = 0.0;   // suppressed / samples

@@ -8,13 +8,17 @@
 #     1.15-2.6 s the samples are old when used. These gains are hand-picked, not certified by the
 #     LMIs (`railcosim gains` shows the Theorem 1 check).
 #   * estimate_prediction: nominal. With samples 1.2-2.6 s old when used, predicting a neighbour's
-#     estimate with its closed loop and the correction input it sent (the default) does worse:
-#     final errors 14.5 / 27.6 / 29.5 m instead of 0.6 / 1.1 / 1.2 m (measured, seed 1).
+#     estimate with its closed loop and the correction input it sent (the default) did worse when
+#     measured (final errors 14-30 m instead of 0.6-1.2 m, before the fix that sends q after the
+#     memory update).
 # MEASURED (seed 1, issue 14 model: memory at t_0, maximum sample age 2.5 s): not diverged; 0
-# queue drops; final position errors 0.60 / 1.12 / 1.18 m, peak 14 / 36 / 49 m; 5 + 4 false
-# alarms (trains 2, 3: interference periods longer than the guard). Costs: only 69-74 % of the
-# samples are suppressed (the paper claims > 85 %), and with vartheta = 0.5 s condition (31)'s
-# bound falls to 0.093 attempts per s, below the rate measured.
+# queue drops; final position errors 2.6 / 4.3 / 5.1 m, peak 14 / 32 / 48 m; 0 + 1 + 4 false
+# alarms (interference periods longer than the guard); 22 / 82 / 16 periodic attempts because a
+# sample was older than 2.5 s (1.15-2.6 s latency on top of the leader's 1 s heartbeat; with
+# max_sample_age 5 s the final errors were 4.8 / 14 / 11 m). The results are sensitive to any
+# change: this bearer is at its limit. Costs: only 72-82 % of the samples are suppressed (the
+# paper claims > 85 %), and with vartheta = 0.5 s condition (31)'s bound falls to 0.093 attempts
+# per s, below the rate measured.
 base: ../paper/attack-train3.yaml
 name: realistic-gsmr-compensated
 description: The attack on train 3 over realistic GSM-R, with h, tau_I and gains chosen for a 4.8 kbit/s bearer

@@ -99,6 +99,20 @@ TEST(GainsJson, AnAccelerationBoundInTheScenarioBoundsTheDesign) {
             2.0 * (1 + 1e-9));
 }
 
+TEST(GainsJson, SynthesizedGainsCarryTheSearchsCertificateNotACertificationAtTheProblemsEpsilon) {
+  // With accel_max = 1 the search lowers ε below the problem's 0.25 to find a design; the
+  // document's certificate must be that one (before the fix it said "(29) does not hold at
+  // epsilon = 0.25" about the same gains).
+  const auto [out, status] = run("gains " + kSource +
+                                 "/scenarios/paper/no-attack.yaml --json --set gains=synthesize --set lmi.accel_max=1");
+  ASSERT_EQ(status, 0);
+  const nlohmann::json doc = nlohmann::json::parse(out);
+  ASSERT_TRUE(doc["synthesis"]["feasible"].get<bool>());
+  EXPECT_TRUE(doc["certificate"]["certified"].get<bool>());
+  EXPECT_LT(doc["certificate"]["epsilon"].get<double>(), 0.25);
+  EXPECT_EQ(doc["certificate"], doc["synthesis"]["certificate"]);
+}
+
 }  // namespace
 
 #endif  // RAILCOSIM_CLI

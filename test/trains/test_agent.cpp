@@ -153,39 +153,66 @@ TEST(Agent, ScriptedMessagesDriveHelloWaitMemoryFillAtTimeZeroAndSuppression) {
   agent.propagate(h, true);
   EXPECT_EQ(agent.decide(h, config.amets, config.hybrid_period, false).action, Decision::Action::none);
   EXPECT_FALSE(agent.evaluates_detector());
-  // An estimate from a train that is not a source, and a leader sample: only the latter counts.
+  // An estimate from a train that is not a source, and the leader's sample of t = 0 (delivered
+  // now): only the latter counts.
   agent.receive(h, net::Message::make(2, h, net::Estimate{1.0, 2.0}));
-  agent.receive(h, leader_state(h, 24000.0 + 60.0 * h.seconds(), 60.0, 0.25));
+  agent.receive(h, leader_state(Time::zero(), 24000.0, 60.0, 0.25));
   EXPECT_EQ(agent.state().a0, 0.25);
-  EXPECT_EQ(agent.state().a0_at, h);
-  // An older leader sample arriving late changes neither the sample nor â0.
-  agent.receive(h, leader_state(Time::zero(), 0.0, 0.0, 9.0));
-  EXPECT_EQ(agent.state().a0, 0.25);
-  EXPECT_EQ(agent.state().latest[0].pos, 24000.0 + 60.0 * h.seconds());
+  EXPECT_EQ(agent.state().a0_at, Time::zero());
   agent.propagate(h * 2, true);
   EXPECT_TRUE(agent.evaluates_detector());
   d = agent.decide(h * 2, config.amets, config.hybrid_period, false);
-  // The memory now holds θ_1(0) (eq. 13: filled at t_0, the hello): the own x_1(0) minus the
-  // leader's sample predicted back to t = 0 with its â0.
+  // The memory now holds θ_1(0) exactly (eq. 13: filled at t_0, the hello): the own x_1(0) minus
+  // the leader's sample of t_0.
   ASSERT_EQ(agent.state().memory.stored(), 1u);
-  const double hs = h.seconds();
-  EXPECT_NEAR(agent.state().memory.newest()[0], -0.5 * 0.25 * hs * hs, 1e-9);
-  EXPECT_NEAR(agent.state().memory.newest()[1], 55.0 - (60.0 - 0.25 * hs), 1e-12);
+  EXPECT_EQ(agent.state().memory.newest()[0], 0.0);
+  EXPECT_EQ(agent.state().memory.newest()[1], 55.0 - 60.0);
+  // The fill is announced at once (its estimate carries the new θ_mem in q), and stored once.
+  EXPECT_EQ(d.action, Decision::Action::trigger);
+  EXPECT_DOUBLE_EQ(d.estimate->correction_input, 1.0 * 0.0 + 1.0 * (55.0 - 60.0));
   // θ has barely moved since t_0: eq. (12) does not fire.
-  EXPECT_EQ(d.action, Decision::Action::suppressed);
-  EXPECT_GT(d.threshold, 0.0);
-  // A leader sample that moves θ by far more than the threshold allows fires it.
-  agent.receive(h * 2, leader_state(h * 2, 24000.0 + 60.0 * 2 * hs + 50.0, 60.0, 0.25));
   agent.propagate(h * 3, true);
   d = agent.decide(h * 3, config.amets, config.hybrid_period, false);
+  EXPECT_EQ(d.action, Decision::Action::suppressed);
+  EXPECT_GT(d.threshold, 0.0);
+  // A leader sample that moves θ by far more than the threshold allows fires it; an older one
+  // arriving late changes neither the sample nor â0.
+  const double hs = h.seconds();
+  agent.receive(h * 3, leader_state(h * 3, 24000.0 + 60.0 * 3 * hs + 50.0, 60.0, 0.5));
+  agent.receive(h * 3, leader_state(h, 0.0, 0.0, 9.0));
+  EXPECT_EQ(agent.state().a0, 0.5);
+  EXPECT_EQ(agent.state().latest[0].pos, 24000.0 + 60.0 * 3 * hs + 50.0);
+  agent.propagate(h * 4, true);
+  d = agent.decide(h * 4, config.amets, config.hybrid_period, false);
   EXPECT_EQ(d.action, Decision::Action::trigger);
-  EXPECT_EQ(d.sample->leader_acceleration, 0.25);
-  EXPECT_EQ(d.sample->leader_acceleration_at, h * 2);  // â0 is relayed with its stamp
+  EXPECT_EQ(d.sample->leader_acceleration, 0.5);
+  EXPECT_EQ(d.sample->leader_acceleration_at, h * 3);  // â0 is relayed with its stamp
   EXPECT_EQ(agent.state().memory.stored(), 2u);
-  const FollowerSummary s = agent.summary(h * 3);
-  EXPECT_EQ(s.sent, 2u);  // the hello and the trigger
-  EXPECT_EQ(s.samples, 3u);  // the hello counts: sent + suppressed = samples
+  const FollowerSummary s = agent.summary(h * 4);
+  EXPECT_EQ(s.sent, 3u);  // the hello, the fill and the trigger
+  EXPECT_EQ(s.samples, 4u);  // the hello counts: sent + suppressed = samples
   EXPECT_EQ(s.suppressed, 1u);
+}
+
+TEST(Agent, AMemoryFilledLateStartsFromTheCurrentThetaNotFromSamplesPredictedBackToTimeZero) {
+  // The leader's t_0 sample was lost; the first one heard is of 10 h. Predicting it back to t_0
+  // would mix the own x(t_0) with an extrapolation: the memory starts from θ at this instant.
+  const FleetConfig config = single();
+  Agent agent = first_follower(config);
+  const Time h = config.sampling_period;
+  agent.propagate(Time::zero(), false);
+  agent.decide(Time::zero(), config.amets, config.hybrid_period, false);
+  for (int k = 1; k <= 10; ++k) {
+    agent.propagate(h * k, true);
+    agent.decide(h * k, config.amets, config.hybrid_period, false);
+  }
+  agent.receive(h * 10, leader_state(h * 10, 24000.0 + 60.0 * 10 * h.seconds(), 60.0, 0.0));
+  agent.propagate(h * 11, true);
+  agent.decide(h * 11, config.amets, config.hybrid_period, false);
+  ASSERT_EQ(agent.state().memory.stored(), 1u);
+  const double lead = 24000.0 + 60.0 * 11 * h.seconds();
+  EXPECT_DOUBLE_EQ(agent.state().memory.newest()[0], agent.state().z(0) - lead);
+  EXPECT_DOUBLE_EQ(agent.state().memory.newest()[1], agent.state().z(1) - 60.0);
 }
 
 TEST(Agent, WithoutIdentificationIncreasesItFlagsItselfAndSendsPeriodicAttempts) {

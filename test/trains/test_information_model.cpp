@@ -160,7 +160,7 @@ FleetConfig example(InformationModel information, double duration_s) {
 // Triggers of one run: every state sample a follower sent that was not a periodic attempt.
 std::vector<std::uint64_t> triggers_of(const FleetSummary& s) {
   std::vector<std::uint64_t> out;
-  for (const FollowerSummary& f : s.followers) out.push_back(f.sent - f.attempts - f.heartbeats);
+  for (const FollowerSummary& f : s.followers) out.push_back(f.sent - f.attempts - f.missing_attempts - f.heartbeats);
   return out;
 }
 
@@ -321,7 +321,7 @@ TEST(NetworkInformationModel, TheClosedLoopPredictionOfANeighboursEstimateInclud
     const double closed = mean_prediction_error(EstimatePrediction::closed_loop, 20.0, g);
     std::printf("L = [%g, %g]: mean |x̂_1 - train 2's prediction| over 1-20 s: nominal %g m, closed loop %g m\n",
                 g.l[0], g.l[1], nominal, closed);
-    EXPECT_LT(closed, 0.9 * nominal) << "L = " << g.l[0] << ", " << g.l[1];
+    EXPECT_LT(closed, 0.5 * nominal) << "L = " << g.l[0] << ", " << g.l[1];
   }
 }
 
@@ -364,6 +364,56 @@ TEST(PaperInformationModel, AtEveryInstantThetaUsesTheCurrentStatesAndThetaHatTh
     }
   }
   EXPECT_EQ(checked, 2001 * 4);  // 2001 instants, 4 follower-to-follower links of the chain
+}
+
+}  // namespace
+}  // namespace railcosim::trains
+
+namespace railcosim::trains {
+namespace {
+
+TEST(NetworkInformationModel, ANeighbourWithoutNeighboursIsPredictedExactlyBetweenItsMessages) {
+  // Train 1 listens to the leader only, train 2 to train 1 only: train 1's correction input
+  // q_1 = C θ_mem,1 changes only at its triggers, which send it, so train 2's closed-loop
+  // prediction of x̂_1 is exact at every instant (up to round-off). This fails if q is taken
+  // before the trigger's store (one trigger out of date).
+  FleetConfig c = example(InformationModel::network, 20.0);
+  c.topology = net::Topology({{1, 0, 0}, {0, 1, 0}});
+  c.followers.resize(2);
+  core::SimContext ctx(1);
+  net::IdealNetwork network(ctx.scheduler, c.topology);
+  Fleet fleet(ctx, network, c);
+  const int at = FollowerLayout{}.neighbour(0);
+  double worst = 0.0;
+  for (core::Time t = c.sampling_period * 2; t <= c.duration; t += c.sampling_period) {
+    ctx.scheduler.run_until(t);
+    const double scale = 1.0 + std::abs(fleet.state(1)(FollowerLayout::xhat));
+    worst = std::max(worst, std::abs(fleet.state(2)(at) - fleet.state(1)(FollowerLayout::xhat)) / scale);
+  }
+  EXPECT_GT(fleet.agent(1).statistics().summary.sent, 10u);
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(NetworkInformationModel, TrainsWhoseHellosWereLostStillStart) {
+  // Train 3's radio is denied for the first 10 s: trains 2 and 3 never hear each other's hello.
+  // Once a source is unheard for max_sample_age after t_0 they make periodic attempts, which
+  // announce them when the radio comes back, and both start; without it they wait for ever.
+  // (They drift ~100 m off meanwhile: nothing controls them for 10 s; measured 3 mm at 60 s.)
+  FleetConfig c = FleetConfig::paper_example();
+  c.gains.k = {5.0, 5.6};  // the shipped paper scenarios' gains (docs/model.md §3.5)
+  c.gains.l = {40.5, 27.0};
+  c.duration = core::whole_seconds(60);
+  core::SimContext ctx(1);
+  net::GsmrNetwork network(ctx.scheduler, ctx.random, c.topology, net::GsmrConfig::ideal());
+  network.schedule_attacks({net::AttackWindow{net::AttackTarget::radio(3), core::Time::zero(),
+                                              core::whole_seconds(10)}});
+  Fleet fleet(ctx, network, c);
+  const FleetSummary s = fleet.run();
+  ASSERT_FALSE(s.diverged);
+  for (net::NodeId i = 2; i <= 3; ++i) {
+    EXPECT_GT(fleet.agent(i).state().memory.stored(), 1u) << "train " << i;
+    EXPECT_LT(s.followers[i - 1].final_abs_position_error, 0.05) << "train " << i;
+  }
 }
 
 }  // namespace

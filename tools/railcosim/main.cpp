@@ -117,7 +117,7 @@ int do_gains(const std::string& path, const std::vector<std::string>& overrides,
   print_matrix("L", L);
   print_matrix("K", K);
   std::cout << "\n== their certificate: corrected Theorem 1 with free Young weights, trade-off (29)/(30)/(31)\n"
-            << synthesis::certify(problem, L, K, scenarios::make_synthesis_options(s)).to_text();
+            << (s.gains.synthesize ? r.certificate : synthesis::certify(problem, L, K, scenarios::make_synthesis_options(s))).to_text();
   std::cout << "\n== check against Theorem 1 (the scenario's scalars)\n" << synthesis::verify(problem, L, K).to_text() << "\n";
   return kOk;
 }
