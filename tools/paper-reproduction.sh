@@ -43,7 +43,7 @@ runs = db.execute('SELECT run_id, point, "controller.information", status, outco
                   'attacks <> \'[]\' FROM runs ORDER BY run_id').fetchall()
 print("| case | information | status (outcome) | final max \\|position error\\| (m) | peak \\|position error\\| (m) "
       "| packets sent (state samples): all (trains 1 / 2 / 3) | discarded share: mean (lowest train) | min inter-event (s) "
-      "| false alarms | detection delays (s) | attempts under attack | min spacing (m) "
+      "| false alarms | detection delays (s) | attempts under attack: all (trains 1 / 2 / 3) | min spacing (m) "
       "| deviation from the golden run (m) | peak demanded accel. (m/s²) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 for run_id, point, info, status, outcome, deviation, attacked in sorted(runs, key=lambda r: (r[1] % len(CASES), r[1])):
@@ -68,6 +68,6 @@ for run_id, point, info, status, outcome, deviation, attacked in sorted(runs, ke
         f"{sum(col(3))} ({' / '.join(str(x) for x in col(3))})",
         f"{100 * sum(col(4)) / len(col(4)):.2f} % ({100 * min(col(4)):.2f} %)",
         g(min(col(5))), str(sum(col(6))),
-        "; ".join(delays) if delays else "–", str(sum(col(8))),
+        "; ".join(delays) if delays else "–", f"{sum(col(8))} ({' / '.join(str(x) for x in col(8))})",
         f"{min(col(9)):.1f}", g(deviation) if attacked else "–", f"{max(col(10)):.1f}"]) + " |")
 PY
