@@ -236,7 +236,7 @@ std::vector<fs::path> shipped_campaigns() {
 
 TEST(ShippedCampaigns, EveryShippedCampaignLoadsAndEveryPointsScenarioIsValid) {
   const std::vector<fs::path> files = shipped_campaigns();
-  ASSERT_EQ(files.size(), 3u);
+  ASSERT_EQ(files.size(), 4u);
   for (const fs::path& f : files) {
     SCOPED_TRACE(f.string());
     const Campaign c = load_campaign(f.string());
@@ -273,6 +273,8 @@ TEST(ShippedCampaigns, TheirPlansHaveTheDocumentedSizes) {
     EXPECT_LT(s.attacks[0].start_s, 70.0);
   }
   EXPECT_EQ(make_plan(load_campaign(dir + "realistic-gsmr-bearer-sampling.yaml")).runs.size(), 24u);
+  // 7 section 4 cases x 2 information models (docs/paper-reproduction.md).
+  EXPECT_EQ(make_plan(load_campaign(dir + "paper-reproduction.yaml")).runs.size(), 14u);
 }
 
 }  // namespace
