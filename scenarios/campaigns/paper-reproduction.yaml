@@ -15,7 +15,8 @@
 #   6 continuous      the leader's continuous-operation profile, no attack (paper/continuous-operation.yaml; Figs. 6-7)
 #   7 attack-cont     the same with the three attacks of paper/attack-continuous.yaml (Figs. 11-12)
 # `attacks: []` removes the base's attack. The profile of cases 1-5 is one cruise phase: the
-# leader cruises after the last phase anyway, so it is the base's default constant speed.
+# leader cruises after the last phase anyway, so it is the base's default constant speed (checked:
+# no-attack.yaml with and without it writes identical timeseries.csv and packets.csv).
 # The grid crosses the cases with controller.information: network (messages) and paper (the
 # paper's instant knowledge). 7 cases x 2 information models, one seed (the base's, 1): 14 runs.
 # The golden run of case 5 is case 1 of the same model, that of case 7 is case 6 (10 golden runs).
