@@ -109,7 +109,7 @@ struct ControllerParams {
   std::string information = "network";                 // network | paper (trains::InformationModel)
   std::string estimate_prediction = "closed_loop";      // closed_loop | nominal
   std::optional<double> max_sample_age_s;               // unset: the model's (2.5 s)
-  std::optional<double> follower_heartbeat_s;           // unset: the model's (1 s)
+  std::optional<double> follower_heartbeat_s;           // unset: the model's (0 = off)
   std::vector<double> c = as_vector(trains::ControlGains{}.c);              // C (1x2)
   std::vector<std::vector<double>> d = as_rows(trains::ControlGains{}.d);  // D (2x2)
   std::vector<std::vector<double>> e = as_rows(trains::ControlGains{}.e);  // E (2x2)

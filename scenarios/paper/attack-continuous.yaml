@@ -3,7 +3,7 @@
 # continuous-operation.yaml: traction 10-35 s, cruise 35-50 s, coast 50-70 s, braking 70-90 s).
 # Theorem 1 with the gains of no-attack.yaml: as for attack-train3.yaml, (31) with the Lambda = 313
 # that (30) needs cannot admit these 4 s of attack. Measured (100 s): final |position error|
-# 9.6e-6 / 5.3e-6 / 1.4e-5 m (trains 1-3), peak demanded acceleration 37.3 m/s^2.
+# 3.5e-6 / 1.9e-5 / 5.6e-5 m (trains 1-3), peak demanded acceleration 34.4 m/s^2.
 base: continuous-operation.yaml
 name: attack-continuous
 description: Paper section 4, interruption attacks during continuous operation (figs. 11-12)

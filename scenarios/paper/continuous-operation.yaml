@@ -1,7 +1,7 @@
 # Figures 6 and 7: the leader in continuous operation, traction, cruise (idle), coasting and
 # braking; no attack. The paper gives no numbers for the phases: these stay within CRH380 limits.
-# Gains and Theorem 1: no-attack.yaml. Measured (100 s): final |position error| 2.5e-5 / 4.2e-5 /
-# 6.4e-6 m (trains 1-3), peak demanded acceleration 37.3 m/s^2 (at the start, not from the profile).
+# Gains and Theorem 1: no-attack.yaml. Measured (100 s): final |position error| 1.3e-5 / 1.4e-5 /
+# 5.4e-5 m (trains 1-3), peak demanded acceleration 34.4 m/s^2 (at the start, not from the profile).
 base: no-attack.yaml
 name: continuous-operation
 description: Paper section 4, continuous operation (traction, idle, braking), no attack (figs. 6-7)

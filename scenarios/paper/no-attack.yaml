@@ -63,8 +63,8 @@ lmi: {X1: 1, X2: 21, H1: 10, H2: 1.65, epsilon: 0.25, varphi: 0.001, Lambda: 5, 
 # bound, the poles of A - BK within 5 /s) rounded: K = [4.988 5.623], L = [40.55; 27.03]. The
 # paper prints L = [-1.2269, 0.2324], K = [-864.8314, -767.2462] as the solution of LMIs (51)-(52);
 # with u = -K x_hat that K makes A - BK unstable. Measured here (100 s, network information
-# model): final |position error| 2.5e-5 / 6.3e-5 / 9.3e-5 m (trains 1-3); 6 339 packets; peak
-# demanded acceleration 37.3 m/s^2 (train 1 at the
+# model): final |position error| 3.6e-6 / 9.5e-7 / 3.2e-5 m (trains 1-3); 4 972 state samples
+# sent; peak demanded acceleration 34.4 m/s^2 (train 1 at the
 # start: k2 * 5 m/s plus the gust), far more than a train can brake or pull. No certified design
 # within about 10 m/s^2 reaches 1 mm in 100 s from the paper's 5-10 m/s initial velocity errors
 # (docs/model.md 3.5.3: with lmi.accel_max = 40, 10.3 m/s^2 peak, continuous operation ends 3 mm off).
