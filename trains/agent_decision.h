@@ -14,7 +14,7 @@ struct Decision {
     none,        // no AMETS evaluation: not every source heard yet
     suppressed,  // evaluated, no trigger (a discarded packet)
     hello,       // t_0: the first sample, always sent (its θ_i(t_0) fills the memory)
-    trigger,     // eq. (12) fired
+    trigger,     // eq. (12) fired, or the network model's memory fill after the hello is announced
     attempt,     // periodic attempt while β_i = 1 or a source's sample is missing (eq. 14)
     heartbeat,   // nothing sent for FleetConfig::follower_heartbeat (network model); stored
   };
