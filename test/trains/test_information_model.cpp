@@ -246,10 +246,13 @@ TEST(InformationModel, TheMemoryHoldsThetaAtTimeZeroInBothModels) {
 }
 
 // Steps the attack-on-train-3 example (its radio denied 30-34 s) instant by instant and returns
-// the largest age of a source sample at any instant where a follower stored θ_i in its memory.
-double oldest_sample_stored(core::Time max_age) {
+// the largest age of a source sample at any instant where a follower (`only`: that one) stored
+// θ_i in its memory.
+double oldest_sample_stored(core::Time max_age, InformationModel information = InformationModel::network,
+                            net::NodeId only = 0) {
   FleetConfig c = FleetConfig::paper_example();
   c.max_sample_age = max_age;
+  c.information = information;
   c.duration = core::whole_seconds(40);
   core::SimContext ctx(1);
   net::GsmrNetwork network(ctx.scheduler, ctx.random, c.topology, net::GsmrConfig::ideal());
@@ -263,6 +266,10 @@ double oldest_sample_stored(core::Time max_age) {
     for (net::NodeId i = 1; i <= 3; ++i) {
       const AgentState& st = fleet.agent(i).state();
       if (st.memory.stored() == stored[i]) continue;
+      if (only != 0 && i != only) {
+        stored[i] = st.memory.stored();
+        continue;
+      }
       if (stored[i] != 0) {
         for (const NeighbourSample& ns : st.latest) oldest = std::max(oldest, (t - ns.at).seconds());
       }
@@ -278,6 +285,12 @@ TEST(NetworkInformationModel, NoSampleOlderThanTheMaximumAgeEntersTheMemory) {
   EXPECT_GT(oldest_sample_stored(core::Time::zero()), 4.0);
   const core::Time limit = FleetConfig{}.max_sample_age;
   EXPECT_LE(oldest_sample_stored(limit), limit.seconds());
+}
+
+TEST(PaperInformationModel, AtRecoveryTheAttackedTrainStoresOnlyCurrentValues) {
+  // Cause 4 in the paper model: once train 3's radio is back its sources' values are those of
+  // the instant, so every θ_3 stored is current (no age limit is involved).
+  EXPECT_EQ(oldest_sample_stored(core::Time::zero(), InformationModel::paper, 3), 0.0);
 }
 
 }  // namespace
