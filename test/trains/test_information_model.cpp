@@ -70,8 +70,14 @@ ReferenceResult reference_loop(const FleetConfig& c, double duration_s) {
   };
   std::vector<Eigen::Vector2d> theta_mem(n, Eigen::Vector2d::Zero());
   std::vector<Eigen::Vector2d> snap(n);
-  double tau = 0.0;  // time since the last sampling instant
+  // e^{(A-BK)τ} at the RK4 stage times τ = k dt/2 within a sampling period (k = 0 .. 2 sub),
+  // computed once: the reference runs under sanitizers too.
+  const int sub = 10;
+  const double dt = h / sub;
   const Eigen::Matrix2d acl = a - b * k;
+  std::vector<Eigen::Matrix2d> phi;
+  for (int q = 0; q <= 2 * sub; ++q) phi.push_back((acl * (q * dt / 2)).exp());
+  int stage = 0;  // index into phi: time since the last sampling instant
   auto derivative = [&](const State& s) {
     State ds(n);
     for (int i = 0; i < n; ++i) {
@@ -83,7 +89,7 @@ ReferenceResult reference_loop(const FleetConfig& c, double duration_s) {
       const double u = -(k * xh)(0) - (f * dhat)(0);
       Eigen::Vector2d theta_hat = degree[i] * xh;
       for (int j = 1; j <= n; ++j) {
-        if (listens(i + 1, j)) theta_hat -= Eigen::Vector2d((acl * tau).exp() * snap[j - 1]);
+        if (listens(i + 1, j)) theta_hat -= Eigen::Vector2d(phi[stage] * snap[j - 1]);
       }
       ds[i].segment<2>(0) = a * x + b * u + d * dist;
       ds[i].segment<2>(2) = chi * dist;
@@ -131,16 +137,14 @@ ReferenceResult reference_loop(const FleetConfig& c, double duration_s) {
       }
     }
     if (step == steps) break;
-    const int sub = 10;
-    const double dt = h / sub;
     for (int i = 0; i < n; ++i) snap[i] = z[i].segment<2>(4);
     for (int s = 0; s < sub; ++s) {
-      tau = s * dt;
+      stage = 2 * s;
       const State k1 = derivative(z);
-      tau = s * dt + dt / 2;
+      stage = 2 * s + 1;
       const State k2 = derivative(axpy(z, dt / 2, k1));
       const State k3 = derivative(axpy(z, dt / 2, k2));
-      tau = s * dt + dt;
+      stage = 2 * s + 2;
       const State k4 = derivative(axpy(z, dt, k3));
       for (int i = 0; i < n; ++i) z[i] += dt / 6 * (k1[i] + 2 * k2[i] + 2 * k3[i] + k4[i]);
     }
@@ -148,6 +152,14 @@ ReferenceResult reference_loop(const FleetConfig& c, double duration_s) {
   for (int i = 0; i < n; ++i) r.final_position_error.push_back(std::abs(z[i](0) - leader(duration_s)(0)));
   return r;
 }
+
+// The reference loop is plain Eigen: in the Debug + AddressSanitizer build it takes about 3 s per
+// simulated second, so there it runs 10 s instead of the full example.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
 
 FleetConfig example(InformationModel information, double duration_s) {
   FleetConfig c = FleetConfig::paper_example();
@@ -172,7 +184,7 @@ FleetSummary run(const FleetConfig& c) {
 }
 
 TEST(PaperInformationModel, TriggerCountsAndErrorsMatchAReferenceLoopOfThePaperEquations) {
-  const double duration = 100.0;
+  const double duration = kSanitized ? 10.0 : 100.0;
   const FleetConfig c = example(InformationModel::paper, duration);
   const ReferenceResult ref = reference_loop(c, duration);
   const FleetSummary s = run(c);
@@ -194,6 +206,7 @@ TEST(PaperInformationModel, TheNetworkModelDoesNotMatchTheReferenceLoop) {
   // The same comparison in the network model: θ_i from samples that arrive at the neighbours'
   // triggers (cause 1) and estimates predicted between messages (cause 2) change the trigger
   // counts by far more than 3 %, so the test above measures what the paper model fixes.
+  if (kSanitized) GTEST_SKIP() << "a comparison of two models, 30 s of the reference loop: optimised builds only";
   const double duration = 30.0;
   const ReferenceResult ref = reference_loop(example(InformationModel::paper, duration), duration);
   FleetConfig c = example(InformationModel::network, duration);
