@@ -101,9 +101,9 @@ TEST(CliOutputFaults, AFileSizeLimitIsAMessageAndExit1AndKeepsTheOldFolder) {
     ::setrlimit(RLIMIT_FSIZE, &limit);
   });
   EXPECT_TRUE(r.exited(1)) << r.how();
-  // The last line is the message. A slow build (ASan) prints progress before it, as lines that
-  // end in a carriage return (they overwrite each other on a terminal), so a line ends at either.
-  const std::string last = r.err.substr(r.err.find_last_of("\r\n", r.err.size() >= 2 ? r.err.size() - 2 : 0) + 1);
+  // The last line is the message: a slow build (ASan) prints progress before it ("\r..." lines
+  // that overwrite each other), and the message must start on a line of its own (it did not).
+  const std::string last = r.err.substr(r.err.find_last_of('\n', r.err.size() >= 2 ? r.err.size() - 2 : 0) + 1);
   EXPECT_EQ(last.rfind("railcosim: cannot write ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find((dir / ".run.partial").string()), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(std::strerror(EFBIG)), std::string::npos) << r.err;

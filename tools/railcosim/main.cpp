@@ -10,6 +10,7 @@
 //   3  the output folder exists (use --force), is not a folder railcosim wrote (--force replaces
 //      only those), is not a campaign folder, or is in use by another railcosim process; the
 //      folder of `report --figures` holds files --figures did not write
+#include <memory>
 #include <CLI/CLI.hpp>
 
 #include <charconv>
@@ -130,19 +131,29 @@ int do_run(const std::string& path, const std::vector<std::string>& overrides, r
   const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
   scenarios::check_run_budget(s, scenarios::estimate_run(s, options.slice_s), budget);  // before anything is written
   if (!figures_dir.empty()) outputs::check_figures_folder(figures_dir);  // refused before the run, not after
+  // Whether a progress line is open on stderr (an error message must start on a line of its own).
+  auto progress_open = std::make_shared<bool>(false);
   if (s.simulation.duration_s >= 10.0) {
     options.progress_interval_s = s.simulation.duration_s / 20.0;
     // Progress only for runs that take a while (more than a second of wall time).
     const auto started = std::chrono::steady_clock::now();
-    options.progress = [started, shown = false](double now, double total) mutable {
+    options.progress = [started, shown = false, progress_open](double now, double total) mutable {
       if (!shown && std::chrono::steady_clock::now() - started < std::chrono::seconds(1)) return;
       shown = true;
       std::fprintf(stderr, "\rrailcosim: %6.1f / %.1f s simulated", now, total);
+      *progress_open = now < total;
       if (now >= total) std::fprintf(stderr, "\n");
       std::fflush(stderr);
     };
   }
-  const outputs::RunRecord r = outputs::run_scenario(s, options);
+  const outputs::RunRecord r = [&] {
+    try {
+      return outputs::run_scenario(s, options);
+    } catch (...) {
+      if (*progress_open) std::fputc('\n', stderr);  // end the progress line before the message
+      throw;
+    }
+  }();
   // The run succeeded (exit 0), but the reader must know: also in summary.json and the report.
   for (const outputs::Warning& w : r.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
   std::cout << outputs::run_result_text(r);
