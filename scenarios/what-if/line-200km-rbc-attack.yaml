@@ -10,8 +10,12 @@
 # MEASURED (seed 1, 600 s, 5.5 s of wall time on a loaded 2-core machine, 0.9 s CPU): completed;
 # 960 cell handovers (each a 0.3 s radio gap) and 76 RBC handovers, none with a gap (every
 # accepting session was ready at the border); the RBC attack is an interruption cutting off 25
-# followers, 24 detected (1-6 s), train 35 missed; 1 774 false alarms over all trains (the cell
-# handover gaps drop identification relays: the detector is not told about handovers);
+# followers, 24 detected (1-6 s), train 35 missed; 1 774 false alarms over all trains: 220 on the
+# first followers (one hop from their leader), 681 / 873 on the second / third. With
+# network.line.cell_handover_gap=0 (2026-12-22): 1 110, of which 13 / 532 / 565. So the handover
+# gaps (the detector is not told about handovers) cause 664 (nearly all of the first followers');
+# the rest is the relay delay over two and three hops, as on one platoon over GSM-R
+# (realistic-gsmr-compensated: 10 in 200 s on trains 2 and 3; docs/model.md §4.5.1);
 # 5.2 % of 169 678 copies dropped (attack 6 970, loss 1 743: channel and handover gaps, queue 157);
 # final position errors below 0.007 m, peak 6.7 m (train 75), spacing never below 1 996.6 m.
 # Shortened in the test suite (test/outputs/line_test.cpp: 60 s, the attack at 20-40 s).
