@@ -66,6 +66,19 @@ RunEstimate estimate_run(const Scenario& s, double slice_s) {
   if (s.outputs.events) {
     e.files.push_back({"events.csv", event_rows, event_bound, event_rows * kEventsRowBytes, event_bound * kEventsRowBytesMax});
   }
+  if (s.outputs.pcap) {  // one record per resolved copy: a packets.csv row
+    e.files.push_back({"packets.pcap", packet_rows, packet_bound, kPcapFileHeaderBytes + packet_rows * kPcapRecordBytes,
+                       kPcapFileHeaderBytes + packet_bound * kPcapRecordBytesMax});
+  }
+  double mat_memory = 0.0;
+  if (s.outputs.mat) {  // from the CSVs written (outputs/mat_writer.h)
+    const double ts = s.outputs.timeseries ? ts_rows : 0.0, pk = s.outputs.packets ? packet_rows : 0.0,
+                 ev = s.outputs.events ? event_rows : 0.0;
+    const double pk_bound = s.outputs.packets ? packet_bound : 0.0, ev_bound = s.outputs.events ? event_bound : 0.0;
+    e.files.push_back({"results.mat", ts + pk + ev, ts + pk_bound + ev_bound, (ts + pk + ev) * kMatBytesPerRow,
+                       ts * kMatTimeseriesRowMax + pk_bound * kMatPacketsRowMax + ev_bound * kMatEventsRowMax});
+    mat_memory = std::max({ts * kMatTimeseriesRowMemory, pk * kMatPacketsRowMemory, ev * kMatEventsRowMemory});
+  }
   for (const FileEstimate& f : e.files) {
     e.output_bytes += f.bytes;
     e.output_bytes_bound += f.bytes_bound;
@@ -77,6 +90,8 @@ RunEstimate estimate_run(const Scenario& s, double slice_s) {
   const double share = D > 0.0 ? slice / D : 1.0;
   e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + packet_rows * kPacketRowMemory +
                                                event_rows * kEventRowMemory);
+  // results.mat is written after the simulation is freed: its columns replace the slice's rows.
+  e.memory_bytes = std::max(e.memory_bytes, kBaseMemoryBytes + mat_memory);
   return e;
 }
 

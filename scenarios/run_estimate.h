@@ -18,7 +18,9 @@
 //                      β change per follower and instant
 //   bytes              rows x bytes per row measured on the shipped scenarios (expected) and the
 //                      longest row the format allows (bound)
-//   memory             a base of 24 MiB + one slice (RunOptions::slice_s) of rows in memory
+//   memory             a base of 24 MiB + one slice (RunOptions::slice_s) of rows in memory;
+//                      with outputs.mat, the largest CSV's columns while results.mat is written
+//   packets.pcap       one record per packets row; results.mat: the rows of the three CSVs
 // Expected sizes are within a factor 3 of the real files on the shipped scenarios (the timeseries
 // within 1 %, unless the run diverges and stops early); the bounds are never below them
 // (test/scenarios/run_size_check.sh, run_estimate_test.cpp).
@@ -40,9 +42,27 @@ inline constexpr double kTriggerRate = 18.0;
 inline constexpr double kTimeseriesRowBytes = 190, kTimeseriesRowBytesMax = 400;
 inline constexpr double kPacketsRowBytes = 55, kPacketsRowBytesMax = 110;
 inline constexpr double kEventsRowBytes = 80, kEventsRowBytesMax = 160;
+// packets.pcap (outputs/pcap_writer.h): a 24-byte file header, then per copy a 16-byte record
+// header, the 50-byte pseudo-header, the link name (drops only, at most 28 characters:
+// "relay:<u32>-><u32>") and the codec's 42-75 bytes. Expected: 123 B, the mean measured on
+// paper/attack-train3.yaml (24 728 records, 3 036 351 B).
+inline constexpr double kPcapFileHeaderBytes = 24, kPcapRecordBytes = 123, kPcapRecordBytesMax = 16 + 50 + 28 + 75;
+// results.mat (outputs/mat_writer.h) holds the three CSVs as columns, zlib-compressed. Expected:
+// 12 B per CSV row (measured 16.6 on paper/attack-train3.yaml, 7.4 on what-if/fifty-trains.yaml);
+// bound: uncompressed, 8 B per number and 2 B per character of a text column's widest field
+// (kind 14, outcome 9, link 28, event 16, detail taken as 256).
+inline constexpr double kMatBytesPerRow = 12;
+inline constexpr double kMatTimeseriesRowMax = 15 * 8, kMatPacketsRowMax = 8 * 8 + 2 * (14 + 9 + 28),
+                        kMatEventsRowMax = 3 * 8 + 2 * (16 + 256);
+// Writing results.mat after the run holds one CSV's columns at a time (the largest sets the peak):
+// 8 B per number, per text field its characters and an 8-byte end, plus the rows x width matrix of
+// 2-byte characters. Per row, with typical widths (detail 60): measured 194 B per packets row on
+// what-if/fifty-trains.yaml (290 MB over 1 498 628 rows).
+inline constexpr double kMatTimeseriesRowMemory = 15 * 8, kMatPacketsRowMemory = 8 * 8 + 3 * (14 + 9 + 13) + 3 * 8,
+                        kMatEventsRowMemory = 3 * 8 + 3 * (12 + 60) + 2 * 8;
 
 struct FileEstimate {
-  std::string name;  // "timeseries.csv", "packets.csv", "events.csv"
+  std::string name;  // "timeseries.csv", "packets.csv", "events.csv", "packets.pcap", "results.mat"
   double rows = 0.0, rows_bound = 0.0;
   double bytes = 0.0, bytes_bound = 0.0;
 };
@@ -52,7 +72,8 @@ struct RunEstimate {
   double identification_ticks = 0.0;   // T
   double broadcasts = 0.0;             // expected broadcasts of all trains
   double engine_events = 0.0;          // expected engine events (instants, τ_I ticks, records, deliveries)
-  std::vector<FileEstimate> files;     // the files outputs.files selects, in that order
+  std::vector<FileEstimate> files;     // the files outputs.files selects, in that order, then
+                                       // packets.pcap and results.mat if outputs.pcap / mat
   double output_bytes = 0.0, output_bytes_bound = 0.0;  // sum over files
   double memory_bytes = 0.0;           // expected peak
   // One or two lines for `railcosim validate`.

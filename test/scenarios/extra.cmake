@@ -38,6 +38,13 @@ foreach(name paper/no-attack paper/attack-train3 what-if/realistic-gsmr what-if/
     COMMAND ${SIZE_CHECK}/${tag} $<TARGET_FILE:railcosim> ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml
             --set simulation.duration=60)
 endforeach()
+# With the exports: packets.pcap and results.mat are estimated and checked too.
+foreach(name paper/attack-train3 what-if/realistic-gsmr)
+  string(REPLACE "/" "_" tag ${name})
+  add_test(NAME cli_run_size_estimate_of_the_exports_matches_a_real_run_of_${tag}
+    COMMAND ${SIZE_CHECK}/exports_${tag} $<TARGET_FILE:railcosim> ${PROJECT_SOURCE_DIR}/scenarios/${name}.yaml
+            --set simulation.duration=60 --set outputs.pcap=true --set outputs.mat=true)
+endforeach()
 add_test(NAME cli_run_refuses_an_oversized_run_before_writing
   COMMAND ${SET_CHECK} 2 "error: the run is too large: its output is estimated at 762 GB (over --max-output-size 4.29 GB), most of it timeseries.csv (4e+09 rows, 760 GB)"
           ${SET_OUT}/huge $<TARGET_FILE:railcosim> run ${NO_ATTACK} --set simulation.duration=1e5

@@ -3,6 +3,7 @@
 // up front with the estimate and how to shrink it. Real runs: test/scenarios/run_size_check.sh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "scenarios/run_estimate.h"
@@ -49,6 +50,26 @@ TEST(RunEstimate, OnlyTheSelectedFilesAreEstimated) {
   ASSERT_EQ(e.files.size(), 1u);
   EXPECT_EQ(e.files[0].name, "timeseries.csv");
   EXPECT_DOUBLE_EQ(e.output_bytes, e.files[0].bytes);
+}
+
+TEST(RunEstimate, TheExportsAreEstimatedAndWritingResultsMatRaisesThePeakMemory) {
+  const Scenario plain = load_scenario(kPaper, {"simulation.duration=60"});
+  const Scenario exports = load_scenario(kPaper, {"simulation.duration=60", "outputs.pcap=true", "outputs.mat=true"});
+  const RunEstimate a = estimate_run(plain), b = estimate_run(exports);
+  ASSERT_EQ(a.files.size(), 3u);
+  ASSERT_EQ(b.files.size(), 5u);
+  const FileEstimate& pcap = file(b, "packets.pcap");
+  EXPECT_DOUBLE_EQ(pcap.rows, file(b, "packets.csv").rows);  // one record per copy
+  EXPECT_DOUBLE_EQ(pcap.bytes, kPcapFileHeaderBytes + pcap.rows * kPcapRecordBytes);
+  const FileEstimate& mat = file(b, "results.mat");
+  EXPECT_DOUBLE_EQ(mat.rows, file(b, "timeseries.csv").rows + file(b, "packets.csv").rows + file(b, "events.csv").rows);
+  EXPECT_GT(b.output_bytes, a.output_bytes + pcap.bytes);
+  // The packets columns (8 numbers, 3 text fields) are the largest held while results.mat is written.
+  EXPECT_DOUBLE_EQ(b.memory_bytes, std::max(a.memory_bytes, 24.0 * 1024 * 1024 + pcap.rows * kMatPacketsRowMemory));
+  // Without packets.csv there is no packets variable to hold.
+  const Scenario no_packets = load_scenario(kPaper, {"simulation.duration=60", "outputs.mat=true", "outputs.files=[timeseries, events]"});
+  EXPECT_DOUBLE_EQ(file(estimate_run(no_packets), "results.mat").rows,
+                   file(b, "timeseries.csv").rows + file(b, "events.csv").rows);
 }
 
 TEST(RunEstimate, ALongRunAtTinyRecordPeriodIsRefusedWithTheEstimateAndHowToShrinkIt) {

@@ -13,7 +13,7 @@ to_bytes() {  # "457 kB" -> bytes
   awk -v n="$1" -v u="$2" 'BEGIN { m["B"]=1; m["kB"]=1e3; m["MB"]=1e6; m["GB"]=1e9; m["TB"]=1e12; printf "%.0f", n*m[u] }'
 }
 fail=0 checked=0
-for f in timeseries.csv packets.csv events.csv; do
+for f in timeseries.csv packets.csv events.csv packets.pcap results.mat; do
   line=$(grep -o "$f [0-9.e+]* rows ~[0-9.e+]* [kMGT]*B (<= [0-9.e+]* [kMGT]*B)" <<<"$estimate") || continue
   read -r _ _ _ exp_n exp_u bound_n bound_u <<<"${line//[~()<=]/ }"
   expected=$(to_bytes "$exp_n" "$exp_u") bound=$(to_bytes "$bound_n" "${bound_u}")
@@ -24,6 +24,9 @@ for f in timeseries.csv packets.csv events.csv; do
     echo "  $f outside the documented factor $factor or above its bound"; fail=1
   fi
 done
-[ "$checked" -eq 3 ] || { echo "only $checked files estimated: $estimate"; fail=1; }
+want=3
+grep -q 'outputs.pcap=true' <<<"$*" && want=$((want + 1))
+grep -q 'outputs.mat=true' <<<"$*" && want=$((want + 1))
+[ "$checked" -eq "$want" ] || { echo "$checked files estimated, expected $want: $estimate"; fail=1; }
 rm -rf "$out"
 exit $fail
