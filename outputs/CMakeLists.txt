@@ -3,7 +3,7 @@
 file(GLOB RAILCOSIM_OUTPUTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(railcosim_outputs STATIC ${RAILCOSIM_OUTPUTS_SOURCES})
 target_include_directories(railcosim_outputs PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(railcosim_outputs PUBLIC railcosim_scenarios nlohmann_json::nlohmann_json PRIVATE railcosim_warnings)
+target_link_libraries(railcosim_outputs PUBLIC railcosim_scenarios nlohmann_json::nlohmann_json Threads::Threads PRIVATE railcosim_warnings)
 # packets.pcap (libpcap) and results.mat (libmatio): Debian's libpcap-dev and libmatio-dev.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RAILCOSIM_PCAP REQUIRED IMPORTED_TARGET libpcap)

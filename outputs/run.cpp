@@ -15,8 +15,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "outputs/mat_writer.h"
 #include "outputs/output_writer.h"
@@ -204,9 +206,15 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
       // the streams if anything throws).
       RunStreams streams(*simulation, tmp.string());
       streams.set_series_observer(hooks.series_observer);
+      // The gains' verification (CSDP) needs nothing run() computes: in a second thread, while
+      // the simulation runs (if run() throws, the future's destructor waits for it).
+      std::future<std::optional<GainsVerification>> verification =
+          std::async(std::launch::async, [&sim = std::as_const(*simulation), gains = hooks.gains] {
+            return verify_gains(sim, gains);
+          });
       simulation->run(options, [&streams] { streams.drain(); });
       streams.finish();
-      record = make_run_record(*simulation, options.command_line, hooks.gains);
+      record = make_run_record(*simulation, verification.get(), options.command_line);
       record.files = streams.files();
       series.emplace(streams.take_report_series());
     }

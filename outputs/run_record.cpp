@@ -62,6 +62,8 @@ GainsVerification gains_verification(const synthesis::VerifyResult& v) {
   return g;
 }
 
+}  // namespace
+
 // The synthesis' own check, or verify() of the gains the run used (through the cache if any).
 // Empty for a large fleet or if verify throws: the run itself is fine (run_record.h).
 std::optional<GainsVerification> verify_gains(const scenarios::Simulation& sim, scenarios::GainCache* cache) {
@@ -79,6 +81,8 @@ std::optional<GainsVerification> verify_gains(const scenarios::Simulation& sim, 
     return std::nullopt;
   }
 }
+
+namespace {
 
 // --- reading summary.json back --------------------------------------------------------------
 // Each getter: a missing key keeps the default; a value of the wrong type is an error naming it.
@@ -175,6 +179,11 @@ const char* to_string(Outcome outcome) { return outcome == Outcome::diverged ? "
 
 RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::string> command_line,
                           scenarios::GainCache* gains) {
+  return make_run_record(sim, verify_gains(sim, gains), std::move(command_line));
+}
+
+RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsVerification> verification,
+                          std::vector<std::string> command_line) {
   const scenarios::Scenario& s = sim.scenario();
   const trains::FleetSummary& fs = sim.summary();
   const net::PacketLog& log = sim.packet_log();
@@ -259,7 +268,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::vector<std::str
     r.gains.gains_accepted = sim.synthesis()->verification.gains_accepted;
     r.gains.data_conditions_hold = sim.synthesis()->verification.data_conditions_hold;
   }
-  r.gains.verification = verify_gains(sim, gains);
+  r.gains.verification = std::move(verification);
   r.packets = nlohmann::json::parse(packet_accounting_json(log).dump());
   r.warnings = warnings_of(r);
   return r;

@@ -191,6 +191,15 @@ inline constexpr std::size_t kMaxFollowersVerified = 100;
 // gains once), else is computed for this record alone.
 RunRecord make_run_record(const scenarios::Simulation& simulation, std::vector<std::string> command_line = {},
                           scenarios::GainCache* gains = nullptr);
+// The record's gains verification alone (through `gains` when given). It reads only what a
+// Simulation knows once constructed (scenario, gains, synthesis), not what run() changes, so
+// run_scenario computes it in a second thread while the simulation runs (~50 ms of CSDP for the
+// paper case, as long as half its simulation).
+std::optional<GainsVerification> verify_gains(const scenarios::Simulation& simulation,
+                                              scenarios::GainCache* gains = nullptr);
+// make_run_record with the verification verify_gains computed beforehand (the same record).
+RunRecord make_run_record(const scenarios::Simulation& simulation, std::optional<GainsVerification> verification,
+                          std::vector<std::string> command_line);
 // The warnings a record's numbers call for (make_run_record sets them).
 std::vector<Warning> warnings_of(const RunRecord& record);
 
