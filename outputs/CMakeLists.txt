@@ -7,8 +7,22 @@ target_link_libraries(railcosim_outputs PUBLIC railcosim_scenarios nlohmann_json
 # packets.pcap (libpcap) and results.mat (libmatio): Debian's libpcap-dev and libmatio-dev.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(RAILCOSIM_PCAP REQUIRED IMPORTED_TARGET libpcap)
-pkg_check_modules(RAILCOSIM_MATIO REQUIRED IMPORTED_TARGET matio)
-target_link_libraries(railcosim_outputs PUBLIC PkgConfig::RAILCOSIM_PCAP PkgConfig::RAILCOSIM_MATIO)
+# GLOBAL: test_outputs reads .mat files back with matio itself.
+pkg_check_modules(RAILCOSIM_MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
+target_link_libraries(railcosim_outputs PUBLIC PkgConfig::RAILCOSIM_PCAP)
+# libmatio is opened with dlopen when a .mat file is written (outputs/matio_library.h), not linked:
+# only its header here, and the SONAME of the library found, the ABI of that header.
+target_include_directories(railcosim_outputs PRIVATE ${RAILCOSIM_MATIO_INCLUDE_DIRS})
+target_link_libraries(railcosim_outputs PRIVATE ${CMAKE_DL_LIBS})
+find_library(RAILCOSIM_MATIO_FILE NAMES matio HINTS ${RAILCOSIM_MATIO_LIBRARY_DIRS} REQUIRED)
+execute_process(COMMAND objdump -p ${RAILCOSIM_MATIO_FILE} OUTPUT_VARIABLE _rc_matio_elf ERROR_QUIET)
+if(_rc_matio_elf MATCHES "SONAME +([^ \n]+)")
+  set(_rc_matio_soname ${CMAKE_MATCH_1})
+else()
+  get_filename_component(_rc_matio_soname ${RAILCOSIM_MATIO_FILE} NAME)
+endif()
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/matio_library.cpp PROPERTIES
+  COMPILE_DEFINITIONS "RAILCOSIM_MATIO_SONAME=\"${_rc_matio_soname}\"")
 
 # outputs/version.h (railcosim_version() in summary.json): `git describe --always --dirty` at
 # build time, the project version outside a git checkout.

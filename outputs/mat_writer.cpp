@@ -15,6 +15,7 @@
 
 #include "outputs/buffered_file.h"
 #include "outputs/csv_reader.h"
+#include "outputs/matio_library.h"
 #include "outputs/run_record.h"
 
 namespace railcosim::outputs {
@@ -28,11 +29,11 @@ thread_local std::string matio_message;
 void capture_matio_log(int, char* message) { matio_message = message ? message : ""; }
 void install_matio_log() {
   static std::once_flag once;
-  std::call_once(once, [] { Mat_LogInitFunc("railcosim", capture_matio_log); });
+  std::call_once(once, [] { matio().LogInitFunc("railcosim", capture_matio_log); });
 }
 
 struct VarFree {
-  void operator()(matvar_t* v) const { Mat_VarFree(v); }
+  void operator()(matvar_t* v) const { matio().VarFree(v); }
 };
 using Var = std::unique_ptr<matvar_t, VarFree>;
 
@@ -86,19 +87,19 @@ Var char_matrix(const std::vector<std::u16string>& rows) {
   }
   size_t dims[2] = {rows.size(), width};
   if (rows.empty() || width == 0) dims[0] = dims[1] = 0;
-  return Var(check(Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT16, 2, dims, data.empty() ? nullptr : data.data(), 0),
+  return Var(check(matio().VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT16, 2, dims, data.empty() ? nullptr : data.data(), 0),
                    "a char array"));
 }
 
 Var empty_double() {
   size_t dims[2] = {0, 0};
-  return Var(check(Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, nullptr, 0), "[]"));
+  return Var(check(matio().VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, nullptr, 0), "[]"));
 }
 
 Var doubles(const std::vector<double>& v, bool column) {
   size_t dims[2] = {column ? v.size() : 1, column ? 1 : v.size()};
   if (v.empty()) return empty_double();
-  return Var(check(Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(v.data()), 0),
+  return Var(check(matio().VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims, const_cast<double*>(v.data()), 0),
                    "a double array"));
 }
 
@@ -108,9 +109,9 @@ Var make_struct(const char* name, const std::vector<std::string>& names, std::ve
   for (const auto& n : names) fields.push_back(n.c_str());
   fields.push_back(nullptr);
   size_t dims[2] = {1, 1};
-  Var s(check(Mat_VarCreateStruct2(name, 2, dims, fields.data()), "a struct"));
+  Var s(check(matio().VarCreateStruct2(name, 2, dims, fields.data()), "a struct"));
   for (std::size_t i = 0; i < names.size(); ++i) {
-    Mat_VarSetStructFieldByIndex(s.get(), i, 0, values[i].release());  // the struct owns it now
+    matio().VarSetStructFieldByIndex(s.get(), i, 0, values[i].release());  // the struct owns it now
   }
   return s;
 }
@@ -148,25 +149,25 @@ Var from_json(const nlohmann::ordered_json& j, const char* name = nullptr) {
         return doubles(v, false);
       }
       size_t dims[2] = {1, j.size()};
-      Var cell(check(Mat_VarCreate(nullptr, MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0), "a cell array"));
+      Var cell(check(matio().VarCreate(nullptr, MAT_C_CELL, MAT_T_CELL, 2, dims, nullptr, 0), "a cell array"));
       int i = 0;
-      for (const auto& e : j) Mat_VarSetCell(cell.get(), i++, from_json(e).release());
+      for (const auto& e : j) matio().VarSetCell(cell.get(), i++, from_json(e).release());
       return cell;
     }
     case T::string: return char_matrix({utf16(j.get<std::string>())});  // '' is 0x0
     case T::boolean: {
       std::uint8_t b = j.get<bool>() ? 1 : 0;
-      return Var(check(Mat_VarCreate(nullptr, MAT_C_UINT8, MAT_T_UINT8, 2, one, &b, MAT_F_LOGICAL), "a logical"));
+      return Var(check(matio().VarCreate(nullptr, MAT_C_UINT8, MAT_T_UINT8, 2, one, &b, MAT_F_LOGICAL), "a logical"));
     }
     case T::number_unsigned: {
       std::uint64_t u = j.get<std::uint64_t>();
       if (static_cast<double>(u) <= kExactInteger) return doubles({static_cast<double>(u)}, false);
-      return Var(check(Mat_VarCreate(nullptr, MAT_C_UINT64, MAT_T_UINT64, 2, one, &u, 0), "a uint64"));
+      return Var(check(matio().VarCreate(nullptr, MAT_C_UINT64, MAT_T_UINT64, 2, one, &u, 0), "a uint64"));
     }
     case T::number_integer: {
       std::int64_t v = j.get<std::int64_t>();
       if (std::fabs(static_cast<double>(v)) <= kExactInteger) return doubles({static_cast<double>(v)}, false);
-      return Var(check(Mat_VarCreate(nullptr, MAT_C_INT64, MAT_T_INT64, 2, one, &v, 0), "an int64"));
+      return Var(check(matio().VarCreate(nullptr, MAT_C_INT64, MAT_T_INT64, 2, one, &v, 0), "an int64"));
     }
     case T::number_float: return doubles({j.get<double>()}, false);
     default: return empty_double();  // null (summary.json's non-finite numbers), discarded
@@ -226,13 +227,13 @@ class CsvColumns {
       names.push_back(mat_field_name(header_[c]));
       if (col.text) {
         size_t dims[2] = {col.width ? rows_ : 0, col.width};
-        values.push_back(Var(check(Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT16, 2, dims,
+        values.push_back(Var(check(matio().VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT16, 2, dims,
                                                  col.matrix.empty() ? nullptr : col.matrix.data(), MAT_F_DONT_COPY_DATA),
                                    "a char column")));
       } else {
         // A column of a file with no rows is 0x1 (a column vector of no rows).
         size_t dims[2] = {rows_, 1};
-        values.push_back(Var(check(Mat_VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
+        values.push_back(Var(check(matio().VarCreate(nullptr, MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims,
                                                  col.numbers.empty() ? nullptr : col.numbers.data(), MAT_F_DONT_COPY_DATA),
                                    "a column")));
       }
@@ -258,20 +259,20 @@ class MatFile {
  public:
   MatFile(const std::string& path, const std::string& header) : path_(path) {
     errno = 0;  // so that fail() names this call's error, if any
-    mat_ = Mat_CreateVer(path.c_str(), header.c_str(), MAT_FT_MAT5);
+    mat_ = matio().CreateVer(path.c_str(), header.c_str(), MAT_FT_MAT5);
     if (!mat_) fail("cannot create");
   }
   ~MatFile() {
-    if (mat_) Mat_Close(mat_);
+    if (mat_) matio().Close(mat_);
   }
   void write(matvar_t* v) {
     errno = 0;
-    if (Mat_VarWrite(mat_, v, MAT_COMPRESSION_ZLIB) != 0) fail("cannot write");
+    if (matio().VarWrite(mat_, v, MAT_COMPRESSION_ZLIB) != 0) fail("cannot write");
     ++written_;
   }
   void close() {
     errno = 0;
-    const int rc = Mat_Close(mat_);
+    const int rc = matio().Close(mat_);
     mat_ = nullptr;
     if (rc != 0) fail("cannot write");
   }
@@ -291,14 +292,14 @@ class MatFile {
 // Reads the file's variable list back: a write that failed without telling (a short write
 // matio did not check) shows as a damaged or short file here.
 void verify(const std::string& path, int variables) {
-  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  mat_t* mat = matio().Open(path.c_str(), MAT_ACC_RDONLY);
   if (!mat) throw WriteError("cannot write " + path + ": it cannot be read back");
   int n = 0;
-  while (matvar_t* v = Mat_VarReadNextInfo(mat)) {
-    Mat_VarFree(v);
+  while (matvar_t* v = matio().VarReadNextInfo(mat)) {
+    matio().VarFree(v);
     ++n;
   }
-  Mat_Close(mat);
+  matio().Close(mat);
   if (n != variables) {
     throw WriteError("cannot write " + path + ": " + std::to_string(n) + " of " + std::to_string(variables) +
                      " variables read back");

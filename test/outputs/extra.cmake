@@ -3,6 +3,8 @@
 if(TARGET railcosim)
   # test_outputs runs the program itself (cli_output_faults_test.cpp: resource limits, kills, locks).
   target_compile_definitions(test_outputs PRIVATE RAILCOSIM_CLI="$<TARGET_FILE:railcosim>")
+  # exports_test.cpp reads results.mat back with matio (railcosim_outputs itself only dlopens it).
+  target_link_libraries(test_outputs PRIVATE PkgConfig::RAILCOSIM_MATIO)
   add_dependencies(test_outputs railcosim)
   set(_rc_out ${PROJECT_BINARY_DIR}/test-outputs-cli)
   # The attack on train 3, whose folder and stdout (${_rc_out}-attack-train3.out) the tests below read.
