@@ -7,6 +7,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -207,9 +208,12 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
       RunStreams streams(*simulation, tmp.string());
       streams.set_series_observer(hooks.series_observer);
       // The gains' verification (CSDP) needs nothing run() computes: in a second thread, while
-      // the simulation runs (if run() throws, the future's destructor waits for it).
+      // the simulation runs (if run() throws, the future's destructor waits for it). At the lowest
+      // priority: it takes a free core, but on a busy machine (all of a session's threads share
+      // one scheduling group) it must not slow the simulation, whose time summary.json reports.
       std::future<std::optional<GainsVerification>> verification =
           std::async(std::launch::async, [&sim = std::as_const(*simulation), gains = hooks.gains] {
+            setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 19);  // this thread only (Linux)
             return verify_gains(sim, gains);
           });
       simulation->run(options, [&streams] { streams.drain(); });

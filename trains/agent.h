@@ -161,8 +161,9 @@ inline bool Agent::observe(const LeaderKinematics& lk, double& ahead, double div
   s.peak_abs_velocity_error = std::max(s.peak_abs_velocity_error, std::abs(ve));
   s.final_abs_position_error = std::abs(pe);
   s.final_abs_velocity_error = std::abs(ve);
-  s.peak_abs_demand = std::max(s.peak_abs_demand, std::abs(model_->demand(z)));
-  s.peak_abs_applied = std::max(s.peak_abs_applied, std::abs(model_->applied(z)));
+  const double u = model_->demand(z);
+  s.peak_abs_demand = std::max(s.peak_abs_demand, std::abs(u));
+  s.peak_abs_applied = std::max(s.peak_abs_applied, std::abs(model_->applied(z, u)));
   const double pos = z(0) - params_.model.offset;
   s.min_spacing = std::min(s.min_spacing, ahead - pos);
   ahead = pos;

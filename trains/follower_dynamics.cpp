@@ -248,8 +248,7 @@ double FollowerModel::control_law(const Eigen::VectorXd& z) const {
   return u;
 }
 
-double FollowerModel::applied(const Eigen::VectorXd& z, double* force) const {
-  const double u = demand(z);
+double FollowerModel::applied(const Eigen::VectorXd& z, double u, double* force) const {
   if (spec_.mode == TrainMode::ideal) {
     if (force != nullptr) {
       *force = spec_.line == nullptr

@@ -172,7 +172,10 @@ class FollowerModel {
   }
   // The applied acceleration (F - F̂_R)/m after the force limits (= demand in ideal mode) and
   // the force F itself (ideal mode: m u + F̂_R).
-  double applied(const Eigen::VectorXd& z, double* force = nullptr) const;
+  double applied(const Eigen::VectorXd& z, double* force = nullptr) const { return applied(z, demand(z), force); }
+  // The same with the demand u = demand(z) already computed (the fleet's per-instant statistics
+  // need both).
+  double applied(const Eigen::VectorXd& z, double u, double* force = nullptr) const;
 
   // Advances z from t to t + step (the sampling period given at construction).
   void step(Eigen::VectorXd& z, double t) const;
