@@ -65,7 +65,7 @@ const Scheduler::Slot* Scheduler::find(EventId id) const {
 
 // --- scheduling -----------------------------------------------------------------------------
 
-EventId Scheduler::schedule_at(Time at, Handler handler, const char* label, Phase phase) {
+EventId Scheduler::schedule_at(Time at, Handler&& handler, const char* label, Phase phase) {
   if (at < now_) {
     throw std::invalid_argument(std::string("schedule_at('") + name_or_default(label) +
                                 "', t=" + at.to_string() + " s): the time is before now()=" +
@@ -75,19 +75,29 @@ EventId Scheduler::schedule_at(Time at, Handler handler, const char* label, Phas
     throw std::invalid_argument(std::string("schedule_at('") + name_or_default(label) +
                                 "'): the handler is empty");
   }
-  if (sequence_ == kSequenceLimit) renumber_sequences();
+  if (sequence_ == kSequenceLimit) {
+    settle_running_top();
+    renumber_sequences();
+  }
   const std::uint32_t index = allocate_slot();
   Slot& s = slot(index);
   s.handler = std::move(handler);
   s.label = label;
   states_[index] = SlotState::pending;
-  push(Entry{at.ns(), (static_cast<std::uint64_t>(phase) << kPhaseShift) |
-                          (sequence_++ << kSlotBits) | index});
+  const Entry e{at.ns(), (static_cast<std::uint64_t>(phase) << kPhaseShift) |
+                             (sequence_++ << kSlotBits) | index};
+  if (top_is_running_) {
+    // The running event's record is still at the root: the new record takes its place.
+    top_is_running_ = false;
+    sift_down(0, e);
+  } else {
+    push(e);
+  }
   ++live_;
   return EventId{(s.generation << kSlotBits) | index};
 }
 
-EventId Scheduler::schedule_after(Time delay, Handler handler, const char* label, Phase phase) {
+EventId Scheduler::schedule_after(Time delay, Handler&& handler, const char* label, Phase phase) {
   if (delay < Time::zero()) {
     throw std::invalid_argument(std::string("schedule_after('") + name_or_default(label) +
                                 "', delay=" + delay.to_string() +
@@ -109,7 +119,10 @@ bool Scheduler::cancel(EventId id) {
   states_[index] = SlotState::cancelled;
   --live_;
   ++tombstones_;
-  if (tombstones_ > 4096 && tombstones_ > live_) compact();
+  if (tombstones_ > 4096 && tombstones_ > live_) {
+    settle_running_top();
+    compact();
+  }
   return true;
 }
 
@@ -134,47 +147,59 @@ void Scheduler::push(Entry e) {
 // large key taken from the end) climb back, which it rarely does far. Fewer comparisons than the
 // classic sift-down, since `e` is not compared at every level.
 namespace {
-// Heaps smaller than this (in records, 256 KiB) stay in the first cache levels: prefetching the
-// grandchildren there only costs instructions.
-constexpr std::size_t kPrefetchFrom = 16384;
+// Heaps smaller than this (in records, 64 KiB, twice the L1 data cache) stay in L1: prefetching
+// the grandchildren there only costs instructions (measured: from 4096 on it pays at 10^4).
+constexpr std::size_t kPrefetchFrom = 4096;
 }  // namespace
+
+template <bool kPrefetch>
+std::size_t Scheduler::descend(Entry* h, std::size_t n, std::size_t hole) {
+  for (;;) {
+    const std::size_t first = 4 * hole + 1;
+    if (first + 4 > n) break;
+    if constexpr (kPrefetch) {
+      // The four grandchild groups are four cache lines, one of which the next level reads:
+      // fetching all of them now overlaps the misses of a large heap.
+      const std::size_t grand = 4 * first + 1;
+      if (grand < n) {
+        for (std::size_t g = 0; g < 4; ++g) __builtin_prefetch(h + grand + 4 * g);
+      }
+    }
+    // A tournament of the four children without branches: two independent comparisons, then
+    // one. Keys are unique, so the minimum is one record whatever the order of the comparisons.
+    const Order c0 = order_of(h[first]), c1 = order_of(h[first + 1]);
+    const Order c2 = order_of(h[first + 2]), c3 = order_of(h[first + 3]);
+    const bool right_a = c1 < c0;
+    const bool right_b = c3 < c2;
+    const std::size_t a = first + right_a;
+    const std::size_t b = first + 2 + right_b;
+    const Order va = right_a ? c1 : c0;
+    const Order vb = right_b ? c3 : c2;
+    const std::size_t best = vb < va ? b : a;
+    h[hole] = h[best];
+    hole = best;
+  }
+  const std::size_t first = 4 * hole + 1;
+  if (first < n) {  // a last, incomplete group of children (their own children are beyond n)
+    std::size_t best = first;
+    for (std::size_t c = first + 1; c < n; ++c) {
+      if (before(h[c], h[best])) best = c;
+    }
+    h[hole] = h[best];
+    hole = best;
+  }
+  return hole;
+}
 
 void Scheduler::sift_down(std::size_t hole, Entry e) {
   Entry* h = heap();
   const std::size_t n = heap_size();
   const std::size_t start = hole;
-  const bool prefetch = n >= kPrefetchFrom;
-  // a < b without branches (keys are unique, so the minimum of four is one record whatever the
-  // order of the comparisons: the pop order is the same as with any other minimum search).
-  const auto less = [](const Entry& a, const Entry& b) {
-    return (a.time < b.time) | ((a.time == b.time) & (a.key < b.key));
-  };
-  for (;;) {
-    const std::size_t first = 4 * hole + 1;
-    if (first >= n) break;
-    std::size_t best = first;
-    if (first + 4 <= n) {
-      // The four grandchild groups are four cache lines, one of which the next level reads:
-      // fetching all of them now overlaps the misses of a large heap.
-      const std::size_t grand = 4 * first + 1;
-      if (prefetch && grand < n) {
-        for (std::size_t g = 0; g < 4; ++g) __builtin_prefetch(h + grand + 4 * g);
-      }
-      // A tournament of the four children: two independent comparisons, then one.
-      const std::size_t a = less(h[first + 1], h[first]) ? first + 1 : first;
-      const std::size_t b = less(h[first + 3], h[first + 2]) ? first + 3 : first + 2;
-      best = less(h[b], h[a]) ? b : a;
-    } else {
-      for (std::size_t c = first + 1; c < n; ++c) {
-        if (before(h[c], h[best])) best = c;
-      }
-    }
-    h[hole] = h[best];
-    hole = best;
-  }
+  hole = n >= kPrefetchFrom ? descend<true>(h, n, hole) : descend<false>(h, n, hole);
+  const Order key = order_of(e);
   while (hole > start) {
     const std::size_t parent = (hole - 1) >> 2;
-    if (!before(e, h[parent])) break;
+    if (!(key < order_of(h[parent]))) break;
     h[hole] = h[parent];
     hole = parent;
   }
@@ -188,6 +213,7 @@ void Scheduler::pop_top() {
 }
 
 bool Scheduler::discard_tombstones_at_top() {
+  settle_running_top();
   while (heap_size() > 0) {
     const std::uint32_t index = slot_of(heap()[0]);
     if (states_[index] == SlotState::pending) return true;
@@ -236,22 +262,30 @@ Time Scheduler::next_time() {
 
 void Scheduler::execute_top() {
   const Entry top = heap()[0];
-  pop_top();
   const std::uint32_t index = slot_of(top);
-  if (heap_size() > 0) {
-    // The next event's slot is a random access into a large array: start fetching it now, so
-    // that the miss overlaps with running this handler.
-    __builtin_prefetch(&slot(slot_of(heap()[0])));
+  const std::size_t n = heap_size();
+  if (n > 4) {
+    // The next event is most likely the smallest child of the root; its slot is a random access
+    // into an array beyond L1 already at 10^3 events (64 bytes each): start fetching it now, so
+    // that the miss overlaps with this handler.
+    const Entry* h = heap();
+    std::size_t next = 1;
+    for (std::size_t c = 2; c <= 4; ++c) {
+      if (before(h[c], h[next])) next = c;
+    }
+    __builtin_prefetch(&slot(slot_of(h[next])));
   }
   if (!free_slots_.empty()) __builtin_prefetch(&slot(free_slots_.back()), 1);  // likely next use
   --live_;
   now_ = Time::from_ns(top.time);
   Slot& s = slot(index);  // chunks are stable: `s` stays valid while the handler schedules
   states_[index] = SlotState::running;  // no longer pending: cancelling its id now is a no-op
+  top_is_running_ = true;               // popped by the handler's first schedule_at, or below
   ++executed_;
   try {
     s.handler();
   } catch (...) {
+    settle_running_top();
     const std::string label = name_or_default(s.label);
     free_slot(index);
     stop_requested_ = false;
@@ -264,6 +298,7 @@ void Scheduler::execute_top() {
     }
     std::throw_with_nested(EventError(now_, label, cause));
   }
+  settle_running_top();
   free_slot(index);
 }
 

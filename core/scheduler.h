@@ -88,10 +88,10 @@ class Scheduler {
   // Schedules `handler` at absolute time `at`. `label` names the event in error reports; it must
   // point to storage that outlives the event (a string literal). Throws std::invalid_argument if
   // `at` is before now().
-  EventId schedule_at(Time at, Handler handler, const char* label = "event",
+  EventId schedule_at(Time at, Handler&& handler, const char* label = "event",
                       Phase phase = Phase::control);
   // Schedules after a non-negative delay from now().
-  EventId schedule_after(Time delay, Handler handler, const char* label = "event",
+  EventId schedule_after(Time delay, Handler&& handler, const char* label = "event",
                          Phase phase = Phase::control);
   // Returns true if the event was pending and is now cancelled; false otherwise (harmless).
   bool cancel(EventId id);
@@ -120,9 +120,15 @@ class Scheduler {
   // sequence, with the slot index in the low bits (unique sequences make the slot bits irrelevant
   // to the order). Compact records matter more than the heap's arity at large populations.
   struct Entry {
-    std::int64_t time;
+    std::int64_t time;  // never negative: every event is at now() or later, and now() >= 0
     std::uint64_t key;
   };
+  // (time, key) as one 128-bit number: the order of records is one unsigned comparison (two
+  // instructions, no branch) instead of two compares and a branch.
+  __extension__ using Order = unsigned __int128;
+  static Order order_of(const Entry& e) {
+    return (static_cast<Order>(static_cast<std::uint64_t>(e.time)) << 64) | e.key;
+  }
   static constexpr int kSlotBits = 26;
   static constexpr int kSequenceBits = 36;
   static constexpr int kPhaseShift = kSlotBits + kSequenceBits;  // 62: two bits of phase
@@ -140,9 +146,7 @@ class Scheduler {
   static_assert(sizeof(Slot) == 64, "a slot is one cache line");
 
   static std::uint32_t slot_of(const Entry& e) { return static_cast<std::uint32_t>(e.key & kSlotMask); }
-  static bool before(const Entry& a, const Entry& b) {
-    return a.time < b.time || (a.time == b.time && a.key < b.key);
-  }
+  static bool before(const Entry& a, const Entry& b) { return order_of(a) < order_of(b); }
   Slot& slot(std::uint32_t index) { return chunks_[index >> kChunkBits][index & (kChunkSize - 1)]; }
   const Slot& slot(std::uint32_t index) const {
     return chunks_[index >> kChunkBits][index & (kChunkSize - 1)];
@@ -152,7 +156,18 @@ class Scheduler {
   void free_slot(std::uint32_t index);
   void push(Entry e);
   void pop_top();
+  // The running event's record stays at the root while its handler runs (top_is_running_): the
+  // handler's first schedule_at() then replaces it and sifts down once, instead of a pop and a
+  // push. Anything else that reads the heap first settles that deferred pop.
+  void settle_running_top() {
+    if (top_is_running_) {
+      top_is_running_ = false;
+      pop_top();
+    }
+  }
   void sift_down(std::size_t hole, Entry e);
+  template <bool kPrefetch>
+  static std::size_t descend(Entry* h, std::size_t n, std::size_t hole);
   bool discard_tombstones_at_top();
   void compact();
   void renumber_sequences();
@@ -189,6 +204,7 @@ class Scheduler {
   std::uint64_t executed_ = 0;
   Time now_ = Time::zero();
   bool stop_requested_ = false;
+  bool top_is_running_ = false;  // heap()[0] is the running event's record, its pop deferred
 };
 
 }  // namespace railcosim::core

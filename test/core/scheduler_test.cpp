@@ -3,8 +3,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <random>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace railcosim::core {
@@ -241,6 +246,207 @@ TEST(Scheduler, ACancelledEventsSlotIsNotReusedWhileItsRecordIsQueued) {
   s.schedule_at(whole_seconds(1), [&] { order.push_back(2); });
   s.run();
   EXPECT_THAT(order, ElementsAre(1, 2));
+}
+
+
+// --- the running event's record stays at the root while its handler runs ------------------
+// (the handler's first schedule_at() replaces it; everything else settles the deferred pop first)
+
+TEST(Scheduler, AHandlerSchedulingNothingOneOrTwoEventsKeepsTheOrder) {
+  Scheduler s;
+  std::vector<std::string> order;
+  s.schedule_at(whole_seconds(1), [&] { order.push_back("none"); });
+  s.schedule_at(whole_seconds(2), [&] {
+    order.push_back("one");
+    s.schedule_at(milliseconds(2500), [&] { order.push_back("one's"); });
+  });
+  s.schedule_at(whole_seconds(3), [&] {
+    order.push_back("two");
+    s.schedule_at(whole_seconds(5), [&] { order.push_back("two's later"); });
+    s.schedule_at(s.now(), [&] { order.push_back("two's now"); });
+  });
+  s.schedule_at(whole_seconds(4), [&] { order.push_back("four"); });
+  EXPECT_EQ(s.run(), 7u);
+  EXPECT_THAT(order, ElementsAre("none", "one", "one's", "two", "two's now", "four", "two's later"));
+  EXPECT_EQ(s.pending(), 0u);
+  EXPECT_EQ(s.next_time(), Time::max());
+}
+
+TEST(Scheduler, AnEventScheduledFromAHandlerBeforeAllOthersRunsNext) {
+  Scheduler s;
+  std::vector<std::string> order;
+  s.schedule_at(Time::zero(), [&] {
+    order.push_back("control");
+    s.schedule_at(s.now(), [&] { order.push_back("link"); }, "l", Phase::link_state);
+  }, "c", Phase::control);
+  s.schedule_at(Time::zero(), [&] { order.push_back("record"); }, "r", Phase::record);
+  s.run();
+  EXPECT_THAT(order, ElementsAre("control", "link", "record"));
+}
+
+TEST(Scheduler, NextTimeAndPendingInsideAHandlerSeeTheOtherEventsOnly) {
+  Scheduler s;
+  std::vector<Time> seen;
+  EventId self;
+  self = s.schedule_at(whole_seconds(1), [&] {
+    EXPECT_FALSE(s.is_pending(self));
+    EXPECT_EQ(s.pending(), 1u);
+    seen.push_back(s.next_time());  // not the running event's own time
+    s.schedule_at(milliseconds(1500), [&] { seen.push_back(s.next_time()); });
+    seen.push_back(s.next_time());
+  });
+  s.schedule_at(whole_seconds(2), [&] { seen.push_back(s.next_time()); });
+  s.run();
+  EXPECT_THAT(seen, ElementsAre(whole_seconds(2), milliseconds(1500), whole_seconds(2), Time::max()));
+}
+
+TEST(Scheduler, AHandlerCancellingTheNextEventOrItsOwnNewEventIsHonoured) {
+  Scheduler s;
+  std::vector<std::string> order;
+  EventId next = s.schedule_at(whole_seconds(2), [&] { order.push_back("cancelled"); });
+  s.schedule_at(whole_seconds(1), [&] {
+    order.push_back("first");
+    EXPECT_TRUE(s.cancel(next));
+    EventId mine = s.schedule_at(s.now(), [&] { order.push_back("cancelled too"); });
+    EXPECT_TRUE(s.cancel(mine));
+    s.schedule_at(whole_seconds(3), [&] { order.push_back("kept"); });
+  });
+  s.run();
+  EXPECT_THAT(order, ElementsAre("first", "kept"));
+  EXPECT_EQ(s.pending(), 0u);
+}
+
+TEST(Scheduler, AHandlerThrowingAfterSchedulingKeepsItsNewEventAndTheRunResumes) {
+  Scheduler s;
+  std::vector<std::string> order;
+  s.schedule_at(whole_seconds(1), [&] {
+    order.push_back("thrower");
+    s.schedule_at(whole_seconds(3), [&] { order.push_back("its successor"); });
+    throw std::runtime_error("boom");
+  }, "thrower");
+  s.schedule_at(whole_seconds(2), [&] { throw std::runtime_error("second"); }, "plain thrower");
+  s.schedule_at(whole_seconds(4), [&] { order.push_back("last"); });
+  EXPECT_THROW(s.run(), EventError);
+  EXPECT_EQ(s.pending(), 3u);
+  EXPECT_EQ(s.next_time(), whole_seconds(2));
+  EXPECT_THROW(s.run(), EventError);  // the one that scheduled nothing
+  EXPECT_EQ(s.pending(), 2u);
+  EXPECT_EQ(s.next_time(), whole_seconds(3));
+  s.run();
+  EXPECT_THAT(order, ElementsAre("thrower", "its successor", "last"));
+}
+
+TEST(Scheduler, ACompactionTriggeredInsideAHandlerKeepsTheOrder) {
+  Scheduler s;
+  std::vector<int> seen;
+  std::vector<EventId> ids;
+  for (int i = 0; i < 6000; ++i) {
+    ids.push_back(s.schedule_at(whole_seconds(2) + nanoseconds(i), [&seen, i] { seen.push_back(i); }));
+  }
+  s.schedule_at(whole_seconds(1), [&] {
+    seen.push_back(-1);
+    for (int i = 0; i < 6000; ++i) {  // 5000 tombstones > 1000 live: compacts while running
+      if (i % 6 != 0) {
+        ASSERT_TRUE(s.cancel(ids[i]));
+      }
+    }
+    EXPECT_EQ(s.pending(), 1000u);
+    s.schedule_at(s.now(), [&seen] { seen.push_back(-2); }, "now", Phase::link_state);
+    s.schedule_at(whole_seconds(3), [&seen] { seen.push_back(-3); });
+  });
+  s.run();
+  ASSERT_EQ(seen.size(), 1003u);
+  EXPECT_EQ(seen[0], -1);
+  EXPECT_EQ(seen[1], -2);
+  for (std::size_t k = 2; k < 1002; ++k) EXPECT_EQ(seen[k], static_cast<int>(6 * (k - 2)));
+  EXPECT_EQ(seen[1002], -3);
+}
+
+TEST(Scheduler, RenumberingTriggeredByAHandlersScheduleKeepsTheOrder) {
+  Scheduler s;
+  std::vector<int> order;
+  s.schedule_at(whole_seconds(1), [&] { order.push_back(2); });
+  s.schedule_at(whole_seconds(1), [&] { order.push_back(3); });
+  s.schedule_at(Time::zero(), [&] {
+    order.push_back(0);
+    SchedulerTestAccess::set_sequence(s, SchedulerTestAccess::sequence_limit());
+    s.schedule_at(whole_seconds(1), [&] { order.push_back(4); });
+    s.schedule_at(Time::zero(), [&] { order.push_back(1); });
+  });
+  s.run();
+  EXPECT_THAT(order, ElementsAre(0, 1, 2, 3, 4));
+}
+
+// Random handlers that schedule 0-3 events (many at now(), in random phases), cancel random
+// events, ask for next_time() and trigger compactions, checked against a reference queue ordered
+// by (time, phase, insertion sequence).
+TEST(Scheduler, RandomHandlersRunExactlyInTheOrderOfTheContract) {
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    Scheduler s;
+    std::mt19937_64 rng(seed);
+    using Key = std::tuple<std::int64_t, int, std::uint64_t>;  // time, phase, sequence
+    std::map<Key, EventId> reference;
+    std::vector<Key> keys;  // by sequence
+    std::uint64_t ran = 0;
+    std::size_t others = 1;  // the mass cancellation below, pending but not in the reference
+    bool failed = false;
+    std::function<void(std::uint64_t)> body;
+    auto add = [&](Time at, Phase phase) {
+      const std::uint64_t seq = keys.size();
+      const Key key{at.ns(), static_cast<int>(phase), seq};
+      keys.push_back(key);
+      reference[key] = s.schedule_at(at, [&body, seq] { body(seq); }, "random", phase);
+    };
+    body = [&](std::uint64_t seq) {
+      ++ran;
+      if (reference.empty() || std::get<2>(reference.begin()->first) != seq) failed = true;
+      reference.erase(keys[seq]);
+      if (s.now().ns() != std::get<0>(keys[seq])) failed = true;
+      const int actions = static_cast<int>(rng() % 4);
+      for (int a = 0; a < actions; ++a) {
+        const std::uint64_t r = rng() % 16;
+        if (r < 9 && keys.size() < 40000) {
+          const Time at = r < 4 ? s.now() : s.now() + nanoseconds(static_cast<std::int64_t>(rng() % 1000));
+          add(at, static_cast<Phase>(rng() % 4));
+        } else if (r < 14 && !reference.empty()) {
+          auto it = reference.lower_bound(keys[rng() % keys.size()]);
+          if (it == reference.end()) it = reference.begin();
+          if (!s.cancel(it->second)) failed = true;
+          reference.erase(it);
+        } else {
+          const Time expected =
+              reference.empty() ? Time::max() : Time::from_ns(std::get<0>(reference.begin()->first));
+          if (s.next_time() != expected) failed = true;
+        }
+      }
+      if (s.pending() != reference.size() + others) failed = true;
+    };
+    for (int i = 0; i < 12000; ++i) {
+      add(nanoseconds(static_cast<std::int64_t>(rng() % 5000)), static_cast<Phase>(rng() % 4));
+    }
+    // Mass cancellations now and then make the tombstones outnumber the live events.
+    s.schedule_at(nanoseconds(2500), [&] {
+      others = 0;
+      std::vector<EventId> doomed;
+      for (const auto& [key, id] : reference) doomed.push_back(id);
+      EXPECT_GT(doomed.size(), 4800u);  // enough for a compaction, with the root still deferred
+      for (std::size_t k = 0; k < doomed.size(); ++k) {
+        if (k % 8 != 0) {
+          EXPECT_TRUE(s.cancel(doomed[k]));
+        }
+      }
+      for (auto it = reference.begin(); it != reference.end();) {
+        it = s.is_pending(it->second) ? std::next(it) : reference.erase(it);
+      }
+      for (int i = 0; i < 5000; ++i) {
+        add(s.now() + nanoseconds(static_cast<std::int64_t>(rng() % 5000)), static_cast<Phase>(rng() % 4));
+      }
+    }, "mass cancel", Phase::record);
+    s.run();
+    EXPECT_FALSE(failed) << "seed " << seed;
+    EXPECT_TRUE(reference.empty()) << "seed " << seed;
+    EXPECT_GT(ran, 5000u);
+  }
 }
 
 }  // namespace
