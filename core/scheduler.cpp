@@ -33,12 +33,14 @@ Scheduler::~Scheduler() = default;
 // discarded as a tombstone) or compacted away. Freeing it only then means no heap record ever
 // points to a reused slot, so records need no generation of their own.
 
-std::uint32_t Scheduler::allocate_slot() {
-  if (!free_slots_.empty()) {
-    const std::uint32_t index = free_slots_.back();
-    free_slots_.pop_back();
-    return index;
-  }
+inline std::uint32_t Scheduler::allocate_slot() {
+  if (free_slots_.empty()) return new_slot();
+  const std::uint32_t index = free_slots_.back();
+  free_slots_.pop_back();
+  return index;
+}
+
+std::uint32_t Scheduler::new_slot() {
   if (slot_count_ > kSlotMask) {
     throw std::length_error("Scheduler: more than 2^26 events pending at once");
   }
@@ -47,7 +49,7 @@ std::uint32_t Scheduler::allocate_slot() {
   return slot_count_++;
 }
 
-void Scheduler::free_slot(std::uint32_t index) {
+inline void Scheduler::free_slot(std::uint32_t index) {
   Slot& s = slot(index);
   s.handler.reset();
   states_[index] = SlotState::free;
@@ -97,13 +99,10 @@ EventId Scheduler::schedule_at(Time at, Handler&& handler, const char* label, Ph
   return EventId{(s.generation << kSlotBits) | index};
 }
 
-EventId Scheduler::schedule_after(Time delay, Handler&& handler, const char* label, Phase phase) {
-  if (delay < Time::zero()) {
-    throw std::invalid_argument(std::string("schedule_after('") + name_or_default(label) +
-                                "', delay=" + delay.to_string() +
-                                " s): the delay is negative; use a delay >= 0");
-  }
-  return schedule_at(now_ + delay, std::move(handler), label, phase);
+void Scheduler::reject_negative_delay(Time delay, const char* label) {
+  throw std::invalid_argument(std::string("schedule_after('") + name_or_default(label) +
+                              "', delay=" + delay.to_string() +
+                              " s): the delay is negative; use a delay >= 0");
 }
 
 bool Scheduler::is_pending(EventId id) const {
@@ -175,7 +174,11 @@ std::size_t Scheduler::descend(Entry* h, std::size_t n, std::size_t hole) {
     const std::size_t b = first + 2 + right_b;
     const Order va = right_a ? c1 : c0;
     const Order vb = right_b ? c3 : c2;
-    const std::size_t best = vb < va ? b : a;
+    // Selected by a mask that the empty asm hides from the optimizer, which would otherwise turn
+    // it back into a branch that mispredicts half of the time.
+    std::size_t take_b = static_cast<std::size_t>(vb < va);
+    __asm__("" : "+r"(take_b));
+    const std::size_t best = a ^ ((a ^ b) & (std::size_t{0} - take_b));
     h[hole] = h[best];
     hole = best;
   }
@@ -273,7 +276,9 @@ void Scheduler::execute_top() {
     for (std::size_t c = 2; c <= 4; ++c) {
       if (before(h[c], h[next])) next = c;
     }
-    __builtin_prefetch(&slot(slot_of(h[next])));
+    const std::uint32_t next_index = slot_of(h[next]);
+    __builtin_prefetch(&slot(next_index));
+    __builtin_prefetch(&states_[next_index]);  // read first, by the tombstone check
   }
   if (!free_slots_.empty()) __builtin_prefetch(&slot(free_slots_.back()), 1);  // likely next use
   --live_;

@@ -42,6 +42,7 @@
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/inline_function.h"
@@ -90,9 +91,13 @@ class Scheduler {
   // `at` is before now().
   EventId schedule_at(Time at, Handler&& handler, const char* label = "event",
                       Phase phase = Phase::control);
-  // Schedules after a non-negative delay from now().
+  // Schedules after a non-negative delay from now(). Throws std::invalid_argument if `delay` is
+  // negative. (Inline: most events are scheduled this way, from handlers.)
   EventId schedule_after(Time delay, Handler&& handler, const char* label = "event",
-                         Phase phase = Phase::control);
+                         Phase phase = Phase::control) {
+    if (delay < Time::zero()) reject_negative_delay(delay, label);
+    return schedule_at(now_ + delay, std::move(handler), label, phase);
+  }
   // Returns true if the event was pending and is now cancelled; false otherwise (harmless).
   bool cancel(EventId id);
   bool is_pending(EventId id) const;
@@ -151,8 +156,10 @@ class Scheduler {
   const Slot& slot(std::uint32_t index) const {
     return chunks_[index >> kChunkBits][index & (kChunkSize - 1)];
   }
+  [[noreturn]] static void reject_negative_delay(Time delay, const char* label);
   const Slot* find(EventId id) const;
   std::uint32_t allocate_slot();
+  std::uint32_t new_slot();  // the slow path of allocate_slot: a slot never used before
   void free_slot(std::uint32_t index);
   void push(Entry e);
   void pop_top();
