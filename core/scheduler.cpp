@@ -4,6 +4,10 @@
 #include <stdexcept>
 #include <utility>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 namespace railcosim::core {
 
 namespace {
@@ -126,6 +130,24 @@ bool Scheduler::cancel(EventId id) {
 }
 
 // --- the 4-ary heap -------------------------------------------------------------------------
+
+namespace {
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+}  // namespace
+
+void* Scheduler::allocate_records(std::size_t bytes) {
+  if (bytes < kHugePage) return ::operator new(bytes, std::align_val_t{64});
+  void* p = ::operator new(bytes, std::align_val_t{kHugePage});
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  madvise(p, bytes, MADV_HUGEPAGE);  // only advice: without huge pages it just runs slower
+#endif
+  return p;
+}
+
+void Scheduler::release_records(void* p, std::size_t bytes) {
+  ::operator delete(p, std::align_val_t{bytes < kHugePage ? 64 : kHugePage});
+}
+
 // Children of i are 4i+1 .. 4i+4. The storage is 64-byte aligned and records are 16 bytes, so
 // the four children of any node share one cache line.
 

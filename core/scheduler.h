@@ -180,6 +180,10 @@ class Scheduler {
   void renumber_sequences();
   void execute_top();
 
+  // Heap storage: 64-byte aligned; from 2 MiB on, aligned to and advised as transparent huge
+  // pages (Linux), since at 10^6 events the descent's TLB misses cost as much as its cache misses.
+  static void* allocate_records(std::size_t bytes);
+  static void release_records(void* p, std::size_t bytes);
   // 64-byte aligned storage, so that with the root at kHeapOffset the four children of a node
   // (4i+1 .. 4i+4 counted from the root) always share one cache line.
   template <class T>
@@ -188,10 +192,8 @@ class Scheduler {
     CacheLineAllocator() = default;
     template <class U>
     CacheLineAllocator(const CacheLineAllocator<U>&) {}
-    T* allocate(std::size_t n) {
-      return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{64}));
-    }
-    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t{64}); }
+    T* allocate(std::size_t n) { return static_cast<T*>(allocate_records(n * sizeof(T))); }
+    void deallocate(T* p, std::size_t n) { release_records(p, n * sizeof(T)); }
     friend bool operator==(const CacheLineAllocator&, const CacheLineAllocator&) { return true; }
   };
   static constexpr std::size_t kHeapOffset = 3;  // 3 * 16 bytes: the first child group starts a line

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -380,6 +381,24 @@ TEST(Scheduler, RenumberingTriggeredByAHandlersScheduleKeepsTheOrder) {
 // Random handlers that schedule 0-3 events (many at now(), in random phases), cancel random
 // events, ask for next_time() and trigger compactions, checked against a reference queue ordered
 // by (time, phase, insertion sequence).
+// 300 000 pending records (4.8 MB): the heap storage grows past 2 MiB, where it is allocated
+// aligned to and advised as transparent huge pages, and is reallocated across that size.
+TEST(Scheduler, AHeapBeyondTwoMebibytesKeepsTheOrder) {
+  Scheduler s;
+  std::mt19937_64 rng(11);
+  constexpr int kEvents = 300000;
+  std::vector<std::int64_t> ran;
+  ran.reserve(kEvents);
+  for (int i = 0; i < kEvents; ++i) {
+    const Time at = nanoseconds(static_cast<std::int64_t>(rng() % 1000000));
+    s.schedule_at(at, [&ran, &s] { ran.push_back(s.now().ns()); });
+  }
+  EXPECT_EQ(s.pending(), static_cast<std::size_t>(kEvents));
+  EXPECT_EQ(s.run(), static_cast<std::uint64_t>(kEvents));
+  ASSERT_EQ(ran.size(), static_cast<std::size_t>(kEvents));
+  EXPECT_TRUE(std::is_sorted(ran.begin(), ran.end()));
+}
+
 TEST(Scheduler, RandomHandlersRunExactlyInTheOrderOfTheContract) {
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     Scheduler s;
