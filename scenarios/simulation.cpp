@@ -403,7 +403,8 @@ struct Simulation::Impl {
       for (std::size_t p = 0; p < platoon_configs.size(); ++p) {
         platoon_configs[p].train_id_offset = offsets[p];
         views.push_back(std::make_unique<net::PlatoonView>(network, offsets[p]));
-        fleets.push_back(std::make_unique<trains::Fleet>(ctx, *views.back(), std::move(platoon_configs[p])));
+        fleets.push_back(
+            std::make_unique<trains::Fleet>(ctx, *views.back(), std::move(platoon_configs[p]), &model_cache));
       }
       fleet_config = fleets.front()->config();
     }
@@ -448,6 +449,9 @@ struct Simulation::Impl {
   std::unique_ptr<net::DeliveryModel> wrapper;  // SimulationHooks::wrap_network (one platoon only)
   std::vector<net::NodeId> offsets;  // first global node id of each platoon
   std::vector<std::unique_ptr<net::PlatoonView>> views;
+  // The platoons' fleets share the linear parts of their followers' models (built once per
+  // distinct set of inputs); declared before the fleets, which hold pointers into it.
+  trains::FollowerModelCache model_cache;
   std::vector<std::unique_ptr<trains::Fleet>> fleets;
   std::unique_ptr<net::LineHandover> handover;
   trains::FleetSummary summary;

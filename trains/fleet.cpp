@@ -245,7 +245,7 @@ class Outbox {
 
 struct Fleet::Impl {
   Impl(core::SimContext& c, net::DeliveryModel& n, const FleetConfig& cf)
-      : ctx(c), network(n), cfg(cf), own_log(cf.followers.size()) {}
+      : ctx(c), network(n), cfg(cf) {}
 
   ~Impl() {
     for (core::EventId id : change_events) ctx.scheduler.cancel(id);
@@ -259,8 +259,10 @@ struct Fleet::Impl {
   core::Time hybrid_period;
   std::optional<AmetsChange> staged;
   std::vector<core::EventId> change_events;
-  net::PacketLog own_log;
-  FollowerModelCache model_cache;  // linear parts shared by followers with equal inputs
+  // Only without the network's log: 1000 platoons on one network would otherwise hold 1000
+  // empty logs (per-train counters and histograms, ~0.5 KiB per train).
+  std::unique_ptr<net::PacketLog> own_log;
+  FollowerModelCache own_model_cache;  // without a shared cache: this fleet's followers share it
   net::PacketLog* log = nullptr;
   std::vector<Agent> agents;
   std::vector<std::pair<double, std::optional<core::Time>>> a0_snapshot;  // paper model: â0 per agent
@@ -500,13 +502,19 @@ struct Fleet::Impl {
   }
 };
 
-Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig config)
+Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig config,
+             FollowerModelCache* model_cache)
     : config_(std::move(config)) {
   config_.validate();
   impl_ = std::make_unique<Impl>(ctx, network, config_);
   Impl& im = *impl_;
   const FleetConfig& cf = config_;
-  im.log = network.packet_log() != nullptr ? network.packet_log() : &im.own_log;
+  if (network.packet_log() != nullptr) {
+    im.log = network.packet_log();
+  } else {
+    im.own_log = std::make_unique<net::PacketLog>(cf.followers.size());
+    im.log = im.own_log.get();
+  }
   im.start = ctx.now();
   im.ff = cf.leader_acceleration == LeaderAcceleration::feedforward;
   im.amets = cf.amets;
@@ -514,9 +522,9 @@ Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig con
   const std::size_t n = cf.followers.size();
   im.agents.reserve(n);
   const std::vector<int> hops = cf.topology.hops_from_leader();  // one search for all followers
+  FollowerModelCache* cache = model_cache != nullptr ? model_cache : &im.own_model_cache;
   for (std::size_t i = 0; i < n; ++i) {
-    im.agents.emplace_back(agent_params(cf, static_cast<net::NodeId>(i + 1), im.start, &hops),
-                           &im.model_cache);
+    im.agents.emplace_back(agent_params(cf, static_cast<net::NodeId>(i + 1), im.start, &hops), cache);
   }
   network.attach(net::kLeader, [](const net::Message&) {});
   for (Agent& agent : im.agents) {

@@ -203,7 +203,13 @@ class Fleet {
   // Validates the config, attaches a receiver for every node and schedules the sampling,
   // identification and recording processes from ctx.now(). Uses network.packet_log() if set,
   // otherwise an own log (then only the sampling decisions are in it).
-  Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig config);
+  // `model_cache`: the linear parts of the followers' models, shared with other fleets of the
+  // same run (the platoons of a scenario: 1000 platoons of equal trains then build one set of
+  // matrix exponentials, not 1000, and step with one set of matrices that stays in the CPU
+  // cache); it must outlive the fleet and is only touched here, in the constructor. Null: an
+  // own cache (shared by this fleet's followers only).
+  Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig config,
+        FollowerModelCache* model_cache = nullptr);
   ~Fleet();
   Fleet(const Fleet&) = delete;
   Fleet& operator=(const Fleet&) = delete;

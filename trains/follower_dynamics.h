@@ -133,9 +133,10 @@ struct FollowerLinearPart {
   SparseRows dhat_rows;    // dhat's non-zeros
 };
 
-// Shares linear parts between the followers of one fleet, keyed by the bit patterns of their
-// inputs (so a shared part is exactly the one a follower would have computed alone). Not
-// thread-safe: one cache per fleet.
+// Shares linear parts between followers, keyed by the bit patterns of their inputs (so a shared
+// part is exactly the one a follower would have computed alone): the followers of one fleet, or
+// of all the platoons of one simulation (trains::Fleet's model_cache). Not thread-safe: one cache
+// per simulation, used only while its fleets are built (a part, once built, is immutable).
 class FollowerModelCache {
  public:
   std::shared_ptr<const FollowerLinearPart> find(const std::vector<std::uint64_t>& key) const;

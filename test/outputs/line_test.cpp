@@ -81,6 +81,20 @@ TEST(LineWhatIf, TwentyPlatoonsShareOneNetworkWithGlobalTrainIds) {
   EXPECT_EQ(*ids.rbegin(), 79u);
 }
 
+// The platoons of one simulation share one model cache (issue 12, point 2): equal followers of
+// different platoons step with the same linear part (one set of matrix exponentials for all
+// 10^3 platoons of the scale benchmark, not one per platoon: memory and the CPU cache).
+TEST(LineWhatIf, EqualFollowersOfDifferentPlatoonsShareOneLinearPart) {
+  const Scenario s = load_scenario(kWhatIf, shortened());
+  Simulation sim(s, s.simulation.seed);
+  ASSERT_GE(sim.platoons(), 2u);
+  const Eigen::MatrixXd& first = sim.fleet(0).model(1).system_matrix();
+  const Eigen::MatrixXd& other = sim.fleet(sim.platoons() - 1).model(1).system_matrix();
+  ASSERT_EQ(first.rows(), other.rows());
+  ASSERT_TRUE(first == other);  // equal inputs (the what-if's platoons are alike)...
+  EXPECT_EQ(&first, &other);    // ...so one part, built once
+}
+
 TEST(LineWhatIf, HandoversAppearInEventsCsvAndTheRbcAttackCutsOffOnlyItsArea) {
   const Scenario s = load_scenario(kWhatIf, shortened());
   Simulation sim(s, s.simulation.seed);

@@ -12,15 +12,17 @@
 namespace railcosim::trains {
 namespace {
 
-std::vector<std::int64_t> run_bits(std::uint64_t seed) {
+std::vector<std::int64_t> run_bits(std::uint64_t seed, FollowerModelCache* cache = nullptr,
+                                   const Eigen::MatrixXd** part = nullptr) {
   FleetConfig config = FleetConfig::paper_example();
   config.duration = core::whole_seconds(20);
   config.mode = TrainMode::realistic;
   config.record_period = core::milliseconds(10);
   core::SimContext ctx(seed);
   net::IdealNetwork network(ctx.scheduler, config.topology);
-  Fleet fleet(ctx, network, config);
+  Fleet fleet(ctx, network, config, cache);
   fleet.run();
+  if (part != nullptr) *part = &fleet.model(2).system_matrix();
   std::vector<std::int64_t> bits;
   for (const char* name : {"series", "events"}) {
     const core::RecordTable* t = ctx.recorder.find(name);
@@ -35,6 +37,21 @@ TEST(FleetDeterminism, TwoRunsOfTheSameScenarioAreBitIdentical) {
   const std::vector<std::int64_t> a = run_bits(11);
   const std::vector<std::int64_t> b = run_bits(11);
   ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+}
+
+// A model cache shared with another fleet (the platoons of a simulation) changes nothing but
+// where the linear parts live: the second fleet reuses the first one's, bit for bit.
+TEST(FleetDeterminism, AFleetOnASharedModelCacheRunsBitIdenticallyAndReusesItsParts) {
+  FollowerModelCache cache;
+  const Eigen::MatrixXd* first = nullptr;
+  const Eigen::MatrixXd* second = nullptr;
+  const std::vector<std::int64_t> a = run_bits(11, &cache, &first);
+  const std::size_t parts = cache.size();
+  const std::vector<std::int64_t> b = run_bits(11, &cache, &second);
+  EXPECT_EQ(cache.size(), parts);  // nothing new built for the second fleet
+  EXPECT_EQ(first, second);
+  EXPECT_EQ(a, run_bits(11));
   EXPECT_EQ(a, b);
 }
 
