@@ -11,13 +11,15 @@
 //   {"bench":"scale","trains":N,"platoons":P,"followers":F,"sim_s":S,"setup_s":..,"wall_s":..,
 //    "peak_rss_kib":..,"us_per_train_s":..,"realtime_factor":..,"diverged":..}
 // setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself,
-// draining the record tables and packet copies after every slice (as railcosim run does, without
-// the files).
+// draining the record tables and packet copies after every slice (--slice S simulated seconds,
+// default 1 s as railcosim run does; the slice's unresolved packet copies are about half of the
+// peak's growth above the set-up, a smaller slice trades calls for memory), without the files.
 //
 // USE
 //   scale_benchmark                                  # 1000..10000 trains in platoons of 10, 10 s
 //   scale_benchmark --trains 1000,2000,4000,8000,10000 --duration 3600   # the figures
 //   scale_benchmark --followers 1000,10000 --duration 60 --sampling-period 0.1 --record-period 10
+//   scale_benchmark --trains 10000 --slice 0.1                   # drain 10x as often (memory)
 //   scale_benchmark --write-scenario 1000 ... > chain-1000.yaml   # the scenario file, for
 //                                                                 # `railcosim run` (memory)
 //   scale_benchmark --write-platoons 1000 [--line] ... > p.yaml   # 1000 trains in platoons
@@ -53,6 +55,7 @@ struct Options {
   double duration_s = 10.0;
   double sampling_period_s = 0.1;
   double record_period_s = 10.0;
+  double slice_s = 1.0;  // RunOptions::slice_s, the drain period (`railcosim run` uses 1 s)
   long one = -1;    // child mode: run this N and print its line
   long write = -1;  // print the scenario for this N and exit (a chain of N followers)
   bool write_platoons = false;  // --write-platoons N: N trains in platoons instead
@@ -171,7 +174,9 @@ int run_one(long n, const Options& o) {
     void row(const core::RecordTable&, std::size_t) override {}
   } discard;
   const std::string prefix = sim.fleet_config().table_prefix;
-  sim.run(scenarios::RunOptions{}, [&] {
+  scenarios::RunOptions run;
+  run.slice_s = o.slice_s;
+  sim.run(run, [&] {
     for (const char* t : {"series", "events"}) {
       if (core::RecordTable* table = sim.recorder().find(prefix + t)) table->drain(discard);
     }
@@ -186,12 +191,12 @@ int run_one(long n, const Options& o) {
   const auto* h = sim.handovers();
   std::printf(
       "{\"bench\":\"scale\",\"shape\":\"%s\",\"trains\":%ld,\"platoons\":%zu,\"followers\":%ld,\"sim_s\":%g,"
-      "\"sampling_period_s\":%g,\"record_period_s\":%g,\"setup_s\":%.4f,\"wall_s\":%.4f,\"cpu_s\":%.4f,\"peak_rss_kib\":%ld,"
+      "\"sampling_period_s\":%g,\"record_period_s\":%g,\"slice_s\":%g,\"setup_s\":%.4f,\"wall_s\":%.4f,\"cpu_s\":%.4f,\"peak_rss_kib\":%ld,"
       "\"rss_start_kib\":%ld,\"rss_loaded_kib\":%ld,\"rss_built_kib\":%ld,\"rss_end_kib\":%ld,"
       "\"heap_loaded_kib\":%ld,\"heap_built_kib\":%ld,\"heap_end_kib\":%ld,\"us_per_train_s\":%.3f,\"cpu_us_per_train_s\":%.3f,\"realtime_factor\":%.1f,\"cpu_realtime_factor\":%.1f,\"cell_handovers\":%llu,\"rbc_handovers\":%llu,"
       "\"diverged\":%s}\n",
       o.chain ? "chain" : (o.line ? "platoons+line" : "platoons"), trains, sim.platoons(), followers, o.duration_s,
-      o.sampling_period_s, o.record_period_s, setup, wall, cpu, peak_rss_kib(), rss_start, rss_loaded, rss_built, rss_kib(), heap_loaded, heap_built, heap_kib(),
+      o.sampling_period_s, o.record_period_s, o.slice_s, setup, wall, cpu, peak_rss_kib(), rss_start, rss_loaded, rss_built, rss_kib(), heap_loaded, heap_built, heap_kib(),
       1e6 * wall / (static_cast<double>(trains) * o.duration_s),
       1e6 * cpu / (static_cast<double>(trains) * o.duration_s), o.duration_s / wall, o.duration_s / cpu,
       static_cast<unsigned long long>(h ? h->cell : 0), static_cast<unsigned long long>(h ? h->rbc : 0),
@@ -227,6 +232,7 @@ int main(int argc, char** argv) {
     else if (a == "--duration") o.duration_s = std::atof(value());
     else if (a == "--sampling-period") o.sampling_period_s = std::atof(value());
     else if (a == "--record-period") o.record_period_s = std::atof(value());
+    else if (a == "--slice") o.slice_s = std::atof(value());
     else if (a == "--one") o.one = std::atol(value());
     else if (a == "--write-scenario") o.write = std::atol(value());
     else if (a == "--write-platoons") {
@@ -260,6 +266,7 @@ int main(int argc, char** argv) {
       std::vector<std::string> args = {argv[0], "--one", ns, "--duration", std::to_string(o.duration_s),
                                        "--sampling-period", std::to_string(o.sampling_period_s),
                                        "--record-period", std::to_string(o.record_period_s),
+                                       "--slice", std::to_string(o.slice_s),
                                        "--platoon-size", std::to_string(o.platoon_size)};
       if (chain) args.push_back("--chain");
       if (o.line) args.push_back("--line");
