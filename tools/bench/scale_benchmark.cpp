@@ -9,7 +9,9 @@
 // alone) which loads the scenario, builds the simulation (set-up), runs it, and prints one JSON
 // line:
 //   {"bench":"scale","trains":N,"platoons":P,"followers":F,"sim_s":S,"setup_s":..,"wall_s":..,
-//    "peak_rss_kib":..,"us_per_train_s":..,"realtime_factor":..,"diverged":..}
+//    "peak_rss_kib":..,"us_per_train_s":..,"realtime_factor":..,"diverged":..,"diverged_at_s":..}
+// (diverged: a platoon stopped at its divergence limit, the first at diverged_at_s; it does no
+// work after that, so the cost figures of such a run are not those of N trains.)
 // setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself,
 // draining the record tables and packet copies after every slice (--slice S simulated seconds,
 // default 1 s as railcosim run does; the slice's unresolved packet copies are about half of the
@@ -194,13 +196,13 @@ int run_one(long n, const Options& o) {
       "\"sampling_period_s\":%g,\"record_period_s\":%g,\"slice_s\":%g,\"setup_s\":%.4f,\"wall_s\":%.4f,\"cpu_s\":%.4f,\"peak_rss_kib\":%ld,"
       "\"rss_start_kib\":%ld,\"rss_loaded_kib\":%ld,\"rss_built_kib\":%ld,\"rss_end_kib\":%ld,"
       "\"heap_loaded_kib\":%ld,\"heap_built_kib\":%ld,\"heap_end_kib\":%ld,\"us_per_train_s\":%.3f,\"cpu_us_per_train_s\":%.3f,\"realtime_factor\":%.1f,\"cpu_realtime_factor\":%.1f,\"cell_handovers\":%llu,\"rbc_handovers\":%llu,"
-      "\"diverged\":%s}\n",
+      "\"diverged\":%s,\"diverged_at_s\":%g}\n",
       o.chain ? "chain" : (o.line ? "platoons+line" : "platoons"), trains, sim.platoons(), followers, o.duration_s,
       o.sampling_period_s, o.record_period_s, o.slice_s, setup, wall, cpu, peak_rss_kib(), rss_start, rss_loaded, rss_built, rss_kib(), heap_loaded, heap_built, heap_kib(),
       1e6 * wall / (static_cast<double>(trains) * o.duration_s),
       1e6 * cpu / (static_cast<double>(trains) * o.duration_s), o.duration_s / wall, o.duration_s / cpu,
       static_cast<unsigned long long>(h ? h->cell : 0), static_cast<unsigned long long>(h ? h->rbc : 0),
-      sim.summary().diverged ? "true" : "false");
+      sim.summary().diverged ? "true" : "false", sim.summary().diverged_at);
   return 0;
 }
 
