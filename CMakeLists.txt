@@ -29,11 +29,6 @@ if(RAILCOSIM_SANITIZE)
   target_compile_options(railcosim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(railcosim_warnings INTERFACE -fsanitize=address,undefined)
-  # GCC 12 with -O1 -fsanitize=address warns "may be used uninitialized" inside libstdc++'s <regex>
-  # (GCC bug 105616, a false positive); the Release build (-O3 -Werror) keeps the warning.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    target_compile_options(railcosim_warnings INTERFACE -Wno-maybe-uninitialized)
-  endif()
 endif()
 if(RAILCOSIM_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -2,7 +2,7 @@
 # Builds railcosim and runs the whole test suite, ending with CTest's summary.
 # Usage: tools/test.sh [release|asan]   (default: release, with warnings as errors)
 #   release  Release build in build/ci, -Wall -Wextra -Wpedantic -Werror
-#   asan     Debug build (assertions on, -O1) in build/asan with AddressSanitizer + UndefinedBehaviorSanitizer
+#   asan     Debug build in build/asan with AddressSanitizer + UndefinedBehaviorSanitizer
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-ci}"
