@@ -112,8 +112,8 @@ HoldResult railcosim_hold(const HoldConfig& config) {
 // ---------------------------------------------------------------------------------------------
 // A bare 4-ary min-heap of 16-byte records, no callbacks: the practical limit of any engine that
 // pops an event and then pushes its successor. (railcosim's engine does not: a handler's first
-// event replaces the running event's record at the root, one sift instead of two, so at large P
-// it can beat this heap.)
+// event replaces the running event's record at the root, one sift instead of two, so it can beat
+// this heap: measured on 2026-12-22 at every P, docs/model.md §1.)
 class Bare4aryHeap {
  public:
   struct Entry {
