@@ -1,10 +1,12 @@
 #include "trains/follower_dynamics.h"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace railcosim::trains {
@@ -146,6 +148,52 @@ FollowerLinearPart build_linear_part(const FollowerModelSpec& spec, const Follow
 
 }  // namespace
 
+namespace {
+// Two doubles in one SSE2 register (GCC/Clang vector extension): lane-wise IEEE products and
+// sums, the very operations of the scalar code.
+typedef double Packet2 __attribute__((vector_size(16)));
+
+// Rows of one pattern, two at a time. N > 0: exactly N columns, the loop unrolled away (the sums
+// stay in column order: without -ffast-math the compiler cannot reassociate them); N = 0: any.
+template <int N>
+void pair_kernel(const int* c, const double* v, int count, const double* x, double* y) {
+  const int n = N > 0 ? N : count;
+  Packet2 acc = {0.0, 0.0};
+#pragma GCC unroll 32
+  for (int k = 0; k < n; ++k) {
+    Packet2 vk;
+    std::memcpy(&vk, v + 2 * k, sizeof vk);
+    const double xk = x[c[k]];
+    const Packet2 xx = {xk, xk};
+    acc += vk * xx;
+  }
+  y[0] = acc[0] + 0.0;
+  y[1] = acc[1] + 0.0;
+}
+
+template <int N>
+void row_kernel(const int* c, const double* v, int count, const double* x, double* y) {
+  const int n = N > 0 ? N : count;
+  double acc = 0.0;
+#pragma GCC unroll 32
+  for (int k = 0; k < n; ++k) acc += v[k] * x[c[k]];
+  y[0] = acc + 0.0;
+}
+
+template <int... N>
+constexpr std::array<SparseRows::Kernel, sizeof...(N)> pair_kernels(std::integer_sequence<int, N...>) {
+  return {&pair_kernel<N>...};
+}
+template <int... N>
+constexpr std::array<SparseRows::Kernel, sizeof...(N)> row_kernels(std::integer_sequence<int, N...>) {
+  return {&row_kernel<N>...};
+}
+// Index = the column count; entry 0 is the loop for any count.
+constexpr auto kPairKernels = pair_kernels(std::make_integer_sequence<int, SparseRows::kUnrolledColumns + 1>{});
+constexpr auto kRowKernels = row_kernels(std::make_integer_sequence<int, SparseRows::kUnrolledColumns + 1>{});
+
+}  // namespace
+
 SparseRows SparseRows::of(const Eigen::MatrixXd& a) {
   SparseRows s;
   s.n_rows = static_cast<int>(a.rows());
@@ -168,39 +216,18 @@ SparseRows SparseRows::of(const Eigen::MatrixXd& a) {
       for (int r = 0; r < b.rows; ++r) s.val.push_back(a(i + r, j));
     }
     b.count = static_cast<int>(s.col.size()) - b.first;
+    const auto& kernels = b.rows == 2 ? kPairKernels : kRowKernels;
+    b.kernel = kernels[b.count <= kUnrolledColumns ? static_cast<std::size_t>(b.count) : 0];
     s.blocks.push_back(b);
     i += b.rows;
   }
   return s;
 }
 
-namespace {
-// Two doubles in one SSE2 register (GCC/Clang vector extension): lane-wise IEEE products and
-// sums, the very operations of the scalar code.
-typedef double Packet2 __attribute__((vector_size(16)));
-}  // namespace
-
 void SparseRows::times(const double* x, double* y) const {
-  for (const Block& b : blocks) {
-    const int* c = col.data() + b.first;
-    const double* v = val.data() + b.value;
-    if (b.rows == 2) {
-      Packet2 acc = {0.0, 0.0};
-      for (int k = 0; k < b.count; ++k) {
-        Packet2 vk;
-        std::memcpy(&vk, v + 2 * k, sizeof vk);
-        const double xk = x[c[k]];
-        const Packet2 xx = {xk, xk};
-        acc += vk * xx;
-      }
-      y[b.row] = acc[0] + 0.0;
-      y[b.row + 1] = acc[1] + 0.0;
-    } else {
-      double acc = 0.0;
-      for (int k = 0; k < b.count; ++k) acc += v[k] * x[c[k]];
-      y[b.row] = acc + 0.0;
-    }
-  }
+  const int* c = col.data();
+  const double* v = val.data();
+  for (const Block& b : blocks) b.kernel(c + b.first, v + b.value, b.count, x, y + b.row);
 }
 
 std::shared_ptr<const FollowerLinearPart> FollowerModelCache::find(

@@ -99,11 +99,17 @@ struct FollowerModelSpec {
 // both; a packet does the same multiplications and additions per lane. So the results are
 // bit-identical for finite x (0 · inf would be NaN densely; a non-finite state ends the run:
 // Agent::observe).
+// times() runs each block through a kernel chosen when the block is built: for up to
+// kUnrolledColumns columns, one compiled for that count (no loop left: a third of the loop's
+// instructions per product, measured on the paper case), beyond that the loop.
 struct SparseRows {
+  static constexpr int kUnrolledColumns = 24;
+  using Kernel = void (*)(const int* col, const double* val, int count, const double* x, double* y);
   // Rows [row, row + rows) (rows = 1, or 2 with one pattern): the columns col[first, first +
   // count), the values val[value, value + rows * count) (two rows interleaved column by column).
   struct Block {
     int row = 0, rows = 1, first = 0, count = 0, value = 0;
+    Kernel kernel = nullptr;
   };
   std::vector<Block> blocks;
   std::vector<int> col;
