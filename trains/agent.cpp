@@ -6,14 +6,25 @@
 
 namespace railcosim::trains {
 
-Agent::Agent(AgentParams params, FollowerModelCache* cache) : params_(std::move(params)) {
+namespace {
+
+// The parameters with model.n_neighbours set: the follower sources, one observer slot each.
+AgentParams with_slots(AgentParams p) {
+  p.model.n_neighbours = static_cast<int>(std::count_if(p.sources.begin(), p.sources.end(),
+                                                        [](net::NodeId s) { return s != net::kLeader; }));
+  return p;
+}
+
+}  // namespace
+
+Agent::Agent(AgentParams params, FollowerModelCache* cache)
+    : params_(with_slots(std::move(params))),
+      model_(params_.model, params_.sampling_period.seconds(), params_.max_substep, cache) {
   const double h = params_.sampling_period.seconds();
   int slots = 0;
   for (net::NodeId src : params_.sources) {
     slot_of_source_.push_back(src == net::kLeader ? -1 : slots++);
   }
-  params_.model.n_neighbours = slots;
-  model_ = std::make_unique<FollowerModel>(params_.model, h, params_.max_substep, cache);
   if (params_.identification && params_.open_loop_under_attack) {
     FollowerModelSpec cut = params_.model;
     cut.gains.l = {0.0, 0.0};
@@ -26,25 +37,17 @@ Agent::Agent(AgentParams params, FollowerModelCache* cache) : params_(std::move(
   closed_loop_(1, 1) -= params_.model.gains.k[1];
   closed_loop_h_ = matrix_exponential(closed_loop_ * h);
   if (params_.predict_neighbour_correction && !params_.paper_information && slots > 0) {
-    const ControlGains& g = params_.model.gains;
     for (int j = 0; j < slots; ++j) {
-      Eigen::Matrix3d gen = Eigen::Matrix3d::Zero();
-      gen.topLeftCorner<2, 2>() = closed_loop_;
       const double deg = params_.source_degrees.at(static_cast<std::size_t>(j));
-      for (int r = 0; r < 2; ++r) {
-        for (int c = 0; c < 2; ++c) gen(r, c) -= deg * g.l[r] * g.c[c];
-        gen(r, 2) = g.l[r];
-      }
-      predictor_.push_back(gen);
-      predictor_h_.push_back(matrix_exponential(Eigen::MatrixXd(gen * h)));
+      predictors_.push_back(cache != nullptr ? cache->predictor(params_.model.gains, deg, h)
+                                             : std::make_shared<const NeighbourPredictor>(
+                                                   NeighbourPredictor::of(params_.model.gains, deg, h)));
     }
-    state_.predicted.resize(static_cast<std::size_t>(slots));
   }
 
   state_.latest.resize(params_.sources.size());
-  state_.pending.resize(static_cast<std::size_t>(slots));
-  state_.applied_at.assign(static_cast<std::size_t>(slots), core::Time::zero());
-  const FollowerLayout& ly = model_->layout();
+  state_.slots.resize(static_cast<std::size_t>(slots));
+  const FollowerLayout& ly = model_.layout();
   Eigen::VectorXd& z = state_.z;
   z = Eigen::VectorXd::Zero(ly.size());
   z(0) = params_.initial_position + params_.model.offset;
@@ -108,9 +111,9 @@ void Agent::receive(core::Time now, const net::Message& m) {
     for (std::size_t k = 0; k < params_.sources.size(); ++k) {
       if (params_.sources[k] != m.source || slot_of_source_[k] < 0) continue;
       const auto slot = static_cast<std::size_t>(slot_of_source_[k]);
-      PendingEstimate& p = state_.pending[slot];
+      PendingEstimate& p = state_.slots[slot].pending;
       if (p.pending && m.sampled_at < p.at) break;
-      if (m.sampled_at < state_.applied_at[slot]) break;
+      if (m.sampled_at < state_.slots[slot].applied_at) break;
       p = {true, m.sampled_at, e->position, e->velocity, e->correction_input};
       break;
     }
@@ -124,13 +127,13 @@ void Agent::inform(core::Time t, std::size_t k, const SourceValue& v) {
   if (!ns.valid) ++state_.heard;
   ns = {true, t, v.position, v.velocity, v.acceleration};
   take_a0(v.acceleration, v.acceleration_at);
-  const FollowerLayout& ly = model_->layout();
+  const FollowerLayout& ly = model_.layout();
   if (params_.model.feedforward) state_.z(ly.a0()) = state_.a0;
   if (slot_of_source_[k] >= 0 && v.estimate) {
     const auto slot = static_cast<std::size_t>(slot_of_source_[k]);
     state_.z(ly.neighbour(slot_of_source_[k])) = (*v.estimate)[0];
     state_.z(ly.neighbour(slot_of_source_[k]) + 1) = (*v.estimate)[1];
-    state_.applied_at[slot] = t;
+    state_.slots[slot].applied_at = t;
   }
 }
 
@@ -147,21 +150,23 @@ Vec2 Agent::theta(core::Time t, const Vec2& own) const {
 
 void Agent::propagate_predicted(core::Time t, bool step) {
   Eigen::VectorXd& z = state_.z;
-  const FollowerLayout& ly = model_->layout();
-  for (std::size_t j = 0; j < state_.pending.size(); ++j) {
-    PendingEstimate& p = state_.pending[j];
-    PredictedEstimate& pe = state_.predicted[j];
+  const FollowerLayout& ly = model_.layout();
+  for (std::size_t j = 0; j < state_.slots.size(); ++j) {
+    NeighbourSlot& slot = state_.slots[j];
+    PendingEstimate& p = slot.pending;
+    PredictedEstimate& pe = slot.predicted;
+    const NeighbourPredictor& predictor = *predictors_[j];
     if (p.pending) {
       const core::Time tau = t - p.at;
       const Eigen::Matrix3d phi = tau == params_.sampling_period
-                                      ? predictor_h_[j]
-                                      : Eigen::Matrix3d(matrix_exponential(Eigen::MatrixXd(predictor_[j] * tau.seconds())));
+                                      ? predictor.step
+                                      : Eigen::Matrix3d(matrix_exponential(Eigen::MatrixXd(predictor.generator * tau.seconds())));
       pe.x = phi * Eigen::Vector3d(p.x0, p.x1, p.q);
       pe.active = true;
-      state_.applied_at[j] = p.at;
+      slot.applied_at = p.at;
       p.pending = false;
     } else if (pe.active && step) {
-      pe.x = predictor_h_[j] * pe.x;
+      pe.x = predictor.step * pe.x;
     }
     if (!pe.active) continue;
     // The model moved the slot with A − BK over the period; the prediction replaces it.
@@ -197,7 +202,7 @@ net::StateSample Agent::sample_now(core::Time t) {
 
 net::Estimate Agent::estimate_now() const {
   const Eigen::VectorXd& z = state_.z;
-  const FollowerLayout& ly = model_->layout();
+  const FollowerLayout& ly = model_.layout();
   const Vec2& c = params_.model.gains.c;
   double q = c[0] * z(ly.theta_mem()) + c[1] * z(ly.theta_mem() + 1);
   for (int j = 0; j < ly.n_neighbours; ++j) q += c[0] * z(ly.neighbour(j)) + c[1] * z(ly.neighbour(j) + 1);
@@ -352,7 +357,7 @@ void Agent::fill_memory(const Vec2& th, const AmetsParams& amets) {
 }
 
 void Agent::store(const Vec2& th, const AmetsParams& amets) {
-  const FollowerLayout& ly = model_->layout();
+  const FollowerLayout& ly = model_.layout();
   Eigen::VectorXd& z = state_.z;
   state_.memory.store(th);
   const Vec2 mem = state_.memory.weighted(amets.weights);
@@ -375,12 +380,12 @@ std::optional<net::Identification> Agent::identification_relay(core::Time t) {
   return identification_->relay(t, triggering);
 }
 
-void Agent::hold_control(double u) { state_.z(model_->layout().u_hold()) = u; }
+void Agent::hold_control(double u) { state_.z(model_.layout().u_hold()) = u; }
 
 void Agent::apply_amets(const AmetsParams& amets) {
   if (state_.memory.size() != amets.memory()) state_.memory = state_.memory.resized(amets.memory());
   if (state_.memory.empty()) return;
-  const FollowerLayout& ly = model_->layout();
+  const FollowerLayout& ly = model_.layout();
   const Vec2 mem = state_.memory.weighted(amets.weights);
   state_.z(ly.theta_mem()) = mem[0];
   state_.z(ly.theta_mem() + 1) = mem[1];

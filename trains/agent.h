@@ -83,7 +83,7 @@ class Agent {
   const AgentParams& params() const { return params_; }
   const AgentState& state() const { return state_; }
   const AgentStatistics& statistics() const { return stats_; }
-  const FollowerModel& model() const { return *model_; }
+  const FollowerModel& model() const { return model_; }
   const net::IdentificationNode* identification() const {
     return identification_ ? &*identification_ : nullptr;
   }
@@ -108,14 +108,13 @@ class Agent {
   void store(const Vec2& theta, const AmetsParams& amets);
 
   AgentParams params_;
-  std::unique_ptr<FollowerModel> model_;
+  FollowerModel model_;  // inline: read at every instant, next to the rest of the agent
   std::unique_ptr<FollowerModel> model_cut_;  // open_loop_under_attack, used while β_i = 1
   std::vector<int> slot_of_source_;           // observer slot of each source (-1: the leader)
   Eigen::Matrix2d closed_loop_;               // A - B K
   Eigen::Matrix2d closed_loop_h_;             // e^{(A - BK) h}
-  // Per slot, with predict_neighbour_correction: G_j = [[A − BK − l̄_jj LC, L], [0, 0]] (3×3,
-  // state [x̂_j; q_j]) and e^{G_j h}.
-  std::vector<Eigen::Matrix3d> predictor_, predictor_h_;
+  // Per slot, with predict_neighbour_correction: G_j and e^{G_j h} (shared through the cache).
+  std::vector<std::shared_ptr<const NeighbourPredictor>> predictors_;
   AgentState state_;
   std::optional<net::IdentificationNode> identification_;
   AgentStatistics stats_;
@@ -127,16 +126,16 @@ inline void Agent::propagate(core::Time t, bool step) {
   Eigen::VectorXd& z = state_.z;
   if (step) {
     const double t_prev = (t - params_.start).seconds() - params_.sampling_period.seconds();
-    (state_.beta && model_cut_ ? *model_cut_ : *model_).step(z, t_prev);
+    (state_.beta && model_cut_ ? *model_cut_ : model_).step(z, t_prev);
   }
-  const FollowerLayout& ly = model_->layout();
-  if (!predictor_.empty()) {
+  const FollowerLayout& ly = model_.layout();
+  if (!predictors_.empty()) {
     propagate_predicted(t, step);
     if (params_.model.feedforward) z(ly.a0()) = state_.a0;
     return;
   }
-  for (std::size_t j = 0; j < state_.pending.size(); ++j) {
-    PendingEstimate& p = state_.pending[j];
+  for (std::size_t j = 0; j < state_.slots.size(); ++j) {
+    PendingEstimate& p = state_.slots[j].pending;
     if (!p.pending) continue;
     const core::Time tau = t - p.at;
     const Eigen::Matrix2d phi = tau == params_.sampling_period
@@ -145,7 +144,7 @@ inline void Agent::propagate(core::Time t, bool step) {
     const Eigen::Vector2d est = phi * Eigen::Vector2d(p.x0, p.x1);
     z(ly.neighbour(static_cast<int>(j))) = est(0);
     z(ly.neighbour(static_cast<int>(j)) + 1) = est(1);
-    state_.applied_at[j] = p.at;
+    state_.slots[j].applied_at = p.at;
     p.pending = false;
   }
   if (params_.model.feedforward) z(ly.a0()) = state_.a0;
@@ -161,13 +160,13 @@ inline bool Agent::observe(const LeaderKinematics& lk, double& ahead, double div
   s.peak_abs_velocity_error = std::max(s.peak_abs_velocity_error, std::abs(ve));
   s.final_abs_position_error = std::abs(pe);
   s.final_abs_velocity_error = std::abs(ve);
-  const double u = model_->demand(z);
+  const double u = model_.demand(z);
   s.peak_abs_demand = std::max(s.peak_abs_demand, std::abs(u));
-  s.peak_abs_applied = std::max(s.peak_abs_applied, std::abs(model_->applied(z, u)));
+  s.peak_abs_applied = std::max(s.peak_abs_applied, std::abs(model_.applied(z, u)));
   const double pos = z(0) - params_.model.offset;
   s.min_spacing = std::min(s.min_spacing, ahead - pos);
   ahead = pos;
-  const Eigen::Vector2d dhat = model_->disturbance_estimate(z);
+  const Eigen::Vector2d dhat = model_.disturbance_estimate(z);
   const Vec2& f = params_.model.gains.f;
   s.final_abs_disturbance_error = std::abs(f[0] * (z(FollowerLayout::d) - dhat(0)) +
                                            f[1] * (z(FollowerLayout::d + 1) - dhat(1)));

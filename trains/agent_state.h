@@ -34,13 +34,19 @@ struct PredictedEstimate {
   Eigen::Vector3d x{0.0, 0.0, 0.0};  // x̂_j and the held correction input q_j
 };
 
+// What the agent knows of one follower source's estimate (one observer slot), kept together:
+// the three are read at every instant, one cache line instead of three.
+struct NeighbourSlot {
+  PendingEstimate pending;
+  core::Time applied_at;      // sample instant of the estimate in the slot
+  PredictedEstimate predicted;  // closed-loop prediction only
+};
+
 struct AgentState {
   Eigen::VectorXd z;
   std::vector<NeighbourSample> latest;   // one per AgentParams::sources
   std::size_t heard = 0;                 // how many of them are valid (θ needs all)
-  std::vector<PendingEstimate> pending;  // one per follower source (observer slot)
-  std::vector<core::Time> applied_at;    // sample instant of the estimate in each slot
-  std::vector<PredictedEstimate> predicted;  // one per slot (closed-loop prediction only)
+  std::vector<NeighbourSlot> slots;      // one per follower source (observer slot)
   double a0 = 0.0;                          // â0, the newest leader acceleration known
   std::optional<core::Time> a0_at;          // the leader sample it comes from
   TriggerMemory memory;

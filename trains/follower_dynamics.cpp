@@ -241,6 +241,32 @@ void FollowerModelCache::insert(std::vector<std::uint64_t> key,
   parts_.emplace(std::move(key), std::move(part));
 }
 
+NeighbourPredictor NeighbourPredictor::of(const ControlGains& g, double source_degree, double h) {
+  NeighbourPredictor p;
+  p.generator = Eigen::Matrix3d::Zero();
+  p.generator(0, 1) = 1.0;  // A − BK: A = [[0, 1], [0, 0]], B = [0; 1]
+  p.generator(1, 0) -= g.k[0];
+  p.generator(1, 1) -= g.k[1];
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 2; ++c) p.generator(r, c) -= source_degree * g.l[r] * g.c[c];
+    p.generator(r, 2) = g.l[r];
+  }
+  p.step = matrix_exponential(Eigen::MatrixXd(p.generator * h));
+  return p;
+}
+
+std::shared_ptr<const NeighbourPredictor> FollowerModelCache::predictor(const ControlGains& g, double source_degree,
+                                                                        double h) {
+  std::vector<std::uint64_t> key = {bits(g.k[0]), bits(g.k[1]), bits(g.l[0]), bits(g.l[1]),
+                                    bits(g.c[0]), bits(g.c[1]), bits(source_degree), bits(h)};
+  auto it = predictors_.find(key);
+  if (it == predictors_.end()) {
+    it = predictors_.emplace(std::move(key), std::make_shared<const NeighbourPredictor>(
+                                                 NeighbourPredictor::of(g, source_degree, h))).first;
+  }
+  return it->second;
+}
+
 FollowerModel::FollowerModel(FollowerModelSpec spec, double step, double max_substep,
                              FollowerModelCache* cache)
     : spec_(std::move(spec)) {

@@ -139,6 +139,16 @@ struct FollowerLinearPart {
   SparseRows dhat_rows;    // dhat's non-zeros
 };
 
+// How a follower predicts one neighbour's estimate x̂_j between j's messages (closed-loop
+// prediction, trains::Agent): G_j = [[A − BK − l̄_jj LC, L], [0, 0]] on [x̂_j; q_j] and e^{G_j h}.
+// It depends only on K, L, C, l̄_jj and h, so a chain's followers share a handful: shared, the
+// matrices stay in cache at 10^4 trains instead of being 144 B per neighbour per train.
+struct NeighbourPredictor {
+  Eigen::Matrix3d generator;
+  Eigen::Matrix3d step;  // e^{generator h}
+  static NeighbourPredictor of(const ControlGains& gains, double source_degree, double h);
+};
+
 // Shares linear parts between followers, keyed by the bit patterns of their inputs (so a shared
 // part is exactly the one a follower would have computed alone): the followers of one fleet, or
 // of all the platoons of one simulation (trains::Fleet's model_cache). Not thread-safe: one cache
@@ -148,9 +158,12 @@ class FollowerModelCache {
   std::shared_ptr<const FollowerLinearPart> find(const std::vector<std::uint64_t>& key) const;
   void insert(std::vector<std::uint64_t> key, std::shared_ptr<const FollowerLinearPart> part);
   std::size_t size() const { return parts_.size(); }
+  // NeighbourPredictor::of(gains, source_degree, h), built once per distinct input.
+  std::shared_ptr<const NeighbourPredictor> predictor(const ControlGains& gains, double source_degree, double h);
 
  private:
   std::map<std::vector<std::uint64_t>, std::shared_ptr<const FollowerLinearPart>> parts_;
+  std::map<std::vector<std::uint64_t>, std::shared_ptr<const NeighbourPredictor>> predictors_;
 };
 
 class FollowerModel {

@@ -120,5 +120,41 @@ TEST(FollowerDynamics, FollowersWithEqualLinearInputsShareOnePartAndStepExactlyA
   EXPECT_NE(&third.system_matrix(), &first.system_matrix());
 }
 
+// The closed-loop prediction of a neighbour's estimate depends on K, L, C, the neighbour's
+// degree and h only: one per distinct input, whatever the number of followers, and the very
+// matrices (bit for bit) of G_j = [[A − BK − l̄_jj LC, L], [0, 0]] built by hand.
+TEST(FollowerDynamics, NeighbourPredictorsAreSharedPerDistinctInputAndAreTheClosedLoopWithItsCorrection) {
+  FollowerModelCache cache;
+  const ControlGains g;
+  const auto deg2 = cache.predictor(g, 2.0, 0.1);
+  EXPECT_EQ(cache.predictor(g, 2.0, 0.1), deg2);
+  const auto deg1 = cache.predictor(g, 1.0, 0.1);
+  EXPECT_NE(deg1, deg2);
+  EXPECT_NE(cache.predictor(g, 2.0, 0.01), deg2);
+  ControlGains other = g;
+  other.l[1] = 3.0;
+  EXPECT_NE(cache.predictor(other, 2.0, 0.1), deg2);
+  EXPECT_EQ(cache.predictor(g, 1.0, 0.1), deg1);
+
+  Eigen::Matrix3d gen = Eigen::Matrix3d::Zero();
+  gen(0, 1) = 1.0;
+  gen(1, 0) = -g.k[0];
+  gen(1, 1) = -g.k[1];
+  for (int r = 0; r < 2; ++r) {
+    for (int c = 0; c < 2; ++c) gen(r, c) -= 2.0 * g.l[r] * g.c[c];
+    gen(r, 2) = g.l[r];
+  }
+  const Eigen::MatrixXd step = matrix_exponential(Eigen::MatrixXd(gen * 0.1));
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_EQ(deg2->generator(r, c), gen(r, c)) << r << "," << c;
+      EXPECT_EQ(deg2->step(r, c), step(r, c)) << r << "," << c;
+    }
+  }
+  // q_j is held: the last row of the step is [0 0 1].
+  EXPECT_EQ(deg2->step(2, 0), 0.0);
+  EXPECT_EQ(deg2->step(2, 2), 1.0);
+}
+
 }  // namespace
 }  // namespace railcosim::trains
