@@ -2,12 +2,10 @@
 // "Long chains"). The linearised closed loop of a leader and N followers on a chain, written here
 // as trains::Agent and trains::Fleet implement the network information model, with every follower
 // triggering at the same instants every T = n·h: the Floquet multipliers of one period give the
-// growth rate of each mode. T = h is the "trigger at every instant" limit.
-//
-// Checked against railcosim run (docs/model.md): with amets.rho_min = rho_max = 1e-6 (a trigger at
-// nearly every instant) the 9-follower platoon's train 1 decays at -0.0235 /s with a 35.0 s period
-// (closed_loop) and -0.0201 /s, 43.2 s (nominal); this model at T = h gives -0.0236 /s, 35.0 s and
-// -0.0203 /s, 43.1 s.
+// growth rate of each mode. T = h is the "trigger at every instant" limit; "never" is marginal
+// (the held memory is an eigenvalue 1) and not computed. The model is checked against a Fleet at
+// T = h (TheModelGivesTheFleetsSlowMode...); for T > h the fleet's event triggering has no fixed
+// period, docs/model.md compares it with railcosim runs at several thresholds.
 //
 // Print the table of docs/model.md:
 //   build/ci/test/test_trains --gtest_also_run_disabled_tests --gtest_filter='ChainStability.DISABLED_*'
@@ -23,7 +21,10 @@
 #include <Eigen/Eigenvalues>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "core/sim_context.h"
+#include "net/ideal_network.h"
 #include "trains/amets.h"
+#include "trains/fleet.h"
 #include "trains/follower_dynamics.h"
 
 namespace railcosim::trains {
@@ -34,7 +35,10 @@ enum class Prediction {
   closed_loop,      // [x̂_j; q_j] with [[A − BK − l̄_jj LC, L], [0, 0]], q_j as sent (the default)
   nominal,          // x̂_j with A − BK
   paper,            // x̂_j(t) and θ_i from the sources' current states (information: paper)
-  exact_estimates,  // x̂_j(t) exact, θ_i from the samples as in network: not an option, a probe
+  // Probes, not options of the fleet:
+  exact_estimates,  // x̂_j(t) exact, θ_i from the samples as in network
+  self_refreshed,   // closed_loop, but the receiver i replaces j's held copy of x̂_i in q_j by
+                    // its own current x̂_i (q_j − C x̂_i^{(j)}(t_k) + C x̂_i(t))
 };
 
 struct Mode {
@@ -93,7 +97,9 @@ class ChainModel {
   }
 
  private:
-  static constexpr int kPerSlot = 7;  // slot (2), prediction [x̂_j; q_j] (3), j's sample (2)
+  // slot (2), prediction [x̂_j; q_j] (3), j's sample (2), the slot as sent with the owner's
+  // estimate (2, for self_refreshed)
+  static constexpr int kPerSlot = 9;
   int own() const { return 4 + 2 * m_ + 5; }
   int xi(int i) const { return base_[i]; }
   int xh(int i) const { return base_[i] + 2; }
@@ -104,6 +110,10 @@ class ChainModel {
   int slot(int i, int s) const { return base_[i] + own() + kPerSlot * s; }
   int pred(int i, int s) const { return slot(i, s) + 2; }
   int sample(int i, int s) const { return slot(i, s) + 5; }
+  int out_slot(int i, int s) const { return slot(i, s) + 7; }
+  int slot_of(int j, int i) const {  // j's slot for i
+    return nb_[j][0] == i ? 0 : 1;
+  }
   bool current_estimates() const { return p_ == Prediction::paper || p_ == Prediction::exact_estimates; }
 
   Eigen::MatrixXd continuous() const {
@@ -125,7 +135,7 @@ class ChainModel {
   Eigen::Matrix3d predictor_h(int j) const {
     Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
     g.topLeftCorner<2, 2>() = abk_;
-    if (p_ == Prediction::closed_loop) {
+    if (p_ == Prediction::closed_loop || p_ == Prediction::self_refreshed) {
       g.topLeftCorner<2, 2>() -= degree_[j] * lc_;
       g.block<2, 1>(0, 2) = l_;
     }
@@ -143,13 +153,31 @@ class ChainModel {
         const int j = nb_[i][k];
         const Eigen::Matrix3d e = predictor_h(j);
         apply.middleRows(pred(i, s), 3).setZero();
-        if (fresh) {
+        if (p_ == Prediction::self_refreshed) {
+          // pred = [x̂_j; q_j − C x̂_i^{(j)}], stepped with q = pred_q + C x̂_i(t).
+          const Eigen::Matrix2d eq_c = e.block<2, 1>(0, 2) * c_;
+          if (fresh) {
+            const int sj = slot_of(j, i);
+            apply.block<2, 2>(pred(i, s), out_xh(j)) = e.topLeftCorner<2, 2>();
+            apply.block<2, 1>(pred(i, s), out_q(j)) = e.block<2, 1>(0, 2);
+            apply.block<2, 2>(pred(i, s), out_slot(j, sj)) = -eq_c;
+            apply(pred(i, s) + 2, out_q(j)) = 1.0;
+            apply.block<1, 2>(pred(i, s) + 2, out_slot(j, sj)) = -c_;
+          } else {
+            apply.block<2, 2>(pred(i, s), pred(i, s)) = e.topLeftCorner<2, 2>();
+            apply.block<2, 1>(pred(i, s), pred(i, s) + 2) = e.block<2, 1>(0, 2);
+            apply(pred(i, s) + 2, pred(i, s) + 2) = 1.0;
+          }
+          apply.block<2, 2>(pred(i, s), xh(i)) = eq_c;
+        } else if (fresh) {
           apply.block<3, 2>(pred(i, s), out_xh(j)) = e.leftCols<2>();
           apply.block<3, 1>(pred(i, s), out_q(j)) = e.col(2);
-          apply.middleRows(sample(i, s), 2).setZero();
-          apply.block<2, 2>(sample(i, s), out_xi(j)).setIdentity();
         } else {
           apply.block<3, 3>(pred(i, s), pred(i, s)) = e;
+        }
+        if (fresh) {
+          apply.middleRows(sample(i, s), 2).setZero();
+          apply.block<2, 2>(sample(i, s), out_xi(j)).setIdentity();
         }
         set.middleRows(slot(i, s), 2).setZero();
         set.block<2, 2>(slot(i, s), current_estimates() ? xh(j) : pred(i, s)).setIdentity();
@@ -179,7 +207,12 @@ class ChainModel {
       send.block<2, 2>(out_xh(i), xh(i)).setIdentity();
       send.block<2, 2>(out_xi(i), xi(i)).setIdentity();
       for (int q = 0; q < m_; ++q) send.block<1, 2>(out_q(i), mem(i, q)) = weights_[q] * c_;
-      for (std::size_t k = 0; k < nb_[i].size(); ++k) send.block<1, 2>(out_q(i), slot(i, static_cast<int>(k))) = c_;
+      for (std::size_t k = 0; k < nb_[i].size(); ++k) {
+        const int s = static_cast<int>(k);
+        send.block<1, 2>(out_q(i), slot(i, s)) = c_;
+        send.middleRows(out_slot(i, s), 2).setZero();
+        send.block<2, 2>(out_slot(i, s), slot(i, s)).setIdentity();
+      }
     }
     return send * store;
   }
@@ -228,17 +261,98 @@ TEST(ChainStability, MessagesHalfASecondApartMakeTheClosedLoopPredictionUnstable
   EXPECT_LT(slow(3, Prediction::closed_loop, 0.5).rate, 0.0);
 }
 
+TEST(ChainStability, TheHeldCopyOfTheReceiversOwnEstimateInQjIsWhatDestabilises) {
+  // closed_loop with only that term refreshed is stable where closed_loop is not.
+  for (double t : {0.5, 1.0}) {
+    EXPECT_GT(slow(9, Prediction::closed_loop, t).rate, 0.0) << "T = " << t;
+    EXPECT_LT(slow(9, Prediction::self_refreshed, t).rate, 0.0) << "T = " << t;
+  }
+}
+
 TEST(ChainStability, TheLongerTheHoldTheShorterTheChainThatTheClosedLoopPredictionDestabilises) {
   EXPECT_LT(slow(6, Prediction::closed_loop, 0.3).rate, 0.0);
   EXPECT_GT(slow(6, Prediction::closed_loop, 1.0).rate, 0.0);
   EXPECT_LT(slow(6, Prediction::nominal, 1.0).rate, 0.0);
 }
 
+// Train 1's position error in a railcosim fleet: the scale benchmark's platoon without gusts
+// (9 followers 2 km apart at 80 m/s, every third 0.5 m/s faster, h = 0.1 s), a trigger at nearly
+// every instant (fixed threshold 1e-6). Returns the decay rate of the half-cycle peaks and the
+// period from the zero crossings over 100-500 s.
+Mode fleet_slow_mode(EstimatePrediction prediction) {
+  FleetConfig c;
+  const int n = 9;
+  c.topology = net::Topology::chain(n);
+  c.spacing = 2000.0;
+  c.leader.initial_position = 2000.0 * n + 1000.0;
+  c.leader.initial_velocity = 80.0;
+  for (int i = 1; i <= n; ++i) {
+    FollowerConfig f;
+    f.initial_position = 2000.0 * (n - i) + 1000.0;
+    f.initial_velocity = i % 3 == 0 ? 80.5 : 80.0;
+    f.harmonic.d0[0] = f.harmonic.d0[1] = 0.0;
+    c.followers.push_back(f);
+  }
+  c.sampling_period = core::milliseconds(100);
+  c.hybrid_period = core::milliseconds(250);  // ϑ as the scale benchmark scales it
+  c.detector = false;
+  c.record_period = core::Time::zero();
+  c.amets.law = ThresholdLaw::fixed;
+  c.amets.fixed_threshold = 1e-6;
+  c.estimate_prediction = prediction;
+  c.duration = core::whole_seconds(500);
+  core::SimContext ctx(1);
+  net::IdealNetwork network(ctx.scheduler, c.topology);
+  Fleet fleet(ctx, network, c);
+  std::vector<double> crossings, peak_t, peak_log;
+  double prev = 0.0, peak = 0.0, at = 0.0;
+  for (core::Time t = core::whole_seconds(100); t <= c.duration; t += c.sampling_period) {
+    ctx.scheduler.run_until(t);
+    const double e = fleet.state(1)(0) - (c.leader.initial_position + 80.0 * t.seconds());
+    if (prev != 0.0 && (e > 0.0) != (prev > 0.0)) {
+      if (!crossings.empty()) {  // a whole half-cycle: its peak
+        peak_t.push_back(at);
+        peak_log.push_back(std::log(peak));
+      }
+      crossings.push_back(t.seconds());
+      peak = 0.0;
+    }
+    if (std::abs(e) > peak) {
+      peak = std::abs(e);
+      at = t.seconds();
+    }
+    prev = e;
+  }
+  EXPECT_GT(peak_t.size(), 10u);
+  const double k = static_cast<double>(peak_t.size());
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t q = 0; q < peak_t.size(); ++q) {
+    sx += peak_t[q];
+    sy += peak_log[q];
+    sxx += peak_t[q] * peak_t[q];
+    sxy += peak_t[q] * peak_log[q];
+  }
+  const double half = (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  return {(k * sxy - sx * sy) / (k * sxx - sx * sx), 1.0 / (2.0 * half)};
+}
+
+TEST(ChainStability, TheModelGivesTheFleetsSlowModeWithATriggerAtEveryInstant) {
+  for (auto [fleet_p, model_p] : {std::pair{EstimatePrediction::closed_loop, Prediction::closed_loop},
+                                  std::pair{EstimatePrediction::nominal, Prediction::nominal}}) {
+    const Mode sim = fleet_slow_mode(fleet_p);
+    const Mode model = ChainModel(9, model_p, kH).dominant(1, kSlow);
+    std::printf("%s: fleet %+.5f /s, %.1f s; model %+.5f /s, %.1f s\n", to_string(fleet_p), sim.rate,
+                1.0 / sim.frequency, model.rate, 1.0 / model.frequency);
+    EXPECT_NEAR(sim.rate, model.rate, 0.05 * std::abs(model.rate)) << to_string(fleet_p);
+    EXPECT_NEAR(sim.frequency, model.frequency, 0.02 * model.frequency) << to_string(fleet_p);
+  }
+}
+
 // The table of docs/model.md §2.3a: the shortest unstable chain N* (0: none up to 16) and the
 // slow mode of N = 9, per prediction and trigger period T.
 TEST(ChainStability, DISABLED_PrintTable) {
-  const char* names[] = {"closed_loop", "nominal", "paper", "exact_estimates"};
-  for (int p = 0; p < 4; ++p) {
+  const char* names[] = {"closed_loop", "nominal", "paper", "exact_estimates", "self_refreshed"};
+  for (int p = 0; p < 5; ++p) {
     std::printf("%-16s", names[p]);
     for (double t : {0.1, 0.3, 0.5, 0.7, 1.0, 1.5}) {
       int critical = 0;
