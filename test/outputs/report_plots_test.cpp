@@ -49,14 +49,30 @@ const RunRecord& attack_run() {
 }
 
 // Every drawn series of every plot: its node (from its <title>) → the colours it was drawn in.
+// A plain scan, not std::regex: libstdc++'s regex executor recurses once per character, and a
+// polyline's thousands of points overflowed the stack of the sanitizer build at -O1.
+// Each `opening` + "#RRGGBB" whose tag (with more attributes if `more_attributes`) is followed
+// by <title>NODE</title>: NODE → the colour.
+void collect(const std::string& svg, const std::string& opening, bool more_attributes,
+             std::map<std::string, std::set<std::string>>& out) {
+  for (std::size_t at = svg.find(opening); at != std::string::npos; at = svg.find(opening, at + 1)) {
+    const std::size_t colour = at + opening.size();
+    if (svg.compare(colour, 1, "#") != 0) continue;
+    const std::size_t tag_end = svg.find('>', colour);
+    if (tag_end == std::string::npos || (!more_attributes && tag_end != colour + 8)) continue;
+    if (svg.compare(tag_end + 1, 7, "<title>") != 0) continue;
+    const std::size_t name = tag_end + 8;
+    const std::size_t name_end = svg.find('<', name);
+    if (name_end == std::string::npos || svg.compare(name_end, 8, "</title>") != 0) continue;
+    out[svg.substr(name, name_end - name)].insert(svg.substr(colour, 7));
+  }
+}
+
 std::map<std::string, std::set<std::string>> colours_by_node(const std::vector<ReportPlot>& plots) {
   std::map<std::string, std::set<std::string>> out;
-  const std::regex line(R"re(<polyline class="series" fill="none" stroke="(#[0-9A-Fa-f]{6})"[^>]*><title>([^<]+)</title>)re");
-  const std::regex group(R"re(<g class="series" fill="(#[0-9A-Fa-f]{6})"><title>([^<]+)</title>)re");
   for (const ReportPlot& p : plots) {
-    for (const std::regex& re : {line, group}) {
-      for (std::sregex_iterator it(p.svg.begin(), p.svg.end(), re), end; it != end; ++it) out[(*it)[2]].insert((*it)[1]);
-    }
+    collect(p.svg, "<polyline class=\"series\" fill=\"none\" stroke=\"", true, out);
+    collect(p.svg, "<g class=\"series\" fill=\"", false, out);
   }
   return out;
 }
