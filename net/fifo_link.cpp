@@ -25,27 +25,42 @@ core::Time serialization_time(std::uint64_t bytes, std::uint64_t rate_bps) {
 
 void FifoLink::expire(core::Time now) {
   // A packet finishing exactly at `now` is still in transmission (see the header).
-  while (!finish_times_.empty() && finish_times_.front() < now) finish_times_.pop_front();
+  const std::size_t mask = ring_.size() - 1;
+  while (count_ > 0 && ring_[head_] < now) {
+    head_ = static_cast<std::uint32_t>((head_ + 1) & mask);
+    --count_;
+  }
+}
+
+void FifoLink::push_finish(core::Time t) {
+  if (count_ == ring_.size()) {  // full (or never used): double, oldest first
+    std::vector<core::Time> grown(ring_.empty() ? 2 : 2 * ring_.size());
+    for (std::uint32_t i = 0; i < count_; ++i) grown[i] = ring_[(head_ + i) & (ring_.size() - 1)];
+    ring_ = std::move(grown);
+    head_ = 0;
+  }
+  ring_[(head_ + count_) & (ring_.size() - 1)] = t;
+  ++count_;
 }
 
 std::uint32_t FifoLink::waiting(core::Time now) {
   expire(now);
-  return finish_times_.empty() ? 0u : static_cast<std::uint32_t>(finish_times_.size() - 1);
+  return count_ == 0 ? 0u : count_ - 1;
 }
 
 std::optional<FifoLink::Admitted> FifoLink::offer(core::Time now, std::uint64_t bytes,
                                                   core::Time extra) {
   const std::uint32_t queued = waiting(now);
-  if (!finish_times_.empty() && capacity_ != kUnlimited && queued >= capacity_) {
+  if (count_ > 0 && capacity_ != kUnlimited && queued >= capacity_) {
     ++overflows_;
     return std::nullopt;
   }
   Admitted a;
-  a.start = finish_times_.empty() ? now : std::max(now, last_finish_);
+  a.start = count_ == 0 ? now : std::max(now, last_finish_);
   a.finish = a.start + serialization_time(bytes, rate_bps_) + extra;
   a.arrival = a.finish + propagation_;
   last_finish_ = a.finish;
-  finish_times_.push_back(a.finish);
+  push_finish(a.finish);
   ++admitted_;
   return a;
 }

@@ -14,9 +14,9 @@
 // one in transmission sees it still in transmission (ns-3 order when the send was scheduled
 // first). capacity == kUnlimited disables the limit.
 #include <cstdint>
-#include <deque>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "core/time.h"
 
@@ -53,11 +53,18 @@ class FifoLink {
 
  private:
   void expire(core::Time now);
+  void push_finish(core::Time t);
 
   std::uint64_t rate_bps_;
   core::Time propagation_;
   std::uint32_t capacity_;
-  std::deque<core::Time> finish_times_;  // admitted packets not yet finished, FIFO order
+  // Finish times of the admitted packets not yet finished, FIFO order: a ring of ring_.size()
+  // slots (a power of two, empty until the first offer), `count_` of them from `head_`. Not a
+  // std::deque, which allocates 512 B when constructed: a network has two links per train and
+  // most hold one packet at a time (issue 12, scale).
+  std::vector<core::Time> ring_;
+  std::uint32_t head_ = 0;
+  std::uint32_t count_ = 0;
   core::Time last_finish_ = core::Time::zero();
   std::uint64_t admitted_ = 0;
   std::uint64_t overflows_ = 0;
