@@ -101,8 +101,10 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
   cells_of_.resize(nodes_);
   up_fifo_.reserve(nodes_);
   down_fifo_.reserve(nodes_);
-  up_channel_.reserve(nodes_);
-  down_channel_.reserve(nodes_);
+  // An ideal channel draws nothing (ChannelState::lose, extra_delay): none is built, which saves
+  // two states per train in the ideal configuration (issue 12, scale).
+  if (!config_.uplink.ideal()) up_channel_.reserve(nodes_);
+  if (!config_.downlink.ideal()) down_channel_.reserve(nodes_);
   for (std::size_t c = 0; c < config_.cells.size(); ++c) {
     for (NodeId n : config_.cells[c].covers) {
       if (n >= nodes_) {
@@ -122,11 +124,15 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
     down_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay,
                             config_.radio_queue_capacity);
     const std::string id = std::to_string(n);
-    up_channel_.emplace_back(config_.uplink, streams.stream(config_.stream_prefix + "/up/" + id),
-                             streams.stream(config_.stream_prefix + "/up/" + id + "/interference"));
-    down_channel_.emplace_back(
-        config_.downlink, streams.stream(config_.stream_prefix + "/down/" + id),
-        streams.stream(config_.stream_prefix + "/down/" + id + "/interference"));
+    if (!config_.uplink.ideal()) {
+      up_channel_.emplace_back(config_.uplink, streams.stream(config_.stream_prefix + "/up/" + id),
+                               streams.stream(config_.stream_prefix + "/up/" + id + "/interference"));
+    }
+    if (!config_.downlink.ideal()) {
+      down_channel_.emplace_back(
+          config_.downlink, streams.stream(config_.stream_prefix + "/down/" + id),
+          streams.stream(config_.stream_prefix + "/down/" + id + "/interference"));
+    }
   }
   for (std::uint32_t r = 0; r < rbcs; ++r) {
     rbc_fifo_.emplace_back(0, config_.rbc_processing, config_.rbc_queue_capacity);
@@ -345,9 +351,13 @@ bool GsmrNetwork::enter_stage(std::uint32_t f, NodeId train, bool uplink) {
   fl.elements[1] = cell;
   fl.elements[2] = core_link;
   for (int e = 0; e < 3; ++e) fl.epochs[e] = fl.elements[e]->epoch;
-  ChannelState& channel = uplink ? up_channel_[train] : down_channel_[train];
-  fl.lost = channel.lose(now);
-  const core::Time extra = channel.extra_delay();
+  std::vector<ChannelState>& channels = uplink ? up_channel_ : down_channel_;
+  fl.lost = false;
+  core::Time extra = core::Time::zero();
+  if (!channels.empty()) {  // empty: an ideal channel, which would draw nothing
+    fl.lost = channels[train].lose(now);
+    extra = channels[train].extra_delay();
+  }
   FifoLink& fifo = uplink ? up_fifo_[train] : down_fifo_[train];
   const auto admitted =
       fifo.offer(now, std::uint64_t{fl.message.size_bytes} + config_.framing_overhead_bytes, extra);

@@ -266,7 +266,7 @@ class GsmrNetwork final : public DeliveryModel {
   std::vector<std::vector<std::uint32_t>> cells_of_;      // per node, in cell order
   std::vector<std::vector<std::uint32_t>> core_links_of_;  // per RBC
   std::vector<FifoLink> up_fifo_, down_fifo_, rbc_fifo_;
-  std::vector<ChannelState> up_channel_, down_channel_;
+  std::vector<ChannelState> up_channel_, down_channel_;  // per node; empty for an ideal channel
   core::RandomStream jam_stream_;
   std::vector<Element> radio_, cell_, core_, rbc_;
   std::vector<core::Time> gap_until_;  // per node; empty until the first set_gap()

@@ -40,6 +40,7 @@
 #include <deque>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,23 +75,52 @@ struct SampleRow {
   std::uint64_t message_id = 0;  // the broadcast id when sent
 };
 
+// A message body on the heap, or none: what CopyRow::body holds (PacketLog::keep_messages). An
+// inline std::optional<MessageBody> took 72 B of every row, kept or not, and a run holds a
+// slice's worth of rows per train (issue 12, scale). Reads as an optional: has_value(), bool,
+// *, ->; assigning a body stores a copy. Value semantics (a copy copies the body).
+class MessageBox {
+ public:
+  MessageBox() = default;
+  MessageBox(const MessageBox& o) : body_(o.body_ ? std::make_unique<MessageBody>(*o.body_) : nullptr) {}
+  MessageBox(MessageBox&&) noexcept = default;
+  MessageBox& operator=(const MessageBox& o) {
+    if (this != &o) body_ = o.body_ ? std::make_unique<MessageBody>(*o.body_) : nullptr;
+    return *this;
+  }
+  MessageBox& operator=(MessageBox&&) noexcept = default;
+  MessageBox& operator=(MessageBody body) {
+    body_ = std::make_unique<MessageBody>(std::move(body));
+    return *this;
+  }
+  bool has_value() const { return body_ != nullptr; }
+  explicit operator bool() const { return has_value(); }
+  const MessageBody& operator*() const { return *body_; }
+  const MessageBody* operator->() const { return body_.get(); }
+  void reset() { body_.reset(); }
+
+ private:
+  std::unique_ptr<MessageBody> body_;
+};
+
+// Fields ordered so that a row is 64 B (a slice's rows are most of a large run's memory).
 struct CopyRow {
   std::uint64_t message_id = 0;
-  MessageKind kind = MessageKind::state_sample;
   NodeId source = 0;
   NodeId destination = 0;
   std::uint32_t size_bytes = 0;
-  core::Time sent_at;
-  core::Time resolved_at;             // delivery or drop time; equals sent_at while in flight
+  MessageKind kind = MessageKind::state_sample;
   bool resolved = false;
   bool delivered = false;
   DropCause cause = DropCause::none;  // set when dropped
+  core::Time sent_at;
+  core::Time resolved_at;             // delivery or drop time; equals sent_at while in flight
   std::int32_t link = kNoLink;        // link where it was dropped (index into links())
   std::int32_t attack = kNoAttack;    // attack interval that dropped it (index into attacks())
   // What the copy carried, kept only under PacketLog::keep_messages(true) (packets.pcap writes
   // the codec's bytes of it): sampled_at and the body of the message.
   core::Time sampled_at;
-  std::optional<MessageBody> body;
+  MessageBox body;
   core::Time latency() const { return resolved_at - sent_at; }
 };
 

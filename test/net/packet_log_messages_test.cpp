@@ -37,5 +37,23 @@ TEST(PacketLogMessages, ARowKeepsTheBodyAndSampleTimeOnlyWhenAskedTo) {
   EXPECT_TRUE(log.check().empty()) << log.check();
 }
 
+// Issue 12 (scale): a run holds a slice of rows per train, so a row must not carry a body inline
+// when none is kept; a kept body is the row's own (copying a row copies it).
+TEST(PacketLogMessages, ARowIsSixtyFourBytesAndOwnsItsBody) {
+  EXPECT_LE(sizeof(CopyRow), 64u);
+  CopyRow a;
+  EXPECT_FALSE(a.body);
+  a.body = Identification{1.5};
+  CopyRow b = a;
+  a.body = Estimate{1.0, 2.0, 3.0};
+  ASSERT_TRUE(b.body.has_value());
+  EXPECT_EQ(std::get<Identification>(*b.body).value, 1.5);
+  EXPECT_EQ(std::get<Estimate>(*a.body), (Estimate{1.0, 2.0, 3.0}));
+  b = a;
+  a.body.reset();
+  EXPECT_FALSE(a.body.has_value());
+  EXPECT_EQ(std::get<Estimate>(*b.body), (Estimate{1.0, 2.0, 3.0}));
+}
+
 }  // namespace
 }  // namespace railcosim::net
