@@ -178,19 +178,19 @@ void GsmrNetwork::register_links() {
   links_registered_ = true;
   PacketLog& log = *packet_log_;
   for (std::size_t n = 0; n < nodes_; ++n) {
-    up_link_.push_back(static_cast<std::int32_t>(log.add_link("radio_up:" + std::to_string(n))));
+    up_link_.push_back(static_cast<std::int32_t>(log.add_link("radio_up:", static_cast<std::uint32_t>(n))));
     down_link_.push_back(
-        static_cast<std::int32_t>(log.add_link("radio_down:" + std::to_string(n))));
+        static_cast<std::int32_t>(log.add_link("radio_down:", static_cast<std::uint32_t>(n))));
     radio_[n].link = up_link_.back();
   }
   for (std::size_t c = 0; c < cell_.size(); ++c) {
-    cell_[c].link = static_cast<std::int32_t>(log.add_link("cell:" + std::to_string(c)));
+    cell_[c].link = static_cast<std::int32_t>(log.add_link("cell:", static_cast<std::uint32_t>(c)));
   }
   for (std::size_t k = 0; k < core_.size(); ++k) {
-    core_[k].link = static_cast<std::int32_t>(log.add_link("core:" + std::to_string(k)));
+    core_[k].link = static_cast<std::int32_t>(log.add_link("core:", static_cast<std::uint32_t>(k)));
   }
   for (std::size_t r = 0; r < rbc_fifo_.size(); ++r) {
-    rbc_link_.push_back(static_cast<std::int32_t>(log.add_link("rbc:" + std::to_string(r))));
+    rbc_link_.push_back(static_cast<std::int32_t>(log.add_link("rbc:", static_cast<std::uint32_t>(r))));
     rbc_[r].link = rbc_link_.back();
   }
   for (std::size_t j = 0; j < nodes_; ++j) {
@@ -199,7 +199,7 @@ void GsmrNetwork::register_links() {
     const auto listeners = topology_.listeners(source);
     for (std::size_t k = 0; k < listeners.size(); ++k) {
       relay_[first + k].link = static_cast<std::int32_t>(
-          log.add_link("relay:" + std::to_string(j) + "->" + std::to_string(listeners[k])));
+          log.add_link("relay:", static_cast<std::uint32_t>(j), listeners[k]));
     }
   }
 }

@@ -69,22 +69,63 @@ void PacketLog::record_sample(core::Time t, NodeId train, MessageKind kind, bool
   ++(sent ? c.sent : c.suppressed);
 }
 
-std::uint32_t PacketLog::add_link(std::string name) {
-  link_names_.push_back(std::move(name));
+std::uint32_t PacketLog::add_link(LinkName name) {
+  link_names_.push_back(name);
   link_counts_.emplace_back();
   link_overdrawn_.push_back(false);
   return static_cast<std::uint32_t>(link_names_.size() - 1);
 }
 
+std::uint32_t PacketLog::add_link(std::string name) {
+  other_link_names_.push_back(std::move(name));
+  return add_link(LinkName{nullptr, static_cast<std::uint32_t>(other_link_names_.size() - 1), LinkName::kNoSecond});
+}
+
+std::uint32_t PacketLog::add_link(const char* prefix, std::uint32_t a) {
+  if (prefix == nullptr) throw std::invalid_argument("PacketLog::add_link: no prefix");
+  return add_link(LinkName{prefix, a, LinkName::kNoSecond});
+}
+
+std::uint32_t PacketLog::add_link(const char* prefix, std::uint32_t a, std::uint32_t b) {
+  if (prefix == nullptr || b == LinkName::kNoSecond) throw std::invalid_argument("PacketLog::add_link: no prefix, or b out of range");
+  return add_link(LinkName{prefix, a, b});
+}
+
+std::string PacketLog::link_name(std::uint32_t link) const {
+  const LinkName& n = link_names_.at(link);
+  if (n.prefix == nullptr) return other_link_names_[n.a];
+  std::string out = n.prefix + std::to_string(n.a);
+  if (n.b != LinkName::kNoSecond) out += "->" + std::to_string(n.b);
+  return out;
+}
+
+const std::vector<std::string>& PacketLog::links() const {
+  for (std::size_t l = link_name_cache_.size(); l < link_names_.size(); ++l) {
+    link_name_cache_.push_back(link_name(static_cast<std::uint32_t>(l)));
+  }
+  return link_name_cache_;
+}
+
+Counts PacketLog::link(std::uint32_t link) const {
+  const LinkCounts& l = link_counts_.at(link);
+  Counts c;
+  c.copies = l.entered;
+  c.delivered = l.passed;
+  c.in_flight = l.in_flight;
+  c.dropped = l.dropped;
+  return c;
+}
+
 void PacketLog::count_link_entry(std::uint32_t link, std::uint64_t copies) {
-  Counts& c = link_counts_.at(link);
-  c.copies += copies;
+  LinkCounts& c = link_counts_.at(link);
+  c.entered += copies;
   c.in_flight += copies;
 }
 
 namespace {
 // Takes `n` copies off a link's in_flight; returns false (and takes none) if fewer are on it.
-bool leave_link(Counts& c, std::uint64_t n) {
+template <class C>
+bool leave_link(C& c, std::uint64_t n) {
   if (c.in_flight < n) return false;
   c.in_flight -= n;
   return true;
@@ -92,8 +133,8 @@ bool leave_link(Counts& c, std::uint64_t n) {
 }  // namespace
 
 void PacketLog::count_link_pass(std::uint32_t link, std::uint64_t copies) {
-  Counts& c = link_counts_.at(link);
-  c.delivered += copies;
+  LinkCounts& c = link_counts_.at(link);
+  c.passed += copies;
   if (!leave_link(c, copies)) link_overdrawn_[link] = true;
 }
 
@@ -158,7 +199,7 @@ void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32
   --c.in_flight;
   ++c.dropped[ci];
   if (link != kNoLink) {
-    Counts& lc = link_counts_.at(static_cast<std::size_t>(link));
+    LinkCounts& lc = link_counts_.at(static_cast<std::size_t>(link));
     ++lc.dropped[ci];
     if (!leave_link(lc, 1)) link_overdrawn_[static_cast<std::size_t>(link)] = true;
   }
@@ -301,16 +342,17 @@ std::string PacketLog::check() const {
     }
   }
   for (std::size_t l = 0; l < link_names_.size(); ++l) {
-    const Counts& c = link_counts_[l];
-    if (recount.link_drops[l] != c.dropped) return "link " + link_names_[l] + ": drop counts differ";
+    const LinkCounts& c = link_counts_[l];
+    const auto name = [&] { return link_name(static_cast<std::uint32_t>(l)); };
+    if (recount.link_drops[l] != c.dropped) return "link " + name() + ": drop counts differ";
     if (link_overdrawn_[l]) {
-      return "link " + link_names_[l] + ": a copy passed or was dropped without entering it";
+      return "link " + name() + ": a copy passed or was dropped without entering it";
     }
-    if (c.copies != c.delivered + c.dropped_total() + c.in_flight) {
-      return "link " + link_names_[l] + ": entered != passed + dropped + in_flight";
+    if (c.entered != c.passed + c.dropped_total() + c.in_flight) {
+      return "link " + name() + ": entered != passed + dropped + in_flight";
     }
     if (t.in_flight == 0 && c.in_flight != 0) {
-      return "link " + link_names_[l] + ": " + std::to_string(c.in_flight) +
+      return "link " + name() + ": " + std::to_string(c.in_flight) +
              " copies still on it although no copy is in flight";
     }
   }
@@ -339,7 +381,7 @@ void PacketLog::write_copies_csv(std::ostream& out) const {
         << r.resolved_at.to_string() << ','
         << (!r.resolved ? "in_flight" : r.delivered ? "delivered" : to_string(r.cause)) << ','
         << (r.resolved && r.delivered ? r.latency().to_string() : std::string()) << ','
-        << (r.link == kNoLink ? std::string() : link_names_.at(static_cast<std::size_t>(r.link)))
+        << (r.link == kNoLink ? std::string() : link_name(static_cast<std::uint32_t>(r.link)))
         << ',' << (r.attack == kNoAttack ? std::string() : std::to_string(r.attack)) << '\n';
   }
 }
@@ -378,7 +420,7 @@ void PacketLog::write_summary_csv(std::ostream& out) const {
   }
   // Link rows: copies = entered, delivered = passed onwards, in_flight = still on the link.
   for (std::size_t l = 0; l < link_names_.size(); ++l) {
-    write_counts(out, "link", link_names_[l], link_counts_[l]);
+    write_counts(out, "link", link_name(static_cast<std::uint32_t>(l)), link(static_cast<std::uint32_t>(l)));
   }
   for (std::size_t a = 0; a < attacks_.size(); ++a) {
     write_counts(out, "attack", std::to_string(a) + ":" + attacks_[a].target, attack_counts_[a]);

@@ -191,8 +191,13 @@ class PacketLog {
   void keep_messages(bool keep) { keep_messages_ = keep; }
 
   // --- written by a DeliveryModel ---------------------------------------------------------
-  // Registers a named link (e.g. "radio_up:3"); returns its index.
+  // Registers a named link (e.g. "radio_up:3"); returns its index. The name is kept as a string.
   std::uint32_t add_link(std::string name);
+  // The same for the link "<prefix><a>" (e.g. "radio_up:", 3) or "<prefix><a>-><b>" (a relay),
+  // kept as (prefix, a, b) and spelt only when asked (link_name, links()): a network registers
+  // about four links per train (issue 12, scale). `prefix` must outlive the log (a literal).
+  std::uint32_t add_link(const char* prefix, std::uint32_t a);
+  std::uint32_t add_link(const char* prefix, std::uint32_t a, std::uint32_t b);
   // Counts `copies` copies entering the link (before any check that may drop them there), and
   // `copies` copies leaving it onwards. A drop on a link is counted by drop().
   void count_link_entry(std::uint32_t link, std::uint64_t copies = 1);
@@ -226,7 +231,12 @@ class PacketLog {
   // The rows not drained yet, in open order; copies()[i] has index copies_drained() + i.
   const std::deque<CopyRow>& copies() const { return copies_; }
   const std::vector<AttackRow>& attacks() const { return attacks_; }
-  const std::vector<std::string>& links() const { return link_names_; }
+  std::size_t link_count() const { return link_names_.size(); }
+  std::string link_name(std::uint32_t link) const;
+  // Every link's name (links()[i] == link_name(i)), spelt on the first call and kept (extended
+  // by later calls when links were added since): a const call that writes a cache, so not to be
+  // made concurrently on one log.
+  const std::vector<std::string>& links() const;
 
   // Counters by source train and kind, summed over kinds, per link (copies = entered,
   // delivered = passed, dropped by cause, in_flight = still on it), per attack interval (drops it
@@ -235,9 +245,9 @@ class PacketLog {
   Counts train(NodeId train) const;
   Counts kind(MessageKind kind) const;
   Counts total() const;
-  const Counts& link(std::uint32_t link) const { return link_counts_.at(link); }
-  std::uint64_t link_entries(std::uint32_t link) const { return link_counts_.at(link).copies; }
-  std::uint64_t link_passed(std::uint32_t link) const { return link_counts_.at(link).delivered; }
+  Counts link(std::uint32_t link) const;
+  std::uint64_t link_entries(std::uint32_t link) const { return link_counts_.at(link).entered; }
+  std::uint64_t link_passed(std::uint32_t link) const { return link_counts_.at(link).passed; }
   const Counts& attack_counts(std::uint32_t attack) const { return attack_counts_.at(attack); }
   std::size_t trains() const { return by_train_.size(); }
 
@@ -277,9 +287,29 @@ class PacketLog {
   std::size_t drained_ = 0;  // rows handed to a sink and forgotten
   Tally drained_tally_;      // recount of those rows
   std::vector<AttackRow> attacks_;
-  std::vector<std::string> link_names_;
+  // A link's name: prefix + a (+ "->" + b unless b == kNoSecond); prefix nullptr: the name is
+  // other_link_names_[a] (add_link(std::string)).
+  struct LinkName {
+    static constexpr std::uint32_t kNoSecond = 0xffffffffu;
+    const char* prefix = nullptr;
+    std::uint32_t a = 0;
+    std::uint32_t b = kNoSecond;
+  };
+  // What a link counts (a Counts has more fields than a link uses: 64 B instead of 104).
+  struct LinkCounts {
+    std::uint64_t entered = 0;
+    std::uint64_t passed = 0;
+    std::uint64_t in_flight = 0;
+    std::array<std::uint64_t, kDropCauses> dropped{};
+    std::uint64_t dropped_total() const { return dropped[1] + dropped[2] + dropped[3] + dropped[4]; }
+  };
+  std::uint32_t add_link(LinkName name);
+
+  std::vector<LinkName> link_names_;
+  std::vector<std::string> other_link_names_;
+  mutable std::vector<std::string> link_name_cache_;  // links()
   std::vector<bool> link_overdrawn_;  // a pass or drop without a matching entry was counted
-  std::vector<Counts> link_counts_;
+  std::vector<LinkCounts> link_counts_;
   std::vector<Counts> attack_counts_;
   std::vector<std::array<Counts, kKinds>> by_train_;
   std::vector<std::array<LatencyHistogram, kKinds>> latency_;

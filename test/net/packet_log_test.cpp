@@ -288,5 +288,36 @@ TEST(PacketLog, LatencyPercentilesComeFromTheDeliveredCopiesOfEachSenderAndKind)
   EXPECT_EQ(log.check(), "");
 }
 
+// Issue 12 (scale): a network's links are registered as (prefix, index[, index]) and spelt only
+// when asked; every view spells them as add_link(std::string) did.
+TEST(PacketLog, LinksRegisteredByIndexAreSpeltLikeNamedOnes) {
+  PacketLog log(2);
+  EXPECT_EQ(log.add_link("radio_up:", 12), 0u);
+  EXPECT_EQ(log.add_link("relay:", 3, 40000), 1u);
+  EXPECT_EQ(log.add_link("a named link"), 2u);
+  EXPECT_EQ(log.link_name(0), "radio_up:12");
+  EXPECT_EQ(log.link_name(1), "relay:3->40000");
+  EXPECT_EQ(log.link_name(2), "a named link");
+  EXPECT_EQ(log.links(), (std::vector<std::string>{"radio_up:12", "relay:3->40000", "a named link"}));
+  EXPECT_EQ(log.add_link("cell:", 0), 3u);  // after links(): the next call has it too
+  ASSERT_EQ(log.links().size(), 4u);
+  EXPECT_EQ(log.links()[3], "cell:0");
+  EXPECT_EQ(log.link_count(), 4u);
+  log.count_link_entry(1, 3);
+  log.count_link_pass(1, 2);
+  Message m;
+  m.source = 1;
+  log.drop(log.open_copy(m, 2), core::milliseconds(5), DropCause::loss, 1);
+  const Counts c = log.link(1);
+  EXPECT_EQ(c.copies, 3u);
+  EXPECT_EQ(c.delivered, 2u);
+  EXPECT_EQ(c.drops(DropCause::loss), 1u);
+  EXPECT_EQ(c.in_flight, 0u);
+  std::ostringstream summary;
+  log.write_summary_csv(summary);
+  EXPECT_NE(summary.str().find("\nlink,relay:3->40000,0,0,0,3,2,0,1,0,0,0,0,0\n"), std::string::npos) << summary.str();
+  EXPECT_EQ(log.check(), "");
+}
+
 }  // namespace
 }  // namespace railcosim::net
