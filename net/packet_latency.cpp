@@ -32,9 +32,15 @@ std::int64_t LatencyHistogram::bucket_width(std::uint32_t bucket) {
 
 void LatencyHistogram::add_to_bucket(std::uint32_t bucket, std::uint64_t n) {
   if (counts_.empty()) {
-    first_ = bucket;
-    counts_.assign(1, 0);
-  } else if (bucket < first_) {
+    if (first_count_ == 0 || bucket == first_) {  // still one bucket
+      first_ = bucket;
+      first_count_ += n;
+      return;
+    }
+    counts_.assign(1, first_count_);  // bucket first_; the new one is added below
+    first_count_ = 0;
+  }
+  if (bucket < first_) {
     counts_.insert(counts_.begin(), first_ - bucket, 0);
     first_ = bucket;
   } else if (bucket - first_ >= counts_.size()) {
@@ -53,6 +59,7 @@ void LatencyHistogram::add(std::int64_t ns) {
 
 void LatencyHistogram::merge(const LatencyHistogram& other) {
   if (other.count_ == 0) return;
+  if (other.counts_.empty()) add_to_bucket(other.first_, other.first_count_);
   for (std::size_t i = 0; i < other.counts_.size(); ++i) {
     if (other.counts_[i] != 0) add_to_bucket(other.first_ + static_cast<std::uint32_t>(i), other.counts_[i]);
   }
@@ -67,6 +74,7 @@ std::int64_t LatencyHistogram::percentile_ns(unsigned percent) const {
   // Nearest rank, in integers: ceil(percent * n / 100), at least 1.
   const std::uint64_t rank = std::max<std::uint64_t>(1, (percent * count_ + 99) / 100);
   if (rank == count_) return max_;
+  if (counts_.empty()) return std::clamp(bucket_lower(first_) + bucket_width(first_) / 2, min_, max_);
   std::uint64_t seen = 0;
   for (std::size_t i = 0; i < counts_.size(); ++i) {
     seen += counts_[i];

@@ -9,7 +9,8 @@
 // bucket holding that rank, clamped to [min, max]: its relative error is at most
 // 2^-(kSubBits + 1) = 1/512 (about 0.2 %); it is exact below 2^kSubBits ns. min and max are exact.
 // MEMORY: one counter per bucket between the smallest and the largest bucket seen (at most
-// (64 - kSubBits + 1) * 2^kSubBits counters; 256 per power of two of latency actually spanned).
+// (64 - kSubBits + 1) * 2^kSubBits counters; 256 per power of two of latency actually spanned);
+// none allocated while a single bucket was seen.
 #include <cstdint>
 #include <vector>
 
@@ -38,8 +39,13 @@ class LatencyHistogram {
  private:
   void add_to_bucket(std::uint32_t bucket, std::uint64_t n);
 
-  std::uint32_t first_ = 0;              // bucket index of counts_[0]
-  std::vector<std::uint64_t> counts_;    // buckets first_ .. first_ + size - 1
+  // While every value lies in one bucket (as all do on an ideal network), that bucket is
+  // first_ with first_count_ values and counts_ is empty: no allocation per histogram (a log
+  // keeps three per train: issue 12, scale). Otherwise counts_ holds buckets first_ ..
+  // first_ + size - 1 and first_count_ is 0.
+  std::uint32_t first_ = 0;
+  std::uint64_t first_count_ = 0;
+  std::vector<std::uint64_t> counts_;
   std::uint64_t count_ = 0;
   std::int64_t min_ = 0;
   std::int64_t max_ = 0;

@@ -97,5 +97,48 @@ TEST(LatencyHistogram, AnEmptyHistogramAnswersZero) {
   EXPECT_THROW((void)h.percentile_ns(101), std::invalid_argument);
 }
 
+// Issue 12 (scale): a histogram that has seen one bucket only keeps it without a bucket vector;
+// its percentiles, and those after it spreads to other buckets or is merged either way, are the
+// ones of the values (the same bound as above).
+TEST(LatencyHistogram, OneBucketThenManyAndMergesEitherWayKeepTheBound) {
+  LatencyHistogram one;
+  std::vector<std::int64_t> values;
+  for (int i = 0; i < 5; ++i) {
+    one.add(1'000'000);  // one bucket, 5 values
+    values.push_back(1'000'000);
+  }
+  expect_within_bound(one, values);
+  LatencyHistogram spread = one;
+  std::vector<std::int64_t> spread_values = values;
+  for (std::int64_t v : {std::int64_t{999'000}, std::int64_t{5}, std::int64_t{3'000'000'000}, std::int64_t{1'000'000}}) {  // below, far below, above, same
+    spread.add(v);
+    spread_values.push_back(v);
+  }
+  expect_within_bound(spread, spread_values);
+  EXPECT_EQ(spread.percentile_ns(0), 5);
+  EXPECT_EQ(spread.percentile_ns(100), 3'000'000'000);
+  LatencyHistogram a = one;  // one-bucket into one-bucket (same bucket), then into many
+  a.merge(one);
+  std::vector<std::int64_t> a_values = values;
+  a_values.insert(a_values.end(), values.begin(), values.end());
+  expect_within_bound(a, a_values);
+  LatencyHistogram other;
+  other.add(42);  // a one-bucket histogram of another bucket
+  a.merge(other);
+  a_values.push_back(42);
+  expect_within_bound(a, a_values);
+  EXPECT_EQ(a.percentile_ns(0), 42);
+  LatencyHistogram b = spread;  // many into empty, one into many
+  LatencyHistogram c;
+  c.merge(spread);
+  c.merge(one);
+  b.merge(one);
+  std::vector<std::int64_t> bc_values = spread_values;
+  bc_values.insert(bc_values.end(), values.begin(), values.end());
+  expect_within_bound(b, bc_values);
+  expect_within_bound(c, bc_values);
+  for (unsigned p = 0; p <= 100; ++p) EXPECT_EQ(b.percentile_ns(p), c.percentile_ns(p)) << p;
+}
+
 }  // namespace
 }  // namespace railcosim::net

@@ -138,8 +138,13 @@ double cpu_s() {
 }
 
 // Heap bytes in use now (glibc mallinfo2), KiB: what the program holds, without the freed
-// memory that RSS keeps (the YAML tree of the scenario is freed after loading).
-long heap_kib() { return static_cast<long>(mallinfo2().uordblks / 1024); }
+// memory that RSS keeps (the YAML tree of the scenario is freed after loading). Blocks of 128 KiB
+// and more are mmap'ed and counted in hblkhd, not in uordblks: both are counted (uordblks alone
+// said 4 MB after loading 10^4 trains, whose scenario text and vectors are such blocks).
+long heap_kib() {
+  const auto m = mallinfo2();
+  return static_cast<long>((m.uordblks + m.hblkhd) / 1024);
+}
 
 // Resident set now, KiB (/proc/self/statm).
 long rss_kib() {
