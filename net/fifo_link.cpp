@@ -44,23 +44,28 @@ void FifoLink::push_finish(core::Time t) {
 }
 
 std::uint32_t FifoLink::waiting(core::Time now) {
+  if (capacity_ == kUnlimited) throw std::logic_error("FifoLink::waiting: a link of unlimited capacity keeps no backlog");
   expire(now);
   return count_ == 0 ? 0u : count_ - 1;
 }
 
 std::optional<FifoLink::Admitted> FifoLink::offer(core::Time now, std::uint64_t bytes,
                                                   core::Time extra) {
-  const std::uint32_t queued = waiting(now);
-  if (count_ > 0 && capacity_ != kUnlimited && queued >= capacity_) {
-    ++overflows_;
-    return std::nullopt;
+  if (capacity_ != kUnlimited) {
+    expire(now);
+    if (count_ > 0 && count_ - 1 >= capacity_) {
+      ++overflows_;
+      return std::nullopt;
+    }
   }
+  // Offers come in non-decreasing time, so with nothing in the link last_finish_ < now: the
+  // start is the same with or without the backlog at hand.
   Admitted a;
-  a.start = count_ == 0 ? now : std::max(now, last_finish_);
+  a.start = std::max(now, last_finish_);
   a.finish = a.start + serialization_time(bytes, rate_bps_) + extra;
   a.arrival = a.finish + propagation_;
   last_finish_ = a.finish;
-  push_finish(a.finish);
+  if (capacity_ != kUnlimited) push_finish(a.finish);
   ++admitted_;
   return a;
 }

@@ -44,6 +44,9 @@ class FifoLink {
                                 core::Time extra = core::Time::zero());
 
   // Packets waiting (not in transmission) at `now` (non-decreasing across calls with offer()).
+  // Only a link of finite capacity keeps its backlog (an unlimited one needs none to admit a
+  // packet: the ideal network's links, two per train); on an unlimited link this throws
+  // std::logic_error.
   std::uint32_t waiting(core::Time now);
   std::uint64_t rate_bps() const { return rate_bps_; }
   core::Time propagation() const { return propagation_; }
@@ -59,13 +62,13 @@ class FifoLink {
   core::Time propagation_;
   std::uint32_t capacity_;
   // Finish times of the admitted packets not yet finished, FIFO order: a ring of ring_.size()
-  // slots (a power of two, empty until the first offer), `count_` of them from `head_`. Not a
-  // std::deque, which allocates 512 B when constructed: a network has two links per train and
-  // most hold one packet at a time (issue 12, scale).
+  // slots (a power of two, empty until the first offer), `count_` of them from `head_`; kept only
+  // with a finite capacity. Not a std::deque, which allocates 512 B when constructed: a network
+  // has two links per train and most hold one packet at a time (issue 12, scale).
   std::vector<core::Time> ring_;
   std::uint32_t head_ = 0;
   std::uint32_t count_ = 0;
-  core::Time last_finish_ = core::Time::zero();
+  core::Time last_finish_ = core::Time::from_ns(std::numeric_limits<std::int64_t>::min());  // none yet
   std::uint64_t admitted_ = 0;
   std::uint64_t overflows_ = 0;
 };

@@ -177,6 +177,7 @@ void GsmrNetwork::register_links() {
   if (links_registered_ || packet_log_ == nullptr) return;
   links_registered_ = true;
   PacketLog& log = *packet_log_;
+  log.reserve_links(log.link_count() + 2 * nodes_ + cell_.size() + core_.size() + rbc_fifo_.size() + topology_.edges());
   for (std::size_t n = 0; n < nodes_; ++n) {
     up_link_.push_back(static_cast<std::int32_t>(log.add_link("radio_up:", static_cast<std::uint32_t>(n))));
     down_link_.push_back(

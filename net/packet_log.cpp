@@ -91,6 +91,12 @@ std::uint32_t PacketLog::add_link(const char* prefix, std::uint32_t a, std::uint
   return add_link(LinkName{prefix, a, b});
 }
 
+void PacketLog::reserve_links(std::size_t n) {
+  link_names_.reserve(n);
+  link_counts_.reserve(n);
+  link_overdrawn_.reserve(n);
+}
+
 std::string PacketLog::link_name(std::uint32_t link) const {
   const LinkName& n = link_names_.at(link);
   if (n.prefix == nullptr) return other_link_names_[n.a];
@@ -154,8 +160,7 @@ std::size_t PacketLog::open_copy(const Message& message, NodeId destination) {
   row.sent_at = message.sent_at;
   row.resolved_at = message.sent_at;
   if (keep_messages_) {
-    row.sampled_at = message.sampled_at;
-    row.body = message.body;
+    row.body.set(message.sampled_at, message.body);
   }
   copies_.push_back(std::move(row));
   Counts& c = slot(message.source, message.kind);

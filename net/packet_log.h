@@ -75,35 +75,44 @@ struct SampleRow {
   std::uint64_t message_id = 0;  // the broadcast id when sent
 };
 
-// A message body on the heap, or none: what CopyRow::body holds (PacketLog::keep_messages). An
-// inline std::optional<MessageBody> took 72 B of every row, kept or not, and a run holds a
-// slice's worth of rows per train (issue 12, scale). Reads as an optional: has_value(), bool,
-// *, ->; assigning a body stores a copy. Value semantics (a copy copies the body).
+// What a copy carried (the instant its body describes, and the body), on the heap, or nothing:
+// what CopyRow::body holds (PacketLog::keep_messages). Inline, a std::optional<MessageBody> and
+// the sample time took 80 B of every row, kept or not, and a run holds a slice's worth of rows
+// per train (issue 12, scale). Reads as an optional of the body: has_value(), bool, *, ->;
+// assigning a body stores a copy (sampled_at 0). Value semantics (a copy copies the body).
 class MessageBox {
  public:
   MessageBox() = default;
-  MessageBox(const MessageBox& o) : body_(o.body_ ? std::make_unique<MessageBody>(*o.body_) : nullptr) {}
+  MessageBox(const MessageBox& o) : carried_(o.carried_ ? std::make_unique<Carried>(*o.carried_) : nullptr) {}
   MessageBox(MessageBox&&) noexcept = default;
   MessageBox& operator=(const MessageBox& o) {
-    if (this != &o) body_ = o.body_ ? std::make_unique<MessageBody>(*o.body_) : nullptr;
+    if (this != &o) carried_ = o.carried_ ? std::make_unique<Carried>(*o.carried_) : nullptr;
     return *this;
   }
   MessageBox& operator=(MessageBox&&) noexcept = default;
   MessageBox& operator=(MessageBody body) {
-    body_ = std::make_unique<MessageBody>(std::move(body));
+    set(core::Time::zero(), std::move(body));
     return *this;
   }
-  bool has_value() const { return body_ != nullptr; }
+  void set(core::Time sampled_at, MessageBody body) {
+    carried_ = std::make_unique<Carried>(Carried{sampled_at, std::move(body)});
+  }
+  bool has_value() const { return carried_ != nullptr; }
   explicit operator bool() const { return has_value(); }
-  const MessageBody& operator*() const { return *body_; }
-  const MessageBody* operator->() const { return body_.get(); }
-  void reset() { body_.reset(); }
+  const MessageBody& operator*() const { return carried_->body; }
+  const MessageBody* operator->() const { return &carried_->body; }
+  core::Time sampled_at() const { return carried_ ? carried_->sampled_at : core::Time::zero(); }
+  void reset() { carried_.reset(); }
 
  private:
-  std::unique_ptr<MessageBody> body_;
+  struct Carried {
+    core::Time sampled_at;
+    MessageBody body;
+  };
+  std::unique_ptr<Carried> carried_;
 };
 
-// Fields ordered so that a row is 64 B (a slice's rows are most of a large run's memory).
+// Fields ordered so that a row is 56 B (a slice's rows are most of a large run's memory).
 struct CopyRow {
   std::uint64_t message_id = 0;
   NodeId source = 0;
@@ -118,9 +127,9 @@ struct CopyRow {
   std::int32_t link = kNoLink;        // link where it was dropped (index into links())
   std::int32_t attack = kNoAttack;    // attack interval that dropped it (index into attacks())
   // What the copy carried, kept only under PacketLog::keep_messages(true) (packets.pcap writes
-  // the codec's bytes of it): sampled_at and the body of the message.
-  core::Time sampled_at;
+  // the codec's bytes of it): the body of the message and the instant it describes (0 without).
   MessageBox body;
+  core::Time sampled_at() const { return body.sampled_at(); }
   core::Time latency() const { return resolved_at - sent_at; }
 };
 
@@ -198,6 +207,8 @@ class PacketLog {
   // about four links per train (issue 12, scale). `prefix` must outlive the log (a literal).
   std::uint32_t add_link(const char* prefix, std::uint32_t a);
   std::uint32_t add_link(const char* prefix, std::uint32_t a, std::uint32_t b);
+  // Room for `n` links in all (a network that knows its count spares the vectors' doubling).
+  void reserve_links(std::size_t n);
   // Counts `copies` copies entering the link (before any check that may drop them there), and
   // `copies` copies leaving it onwards. A drop on a link is counted by drop().
   void count_link_entry(std::uint32_t link, std::uint64_t copies = 1);

@@ -37,7 +37,7 @@ std::vector<std::uint8_t> pcap_record_data(const net::CopyRow& row, const std::v
   m.source = row.source;
   m.destination = row.destination;
   m.sent_at = row.sent_at;
-  m.sampled_at = row.sampled_at;
+  m.sampled_at = row.sampled_at();
   m.body = *row.body;
   const std::vector<std::uint8_t> wire = net::encode(m);
 

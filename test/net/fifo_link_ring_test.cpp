@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <random>
+#include <stdexcept>
 
 #include "net/fifo_link.h"
 
@@ -38,7 +40,7 @@ TEST(FifoLinkRing, ABacklogGrowingPastEveryRingSizeKeepsFifoOrderAndCapacity) {
 // A link that holds one or two packets at a time (the common case) wraps its small ring over
 // and over; the backlog it reports is that of the rule.
 TEST(FifoLinkRing, WrappingManyTimesAroundASmallRingKeepsTheBacklog) {
-  FifoLink link(8'000'000'000u, Time::zero(), FifoLink::kUnlimited);
+  FifoLink link(8'000'000'000u, Time::zero(), 1000);
   for (std::int64_t t = 0; t < 10'000; t += 10) {
     // Three packets of 3 ns each at t: finish t + 3, t + 6, t + 9, all gone by the next batch.
     EXPECT_EQ(link.waiting(Time::from_ns(t)), 0u);
@@ -52,6 +54,31 @@ TEST(FifoLinkRing, WrappingManyTimesAroundASmallRingKeepsTheBacklog) {
     EXPECT_EQ(link.waiting(Time::from_ns(t + 7)), 0u);
   }
   EXPECT_EQ(link.admitted(), 3000u);
+}
+
+// An unlimited link keeps no backlog (the ideal network's): it admits every packet at the times
+// a link of a capacity never reached gives, and has no waiting() to tell.
+TEST(FifoLinkRing, AnUnlimitedLinkAdmitsAsALinkThatNeverFillsAndKeepsNoBacklog) {
+  std::mt19937_64 rng(5);
+  for (std::uint64_t rate : {std::uint64_t{0}, std::uint64_t{4800}, std::uint64_t{8'000'000'000}}) {
+    FifoLink unlimited(rate, Time::from_ns(250), FifoLink::kUnlimited);
+    FifoLink large(rate, Time::from_ns(250), 1'000'000);
+    std::int64_t t = -1000;  // negative times too
+    for (int i = 0; i < 20000; ++i) {
+      t += static_cast<std::int64_t>(rng() % 3 == 0 ? rng() % 50'000'000 : 0);
+      const std::uint64_t bytes = rng() % 64;
+      const Time extra = Time::from_ns(static_cast<std::int64_t>(rng() % 1000));
+      const auto a = unlimited.offer(Time::from_ns(t), bytes, extra);
+      const auto b = large.offer(Time::from_ns(t), bytes, extra);
+      ASSERT_TRUE(a && b);
+      ASSERT_EQ(a->start, b->start) << rate << " " << i;
+      ASSERT_EQ(a->finish, b->finish) << rate << " " << i;
+      ASSERT_EQ(a->arrival, b->arrival) << rate << " " << i;
+    }
+    EXPECT_EQ(unlimited.admitted(), 20000u);
+    EXPECT_EQ(unlimited.overflows(), 0u);
+    EXPECT_THROW(unlimited.waiting(Time::from_ns(t)), std::logic_error);
+  }
 }
 
 }  // namespace
