@@ -14,8 +14,9 @@
 // work after that, so the cost figures of such a run are not those of N trains.)
 // setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself,
 // draining the record tables and packet copies after every slice (--slice S simulated seconds,
-// default 1 s as railcosim run does; the slice's unresolved packet copies are about half of the
-// peak's growth above the set-up, a smaller slice trades calls for memory), without the files.
+// default 1 s as railcosim run does; the slice's packet copies, 56 B each and ~18 per train per
+// simulated second, are most of the peak's growth above the set-up, a smaller slice trades calls
+// for memory), without the files.
 //
 // USE
 //   scale_benchmark                                  # 1000..10000 trains in platoons of 10, 10 s
