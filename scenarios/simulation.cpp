@@ -382,6 +382,7 @@ struct Simulation::Impl {
         network(ctx.scheduler, ctx.random, platoon_configs.empty() ? fleet_config.topology : line_topology(s),
                 make_network_config(s)),
         log(total_trains(s) - 1) {
+    std::string().swap(scenario.resolved_yaml);  // see Simulation::scenario()
     network.set_packet_log(&log);
     std::vector<net::AttackWindow> windows;
     for (const Interval& i : intervals) windows.push_back(i.window);
@@ -424,6 +425,11 @@ struct Simulation::Impl {
   trains::FleetSummary merged_summary() const {
     if (fleets.size() == 1) return fleets.front()->summary();
     trains::FleetSummary out;
+    // Reserved: growing by doubling held up to twice the followers' summaries at the end of a run
+    // (its memory peak with a short slice; issue 12, scale).
+    std::size_t followers = 0;
+    for (const auto& f : fleets) followers += f->config().followers.size();
+    out.followers.reserve(followers);
     for (std::size_t p = 0; p < fleets.size(); ++p) {
       trains::FleetSummary one = fleets[p]->summary();
       for (trains::FollowerSummary& f : one.followers) {

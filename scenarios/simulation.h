@@ -85,6 +85,8 @@ class Simulation {
   // The end of the last slice run: every event with time <= slice_end() has been processed.
   core::Time slice_end() const;
 
+  // The scenario run, without resolved_yaml (the file's text, which a caller that needs it has:
+  // outputs/run.cpp writes scenario.yaml from its own copy; kept here it cost 160 B per train).
   const Scenario& scenario() const;
   std::uint64_t seed() const;
   const core::Recorder& recorder() const;

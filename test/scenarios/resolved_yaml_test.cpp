@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scenarios/scenario_loader.h"
+#include "scenarios/simulation.h"
 
 namespace railcosim::scenarios {
 namespace {
@@ -67,6 +68,21 @@ TEST(ResolvedYaml, QuotedTextStaysTextAndPlainNumbersStayNumbers) {
   EXPECT_NE(s.resolved_yaml.find("name: \"1\""), std::string::npos) << s.resolved_yaml;
   EXPECT_NE(s.resolved_yaml.find("duration: 10\n"), std::string::npos) << s.resolved_yaml;
   EXPECT_EQ(load_scenario_text(s.resolved_yaml, "r.yaml").name, "1");
+}
+
+// Issue 12 (scale): a Simulation keeps the scenario without its resolved text (the caller has
+// it); every value is the scenario's.
+TEST(ResolvedYaml, ASimulationKeepsTheScenarioWithoutItsResolvedText) {
+  for (const char* rel : {"scenarios/paper/attack-train3.yaml", "scenarios/what-if/line-200km-rbc-attack.yaml"}) {
+    const Scenario s = load_scenario((fs::path(RAILCOSIM_SOURCE_DIR) / rel).string());
+    ASSERT_FALSE(s.resolved_yaml.empty()) << rel;
+    const Simulation sim(s, s.simulation.seed);
+    EXPECT_TRUE(sim.scenario().resolved_yaml.empty()) << rel;
+    Scenario expected = s;
+    expected.resolved_yaml.clear();
+    EXPECT_TRUE(sim.scenario() == expected) << rel;
+    EXPECT_EQ(sim.scenario().sha256, s.sha256) << rel;  // summary.json reads it from here
+  }
 }
 
 }  // namespace
