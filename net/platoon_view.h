@@ -5,6 +5,7 @@
 // is the shared network's (the fleet then records with trains::FleetConfig::train_id_offset).
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 #include "net/delivery_model.h"
 
@@ -15,12 +16,19 @@ class PlatoonView final : public DeliveryModel {
   PlatoonView(DeliveryModel& shared, NodeId offset) : shared_(shared), offset_(offset) {
     set_packet_log(shared.packet_log());
   }
+  // The shared network holds a callback into this view (which must therefore stay put).
+  PlatoonView(const PlatoonView&) = delete;
+  PlatoonView& operator=(const PlatoonView&) = delete;
+  // The receivers live here; the shared network gets a callback small enough for std::function
+  // to hold without a heap block (one per train: issue 12, scale).
   void attach(NodeId node, Receiver receiver) override {
-    shared_.attach(offset_ + node, [offset = offset_, r = std::move(receiver)](const Message& m) {
+    if (node >= receivers_.size()) receivers_.resize(node + 1);
+    receivers_[node] = std::move(receiver);
+    shared_.attach(offset_ + node, [this, node](const Message& m) {
       Message local = m;
-      local.source -= offset;
-      local.destination -= offset;
-      r(local);
+      local.source -= offset_;
+      local.destination -= offset_;
+      receivers_[node](local);
     });
   }
   std::uint64_t broadcast(Message message) override {
@@ -34,6 +42,7 @@ class PlatoonView final : public DeliveryModel {
  private:
   DeliveryModel& shared_;
   NodeId offset_;
+  std::vector<Receiver> receivers_;  // by local node id
 };
 
 }  // namespace railcosim::net
