@@ -24,14 +24,24 @@ void RecordTable::append(std::initializer_list<Cell> row) {
                                 " cells, the table has " + std::to_string(columns_.size()) +
                                 " columns");
   }
-  cells_.insert(cells_.end(), row.begin(), row.end());
+  grow_to(size_ + row.size());
+  for (const Cell& c : row) {
+    blocks_[size_ >> kBlockBits][size_ & (kBlockCells - 1)] = c;
+    ++size_;
+  }
 }
+
+void RecordTable::grow_to(std::size_t cells) {
+  while (blocks_.size() * kBlockCells < cells) blocks_.push_back(std::make_unique<Cell[]>(kBlockCells));
+}
+
+void RecordTable::reserve(std::size_t rows) { grow_to(rows * columns_.size()); }
 
 void RecordTable::drain(RowSink& sink) {
   const std::size_t n = rows();
   for (std::size_t r = 0; r < n; ++r) sink.row(*this, r);
-  // clear() keeps the capacity: the next slice reuses it, so memory stays at one slice's rows.
-  cells_.clear();
+  // The blocks stay: the next slice reuses them, so memory stays at one slice's rows.
+  size_ = 0;
   drained_ += n;
 }
 

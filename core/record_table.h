@@ -9,6 +9,7 @@
 #include <deque>
 #include <functional>
 #include <initializer_list>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -43,7 +44,7 @@ class RecordTable {
   const std::vector<Column>& columns() const { return columns_; }
   std::size_t column_index(std::string_view name) const;  // throws std::out_of_range
   // Rows held now (appended and not yet drained).
-  std::size_t rows() const { return columns_.empty() ? 0 : cells_.size() / columns_.size(); }
+  std::size_t rows() const { return columns_.empty() ? 0 : size_ / columns_.size(); }
   // Rows ever appended, drained or not.
   std::uint64_t appended() const { return drained_ + rows(); }
 
@@ -53,8 +54,11 @@ class RecordTable {
   Cell symbol(std::string_view text);
   const std::string& symbol_text(std::int64_t code) const { return symbols_.at(code); }
 
-  Cell at(std::size_t row, std::size_t column) const { return cells_[row * columns_.size() + column]; }
-  void reserve(std::size_t rows) { cells_.reserve(rows * columns_.size()); }
+  Cell at(std::size_t row, std::size_t column) const {
+    const std::size_t i = row * columns_.size() + column;
+    return blocks_[i >> kBlockBits][i & (kBlockCells - 1)];
+  }
+  void reserve(std::size_t rows);
 
   // Hands every held row to `sink` in append order, then forgets them (the symbol dictionary
   // stays: codes remain valid). Row indices restart at 0. If the sink throws, the table keeps
@@ -64,7 +68,14 @@ class RecordTable {
  private:
   std::string name_;
   std::vector<Column> columns_;
-  std::vector<Cell> cells_;
+  // The cells held, row after row, in blocks of kBlockCells (32 KiB) kept across drains: a slice
+  // of a large fleet is megabytes of rows, which a vector grown by doubling held up to twice
+  // (and copied at every growth; issue 12, scale).
+  static constexpr std::size_t kBlockBits = 12;
+  static constexpr std::size_t kBlockCells = std::size_t{1} << kBlockBits;
+  void grow_to(std::size_t cells);
+  std::vector<std::unique_ptr<Cell[]>> blocks_;
+  std::size_t size_ = 0;  // cells held
   std::uint64_t drained_ = 0;
   // Transparent hashing: looking a symbol up does not build a std::string.
   struct TextHash {

@@ -106,5 +106,34 @@ TEST(RecordTable, ADrainWhoseSinkThrowsKeepsTheRows) {
   EXPECT_EQ(t.rows(), 1u);
 }
 
+// Issue 12 (scale): the cells live in fixed blocks kept across drains; rows that straddle two
+// blocks (3 columns into blocks of 4096 cells), many slices of them, and reserve() read back as
+// appended.
+TEST(RecordTable, RowsAcrossManyBlocksAndDrainsReadBackAsAppended) {
+  RecordTable t("big", {{"a", ColumnKind::integer}, {"b", ColumnKind::real}, {"c", ColumnKind::time}});
+  struct Check : RowSink {
+    std::int64_t next = 0;
+    void row(const RecordTable& table, std::size_t index) override {
+      EXPECT_EQ(table.at(index, 0).integer, next);
+      EXPECT_EQ(table.at(index, 1).real, 0.5 * static_cast<double>(next));
+      EXPECT_EQ(table.at(index, 2).integer, 3 * next);
+      ++next;
+    }
+  } sink;
+  std::int64_t v = 0;
+  for (int slice = 0; slice < 4; ++slice) {
+    const int rows = slice == 2 ? 100 : 5000 + 3000 * slice;  // shrinking and growing slices
+    if (slice == 3) t.reserve(20000);
+    for (int r = 0; r < rows; ++r, ++v) {
+      t.append({Cell::of_int(v), Cell::of_real(0.5 * static_cast<double>(v)), Cell::of_int(3 * v)});
+    }
+    EXPECT_EQ(t.rows(), static_cast<std::size_t>(rows));
+    t.drain(sink);
+    EXPECT_EQ(t.rows(), 0u);
+  }
+  EXPECT_EQ(sink.next, v);
+  EXPECT_EQ(t.appended(), static_cast<std::uint64_t>(v));
+}
+
 }  // namespace
 }  // namespace railcosim::core
