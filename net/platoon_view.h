@@ -22,7 +22,10 @@ class PlatoonView final : public DeliveryModel {
   // The receivers live here; the shared network gets a callback small enough for std::function
   // to hold without a heap block (one per train: issue 12, scale).
   void attach(NodeId node, Receiver receiver) override {
-    if (node >= receivers_.size()) receivers_.resize(node + 1);
+    if (node >= receivers_.size()) {
+      receivers_.reserve(node + 1);  // exactly: a platoon attaches its few nodes once
+      receivers_.resize(node + 1);
+    }
     receivers_[node] = std::move(receiver);
     shared_.attach(offset_ + node, [this, node](const Message& m) {
       Message local = m;
