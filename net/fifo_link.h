@@ -14,9 +14,9 @@
 // one in transmission sees it still in transmission (ns-3 order when the send was scheduled
 // first). capacity == kUnlimited disables the limit.
 #include <cstdint>
-#include <deque>
 #include <limits>
 #include <optional>
+#include <vector>
 
 #include "core/time.h"
 
@@ -44,6 +44,9 @@ class FifoLink {
                                 core::Time extra = core::Time::zero());
 
   // Packets waiting (not in transmission) at `now` (non-decreasing across calls with offer()).
+  // Only a link of finite capacity keeps its backlog (an unlimited one needs none to admit a
+  // packet: the ideal network's links, two per train); on an unlimited link this throws
+  // std::logic_error.
   std::uint32_t waiting(core::Time now);
   std::uint64_t rate_bps() const { return rate_bps_; }
   core::Time propagation() const { return propagation_; }
@@ -53,12 +56,19 @@ class FifoLink {
 
  private:
   void expire(core::Time now);
+  void push_finish(core::Time t);
 
   std::uint64_t rate_bps_;
   core::Time propagation_;
   std::uint32_t capacity_;
-  std::deque<core::Time> finish_times_;  // admitted packets not yet finished, FIFO order
-  core::Time last_finish_ = core::Time::zero();
+  // Finish times of the admitted packets not yet finished, FIFO order: a ring of ring_.size()
+  // slots (a power of two, empty until the first offer), `count_` of them from `head_`; kept only
+  // with a finite capacity. Not a std::deque, which allocates 512 B when constructed: a network
+  // has two links per train and most hold one packet at a time (issue 12, scale).
+  std::vector<core::Time> ring_;
+  std::uint32_t head_ = 0;
+  std::uint32_t count_ = 0;
+  core::Time last_finish_ = core::Time::from_ns(std::numeric_limits<std::int64_t>::min());  // none yet
   std::uint64_t admitted_ = 0;
   std::uint64_t overflows_ = 0;
 };

@@ -101,8 +101,10 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
   cells_of_.resize(nodes_);
   up_fifo_.reserve(nodes_);
   down_fifo_.reserve(nodes_);
-  up_channel_.reserve(nodes_);
-  down_channel_.reserve(nodes_);
+  // An ideal channel draws nothing (ChannelState::lose, extra_delay): none is built, which saves
+  // two states per train in the ideal configuration (issue 12, scale).
+  if (!config_.uplink.ideal()) up_channel_.reserve(nodes_);
+  if (!config_.downlink.ideal()) down_channel_.reserve(nodes_);
   for (std::size_t c = 0; c < config_.cells.size(); ++c) {
     for (NodeId n : config_.cells[c].covers) {
       if (n >= nodes_) {
@@ -122,11 +124,15 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
     down_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay,
                             config_.radio_queue_capacity);
     const std::string id = std::to_string(n);
-    up_channel_.emplace_back(config_.uplink, streams.stream(config_.stream_prefix + "/up/" + id),
-                             streams.stream(config_.stream_prefix + "/up/" + id + "/interference"));
-    down_channel_.emplace_back(
-        config_.downlink, streams.stream(config_.stream_prefix + "/down/" + id),
-        streams.stream(config_.stream_prefix + "/down/" + id + "/interference"));
+    if (!config_.uplink.ideal()) {
+      up_channel_.emplace_back(config_.uplink, streams.stream(config_.stream_prefix + "/up/" + id),
+                               streams.stream(config_.stream_prefix + "/up/" + id + "/interference"));
+    }
+    if (!config_.downlink.ideal()) {
+      down_channel_.emplace_back(
+          config_.downlink, streams.stream(config_.stream_prefix + "/down/" + id),
+          streams.stream(config_.stream_prefix + "/down/" + id + "/interference"));
+    }
   }
   for (std::uint32_t r = 0; r < rbcs; ++r) {
     rbc_fifo_.emplace_back(0, config_.rbc_processing, config_.rbc_queue_capacity);
@@ -171,20 +177,21 @@ void GsmrNetwork::register_links() {
   if (links_registered_ || packet_log_ == nullptr) return;
   links_registered_ = true;
   PacketLog& log = *packet_log_;
+  log.reserve_links(log.link_count() + 2 * nodes_ + cell_.size() + core_.size() + rbc_fifo_.size() + topology_.edges());
   for (std::size_t n = 0; n < nodes_; ++n) {
-    up_link_.push_back(static_cast<std::int32_t>(log.add_link("radio_up:" + std::to_string(n))));
+    up_link_.push_back(static_cast<std::int32_t>(log.add_link("radio_up:", static_cast<std::uint32_t>(n))));
     down_link_.push_back(
-        static_cast<std::int32_t>(log.add_link("radio_down:" + std::to_string(n))));
+        static_cast<std::int32_t>(log.add_link("radio_down:", static_cast<std::uint32_t>(n))));
     radio_[n].link = up_link_.back();
   }
   for (std::size_t c = 0; c < cell_.size(); ++c) {
-    cell_[c].link = static_cast<std::int32_t>(log.add_link("cell:" + std::to_string(c)));
+    cell_[c].link = static_cast<std::int32_t>(log.add_link("cell:", static_cast<std::uint32_t>(c)));
   }
   for (std::size_t k = 0; k < core_.size(); ++k) {
-    core_[k].link = static_cast<std::int32_t>(log.add_link("core:" + std::to_string(k)));
+    core_[k].link = static_cast<std::int32_t>(log.add_link("core:", static_cast<std::uint32_t>(k)));
   }
   for (std::size_t r = 0; r < rbc_fifo_.size(); ++r) {
-    rbc_link_.push_back(static_cast<std::int32_t>(log.add_link("rbc:" + std::to_string(r))));
+    rbc_link_.push_back(static_cast<std::int32_t>(log.add_link("rbc:", static_cast<std::uint32_t>(r))));
     rbc_[r].link = rbc_link_.back();
   }
   for (std::size_t j = 0; j < nodes_; ++j) {
@@ -193,7 +200,7 @@ void GsmrNetwork::register_links() {
     const auto listeners = topology_.listeners(source);
     for (std::size_t k = 0; k < listeners.size(); ++k) {
       relay_[first + k].link = static_cast<std::int32_t>(
-          log.add_link("relay:" + std::to_string(j) + "->" + std::to_string(listeners[k])));
+          log.add_link("relay:", static_cast<std::uint32_t>(j), listeners[k]));
     }
   }
 }
@@ -345,9 +352,13 @@ bool GsmrNetwork::enter_stage(std::uint32_t f, NodeId train, bool uplink) {
   fl.elements[1] = cell;
   fl.elements[2] = core_link;
   for (int e = 0; e < 3; ++e) fl.epochs[e] = fl.elements[e]->epoch;
-  ChannelState& channel = uplink ? up_channel_[train] : down_channel_[train];
-  fl.lost = channel.lose(now);
-  const core::Time extra = channel.extra_delay();
+  std::vector<ChannelState>& channels = uplink ? up_channel_ : down_channel_;
+  fl.lost = false;
+  core::Time extra = core::Time::zero();
+  if (!channels.empty()) {  // empty: an ideal channel, which would draw nothing
+    fl.lost = channels[train].lose(now);
+    extra = channels[train].extra_delay();
+  }
   FifoLink& fifo = uplink ? up_fifo_[train] : down_fifo_[train];
   const auto admitted =
       fifo.offer(now, std::uint64_t{fl.message.size_bytes} + config_.framing_overhead_bytes, extra);

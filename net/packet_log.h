@@ -40,6 +40,7 @@
 #include <deque>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,23 +75,61 @@ struct SampleRow {
   std::uint64_t message_id = 0;  // the broadcast id when sent
 };
 
+// What a copy carried (the instant its body describes, and the body), on the heap, or nothing:
+// what CopyRow::body holds (PacketLog::keep_messages). Inline, a std::optional<MessageBody> and
+// the sample time took 80 B of every row, kept or not, and a run holds a slice's worth of rows
+// per train (issue 12, scale). Reads as an optional of the body: has_value(), bool, *, ->;
+// assigning a body stores a copy (sampled_at 0). Value semantics (a copy copies the body).
+class MessageBox {
+ public:
+  MessageBox() = default;
+  MessageBox(const MessageBox& o) : carried_(o.carried_ ? std::make_unique<Carried>(*o.carried_) : nullptr) {}
+  MessageBox(MessageBox&&) noexcept = default;
+  MessageBox& operator=(const MessageBox& o) {
+    if (this != &o) carried_ = o.carried_ ? std::make_unique<Carried>(*o.carried_) : nullptr;
+    return *this;
+  }
+  MessageBox& operator=(MessageBox&&) noexcept = default;
+  MessageBox& operator=(MessageBody body) {
+    set(core::Time::zero(), std::move(body));
+    return *this;
+  }
+  void set(core::Time sampled_at, MessageBody body) {
+    carried_ = std::make_unique<Carried>(Carried{sampled_at, std::move(body)});
+  }
+  bool has_value() const { return carried_ != nullptr; }
+  explicit operator bool() const { return has_value(); }
+  const MessageBody& operator*() const { return carried_->body; }
+  const MessageBody* operator->() const { return &carried_->body; }
+  core::Time sampled_at() const { return carried_ ? carried_->sampled_at : core::Time::zero(); }
+  void reset() { carried_.reset(); }
+
+ private:
+  struct Carried {
+    core::Time sampled_at;
+    MessageBody body;
+  };
+  std::unique_ptr<Carried> carried_;
+};
+
+// Fields ordered so that a row is 56 B (a slice's rows are most of a large run's memory).
 struct CopyRow {
   std::uint64_t message_id = 0;
-  MessageKind kind = MessageKind::state_sample;
   NodeId source = 0;
   NodeId destination = 0;
   std::uint32_t size_bytes = 0;
-  core::Time sent_at;
-  core::Time resolved_at;             // delivery or drop time; equals sent_at while in flight
+  MessageKind kind = MessageKind::state_sample;
   bool resolved = false;
   bool delivered = false;
   DropCause cause = DropCause::none;  // set when dropped
+  core::Time sent_at;
+  core::Time resolved_at;             // delivery or drop time; equals sent_at while in flight
   std::int32_t link = kNoLink;        // link where it was dropped (index into links())
   std::int32_t attack = kNoAttack;    // attack interval that dropped it (index into attacks())
   // What the copy carried, kept only under PacketLog::keep_messages(true) (packets.pcap writes
-  // the codec's bytes of it): sampled_at and the body of the message.
-  core::Time sampled_at;
-  std::optional<MessageBody> body;
+  // the codec's bytes of it): the body of the message and the instant it describes (0 without).
+  MessageBox body;
+  core::Time sampled_at() const { return body.sampled_at(); }
   core::Time latency() const { return resolved_at - sent_at; }
 };
 
@@ -161,8 +200,15 @@ class PacketLog {
   void keep_messages(bool keep) { keep_messages_ = keep; }
 
   // --- written by a DeliveryModel ---------------------------------------------------------
-  // Registers a named link (e.g. "radio_up:3"); returns its index.
+  // Registers a named link (e.g. "radio_up:3"); returns its index. The name is kept as a string.
   std::uint32_t add_link(std::string name);
+  // The same for the link "<prefix><a>" (e.g. "radio_up:", 3) or "<prefix><a>-><b>" (a relay),
+  // kept as (prefix, a, b) and spelt only when asked (link_name, links()): a network registers
+  // about four links per train (issue 12, scale). `prefix` must outlive the log (a literal).
+  std::uint32_t add_link(const char* prefix, std::uint32_t a);
+  std::uint32_t add_link(const char* prefix, std::uint32_t a, std::uint32_t b);
+  // Room for `n` links in all (a network that knows its count spares the vectors' doubling).
+  void reserve_links(std::size_t n);
   // Counts `copies` copies entering the link (before any check that may drop them there), and
   // `copies` copies leaving it onwards. A drop on a link is counted by drop().
   void count_link_entry(std::uint32_t link, std::uint64_t copies = 1);
@@ -196,7 +242,12 @@ class PacketLog {
   // The rows not drained yet, in open order; copies()[i] has index copies_drained() + i.
   const std::deque<CopyRow>& copies() const { return copies_; }
   const std::vector<AttackRow>& attacks() const { return attacks_; }
-  const std::vector<std::string>& links() const { return link_names_; }
+  std::size_t link_count() const { return link_names_.size(); }
+  std::string link_name(std::uint32_t link) const;
+  // Every link's name (links()[i] == link_name(i)), spelt on the first call and kept (extended
+  // by later calls when links were added since): a const call that writes a cache, so not to be
+  // made concurrently on one log.
+  const std::vector<std::string>& links() const;
 
   // Counters by source train and kind, summed over kinds, per link (copies = entered,
   // delivered = passed, dropped by cause, in_flight = still on it), per attack interval (drops it
@@ -205,9 +256,9 @@ class PacketLog {
   Counts train(NodeId train) const;
   Counts kind(MessageKind kind) const;
   Counts total() const;
-  const Counts& link(std::uint32_t link) const { return link_counts_.at(link); }
-  std::uint64_t link_entries(std::uint32_t link) const { return link_counts_.at(link).copies; }
-  std::uint64_t link_passed(std::uint32_t link) const { return link_counts_.at(link).delivered; }
+  Counts link(std::uint32_t link) const;
+  std::uint64_t link_entries(std::uint32_t link) const { return link_counts_.at(link).entered; }
+  std::uint64_t link_passed(std::uint32_t link) const { return link_counts_.at(link).passed; }
   const Counts& attack_counts(std::uint32_t attack) const { return attack_counts_.at(attack); }
   std::size_t trains() const { return by_train_.size(); }
 
@@ -247,9 +298,29 @@ class PacketLog {
   std::size_t drained_ = 0;  // rows handed to a sink and forgotten
   Tally drained_tally_;      // recount of those rows
   std::vector<AttackRow> attacks_;
-  std::vector<std::string> link_names_;
+  // A link's name: prefix + a (+ "->" + b unless b == kNoSecond); prefix nullptr: the name is
+  // other_link_names_[a] (add_link(std::string)).
+  struct LinkName {
+    static constexpr std::uint32_t kNoSecond = 0xffffffffu;
+    const char* prefix = nullptr;
+    std::uint32_t a = 0;
+    std::uint32_t b = kNoSecond;
+  };
+  // What a link counts (a Counts has more fields than a link uses: 64 B instead of 104).
+  struct LinkCounts {
+    std::uint64_t entered = 0;
+    std::uint64_t passed = 0;
+    std::uint64_t in_flight = 0;
+    std::array<std::uint64_t, kDropCauses> dropped{};
+    std::uint64_t dropped_total() const { return dropped[1] + dropped[2] + dropped[3] + dropped[4]; }
+  };
+  std::uint32_t add_link(LinkName name);
+
+  std::vector<LinkName> link_names_;
+  std::vector<std::string> other_link_names_;
+  mutable std::vector<std::string> link_name_cache_;  // links()
   std::vector<bool> link_overdrawn_;  // a pass or drop without a matching entry was counted
-  std::vector<Counts> link_counts_;
+  std::vector<LinkCounts> link_counts_;
   std::vector<Counts> attack_counts_;
   std::vector<std::array<Counts, kKinds>> by_train_;
   std::vector<std::array<LatencyHistogram, kKinds>> latency_;

@@ -14,8 +14,9 @@
 // work after that, so the cost figures of such a run are not those of N trains.)
 // setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself,
 // draining the record tables and packet copies after every slice (--slice S simulated seconds,
-// default 1 s as railcosim run does; the slice's unresolved packet copies are about half of the
-// peak's growth above the set-up, a smaller slice trades calls for memory), without the files.
+// default 1 s as railcosim run does; the slice's packet copies, 56 B each and ~18 per train per
+// simulated second, are most of the peak's growth above the set-up, a smaller slice trades calls
+// for memory), without the files.
 //
 // USE
 //   scale_benchmark                                  # 1000..10000 trains in platoons of 10, 10 s
@@ -138,8 +139,13 @@ double cpu_s() {
 }
 
 // Heap bytes in use now (glibc mallinfo2), KiB: what the program holds, without the freed
-// memory that RSS keeps (the YAML tree of the scenario is freed after loading).
-long heap_kib() { return static_cast<long>(mallinfo2().uordblks / 1024); }
+// memory that RSS keeps (the YAML tree of the scenario is freed after loading). Blocks of 128 KiB
+// and more are mmap'ed and counted in hblkhd, not in uordblks: both are counted (uordblks alone
+// said 4 MB after loading 10^4 trains, whose scenario text and vectors are such blocks).
+long heap_kib() {
+  const auto m = mallinfo2();
+  return static_cast<long>((m.uordblks + m.hblkhd) / 1024);
+}
 
 // Resident set now, KiB (/proc/self/statm).
 long rss_kib() {
