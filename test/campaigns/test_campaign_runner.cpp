@@ -157,11 +157,19 @@ TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
                                                           "\ngrid:\n  attacks[0].end: [31, 32, 33, 34, 35, 36, 37, 38]\n"
                                                           "replicates: 4\n");
-  run_campaign(file, options_for(dir / "reference", 2));
+  CampaignOptions whole = options_for(dir / "reference", 2);
+  whole.write_outputs = false;  // as the killed campaign below
+  const auto started = std::chrono::steady_clock::now();
+  run_campaign(file, whole);
+  const double whole_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
   const std::string reference = deterministic_rows(read(dir / "reference"));
 
+  // Each kill lands after 15-40 % of the time the runs still to do took in the whole campaign
+  // here, so that five kills come while runs go on any machine (fixed delays of 50-450 ms let a
+  // fast machine finish all 32 runs in three or four attempts).
   core::RandomStream delays(7, "kill delays");
   int kills = 0;
+  std::size_t recorded = 0;
   for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
     const pid_t child = fork();
     ASSERT_GE(child, 0);
@@ -175,13 +183,14 @@ TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
       }
       _exit(0);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50 + delays.uniform_index(400)));
+    const double still_to_do = static_cast<double>(32 - recorded) / 32.0;
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(whole_ms * still_to_do * delays.uniform(0.15, 0.4)));
     ::kill(child, SIGKILL);
     int status = 0;
     ::waitpid(child, &status, 0);
     if (WIFSIGNALED(status)) ++kills;
     else ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the child failed";
-    const std::size_t recorded = fs::exists(dir / "killed" / "campaign.sqlite") ? read(dir / "killed").runs.size() : 0;
+    recorded = fs::exists(dir / "killed" / "campaign.sqlite") ? read(dir / "killed").runs.size() : 0;
     std::cout << "attempt " << attempt + 1 << ": " << (WIFSIGNALED(status) ? "killed" : "finished") << ", " << recorded
               << " of 32 runs recorded\n";
     if (recorded == 32) break;
