@@ -20,7 +20,8 @@
 //
 // USE
 //   scale_benchmark                                  # 1000..10000 trains in platoons of 10, 10 s
-//   scale_benchmark --trains 1000,2000,4000,8000,10000 --duration 3600   # the figures
+//   scale_benchmark --trains 1000,2000,4000,8000,10000 --duration 3600 --estimate-prediction nominal
+//                                    # the figures (closed_loop, the default, diverges at ~1400 s)
 //   scale_benchmark --followers 1000,10000 --duration 60 --sampling-period 0.1 --record-period 10
 //   scale_benchmark --trains 10000 --slice 0.1                   # drain 10x as often (memory)
 //   scale_benchmark --write-scenario 1000 ... > chain-1000.yaml   # the scenario file, for
@@ -54,6 +55,11 @@ struct Options {
   std::vector<long> followers;  // chain mode when given
   long platoon_size = 10;
   bool line = false;
+  // controller.estimate_prediction of the scenario, if given (--estimate-prediction): the
+  // default closed_loop makes the benchmark's 9-follower chains diverge at ~1400 s
+  // (docs/model.md §2.3a "Long chains"), after which a platoon does no work; a 1 h run at the
+  // issue's size needs nominal.
+  std::string estimate_prediction;
   bool chain = false;  // child mode: --one is a chain of N followers
   double duration_s = 10.0;
   double sampling_period_s = 0.1;
@@ -65,6 +71,10 @@ struct Options {
 };
 
 // A chain of n followers 8 km apart at 60-61 m/s, harmonic gusts on every follower.
+std::string controller_line(const Options& o) {
+  return o.estimate_prediction.empty() ? "" : "controller: {estimate_prediction: " + o.estimate_prediction + "}\n";
+}
+
 std::string chain_scenario(long n, const Options& o) {
   std::ostringstream y;
   y << "name: chain-" << n << "\n"
@@ -88,6 +98,7 @@ std::string chain_scenario(long n, const Options& o) {
   y << "amets: {attack_period: " << 2.5 * o.sampling_period_s << "}\n"
     << "detector: {period: " << 5.0 * o.sampling_period_s << "}\n"
     << "network: {model: ideal}\n"
+    << controller_line(o)
     << "outputs: {record_period: " << o.record_period_s << "}\n";
   return y.str();
 }
@@ -113,7 +124,7 @@ std::string platoon_scenario(long n, const Options& o) {
   } else {
     y << "network: {model: ideal}\n";
   }
-  y << "outputs: {record_period: " << o.record_period_s << "}\n"
+  y << controller_line(o) << "outputs: {record_period: " << o.record_period_s << "}\n"
     << "platoons:\n";
   for (long p = 0; p < platoons; ++p) {
     const double lead = pitch * static_cast<double>(platoons - 1 - p) + 2000.0 * static_cast<double>(k - 1) + 1000.0;
@@ -242,6 +253,7 @@ int main(int argc, char** argv) {
     else if (a == "--record-period") o.record_period_s = std::atof(value());
     else if (a == "--slice") o.slice_s = std::atof(value());
     else if (a == "--one") o.one = std::atol(value());
+    else if (a == "--estimate-prediction") o.estimate_prediction = value();
     else if (a == "--write-scenario") o.write = std::atol(value());
     else if (a == "--write-platoons") {
       o.write = std::atol(value());
@@ -278,6 +290,10 @@ int main(int argc, char** argv) {
                                        "--platoon-size", std::to_string(o.platoon_size)};
       if (chain) args.push_back("--chain");
       if (o.line) args.push_back("--line");
+      if (!o.estimate_prediction.empty()) {
+        args.push_back("--estimate-prediction");
+        args.push_back(o.estimate_prediction);
+      }
       std::vector<char*> cargs;
       for (std::string& s : args) cargs.push_back(s.data());
       cargs.push_back(nullptr);
