@@ -22,13 +22,9 @@ void put_le(std::vector<std::uint8_t>& out, T value) {
 
 }  // namespace
 
-std::vector<std::uint8_t> pcap_record_data(const net::CopyRow& row, const std::vector<std::string>& link_names) {
+std::vector<std::uint8_t> pcap_record_data(const net::CopyRow& row, std::string_view link) {
   if (!row.resolved) throw std::logic_error("pcap_record_data: the copy is still in flight");
   if (!row.body) throw std::logic_error("pcap_record_data: the copy has no body (PacketLog::keep_messages)");
-  const std::string none;
-  const std::string& link = row.link >= 0 && static_cast<std::size_t>(row.link) < link_names.size()
-                                ? link_names[static_cast<std::size_t>(row.link)]
-                                : none;
   if (link.size() > 0xffff - kPcapFixedHeaderBytes) throw std::logic_error("pcap_record_data: link name too long");
 
   net::Message m;
@@ -62,8 +58,8 @@ std::vector<std::uint8_t> pcap_record_data(const net::CopyRow& row, const std::v
   return out;
 }
 
-PcapWriter::PcapWriter(std::string path, const std::vector<std::string>& link_names)
-    : path_(std::move(path)), tmp_(path_ + ".tmp"), link_names_(link_names) {
+PcapWriter::PcapWriter(std::string path, const net::PacketLog& log)
+    : path_(std::move(path)), tmp_(path_ + ".tmp"), log_(log) {
   dead_ = pcap_open_dead_with_tstamp_precision(DLT_USER0, 65535, PCAP_TSTAMP_PRECISION_NANO);
   if (!dead_) throw WriteError("cannot create " + path_ + ": libpcap pcap_open_dead failed");
   // Our own FILE (not pcap_dump_open's path) so that every write error can be seen with ferror.
@@ -99,7 +95,9 @@ void PcapWriter::add(const net::CopyRow& row) {
                            " ns arrived after the records up to " + std::to_string(written_until_.ns()) +
                            " ns were written");
   }
-  held_.push(Held{row.resolved_at, index, pcap_record_data(row, link_names_)});
+  const bool on_link = row.link >= 0 && static_cast<std::size_t>(row.link) < log_.link_count();
+  const std::string link = on_link ? log_.link_name(static_cast<std::uint32_t>(row.link)) : std::string();
+  held_.push(Held{row.resolved_at, index, pcap_record_data(row, link)});
 }
 
 void PcapWriter::advance(core::Time t) {

@@ -42,6 +42,7 @@
 #include <cstdio>
 #include <queue>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "net/packet_log.h"
@@ -59,12 +60,15 @@ constexpr std::uint8_t kPcapDropped = 2;
 
 // The record data of one resolved copy (pseudo-header + codec bytes). The row must carry its
 // body (net::PacketLog::keep_messages(true)); throws std::logic_error otherwise or if in flight.
-std::vector<std::uint8_t> pcap_record_data(const net::CopyRow& row, const std::vector<std::string>& link_names);
+// `link_name`: the name of the link where a dropped copy was lost (net::PacketLog::link_name).
+std::vector<std::uint8_t> pcap_record_data(const net::CopyRow& row, std::string_view link_name);
 
 class PcapWriter {
  public:
-  // Creates `path`.tmp. `link_names` (net::PacketLog::links()) must outlive this.
-  PcapWriter(std::string path, const std::vector<std::string>& link_names);
+  // Creates `path`.tmp. `log` (the run's packet log, whose copies are added) must outlive this:
+  // each copy's link is spelt from it when the copy is added (a network may register links
+  // during the run, so no list of names taken at the start would do).
+  PcapWriter(std::string path, const net::PacketLog& log);
   ~PcapWriter();
   PcapWriter(const PcapWriter&) = delete;
   PcapWriter& operator=(const PcapWriter&) = delete;
@@ -90,7 +94,7 @@ class PcapWriter {
   void check_stream(const char* action);
 
   std::string path_, tmp_;
-  const std::vector<std::string>& link_names_;
+  const net::PacketLog& log_;
   pcap_t* dead_ = nullptr;
   std::FILE* file_ = nullptr;
   pcap_dumper_t* dumper_ = nullptr;

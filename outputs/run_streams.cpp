@@ -47,7 +47,7 @@ RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir)
   if (o.pcap) {
     files_.emplace_back("packets.pcap");
     sim.packet_log().keep_messages(true);
-    pcap_ = std::make_unique<PcapWriter>((fs::path(dir) / "packets.pcap").string(), sim.packet_log().links());
+    pcap_ = std::make_unique<PcapWriter>((fs::path(dir) / "packets.pcap").string(), sim.packet_log());
   }
 }
 

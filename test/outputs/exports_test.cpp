@@ -231,6 +231,32 @@ TEST(PcapExport, EveryResolvedCopyOfPacketsCsvIsOneRecordAtItsTimeInTimeOrder) {
   EXPECT_EQ(bodies.size(), 4u) << "state samples, leader states, estimates and identification values";
 }
 
+// Without an attack (radio loss only) the network registers its links during the run (at the first broadcast), not
+// when the writer is made: a dropped copy's record still names its link, and packets.pcap is the
+// same whether or not packets.csv is written (the writer once read a name list taken at the
+// start, which only packets.csv's own reads kept up to date).
+TEST(PcapExport, ADroppedCopyNamesItsLinkWithoutAnAttackAndWithoutPacketsCsv) {
+  const std::string base = "base: " + (kSource / "scenarios/what-if/realistic-gsmr-compensated.yaml").string() +
+                           "\nsimulation: {duration: 8}\nattacks: []\nnetwork: {model: gsmr, loss: 0.05}\n";
+  const auto run = [&](const std::string& name, const std::string& outputs) {
+    return run_once(name, scenarios::load_scenario_text(base + outputs, (kWork / (name + ".yaml")).string()));
+  };
+  const fs::path with_csv = run("no-attack-csv", "outputs: {pcap: true}\n");
+  const fs::path without_csv = run("no-attack-no-csv", "outputs: {pcap: true, files: [timeseries, events]}\n");
+  ASSERT_FALSE(fs::exists(without_csv / "packets.csv"));
+  EXPECT_EQ(slurp(with_csv / "packets.pcap"), slurp(without_csv / "packets.pcap"));
+  std::size_t dropped = 0;
+  for (const PcapRecord& r : read_pcap(without_csv / "packets.pcap")) {
+    ASSERT_GE(r.data.size(), kPcapFixedHeaderBytes);
+    if (r.data[1] != kPcapDropped) continue;
+    ++dropped;
+    const std::uint16_t link_length = le<std::uint16_t>(r.data.data() + 48);
+    const std::string link(reinterpret_cast<const char*>(r.data.data() + 50), link_length);
+    EXPECT_FALSE(link.empty()) << "a dropped copy at " << r.ts_ns << " ns names no link";
+  }
+  EXPECT_GT(dropped, 0u) << "no copy was lost: the test sees nothing";
+}
+
 TEST(PcapExport, TheSameRunGivesTheSameBytes) {
   const fs::path again = run_once("again");
   EXPECT_TRUE(slurp(again / "packets.pcap") == slurp(shared_run() / "packets.pcap"));
@@ -291,13 +317,13 @@ TEST(PcapExport, AWriteErrorIsAWriteErrorNamingTheFileAndLeavesNothing) {
   const fs::path path = kWork / "full.pcap";
   fs::remove(path.string() + ".tmp");
   fs::create_symlink("/dev/full", path.string() + ".tmp");
-  const std::vector<std::string> links;
+  const net::PacketLog log;
   net::CopyRow row;
   row.resolved = row.delivered = true;
   row.resolved_at = core::milliseconds(5);
   row.body = net::Identification{1.5};
   try {
-    PcapWriter w(path.string(), links);
+    PcapWriter w(path.string(), log);
     for (int i = 0; i < 20000; ++i) w.add(row);
     w.commit();
     FAIL() << "no error";
