@@ -35,7 +35,7 @@ struct PredictedEstimate {
 };
 
 // What the agent knows of one follower source's estimate (one observer slot), kept together:
-// the three are read at every instant, one cache line instead of three.
+// the three are read at every instant, from one vector (80 B per slot) instead of three.
 struct NeighbourSlot {
   PendingEstimate pending;
   core::Time applied_at;      // sample instant of the estimate in the slot

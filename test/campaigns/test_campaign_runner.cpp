@@ -169,6 +169,7 @@ TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   // fast machine finish all 32 runs in three or four attempts).
   core::RandomStream delays(7, "kill delays");
   int kills = 0;
+  int kills_mid_campaign = 0;  // the child had recorded some runs, not all, when it was killed
   std::size_t recorded = 0;
   for (int attempt = 0; attempt < 40 && kills < 5; ++attempt) {
     const pid_t child = fork();
@@ -190,12 +191,15 @@ TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
     ::waitpid(child, &status, 0);
     if (WIFSIGNALED(status)) ++kills;
     else ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "the child failed";
+    const std::size_t before = recorded;
     recorded = fs::exists(dir / "killed" / "campaign.sqlite") ? read(dir / "killed").runs.size() : 0;
+    if (WIFSIGNALED(status) && recorded > before && recorded < 32) ++kills_mid_campaign;
     std::cout << "attempt " << attempt + 1 << ": " << (WIFSIGNALED(status) ? "killed" : "finished") << ", " << recorded
               << " of 32 runs recorded\n";
     if (recorded == 32) break;
   }
   EXPECT_GE(kills, 5);
+  EXPECT_GE(kills_mid_campaign, 3) << "the kills did not land while runs went";
   const CampaignOutcome rest = run_campaign(file, options_for(dir / "killed", 2));
   EXPECT_EQ(rest.progress.recorded, 32u);
   EXPECT_EQ(deterministic_rows(read(dir / "killed")), reference);

@@ -141,7 +141,7 @@ class ChainModel {
     return m;
   }
 
-  // e^{G_j h} of the prediction state [x̂_j; q_j] (Agent's predictor_h_).
+  // e^{G_j h} of the prediction state [x̂_j; q_j] (trains::NeighbourPredictor::step).
   Eigen::Matrix3d predictor_h(int j) const {
     Eigen::Matrix3d g = Eigen::Matrix3d::Zero();
     g.topLeftCorner<2, 2>() = abk_;
@@ -340,7 +340,10 @@ Mode fleet_slow_mode(EstimatePrediction prediction) {
     }
     prev = e;
   }
-  EXPECT_GT(peak_t.size(), 10u);
+  if (peak_t.size() <= 10 || crossings.size() < 2) {
+    ADD_FAILURE() << peak_t.size() << " half-cycle peaks, " << crossings.size() << " zero crossings: no oscillation to fit";
+    return {std::nan(""), std::nan("")};
+  }
   const double k = static_cast<double>(peak_t.size());
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (std::size_t q = 0; q < peak_t.size(); ++q) {

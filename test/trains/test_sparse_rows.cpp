@@ -5,7 +5,10 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <algorithm>
 #include <random>
+#include <set>
+#include <vector>
 
 #include "trains/follower_dynamics.h"
 
@@ -53,6 +56,44 @@ TEST(SparseRows, ProductIsBitIdenticalToEigensDenseProduct) {
     }
   }
   EXPECT_EQ(compared, 50 * (1 + 2 + 3 + 13 + 15 + 17 + 40));
+}
+
+// Each block runs a kernel compiled for its column count (up to kUnrolledColumns, the loop
+// beyond): rows in pairs of one pattern and single rows with every count from 0 to 30 non-zeros,
+// compared bit for bit with the dense product.
+TEST(SparseRows, EveryKernelGivesTheDenseProductsBitsForPairedAndSingleRowsOfEveryCount) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int n = 31;
+  std::set<std::pair<int, int>> seen;  // (rows, count) of the blocks built
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(2 * n + n, n);
+    for (int count = 0; count < n; ++count) {
+      // rows 2 count, 2 count + 1: one pattern of `count` non-zeros; row 2 n + count: alone.
+      std::vector<int> cols(n);
+      for (int j = 0; j < n; ++j) cols[j] = j;
+      std::shuffle(cols.begin(), cols.end(), rng);
+      for (int k = 0; k < count; ++k) {
+        a(2 * count, cols[k]) = std::ldexp(u(rng), trial % 9 - 4);
+        a(2 * count + 1, cols[k]) = std::ldexp(u(rng), trial % 7 - 3);
+        a(2 * n + count, cols[(k + trial) % n]) = u(rng);
+      }
+    }
+    Eigen::VectorXd x(n);
+    for (int j = 0; j < n; ++j) x(j) = j % 5 == 0 ? -0.0 : std::ldexp(u(rng), j % 11 - 5);
+    const Eigen::VectorXd dense = a * x;
+    const SparseRows s = SparseRows::of(a);
+    for (const SparseRows::Block& b : s.blocks) seen.insert({b.rows, b.count});
+    Eigen::VectorXd sparse(a.rows());
+    s.times(x.data(), sparse.data());
+    for (Eigen::Index i = 0; i < a.rows(); ++i) {
+      ASSERT_EQ(bits(sparse(i)), bits(dense(i))) << "trial " << trial << " row " << i;
+    }
+  }
+  for (int count = 1; count < n; ++count) {
+    EXPECT_TRUE(seen.count({2, count})) << "no pair block of " << count << " columns";
+  }
+  EXPECT_GT(n - 1, SparseRows::kUnrolledColumns);  // the loop kernel is exercised too
 }
 
 TEST(SparseRows, KeepsOnlyTheNonZerosAndPairsRowsOfOnePattern) {

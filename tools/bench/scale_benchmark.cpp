@@ -70,11 +70,12 @@ struct Options {
   bool write_platoons = false;  // --write-platoons N: N trains in platoons instead
 };
 
-// A chain of n followers 8 km apart at 60-61 m/s, harmonic gusts on every follower.
+// The scenario's controller line for --estimate-prediction (none without it).
 std::string controller_line(const Options& o) {
   return o.estimate_prediction.empty() ? "" : "controller: {estimate_prediction: " + o.estimate_prediction + "}\n";
 }
 
+// A chain of n followers 8 km apart at 60-61 m/s, harmonic gusts on every follower.
 std::string chain_scenario(long n, const Options& o) {
   std::ostringstream y;
   y << "name: chain-" << n << "\n"
