@@ -157,18 +157,26 @@ struct AttackRow {
 };
 
 // Additive counters. `latency_*` over delivered copies only.
+using DropCounts = std::array<std::uint64_t, kDropCauses>;  // indexed by DropCause (none unused)
+// Every drop of `d`, of any cause.
+inline std::uint64_t total_drops(const DropCounts& d) {
+  std::uint64_t n = 0;
+  for (std::size_t c = 1; c < d.size(); ++c) n += d[c];
+  return n;
+}
+
 struct Counts {
   std::uint64_t samples = 0;     // sampling instants
   std::uint64_t suppressed = 0;  // of which suppressed
   std::uint64_t sent = 0;        // of which sent (broadcasts)
   std::uint64_t copies = 0;      // (message, listener) copies sent
   std::uint64_t delivered = 0;
-  std::array<std::uint64_t, kDropCauses> dropped{};  // indexed by DropCause (none unused)
+  DropCounts dropped{};
   std::uint64_t in_flight = 0;
   std::int64_t latency_sum_ns = 0;
   std::int64_t latency_max_ns = 0;
 
-  std::uint64_t dropped_total() const { return dropped[1] + dropped[2] + dropped[3] + dropped[4]; }
+  std::uint64_t dropped_total() const { return total_drops(dropped); }
   std::uint64_t drops(DropCause c) const { return dropped[static_cast<std::size_t>(c)]; }
   double mean_latency_seconds() const {
     return delivered == 0 ? 0.0 : static_cast<double>(latency_sum_ns) * 1e-9 / delivered;
@@ -311,8 +319,8 @@ class PacketLog {
     std::uint64_t entered = 0;
     std::uint64_t passed = 0;
     std::uint64_t in_flight = 0;
-    std::array<std::uint64_t, kDropCauses> dropped{};
-    std::uint64_t dropped_total() const { return dropped[1] + dropped[2] + dropped[3] + dropped[4]; }
+    DropCounts dropped{};
+    std::uint64_t dropped_total() const { return total_drops(dropped); }
   };
   std::uint32_t add_link(LinkName name);
 

@@ -100,8 +100,8 @@ struct FollowerModelSpec {
 // bit-identical for finite x (0 · inf would be NaN densely; a non-finite state ends the run:
 // Agent::observe).
 // times() runs each block through a kernel chosen when the block is built: for up to
-// kUnrolledColumns columns, one compiled for that count (no loop left: a third of the loop's
-// instructions per product, measured on the paper case), beyond that the loop.
+// kUnrolledColumns columns, one compiled for that count (no loop left: the paper case's step
+// fell from 2 430 to 1 600 instructions per instant), beyond that the loop.
 struct SparseRows {
   static constexpr int kUnrolledColumns = 24;
   using Kernel = void (*)(const int* col, const double* val, int count, const double* x, double* y);

@@ -48,11 +48,10 @@ const RunRecord& attack_run() {
   return r;
 }
 
-// Every drawn series of every plot: its node (from its <title>) → the colours it was drawn in.
-// A plain scan, not std::regex: libstdc++'s regex executor recurses once per character, and a
-// polyline's thousands of points overflowed the stack of the sanitizer build at -O1.
 // Each `opening` + "#RRGGBB" whose tag (with more attributes if `more_attributes`) is followed
-// by <title>NODE</title>: NODE → the colour.
+// by <title>NODE</title>: NODE → the colour. A plain scan, not std::regex: libstdc++'s regex
+// executor recurses once per character, and a polyline's thousands of points overflowed the
+// stack of the sanitizer build at -O1.
 void collect(const std::string& svg, const std::string& opening, bool more_attributes,
              std::map<std::string, std::set<std::string>>& out) {
   for (std::size_t at = svg.find(opening); at != std::string::npos; at = svg.find(opening, at + 1)) {
@@ -68,6 +67,7 @@ void collect(const std::string& svg, const std::string& opening, bool more_attri
   }
 }
 
+// Every drawn series of every plot: its node (from its <title>) → the colours it was drawn in.
 std::map<std::string, std::set<std::string>> colours_by_node(const std::vector<ReportPlot>& plots) {
   std::map<std::string, std::set<std::string>> out;
   for (const ReportPlot& p : plots) {

@@ -2,10 +2,10 @@
 // bits of Eigen's dense product, which the golden outputs were made with.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
-#include <algorithm>
 #include <random>
 #include <set>
 #include <vector>
