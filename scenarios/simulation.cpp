@@ -405,7 +405,7 @@ struct Simulation::Impl {
         platoon_configs[p].train_id_offset = offsets[p];
         views.push_back(std::make_unique<net::PlatoonView>(network, offsets[p]));
         fleets.push_back(
-            std::make_unique<trains::Fleet>(ctx, *views.back(), std::move(platoon_configs[p]), &model_cache));
+            std::make_unique<trains::Fleet>(ctx, *views.back(), std::move(platoon_configs[p]), &fleet_shared));
       }
       fleet_config = fleets.front()->config();
     }
@@ -456,8 +456,9 @@ struct Simulation::Impl {
   std::vector<net::NodeId> offsets;  // first global node id of each platoon
   std::vector<std::unique_ptr<net::PlatoonView>> views;
   // The platoons' fleets share the linear parts of their followers' models (built once per
-  // distinct set of inputs); declared before the fleets, which hold pointers into it.
-  trains::FollowerModelCache model_cache;
+  // distinct set of inputs) and one outbox; declared before the fleets, which hold pointers
+  // into it.
+  trains::FleetShared fleet_shared;
   std::vector<std::unique_ptr<trains::Fleet>> fleets;
   std::unique_ptr<net::LineHandover> handover;
   trains::FleetSummary summary;

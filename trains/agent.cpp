@@ -19,7 +19,8 @@ AgentParams with_slots(AgentParams p) {
 
 Agent::Agent(AgentParams params, FollowerModelCache* cache)
     : params_(with_slots(std::move(params))),
-      model_(params_.model, params_.sampling_period.seconds(), params_.max_substep, cache) {
+      model_(FollowerModel::Borrowed{}, params_.model, params_.sampling_period.seconds(),
+             params_.max_substep, cache) {
   const double h = params_.sampling_period.seconds();
   int slots = 0;
   for (net::NodeId src : params_.sources) {
@@ -67,8 +68,35 @@ Agent::Agent(AgentParams params, FollowerModelCache* cache)
   stats_.summary.train = params_.id;
 }
 
-Agent::Agent(Agent&&) noexcept = default;
-Agent& Agent::operator=(Agent&&) noexcept = default;
+// model_ reads params_.model where this agent keeps it: a move re-points it.
+Agent::Agent(Agent&& o) noexcept
+    : params_(std::move(o.params_)),
+      model_(std::move(o.model_)),
+      model_cut_(std::move(o.model_cut_)),
+      slot_of_source_(std::move(o.slot_of_source_)),
+      closed_loop_(o.closed_loop_),
+      closed_loop_h_(o.closed_loop_h_),
+      predictors_(std::move(o.predictors_)),
+      state_(std::move(o.state_)),
+      identification_(std::move(o.identification_)),
+      stats_(std::move(o.stats_)) {
+  model_.rebind(params_.model);
+}
+
+Agent& Agent::operator=(Agent&& o) noexcept {
+  params_ = std::move(o.params_);
+  model_ = std::move(o.model_);
+  model_cut_ = std::move(o.model_cut_);
+  slot_of_source_ = std::move(o.slot_of_source_);
+  closed_loop_ = o.closed_loop_;
+  closed_loop_h_ = o.closed_loop_h_;
+  predictors_ = std::move(o.predictors_);
+  state_ = std::move(o.state_);
+  identification_ = std::move(o.identification_);
+  stats_ = std::move(o.stats_);
+  model_.rebind(params_.model);
+  return *this;
+}
 Agent::~Agent() = default;
 
 

@@ -108,7 +108,9 @@ class Agent {
   void store(const Vec2& theta, const AmetsParams& amets);
 
   AgentParams params_;
-  FollowerModel model_;  // inline: read at every instant, next to the rest of the agent
+  // Inline: read at every instant, next to the rest of the agent; reads params_.model (no copy).
+  // A new member must be added to the move constructor and assignment too.
+  FollowerModel model_;
   std::unique_ptr<FollowerModel> model_cut_;  // open_loop_under_attack, used while β_i = 1
   std::vector<int> slot_of_source_;           // observer slot of each source (-1: the leader)
   Eigen::Matrix2d closed_loop_;               // A - B K

@@ -8,6 +8,7 @@
 
 #include "core/periodic_process.h"
 #include "net/identification_node.h"
+#include "trains/outbox.h"
 
 namespace railcosim::trains {
 
@@ -202,47 +203,6 @@ AgentParams agent_params(const FleetConfig& cf, net::NodeId follower, core::Time
   return p;
 }
 
-namespace {
-
-// The messages of one sampling instant, broadcast in the order they were queued (which fixes
-// the message ids), and the packet-log rows of the instant, recorded in their own order.
-class Outbox {
- public:
-  void send(net::Message m) { sends_.push_back(std::move(m)); }
-  std::size_t last() const { return sends_.size() - 1; }
-  void log_sent(net::NodeId source, net::MessageKind kind, std::size_t send) {
-    rows_.push_back({source, kind, static_cast<std::ptrdiff_t>(send)});
-  }
-  void log_suppressed(net::NodeId source, net::MessageKind kind) { rows_.push_back({source, kind, -1}); }
-
-  // `offset`: FleetConfig::train_id_offset (the log is the shared network's).
-  void flush(core::Time t, net::DeliveryModel& network, net::PacketLog& log, net::NodeId offset) {
-    ids_.resize(sends_.size());
-    for (std::size_t i = 0; i < sends_.size(); ++i) ids_[i] = network.broadcast(std::move(sends_[i]));
-    for (const Row& r : rows_) {
-      if (r.send < 0) {
-        log.record_sample(t, r.source + offset, r.kind, false);
-      } else {
-        log.record_sample(t, r.source + offset, r.kind, true, ids_[static_cast<std::size_t>(r.send)]);
-      }
-    }
-    sends_.clear();
-    rows_.clear();
-  }
-
- private:
-  struct Row {
-    net::NodeId source;
-    net::MessageKind kind;
-    std::ptrdiff_t send;  // index into sends_, -1: suppressed
-  };
-  std::vector<net::Message> sends_;
-  std::vector<Row> rows_;
-  std::vector<std::uint64_t> ids_;
-};
-
-}  // namespace
-
 struct Fleet::Impl {
   Impl(core::SimContext& c, net::DeliveryModel& n, const FleetConfig& cf)
       : ctx(c), network(n), cfg(cf) {}
@@ -262,11 +222,11 @@ struct Fleet::Impl {
   // Only without the network's log: 1000 platoons on one network would otherwise hold 1000
   // empty logs (per-train counters and histograms, ~0.5 KiB per train).
   std::unique_ptr<net::PacketLog> own_log;
-  FollowerModelCache own_model_cache;  // without a shared cache: this fleet's followers share it
+  FleetShared own_shared;  // without a simulation's: this fleet's followers share its cache
   net::PacketLog* log = nullptr;
   std::vector<Agent> agents;
   std::vector<std::pair<double, std::optional<core::Time>>> a0_snapshot;  // paper model: â0 per agent
-  Outbox outbox;
+  Outbox* outbox_ = nullptr;  // the shared one (empty between ticks)
   core::Time start;
   bool ff = true;
   // Leader.
@@ -283,6 +243,8 @@ struct Fleet::Impl {
   core::RecordTable* events_table = nullptr;
   std::unique_ptr<core::PeriodicProcess> sampler;
   std::unique_ptr<core::PeriodicProcess> recorder;
+
+  Outbox& outbox() { return *outbox_; }
 
   void event(core::Time t, net::NodeId train, const char* kind, double a, double b) {
     core::RecordTable& ev = *events_table;
@@ -304,8 +266,8 @@ struct Fleet::Impl {
              t - leader_at >= cfg.leader_heartbeat || acc != leader_acc;
     }
     if (!send) return;
-    outbox.send(net::Message::make(net::kLeader, t, net::LeaderState{k.position, k.velocity, acc}));
-    outbox.log_sent(net::kLeader, net::MessageKind::state_sample, outbox.last());
+    outbox().send(net::Message::make(net::kLeader, t, net::LeaderState{k.position, k.velocity, acc}));
+    outbox().log_sent(net::kLeader, net::MessageKind::state_sample, outbox().last());
     leader_any = true;
     leader_at = t;
     leader_pos = k.position;
@@ -322,14 +284,14 @@ struct Fleet::Impl {
     }
     if (d.action == Decision::Action::none) return;
     if (d.action == Decision::Action::suppressed) {
-      outbox.log_suppressed(ag.id(), net::MessageKind::state_sample);
+      outbox().log_suppressed(ag.id(), net::MessageKind::state_sample);
       return;
     }
-    outbox.send(net::Message::make(ag.id(), t, *d.sample));
-    const std::size_t sample = outbox.last();
-    outbox.send(net::Message::make(ag.id(), t, *d.estimate));
-    outbox.log_sent(ag.id(), net::MessageKind::estimate, outbox.last());
-    outbox.log_sent(ag.id(), net::MessageKind::state_sample, sample);
+    outbox().send(net::Message::make(ag.id(), t, *d.sample));
+    const std::size_t sample = outbox().last();
+    outbox().send(net::Message::make(ag.id(), t, *d.estimate));
+    outbox().log_sent(ag.id(), net::MessageKind::estimate, outbox().last());
+    outbox().log_sent(ag.id(), net::MessageKind::state_sample, sample);
     if (d.action == Decision::Action::hello) {
       event(t, ag.id(), "hello", 0.0, d.threshold);
     } else if (d.action == Decision::Action::heartbeat) {
@@ -345,18 +307,18 @@ struct Fleet::Impl {
   void identification_step(core::Time t, bool leader_emits) {
     const std::uint32_t size = cfg.identification.size_bytes;
     if (leader_emits) {
-      outbox.send(net::Message::make(net::kLeader, t,
+      outbox().send(net::Message::make(net::kLeader, t,
                                      net::leader_emission(cfg.identification, start, t), size));
-      outbox.log_sent(net::kLeader, net::MessageKind::identification, outbox.last());
+      outbox().log_sent(net::kLeader, net::MessageKind::identification, outbox().last());
       ++ident_sent;
     }
     for (Agent& ag : agents) {
       if (const std::optional<net::Identification> r = ag.identification_relay(t)) {
-        outbox.send(net::Message::make(ag.id(), t, *r, size));
-        outbox.log_sent(ag.id(), net::MessageKind::identification, outbox.last());
+        outbox().send(net::Message::make(ag.id(), t, *r, size));
+        outbox().log_sent(ag.id(), net::MessageKind::identification, outbox().last());
         ++ident_sent;
       } else {
-        outbox.log_suppressed(ag.id(), net::MessageKind::identification);
+        outbox().log_suppressed(ag.id(), net::MessageKind::identification);
       }
     }
   }
@@ -418,7 +380,7 @@ struct Fleet::Impl {
     for (Agent& ag : agents) {
       if (!ag.observe(lk, ahead, limit)) {
         stop(t);
-        outbox.flush(t, network, *log, cfg.train_id_offset);  // the leader's broadcast of this instant
+        outbox().flush(t, network, *log, cfg.train_id_offset);  // the leader's broadcast of this instant
         return;
       }
     }
@@ -433,7 +395,7 @@ struct Fleet::Impl {
       const bool grid = net::is_identification_tick(cfg.identification, start, t);
       if (grid || cfg.identification.policy == net::RelayPolicy::on_change) identification_step(t, grid);
     }
-    outbox.flush(t, network, *log, cfg.train_id_offset);
+    outbox().flush(t, network, *log, cfg.train_id_offset);
     last_tick = t;
     ticked = true;
   }
@@ -503,7 +465,7 @@ struct Fleet::Impl {
 };
 
 Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig config,
-             FollowerModelCache* model_cache)
+             FleetShared* shared)
     : config_(std::move(config)) {
   config_.validate();
   impl_ = std::make_unique<Impl>(ctx, network, config_);
@@ -522,7 +484,9 @@ Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig con
   const std::size_t n = cf.followers.size();
   im.agents.reserve(n);
   const std::vector<int> hops = cf.topology.hops_from_leader();  // one search for all followers
-  FollowerModelCache* cache = model_cache != nullptr ? model_cache : &im.own_model_cache;
+  FleetShared& sh = shared != nullptr ? *shared : im.own_shared;
+  im.outbox_ = &sh.outbox;
+  FollowerModelCache* cache = &sh.models;
   for (std::size_t i = 0; i < n; ++i) {
     im.agents.emplace_back(agent_params(cf, static_cast<net::NodeId>(i + 1), im.start, &hops), cache);
   }

@@ -50,6 +50,7 @@
 #include "trains/agent_params.h"
 #include "trains/amets.h"
 #include "trains/control_request.h"
+#include "trains/fleet_shared.h"
 #include "trains/follower_dynamics.h"
 #include "trains/follower_summary.h"
 #include "trains/leader_profile.h"
@@ -203,13 +204,13 @@ class Fleet {
   // Validates the config, attaches a receiver for every node and schedules the sampling,
   // identification and recording processes from ctx.now(). Uses network.packet_log() if set,
   // otherwise an own log (then only the sampling decisions are in it).
-  // `model_cache`: the linear parts of the followers' models, shared with other fleets of the
-  // same run (the platoons of a scenario: 1000 platoons of equal trains then build one set of
-  // matrix exponentials, not 1000, and step with one set of matrices that stays in the CPU
-  // cache); it must outlive the fleet and is only touched here, in the constructor. Null: an
-  // own cache (shared by this fleet's followers only).
+  // `shared`: what this fleet shares with the other fleets of the same run (the platoons of a
+  // scenario): the followers' models' linear parts (1000 platoons of equal trains then build one
+  // set of matrix exponentials, not 1000, and step with one set of matrices that stays in the
+  // CPU cache) and the outbox of the instant. It must outlive the fleet, and its fleets must run
+  // on one thread. Null: the fleet's own.
   Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig config,
-        FollowerModelCache* model_cache = nullptr);
+        FleetShared* shared = nullptr);
   ~Fleet();
   Fleet(const Fleet&) = delete;
   Fleet& operator=(const Fleet&) = delete;

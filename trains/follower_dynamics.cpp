@@ -269,69 +269,84 @@ std::shared_ptr<const NeighbourPredictor> FollowerModelCache::predictor(const Co
 
 FollowerModel::FollowerModel(FollowerModelSpec spec, double step, double max_substep,
                              FollowerModelCache* cache)
-    : spec_(std::move(spec)) {
+    : owned_(std::make_unique<const FollowerModelSpec>(std::move(spec))), spec_(owned_.get()) {
+  build(step, max_substep, cache);
+}
+
+FollowerModel::FollowerModel(Borrowed, const FollowerModelSpec& spec, double step, double max_substep,
+                             FollowerModelCache* cache)
+    : spec_(&spec) {
+  build(step, max_substep, cache);
+}
+
+void FollowerModel::rebind(const FollowerModelSpec& spec) {
+  if (owned_ == nullptr) spec_ = &spec;
+}
+
+void FollowerModel::build(double step, double max_substep, FollowerModelCache* cache) {
+  const FollowerModelSpec& spec = *spec_;
   if (!(step > 0.0)) throw std::invalid_argument("FollowerModel: the step must be > 0 s");
-  if (spec_.mode == TrainMode::realistic && spec_.line == nullptr) {
+  if (spec.mode == TrainMode::realistic && spec.line == nullptr) {
     throw std::invalid_argument("FollowerModel: the realistic mode needs a line profile");
   }
-  layout_.n_neighbours = spec_.n_neighbours;
-  layout_.held_control = spec_.sampled_control;
-  linear_ = spec_.mode == TrainMode::ideal && spec_.cosine_gusts.empty();
+  layout_.n_neighbours = spec.n_neighbours;
+  layout_.held_control = spec.sampled_control;
+  linear_ = spec.mode == TrainMode::ideal && spec.cosine_gusts.empty();
   step_ = step;
   if (cache == nullptr) {
     lin_ = std::make_shared<const FollowerLinearPart>(
-        build_linear_part(spec_, layout_, linear_, step, max_substep));
+        build_linear_part(spec, layout_, linear_, step, max_substep));
     return;
   }
-  std::vector<std::uint64_t> key = linear_key(spec_, linear_, step, max_substep);
+  std::vector<std::uint64_t> key = linear_key(spec, linear_, step, max_substep);
   lin_ = cache->find(key);
   if (lin_ == nullptr) {
     lin_ = std::make_shared<const FollowerLinearPart>(
-        build_linear_part(spec_, layout_, linear_, step, max_substep));
+        build_linear_part(spec, layout_, linear_, step, max_substep));
     cache->insert(std::move(key), lin_);
   }
 }
 
 double FollowerModel::control_law(const Eigen::VectorXd& z) const {
-  const Vec2& k = spec_.gains.k;
-  const Vec2& f = spec_.gains.f;
+  const Vec2& k = spec_->gains.k;
+  const Vec2& f = spec_->gains.f;
   const Eigen::Vector2d dhat = disturbance_estimate(z);
   double u = -(k[0] * z(FollowerLayout::xhat) + k[1] * z(FollowerLayout::xhat + 1)) - (f[0] * dhat(0) + f[1] * dhat(1));
-  if (spec_.feedforward) u += z(layout_.a0());
+  if (spec_->feedforward) u += z(layout_.a0());
   return u;
 }
 
 double FollowerModel::applied(const Eigen::VectorXd& z, double u, double* force) const {
-  if (spec_.mode == TrainMode::ideal) {
+  if (spec_->mode == TrainMode::ideal) {
     if (force != nullptr) {
-      *force = spec_.line == nullptr
-                   ? spec_.train.mass * u
-                   : spec_.train.mass * u +
-                         spec_.train.modelled_resistance(*spec_.line, z(0) - spec_.offset, z(1));
+      *force = spec_->line == nullptr
+                   ? spec_->train.mass * u
+                   : spec_->train.mass * u +
+                         spec_->train.modelled_resistance(*spec_->line, z(0) - spec_->offset, z(1));
     }
     return u;
   }
-  const double s = z(0) - spec_.offset;
+  const double s = z(0) - spec_->offset;
   const double v = z(1);
-  const double m = spec_.train.mass;
-  const double fr_hat = spec_.train.modelled_resistance(*spec_.line, s, v);
-  const double f = std::clamp(m * u + fr_hat, -spec_.train.limits.braking_limit(v, m),
-                              spec_.train.limits.traction_limit(v));
+  const double m = spec_->train.mass;
+  const double fr_hat = spec_->train.modelled_resistance(*spec_->line, s, v);
+  const double f = std::clamp(m * u + fr_hat, -spec_->train.limits.braking_limit(v, m),
+                              spec_->train.limits.traction_limit(v));
   if (force != nullptr) *force = f;
   return (f - fr_hat) / m;
 }
 
 Eigen::VectorXd FollowerModel::residual(const Eigen::VectorXd& z, double t) const {
   double extra = 0.0;
-  for (const CosineGust& g : spec_.cosine_gusts) extra -= g.force(t) / spec_.train.mass;
+  for (const CosineGust& g : spec_->cosine_gusts) extra -= g.force(t) / spec_->train.mass;
   double r = 0.0;
-  if (spec_.mode == TrainMode::realistic) {
-    const double s = z(0) - spec_.offset;
+  if (spec_->mode == TrainMode::realistic) {
+    const double s = z(0) - spec_->offset;
     const double v = z(1);
     r = applied(z) - demand(z);
-    extra += (spec_.train.modelled_resistance(*spec_.line, s, v) -
-              spec_.train.resistance(*spec_.line, s, v)) /
-             spec_.train.mass;
+    extra += (spec_->train.modelled_resistance(*spec_->line, s, v) -
+              spec_->train.resistance(*spec_->line, s, v)) /
+             spec_->train.mass;
   }
   return lin_->b_r * r + lin_->b_p * extra;
 }

@@ -171,6 +171,14 @@ class FollowerModel {
   // With a cache, the linear part is taken from it when an equal one was built before.
   FollowerModel(FollowerModelSpec spec, double step, double max_substep,
                 FollowerModelCache* cache = nullptr);
+  // The same, reading `spec` where its owner keeps it instead of holding a copy (296 B per
+  // follower at 10^4 trains: trains::Agent keeps it in its AgentParams). The owner must outlive
+  // the model and, when it moves the spec, call rebind() with the new place.
+  struct Borrowed {};
+  FollowerModel(Borrowed, const FollowerModelSpec& spec, double step, double max_substep,
+                FollowerModelCache* cache = nullptr);
+  void rebind(const FollowerModelSpec& spec);
+  const FollowerModelSpec& spec() const { return *spec_; }
 
   const FollowerLayout& layout() const { return layout_; }
   const Eigen::MatrixXd& system_matrix() const { return lin_->m; }
@@ -207,7 +215,10 @@ class FollowerModel {
  private:
   Eigen::VectorXd residual(const Eigen::VectorXd& z, double t) const;
 
-  FollowerModelSpec spec_;
+  void build(double step, double max_substep, FollowerModelCache* cache);
+
+  std::unique_ptr<const FollowerModelSpec> owned_;  // null when borrowed
+  const FollowerModelSpec* spec_ = nullptr;          // owned_ or the owner's
   FollowerLayout layout_;
   bool linear_ = true;
   double step_ = 0.0;

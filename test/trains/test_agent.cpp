@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -192,6 +193,43 @@ TEST(Agent, ScriptedMessagesDriveHelloWaitMemoryFillAtTimeZeroAndSuppression) {
   EXPECT_EQ(s.sent, 3u);  // the hello, the fill and the trigger
   EXPECT_EQ(s.samples, 4u);  // the hello counts: sent + suppressed = samples
   EXPECT_EQ(s.suppressed, 1u);
+}
+
+// The agent's model reads its spec from the agent's own AgentParams: a move (a vector growing,
+// a move assignment) must re-point it, or the moved agent reads a destroyed agent's spec.
+TEST(Agent, AMovedAgentWhoseSourceIsDestroyedStepsBitIdenticallyToOneNeverMoved) {
+  const FleetConfig config = single();
+  Agent still = first_follower(config);
+  auto source = std::make_unique<Agent>(first_follower(config));
+  Agent moved(std::move(*source));
+  source.reset();
+  Agent assigned = first_follower(config);
+  {
+    Agent temporary = first_follower(config);
+    assigned = std::move(temporary);
+  }
+  for (const Agent* a : {&still, &moved, &assigned}) EXPECT_EQ(&a->model().spec(), &a->params().model);
+  const Time h = config.sampling_period;
+  std::vector<Agent*> agents = {&still, &moved, &assigned};
+  for (int k = 0; k < 200; ++k) {
+    const Time t = h * k;
+    std::vector<Decision::Action> actions;
+    for (Agent* a : agents) {
+      a->receive(t, leader_state(t, 24000.0 + 60.0 * t.seconds() + (k % 7 == 0 ? 3.0 : 0.0), 60.0, 0.1));
+      a->propagate(t, k > 0);
+      actions.push_back(a->decide(t, config.amets, config.hybrid_period, false).action);
+    }
+    EXPECT_EQ(actions[1], actions[0]);
+    EXPECT_EQ(actions[2], actions[0]);
+    // model().demand() and applied() read the spec (gains, feed-forward, mass).
+    const double u = still.model().demand(still.state().z);
+    for (const Agent* a : {&moved, &assigned}) {
+      for (Eigen::Index i = 0; i < still.state().z.size(); ++i) ASSERT_TRUE(same(a->state().z(i), still.state().z(i)));
+      ASSERT_TRUE(same(a->model().demand(a->state().z), u));
+      ASSERT_TRUE(same(a->model().applied(a->state().z), still.model().applied(still.state().z)));
+    }
+  }
+  EXPECT_GT(still.summary(h * 200).sent, 2u);
 }
 
 TEST(Agent, AMemoryFilledLateStartsFromTheCurrentThetaNotFromSamplesPredictedBackToTimeZero) {

@@ -12,7 +12,7 @@
 namespace railcosim::trains {
 namespace {
 
-std::vector<std::int64_t> run_bits(std::uint64_t seed, FollowerModelCache* cache = nullptr,
+std::vector<std::int64_t> run_bits(std::uint64_t seed, FleetShared* shared = nullptr,
                                    const Eigen::MatrixXd** part = nullptr) {
   FleetConfig config = FleetConfig::paper_example();
   config.duration = core::whole_seconds(20);
@@ -20,7 +20,7 @@ std::vector<std::int64_t> run_bits(std::uint64_t seed, FollowerModelCache* cache
   config.record_period = core::milliseconds(10);
   core::SimContext ctx(seed);
   net::IdealNetwork network(ctx.scheduler, config.topology);
-  Fleet fleet(ctx, network, config, cache);
+  Fleet fleet(ctx, network, config, shared);
   fleet.run();
   if (part != nullptr) *part = &fleet.model(2).system_matrix();
   std::vector<std::int64_t> bits;
@@ -40,16 +40,17 @@ TEST(FleetDeterminism, TwoRunsOfTheSameScenarioAreBitIdentical) {
   EXPECT_EQ(a, b);
 }
 
-// A model cache shared with another fleet (the platoons of a simulation) changes nothing but
+// What a fleet shares with another fleet (the platoons of a simulation) changes nothing but
 // where the linear parts live: the second fleet reuses the first one's, bit for bit.
 TEST(FleetDeterminism, AFleetOnASharedModelCacheRunsBitIdenticallyAndReusesItsParts) {
-  FollowerModelCache cache;
+  FleetShared shared;
   const Eigen::MatrixXd* first = nullptr;
   const Eigen::MatrixXd* second = nullptr;
-  const std::vector<std::int64_t> a = run_bits(11, &cache, &first);
-  const std::size_t parts = cache.size();
-  const std::vector<std::int64_t> b = run_bits(11, &cache, &second);
-  EXPECT_EQ(cache.size(), parts);  // nothing new built for the second fleet
+  const std::vector<std::int64_t> a = run_bits(11, &shared, &first);
+  const std::size_t parts = shared.models.size();
+  const std::vector<std::int64_t> b = run_bits(11, &shared, &second);
+  EXPECT_EQ(shared.models.size(), parts);  // nothing new built for the second fleet
+  EXPECT_TRUE(shared.outbox.empty());
   EXPECT_EQ(first, second);
   EXPECT_EQ(a, run_bits(11));
   EXPECT_EQ(a, b);
