@@ -24,7 +24,7 @@ constexpr double kTimeseriesRowMemory = 160, kPacketRowMemory = 64, kEventRowMem
 
 }  // namespace
 
-RunEstimate estimate_run(const Scenario& s, double slice_s) {
+RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_rows) {
   RunEstimate e;
   const double D = s.simulation.duration_s, h = s.simulation.sampling_period_s;
   // With platoons: every platoon's followers, the union topology and every leader's listeners.
@@ -85,9 +85,15 @@ RunEstimate estimate_run(const Scenario& s, double slice_s) {
   }
   // Engine events: one per sampling instant, τ_I tick and record instant, plus a delivery per copy.
   e.engine_events = e.sampling_instants + e.identification_ticks + grid_points(D, s.outputs.record_period_s) + packet_rows;
-  // Memory: the rows of one slice (the whole run if shorter) wait in memory, whatever the files.
+  // Memory: the rows of one slice (the whole run if shorter) wait in memory, whatever the files;
+  // under the row budget a slice ends at the first sampling instant past slice_rows rows
+  // (Simulation::run), so it holds at most slice_rows plus one sampling period's rows.
   const double slice = std::min(D, std::max(slice_s, h));
-  const double share = D > 0.0 ? slice / D : 1.0;
+  double share = D > 0.0 ? slice / D : 1.0;
+  const double all_rows = ts_rows + packet_rows + event_rows;
+  if (slice_rows > 0 && D > 0.0 && all_rows > 0.0) {
+    share = std::min(share, (static_cast<double>(slice_rows) + all_rows * std::min(h, D) / D) / all_rows);
+  }
   e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + packet_rows * kPacketRowMemory +
                                                event_rows * kEventRowMemory);
   // results.mat is written after the simulation is freed: its columns replace the slice's rows.

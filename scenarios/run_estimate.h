@@ -18,8 +18,10 @@
 //                      β change per follower and instant
 //   bytes              rows x bytes per row measured on the shipped scenarios (expected) and the
 //                      longest row the format allows (bound)
-//   memory             a base of 24 MiB + one slice (RunOptions::slice_s) of rows in memory;
-//                      with outputs.mat, the largest CSV's columns while results.mat is written
+//   memory             a base of 24 MiB + one slice (RunOptions::slice_s) of rows in memory, or
+//                      under the row budget (RunOptions::slice_rows) at most slice_rows + one
+//                      sampling period's rows (Simulation::run, SLICES); with outputs.mat, the
+//                      largest CSV's columns while results.mat is written
 //   packets.pcap       one record per packets row; results.mat: the rows of the three CSVs
 // Expected sizes are within a factor 3 of the real files on the shipped scenarios (the timeseries
 // within 1 %, unless the run diverges and stops early); the bounds are never below them
@@ -31,6 +33,7 @@
 #include <string_view>
 #include <vector>
 
+#include "scenarios/run_options.h"
 #include "scenarios/scenario.h"
 
 namespace railcosim::scenarios {
@@ -80,7 +83,8 @@ struct RunEstimate {
   std::string to_text() const;
 };
 
-RunEstimate estimate_run(const Scenario& s, double slice_s = 1.0);
+// slice_s, slice_rows: the run's RunOptions (scenarios/run_options.h).
+RunEstimate estimate_run(const Scenario& s, double slice_s = 1.0, std::uint64_t slice_rows = kDefaultSliceRows);
 
 // The run is refused when the expected output or memory exceeds its limit.
 struct RunBudget {

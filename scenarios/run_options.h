@@ -14,6 +14,8 @@ namespace railcosim::scenarios {
 // (--max-output-size, --max-memory).
 inline constexpr std::uint64_t kDefaultMaxOutputBytes = std::uint64_t{4} << 30;  // 4 GiB
 inline constexpr std::uint64_t kDefaultMaxMemoryBytes = std::uint64_t{8} << 30;  // 8 GiB
+// RunOptions::slice_rows.
+inline constexpr std::uint64_t kDefaultSliceRows = std::uint64_t{1} << 15;
 
 struct RunOptions {
   std::string out_dir;                 // required: the folder the results go to
@@ -30,8 +32,14 @@ struct RunOptions {
   // (outputs/run.cpp, docs/outputs.md "The commit"; 1..4, 0: never).
   int kill_at_commit_step = 0;
   // Simulated seconds between drains of the record tables to the output files (Simulation::run):
-  // memory holds at most one slice of rows. Smaller: less memory, more calls.
+  // memory holds at most one slice of rows. Smaller: less memory, more calls. The longest slice:
+  // see slice_rows.
   double slice_s = 1.0;
+  // The rows (record table rows and packet copies) a slice may produce: past them, it ends at
+  // the next sampling instant (Simulation::run, SLICES), so that the rows held between drains
+  // stay near this however many trains run: 2^15 rows are ~2 MB (56 B per packet copy, 8 B per
+  // cell of a table row). 0: every slice is slice_s long.
+  std::uint64_t slice_rows = kDefaultSliceRows;
   // Live pacing (live/): called before each event with its simulated time; returns when the event
   // may run (it may schedule events of its own, which then run first). Unset: run at full speed.
   std::function<void(std::int64_t event_time_ns)> pace;

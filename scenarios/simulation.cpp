@@ -523,15 +523,24 @@ void Simulation::run(const RunOptions& options, const std::function<void()>& aft
   const bool progress = options.progress && options.progress_interval_s > 0;
   const core::Time progress_step = progress ? seconds(options.progress_interval_s) : end - start;
   // Without a sink nothing needs draining: one slice per progress step, as before slicing.
-  const core::Time drain_step = after_slice && options.slice_s > 0 ? seconds(options.slice_s) : end - start;
+  const bool draining = after_slice && options.slice_s > 0;
+  const core::Time longest = draining ? seconds(options.slice_s) : end - start;
   // A step that rounds to 0 ns would never advance the loop below.
-  if (progress_step <= core::Time::zero() || drain_step <= core::Time::zero()) {
+  if (progress_step <= core::Time::zero() || longest <= core::Time::zero()) {
     throw std::invalid_argument("Simulation::run: progress_interval_s and slice_s must be 0 (off) or >= 1 ns");
   }
+  // The row budget (RunOptions::slice_rows): every sampling period (the instants that make most
+  // rows) the rows produced since the last drain are counted, and past the budget the slice ends
+  // there. Counted, not timed: the drains are the same on every machine (and the files do not
+  // depend on them anyway).
+  const core::Time check_step = impl_->fleet_config.sampling_period;
+  const bool checking = draining && options.slice_rows > 0 && check_step > core::Time::zero() && check_step < longest;
+  std::uint64_t rows_at_drain = rows_produced();
   core::Time next_progress = std::min(end, start + progress_step);
-  core::Time next_drain = std::min(end, start + drain_step);
+  core::Time next_drain = std::min(end, start + longest);
+  core::Time next_check = checking ? std::min(end, start + check_step) : end;
   for (core::Time t = start; t < end;) {
-    t = std::min(next_progress, next_drain);
+    t = std::min({next_progress, next_drain, next_check});
     if (options.pace) {
       for (core::Time next = scheduler.next_time(); next <= t; next = scheduler.next_time()) {
         options.pace(next.ns());
@@ -540,8 +549,13 @@ void Simulation::run(const RunOptions& options, const std::function<void()>& aft
     }
     scheduler.run_until(t);
     impl_->slice_end = t;
+    if (checking && t == next_check) {
+      next_check = std::min(end, t + check_step);
+      if (rows_produced() - rows_at_drain > options.slice_rows) next_drain = t;
+    }
     if (t == next_drain) {
-      next_drain = std::min(end, t + drain_step);
+      next_drain = std::min(end, t + longest);
+      if (checking) rows_at_drain = rows_produced();
       if (after_slice) {
         const auto before = clock::now();
         after_slice();
@@ -558,6 +572,12 @@ void Simulation::run(const RunOptions& options, const std::function<void()>& aft
 }
 
 core::Time Simulation::slice_end() const { return impl_->slice_end; }
+
+std::uint64_t Simulation::rows_produced() const {
+  std::uint64_t n = impl_->log.copies_opened();
+  for (const core::RecordTable& t : impl_->ctx.recorder.tables()) n += t.appended();
+  return n;
+}
 
 const Scenario& Simulation::scenario() const { return impl_->scenario; }
 std::uint64_t Simulation::seed() const { return impl_->seed; }

@@ -75,15 +75,22 @@ class Simulation {
   // event handler fails. With options.pace, the events run one at a time, each after
   // pace(its time) returned (live pacing to the wall clock).
   //
-  // SLICES. The scheduler runs in slices of options.slice_s simulated seconds (and up to every
-  // progress instant). After each slice, with every event up to slice_end() processed,
+  // SLICES. The scheduler runs in slices of at most options.slice_s simulated seconds (and up to
+  // every progress instant). After each slice, with every event up to slice_end() processed,
   // `after_slice` is called: that is where a caller drains the record tables (and the packet log)
   // to its sinks, so that no table grows with simulated time. Without it the tables keep every
   // row until the Simulation is destroyed. The time spent in after_slice is not counted in
-  // wall_time_s().
+  // wall_time_s(). With options.slice_rows (the default), a slice also ends at the first
+  // sampling instant (a multiple of simulation.sampling_period) by which it produced more than
+  // slice_rows rows (rows_produced(): packet copies and table rows): the rows held between two
+  // drains are then at most slice_rows plus one sampling period's, however many trains run.
+  // The drains depend on the row counts alone (deterministic); a caller's files must not depend
+  // on them.
   void run(const RunOptions& options, const std::function<void()>& after_slice = {});
   // The end of the last slice run: every event with time <= slice_end() has been processed.
   core::Time slice_end() const;
+  // Rows produced so far, drained or not: packet copies opened and record table rows appended.
+  std::uint64_t rows_produced() const;
 
   // The scenario run, without resolved_yaml (the file's text, which a caller that needs it has:
   // outputs/run.cpp writes scenario.yaml from its own copy; kept here it cost 160 B per train).

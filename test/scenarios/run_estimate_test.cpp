@@ -23,9 +23,10 @@ const FileEstimate& file(const RunEstimate& e, const std::string& name) {
   throw std::runtime_error("no " + name);
 }
 
-std::string budget_error(const Scenario& s, const RunBudget& budget = kDefaultBudget) {
+std::string budget_error(const Scenario& s, const RunBudget& budget = kDefaultBudget,
+                         std::uint64_t slice_rows = kDefaultSliceRows) {
   try {
-    check_run_budget(s, estimate_run(s), budget);
+    check_run_budget(s, estimate_run(s, 1.0, slice_rows), budget);
   } catch (const RunTooLargeError& e) {
     return e.what();
   }
@@ -86,15 +87,18 @@ TEST(RunEstimate, ALongRunAtTinyRecordPeriodIsRefusedWithTheEstimateAndHowToShri
 
 TEST(RunEstimate, ATinyIdentificationPeriodIsEstimatedRight) {
   // The issue: τ_I = 2 µs, h = 1 µs for 2 s wrote a 306 MB packets.csv (measured: 306 392 599 bytes,
-  // peak RSS 157 MB).
+  // peak RSS 157 MB with 1 s slices; 18.8 MB under the default row budget, RunOptions::slice_rows).
   const Scenario s = load_scenario(kPaper, {"simulation.duration=2", "simulation.sampling_period=1e-6",
                                             "detector.period=2e-6", "amets.attack_period=1e-6"});
   const RunEstimate e = estimate_run(s);
   EXPECT_GT(file(e, "packets.csv").bytes, 306392599 / 2);
   EXPECT_LT(file(e, "packets.csv").bytes, 306392599 * 2);
   EXPECT_GE(file(e, "packets.csv").bytes_bound, 306392599);
-  EXPECT_GT(e.memory_bytes, 157e6 / 2);
-  EXPECT_LT(e.memory_bytes, 157e6 * 2);
+  EXPECT_GT(e.memory_bytes, 18.8e6 / 2);
+  EXPECT_LT(e.memory_bytes, 18.8e6 * 2);
+  const RunEstimate fixed = estimate_run(s, 1.0, 0);  // every slice 1 s long
+  EXPECT_GT(fixed.memory_bytes, 157e6 / 2);
+  EXPECT_LT(fixed.memory_bytes, 157e6 * 2);
   // Refused by a 100 MB budget, accepted by the default.
   EXPECT_EQ(budget_error(s), "(accepted)");
   EXPECT_NE(budget_error(s, RunBudget{100'000'000, kDefaultMaxMemoryBytes}).find("most of it packets.csv"), std::string::npos);
@@ -103,8 +107,12 @@ TEST(RunEstimate, ATinyIdentificationPeriodIsEstimatedRight) {
 TEST(RunEstimate, AMemoryBudgetRefusesARunWhoseSliceIsTooLarge) {
   const Scenario s = load_scenario(kPaper, {"simulation.duration=2", "simulation.sampling_period=1e-6",
                                             "detector.period=2e-6", "amets.attack_period=1e-6"});
-  const std::string e = budget_error(s, RunBudget{kDefaultMaxOutputBytes, 50'000'000});
+  // With 1 s slices and no row budget (RunOptions::slice_rows = 0) a slice is 185 MB of rows.
+  const std::string e = budget_error(s, RunBudget{kDefaultMaxOutputBytes, 50'000'000}, 0);
   EXPECT_NE(e.find("the run is too large: its memory is estimated at 185 MB (over --max-memory 50 MB)"), std::string::npos) << e;
+  // Under the default row budget a slice ends past 2^15 rows: 27.3 MB, accepted.
+  EXPECT_EQ(budget_error(s, RunBudget{kDefaultMaxOutputBytes, 50'000'000}), "(accepted)");
+  EXPECT_NE(estimate_run(s).to_text().find("memory ~27.3 MB"), std::string::npos) << estimate_run(s).to_text();
 }
 
 TEST(RunEstimate, ByteSizesAcceptSuffixes) {
