@@ -153,6 +153,9 @@ synthesis::SynthesisOptions make_synthesis_options(const Scenario& s) {
 trains::FleetConfig make_fleet_config(const Scenario& s) {
   trains::FleetConfig c;
   c.topology = scenario_topology(s);
+  // Exact: the fleet keeps this configuration for the whole run (grown by doubling, 9 followers
+  // held room for 16).
+  c.followers.reserve(s.followers.size());
   for (const TrainSpec& t : s.followers) {
     trains::FollowerConfig f;
     f.train = train_params(t.vehicle);
@@ -473,6 +476,7 @@ Simulation::Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* 
     GainCache local;
     GainCache& cache = gains ? *gains : local;
     std::vector<trains::FleetConfig> configs;
+    configs.reserve(scenario.platoons.size());
     std::optional<synthesis::SynthesisResult> first;
     for (std::size_t p = 0; p < scenario.platoons.size(); ++p) {
       Scenario q = platoon_scenario(scenario, p);
