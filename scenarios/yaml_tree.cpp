@@ -206,6 +206,12 @@ class TreeBuilder : public YAML::EventHandler {
   void close() {
     Frame f = std::move(stack_.back());
     stack_.pop_back();
+    // Exact sizes: the tree of a large scenario is ~30 times its text (issue 12, scale), and
+    // lists grown by doubling hold up to twice their nodes.
+    f.node.items.shrink_to_fit();
+    f.node.keys.shrink_to_fit();
+    f.node.key_marks.shrink_to_fit();
+    f.node.values.shrink_to_fit();
     if (f.anchor) anchors_[f.anchor] = Anchored{f.node, nodes_ - f.nodes_before, f.height};
     place(std::move(f.node), f.height);
   }
