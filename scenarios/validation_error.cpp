@@ -4,6 +4,11 @@
 
 namespace railcosim::scenarios {
 
+const std::string& SourceFile::str() const {
+  static const std::string none;
+  return name_ ? *name_ : none;
+}
+
 std::string format_validation_message(const SourceMark& where, const std::string& problem,
                                       const std::string& expected) {
   std::string out = where.file;

@@ -14,7 +14,7 @@
 namespace railcosim::scenarios {
 namespace {
 
-SourceMark mark_of(const YAML::Mark& m, const std::string& file) {
+SourceMark mark_of(const YAML::Mark& m, const SourceFile& file) {
   return SourceMark{file, m.line + 1, m.column + 1};
 }
 
@@ -98,7 +98,7 @@ void check_tag(const std::string& tag, YamlNode::Kind kind, const SourceMark& at
 // the first node too many, before it costs memory or stack.
 class TreeBuilder : public YAML::EventHandler {
  public:
-  explicit TreeBuilder(const std::string& file) : file_(file) {}
+  explicit TreeBuilder(SourceFile file) : file_(std::move(file)) {}
 
   YamlNode take_root() { return std::move(root_); }
 
@@ -252,7 +252,7 @@ class TreeBuilder : public YAML::EventHandler {
     parent.expect_key = true;
   }
 
-  const std::string& file_;
+  const SourceFile file_;  // shared by every mark
   YamlNode root_;
   std::vector<Frame> stack_;
   std::unordered_map<YAML::anchor_t, Anchored> anchors_;
