@@ -14,7 +14,7 @@
 namespace railcosim::scenarios {
 namespace {
 
-SourceMark mark_of(const YAML::Mark& m, const std::string& file) {
+SourceMark mark_of(const YAML::Mark& m, const SourceFile& file) {
   return SourceMark{file, m.line + 1, m.column + 1};
 }
 
@@ -98,7 +98,7 @@ void check_tag(const std::string& tag, YamlNode::Kind kind, const SourceMark& at
 // the first node too many, before it costs memory or stack.
 class TreeBuilder : public YAML::EventHandler {
  public:
-  explicit TreeBuilder(const std::string& file) : file_(file) {}
+  explicit TreeBuilder(SourceFile file) : file_(std::move(file)) {}
 
   YamlNode take_root() { return std::move(root_); }
 
@@ -206,6 +206,12 @@ class TreeBuilder : public YAML::EventHandler {
   void close() {
     Frame f = std::move(stack_.back());
     stack_.pop_back();
+    // Exact sizes: the tree of a large scenario is ~30 times its text (issue 12, scale), and
+    // lists grown by doubling hold up to twice their nodes.
+    f.node.items.shrink_to_fit();
+    f.node.keys.shrink_to_fit();
+    f.node.key_marks.shrink_to_fit();
+    f.node.values.shrink_to_fit();
     if (f.anchor) anchors_[f.anchor] = Anchored{f.node, nodes_ - f.nodes_before, f.height};
     place(std::move(f.node), f.height);
   }
@@ -246,7 +252,7 @@ class TreeBuilder : public YAML::EventHandler {
     parent.expect_key = true;
   }
 
-  const std::string& file_;
+  const SourceFile file_;  // shared by every mark
   YamlNode root_;
   std::vector<Frame> stack_;
   std::unordered_map<YAML::anchor_t, Anchored> anchors_;
