@@ -99,8 +99,12 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
     }
   }
   cells_of_.resize(nodes_);
-  up_fifo_.reserve(nodes_);
-  down_fifo_.reserve(nodes_);
+  const bool unlimited_radio =
+      config_.radio_rate_bps == 0 && config_.radio_queue_capacity == FifoLink::kUnlimited;
+  up_trivial_ = unlimited_radio && config_.uplink.ideal();
+  down_trivial_ = unlimited_radio && config_.downlink.ideal();
+  if (!up_trivial_) up_fifo_.reserve(nodes_);
+  if (!down_trivial_) down_fifo_.reserve(nodes_);
   // An ideal channel draws nothing (ChannelState::lose, extra_delay): none is built, which saves
   // two states per train in the ideal configuration (issue 12, scale).
   if (!config_.uplink.ideal()) up_channel_.reserve(nodes_);
@@ -116,13 +120,14 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
     }
   }
   for (std::size_t n = 0; n < nodes_; ++n) {
-    if (cells_of_[n].empty()) {
+    if (cells_of_[n].cells().empty()) {
       throw std::invalid_argument("gsmr: no cell covers train " + std::to_string(n) +
                                   "; every train needs at least one cell");
     }
-    up_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay, config_.radio_queue_capacity);
-    down_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay,
-                            config_.radio_queue_capacity);
+    if (!up_trivial_) up_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay, config_.radio_queue_capacity);
+    if (!down_trivial_) {
+      down_fifo_.emplace_back(config_.radio_rate_bps, config_.radio_delay, config_.radio_queue_capacity);
+    }
     const std::string id = std::to_string(n);
     if (!config_.uplink.ideal()) {
       up_channel_.emplace_back(config_.uplink, streams.stream(config_.stream_prefix + "/up/" + id),
@@ -134,7 +139,8 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
           streams.stream(config_.stream_prefix + "/down/" + id + "/interference"));
     }
   }
-  for (std::uint32_t r = 0; r < rbcs; ++r) {
+  rbc_trivial_ = config_.rbc_service == core::Time::zero() && config_.rbc_queue_capacity == FifoLink::kUnlimited;
+  for (std::uint32_t r = 0; r < rbcs && !rbc_trivial_; ++r) {
     rbc_fifo_.emplace_back(0, config_.rbc_processing, config_.rbc_queue_capacity);
   }
   radio_.resize(nodes_);
@@ -144,12 +150,30 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
   relay_.resize(topology_.edges());
 }
 
+void GsmrNetwork::CellList::assign(std::span<const std::uint32_t> cells) {
+  if (cells.size() <= 2) {
+    std::copy(cells.begin(), cells.end(), inline_);
+    heap_.reset();
+  } else {
+    auto grown = std::make_unique<std::uint32_t[]>(cells.size());
+    std::copy(cells.begin(), cells.end(), grown.get());
+    heap_ = std::move(grown);
+  }
+  size_ = static_cast<std::uint32_t>(cells.size());
+}
+
+void GsmrNetwork::CellList::push_back(std::uint32_t cell) {
+  std::vector<std::uint32_t> all(cells().begin(), cells().end());
+  all.push_back(cell);
+  assign(all);  // set-up only: O(size) per cell is fine
+}
+
 void GsmrNetwork::serve(NodeId node, std::vector<std::uint32_t> cells) {
   if (node >= nodes_ || cells.empty()) throw std::invalid_argument("gsmr: serve needs a node and a cell");
   for (std::uint32_t c : cells) {
     if (c >= cell_.size()) throw std::invalid_argument("gsmr: no cell " + std::to_string(c));
   }
-  cells_of_[node] = std::move(cells);
+  cells_of_[node].assign(cells);
   // Reachability depends on the serving elements only through denied ones: without an active
   // denial nothing changes (and a handover must not cost an O(N) search: issue 12 scale).
   if (!active_denials_.empty()) {
@@ -177,12 +201,11 @@ void GsmrNetwork::register_links() {
   if (links_registered_ || packet_log_ == nullptr) return;
   links_registered_ = true;
   PacketLog& log = *packet_log_;
-  log.reserve_links(log.link_count() + 2 * nodes_ + cell_.size() + core_.size() + rbc_fifo_.size() + topology_.edges());
+  log.reserve_links(log.link_count() + 2 * nodes_ + cell_.size() + core_.size() + rbc_.size() + topology_.edges());
+  radio_link_base_ = static_cast<std::int32_t>(log.link_count());
   for (std::size_t n = 0; n < nodes_; ++n) {
-    up_link_.push_back(static_cast<std::int32_t>(log.add_link("radio_up:", static_cast<std::uint32_t>(n))));
-    down_link_.push_back(
-        static_cast<std::int32_t>(log.add_link("radio_down:", static_cast<std::uint32_t>(n))));
-    radio_[n].link = up_link_.back();
+    radio_[n].link = static_cast<std::int32_t>(log.add_link("radio_up:", static_cast<std::uint32_t>(n)));
+    log.add_link("radio_down:", static_cast<std::uint32_t>(n));
   }
   for (std::size_t c = 0; c < cell_.size(); ++c) {
     cell_[c].link = static_cast<std::int32_t>(log.add_link("cell:", static_cast<std::uint32_t>(c)));
@@ -190,7 +213,7 @@ void GsmrNetwork::register_links() {
   for (std::size_t k = 0; k < core_.size(); ++k) {
     core_[k].link = static_cast<std::int32_t>(log.add_link("core:", static_cast<std::uint32_t>(k)));
   }
-  for (std::size_t r = 0; r < rbc_fifo_.size(); ++r) {
+  for (std::size_t r = 0; r < rbc_.size(); ++r) {
     rbc_link_.push_back(static_cast<std::int32_t>(log.add_link("rbc:", static_cast<std::uint32_t>(r))));
     rbc_[r].link = rbc_link_.back();
   }
@@ -214,8 +237,7 @@ std::uint32_t GsmrNetwork::new_flight() {
   if (!free_flights_.empty()) {
     const std::uint32_t f = free_flights_.back();
     free_flights_.pop_back();
-    flights_[f] = Flight{};
-    return f;
+    return f;  // its creator sets what it reads (message, rows, ...), enter_stage the rest
   }
   flights_.emplace_back();
   return static_cast<std::uint32_t>(flights_.size() - 1);
@@ -256,12 +278,7 @@ std::uint64_t GsmrNetwork::broadcast(Message message) {
   Flight& fl = flights_[f];
   fl.message = message;
   fl.rows = static_cast<std::uint32_t>(listeners.size());
-  if (packet_log_ != nullptr) {
-    for (std::size_t k = 0; k < listeners.size(); ++k) {
-      const std::size_t row = packet_log_->open_copy(message, listeners[k]);
-      if (k == 0) fl.first_row = row;
-    }
-  }
+  if (packet_log_ != nullptr) fl.first_row = packet_log_->open_copies(message, listeners);
   enter_stage(f, message.source, true);  // false: dropped at entry (already accounted)
   return message.id;
 }
@@ -269,6 +286,12 @@ std::uint64_t GsmrNetwork::broadcast(Message message) {
 void GsmrNetwork::link_enter(std::int32_t link, std::uint64_t copies) {
   if (packet_log_ != nullptr && link != kNoLink) {
     packet_log_->count_link_entry(static_cast<std::uint32_t>(link), copies);
+  }
+}
+
+void GsmrNetwork::link_transit(std::int32_t link, std::uint64_t copies) {
+  if (packet_log_ != nullptr && link != kNoLink) {
+    packet_log_->count_link_transit(static_cast<std::uint32_t>(link), copies);
   }
 }
 
@@ -289,7 +312,8 @@ void GsmrNetwork::stage_advance(std::uint32_t f, std::uint32_t upto) {
 
 std::optional<std::int32_t> GsmrNetwork::jammed(const Element& el, core::Time from, core::Time to) {
   std::optional<std::int32_t> hit;
-  for (std::size_t w : el.jam_windows) {
+  if (el.jam == 0) return hit;
+  for (std::size_t w : jam_windows_[el.jam - 1]) {
     const AttackWindow& win = windows_[w];
     if (win.start <= to && win.end > from && jam_stream_.bernoulli(win.loss_probability) && !hit) {
       hit = attack_log_index_[w];
@@ -305,8 +329,9 @@ bool GsmrNetwork::enter_stage(std::uint32_t f, NodeId train, bool uplink) {
   Element& radio = radio_[train];
   Flight& fl = flights_[f];
   fl.entered = now;
-  fl.links[0] = uplink ? (up_link_.empty() ? kNoLink : up_link_[train])
-                       : (down_link_.empty() ? kNoLink : down_link_[train]);
+  fl.links[0] = radio_link_base_ == kNoLink
+                    ? kNoLink
+                    : radio_link_base_ + 2 * static_cast<std::int32_t>(train) + (uplink ? 0 : 1);
   fl.links[1] = fl.links[2] = kNoLink;
   link_enter(fl.links[0], fl.rows);  // before any check that may drop the copies on it
   if (radio.denied > 0) {
@@ -318,14 +343,14 @@ bool GsmrNetwork::enter_stage(std::uint32_t f, NodeId train, bool uplink) {
     return false;
   }
   Element* cell = nullptr;
-  for (std::uint32_t c : cells_of_[train]) {
+  for (std::uint32_t c : cells_of_[train].cells()) {
     if (cell_[c].denied == 0) {
       cell = &cell_[c];
       break;
     }
   }
   if (cell == nullptr) {
-    const Element& first = cell_[cells_of_[train].front()];
+    const Element& first = cell_[cells_of_[train].cells().front()];
     fl.links[1] = first.link;
     stage_advance(f, 1);
     drop(f, DropCause::attack, first.link, first.attack);
@@ -359,14 +384,18 @@ bool GsmrNetwork::enter_stage(std::uint32_t f, NodeId train, bool uplink) {
     fl.lost = channels[train].lose(now);
     extra = channels[train].extra_delay();
   }
-  FifoLink& fifo = uplink ? up_fifo_[train] : down_fifo_[train];
-  const auto admitted =
-      fifo.offer(now, std::uint64_t{fl.message.size_bytes} + config_.framing_overhead_bytes, extra);
-  if (!admitted) {
-    drop(f, DropCause::queue, fl.links[0], kNoAttack);
-    return false;
+  core::Time arrival = now + config_.radio_delay;  // a trivial FIFO (see up_trivial_)
+  if (!(uplink ? up_trivial_ : down_trivial_)) {
+    FifoLink& fifo = uplink ? up_fifo_[train] : down_fifo_[train];
+    const auto admitted =
+        fifo.offer(now, std::uint64_t{fl.message.size_bytes} + config_.framing_overhead_bytes, extra);
+    if (!admitted) {
+      drop(f, DropCause::queue, fl.links[0], kNoAttack);
+      return false;
+    }
+    arrival = admitted->arrival;
   }
-  const core::Time exit = admitted->arrival + config_.core_latency;
+  const core::Time exit = arrival + config_.core_latency;
   if (uplink) {
     at(exit, f, &GsmrNetwork::uplink_exit, false);
   } else {
@@ -404,8 +433,12 @@ bool GsmrNetwork::check_exit(std::uint32_t f) {
     drop(f, DropCause::loss, flights_[f].links[0], kNoAttack);
     return false;
   }
-  stage_advance(f, 2);
-  link_pass(flights_[f].links[2], flights_[f].rows);
+  // Delivered: the radio link was entered at the stage entry; cell and core link are entered and
+  // passed now.
+  const Flight& fl = flights_[f];
+  link_pass(fl.links[0], fl.rows);
+  link_transit(fl.links[1], fl.rows);
+  link_transit(fl.links[2], fl.rows);
   return true;
 }
 
@@ -419,12 +452,16 @@ void GsmrNetwork::uplink_exit(std::uint32_t f) {
     drop(f, DropCause::attack, rbc_link, rbc_[rbc].attack);
     return;
   }
-  const auto admitted = rbc_fifo_[rbc].offer(scheduler_.now(), 0, config_.rbc_service);
-  if (!admitted) {
-    drop(f, DropCause::queue, rbc_link, kNoAttack);
-    return;
+  core::Time arrival = scheduler_.now() + config_.rbc_processing;  // a trivial FIFO
+  if (!rbc_trivial_) {
+    const auto admitted = rbc_fifo_[rbc].offer(scheduler_.now(), 0, config_.rbc_service);
+    if (!admitted) {
+      drop(f, DropCause::queue, rbc_link, kNoAttack);
+      return;
+    }
+    arrival = admitted->arrival;
   }
-  at(admitted->arrival, f, &GsmrNetwork::rbc_exit, false);
+  at(arrival, f, &GsmrNetwork::rbc_exit, false);
 }
 
 void GsmrNetwork::rbc_exit(std::uint32_t f) {
@@ -449,16 +486,20 @@ void GsmrNetwork::rbc_exit(std::uint32_t f) {
     down.first_row = flights_[f].first_row + k;
     down.rows = 1;
     const Element& relay = relay_[first_edge + k];
-    link_enter(relay.link, 1);
-    if (relay.denied > 0) {
-      drop(d, DropCause::attack, relay.link, relay.attack);
-      continue;
+    if (relay.denied == 0 && relay.jam == 0) {  // nothing can drop it here
+      link_transit(relay.link, 1);
+    } else {
+      link_enter(relay.link, 1);
+      if (relay.denied > 0) {
+        drop(d, DropCause::attack, relay.link, relay.attack);
+        continue;
+      }
+      if (const auto hit = jammed(relay, now, now)) {
+        drop(d, DropCause::loss, relay.link, *hit);
+        continue;
+      }
+      link_pass(relay.link, 1);
     }
-    if (const auto hit = jammed(relay, now, now)) {
-      drop(d, DropCause::loss, relay.link, *hit);
-      continue;
-    }
-    link_pass(relay.link, 1);
     if (rbc_of(dest) != rbc_index) {
       at(now + config_.rbc_interconnect_latency, d, &GsmrNetwork::downlink_start, false);
     } else {
@@ -538,7 +579,14 @@ std::size_t GsmrNetwork::schedule_attacks(const std::vector<AttackWindow>& windo
     row.classification = w.loss_probability < 1.0 ? AttackClass::jamming : AttackClass::maintenance;
     attacks_.push_back(row);
     judgements_.emplace_back();  // sized at the onset
-    if (w.loss_probability < 1.0) element(w.target).jam_windows.push_back(a);
+    if (w.loss_probability < 1.0) {
+      Element& el = element(w.target);
+      if (el.jam == 0) {
+        jam_windows_.emplace_back();
+        el.jam = static_cast<std::uint32_t>(jam_windows_.size());
+      }
+      jam_windows_[el.jam - 1].push_back(a);
+    }
     attack_log_index_.push_back(
         packet_log_ != nullptr ? static_cast<std::int32_t>(packet_log_->add_attack(row)) : kNoAttack);
     scheduler_.schedule_at(w.start, [this, a] { onset(a); }, "attack onset", core::Phase::link_state);
@@ -650,7 +698,7 @@ std::vector<bool> GsmrNetwork::reach(const Down& down, std::vector<bool>* node_u
   for (std::size_t n = 0; n < nodes_; ++n) {
     if (down(radio_[n])) continue;
     bool cell_ok = false;
-    for (std::uint32_t c : cells_of_[n]) cell_ok = cell_ok || !down(cell_[c]);
+    for (std::uint32_t c : cells_of_[n].cells()) cell_ok = cell_ok || !down(cell_[c]);
     bool core_ok = false;
     for (std::uint32_t k : core_links_of_[rbc_of(static_cast<NodeId>(n))]) {
       core_ok = core_ok || !down(core_[k]);

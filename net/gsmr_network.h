@@ -77,7 +77,9 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -193,25 +195,44 @@ class GsmrNetwork final : public DeliveryModel {
   // `node` can neither send nor receive over the radio before `until` (a handover interruption).
   void set_gap(NodeId node, core::Time until);
   std::uint32_t rbc_of(NodeId n) const { return config_.rbc_of[n]; }
-  const std::vector<std::uint32_t>& cells_of(NodeId n) const { return cells_of_[n]; }
+  std::span<const std::uint32_t> cells_of(NodeId n) const { return cells_of_[n].cells(); }
   std::size_t rbc_count() const { return rbc_.size(); }
   std::size_t cell_count() const { return cell_.size(); }
   std::size_t node_count() const { return nodes_; }
 
  private:
+  // One per train, cell, core link, RBC and topology edge: 24 B (issue 12, scale), the rare
+  // jamming windows on it kept aside.
   struct Element {
     int denied = 0;                   // active denial windows (attacks and failures)
     int failed = 0;                   // of which failure windows (the classification baseline)
-    std::uint64_t epoch = 0;          // incremented at each onset of denial
+    // Incremented at each onset of denial. 32 bits: a stage is fooled only if exactly 2^32 onsets
+    // on one element fall inside it.
+    std::uint32_t epoch = 0;
     std::int32_t attack = kNoAttack;  // log index of the attack that denied it last
     std::int32_t link = kNoLink;      // log link index
-    std::vector<std::size_t> jam_windows;  // indices into windows_ of jamming windows on it
+    std::uint32_t jam = 0;            // 1 + index into jam_windows_; 0: no jamming window on it
   };
   // Classification state of one window (see CLASSIFICATION); sized per node while the window is
   // active, empty before its onset and after its end.
   struct Judgement {
     std::vector<bool> cutting;      // per node: cut off by this window alone right now
     std::vector<core::Time> since;  // start of the current cut-off interval
+  };
+  // A node's covering cells: up to two inline (a train sees one or two cells), more on the heap;
+  // 24 B where a std::vector and its heap block took 56 (issue 12, scale).
+  class CellList {
+   public:
+    void assign(std::span<const std::uint32_t> cells);
+    void push_back(std::uint32_t cell);
+    std::span<const std::uint32_t> cells() const {
+      return {heap_ ? heap_.get() : inline_, size_};
+    }
+
+   private:
+    std::uint32_t size_ = 0;
+    std::uint32_t inline_[2] = {0, 0};
+    std::unique_ptr<std::uint32_t[]> heap_;  // set iff size_ > 2
   };
   struct Flight {
     Message message;
@@ -221,7 +242,7 @@ class GsmrNetwork final : public DeliveryModel {
     std::uint32_t rbc = 0;      // the RBC that took the copies at the uplink exit
     std::uint32_t n_elements = 0;
     Element* elements[3] = {nullptr, nullptr, nullptr};
-    std::uint64_t epochs[3] = {0, 0, 0};
+    std::uint32_t epochs[3] = {0, 0, 0};
     std::int32_t links[3] = {kNoLink, kNoLink, kNoLink};  // log links: radio FIFO, cell, core
     core::Time entered;  // stage entry
     bool lost = false;   // channel loss drawn at entry
@@ -236,6 +257,7 @@ class GsmrNetwork final : public DeliveryModel {
   bool check_exit(std::uint32_t f);
   void link_enter(std::int32_t link, std::uint64_t copies);
   void link_pass(std::int32_t link, std::uint64_t copies);
+  void link_transit(std::int32_t link, std::uint64_t copies);  // enter and pass at once
   void stage_advance(std::uint32_t f, std::uint32_t upto);
   // Draws the jamming windows on `el` overlapping [from, to]; returns the log index (kNoAttack
   // without a log) of the first that hits, nullopt if none. Every overlapping window is drawn.
@@ -263,9 +285,13 @@ class GsmrNetwork final : public DeliveryModel {
   GsmrConfig config_;
   std::size_t nodes_;
   std::vector<Receiver> receivers_;
-  std::vector<std::vector<std::uint32_t>> cells_of_;      // per node, in cell order
+  std::vector<CellList> cells_of_;                         // per node, in cell order
   std::vector<std::vector<std::uint32_t>> core_links_of_;  // per RBC
+  // The radio FIFOs, per node; none when trivial (no rate limit, unlimited, ideal channel: the
+  // arrival is the offer plus radio_delay), which saves two links per train (issue 12, scale).
   std::vector<FifoLink> up_fifo_, down_fifo_, rbc_fifo_;
+  bool up_trivial_ = false, down_trivial_ = false;
+  bool rbc_trivial_ = false;  // no service time, unlimited: the arrival is rbc_processing later
   std::vector<ChannelState> up_channel_, down_channel_;  // per node; empty for an ideal channel
   core::RandomStream jam_stream_;
   std::vector<Element> radio_, cell_, core_, rbc_;
@@ -274,7 +300,10 @@ class GsmrNetwork final : public DeliveryModel {
   std::vector<Element> relay_;  // per topology edge (Topology::edge_index)
   std::map<std::pair<NodeId, NodeId>, Element> off_edge_relays_;
   Element idle_relay_;  // never denied: what an unattacked off-edge relay reads as
-  std::vector<std::int32_t> up_link_, down_link_, rbc_link_;
+  // Log links: radio_up:n is radio_link_base_ + 2n, radio_down:n the next (kNoLink: none).
+  std::int32_t radio_link_base_ = kNoLink;
+  std::vector<std::int32_t> rbc_link_;
+  std::vector<std::vector<std::size_t>> jam_windows_;  // Element::jam: windows_ indices
   bool links_registered_ = false;
   std::vector<AttackWindow> windows_;
   std::vector<AttackRow> attacks_;

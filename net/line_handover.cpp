@@ -79,7 +79,7 @@ void LineHandover::check(core::Time t) {
             event(t, node, "radio_gap", layout_.cell_gap.seconds(), 0.0);
           }
         }
-        if (cells != network_.cells_of(node)) network_.serve(node, std::move(cells));
+        if (!std::ranges::equal(cells, network_.cells_of(node))) network_.serve(node, std::move(cells));
       }
     }
     // RBC.

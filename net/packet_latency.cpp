@@ -30,42 +30,58 @@ std::int64_t LatencyHistogram::bucket_width(std::uint32_t bucket) {
   return std::int64_t{1} << (bucket / kSub - 1);
 }
 
+LatencyHistogram::LatencyHistogram(const LatencyHistogram& o)
+    : first_(o.first_), size_(o.size_), count_(o.count_), min_(o.min_), max_(o.max_) {
+  if (o.counts_) {
+    counts_ = std::make_unique<std::uint64_t[]>(size_);
+    std::copy(o.counts_.get(), o.counts_.get() + size_, counts_.get());
+  }
+}
+
+LatencyHistogram& LatencyHistogram::operator=(const LatencyHistogram& o) {
+  if (this != &o) *this = LatencyHistogram(o);
+  return *this;
+}
+
 void LatencyHistogram::add_to_bucket(std::uint32_t bucket, std::uint64_t n) {
-  if (counts_.empty()) {
-    if (first_count_ == 0 || bucket == first_) {  // still one bucket
+  if (!counts_) {
+    if (count_ == 0 || bucket == first_) {  // still one bucket
       first_ = bucket;
-      first_count_ += n;
+      count_ += n;
       return;
     }
-    counts_.assign(1, first_count_);  // bucket first_; the new one is added below
-    first_count_ = 0;
+    counts_ = std::make_unique<std::uint64_t[]>(1);  // bucket first_; the new one is added below
+    counts_[0] = count_;
+    size_ = 1;
   }
-  if (bucket < first_) {
-    counts_.insert(counts_.begin(), first_ - bucket, 0);
-    first_ = bucket;
-  } else if (bucket - first_ >= counts_.size()) {
-    counts_.resize(bucket - first_ + 1, 0);
+  if (bucket < first_ || bucket - first_ >= size_) {
+    const std::uint32_t lo = std::min(bucket, first_);
+    const std::uint32_t hi = std::max(bucket, first_ + size_ - 1);
+    auto grown = std::make_unique<std::uint64_t[]>(hi - lo + 1);  // zeroed
+    std::copy(counts_.get(), counts_.get() + size_, grown.get() + (first_ - lo));
+    counts_ = std::move(grown);
+    first_ = lo;
+    size_ = hi - lo + 1;
   }
   counts_[bucket - first_] += n;
+  count_ += n;
 }
 
 void LatencyHistogram::add(std::int64_t ns) {
   ns = std::max<std::int64_t>(ns, 0);
-  add_to_bucket(bucket_of(ns), 1);
   min_ = count_ == 0 ? ns : std::min(min_, ns);
   max_ = count_ == 0 ? ns : std::max(max_, ns);
-  ++count_;
+  add_to_bucket(bucket_of(ns), 1);
 }
 
 void LatencyHistogram::merge(const LatencyHistogram& other) {
   if (other.count_ == 0) return;
-  if (other.counts_.empty()) add_to_bucket(other.first_, other.first_count_);
-  for (std::size_t i = 0; i < other.counts_.size(); ++i) {
-    if (other.counts_[i] != 0) add_to_bucket(other.first_ + static_cast<std::uint32_t>(i), other.counts_[i]);
-  }
   min_ = count_ == 0 ? other.min_ : std::min(min_, other.min_);
   max_ = count_ == 0 ? other.max_ : std::max(max_, other.max_);
-  count_ += other.count_;
+  if (!other.counts_) add_to_bucket(other.first_, other.count_);
+  for (std::uint32_t i = 0; i < other.size_; ++i) {
+    if (other.counts_[i] != 0) add_to_bucket(other.first_ + i, other.counts_[i]);
+  }
 }
 
 std::int64_t LatencyHistogram::percentile_ns(unsigned percent) const {
@@ -74,12 +90,12 @@ std::int64_t LatencyHistogram::percentile_ns(unsigned percent) const {
   // Nearest rank, in integers: ceil(percent * n / 100), at least 1.
   const std::uint64_t rank = std::max<std::uint64_t>(1, (percent * count_ + 99) / 100);
   if (rank == count_) return max_;
-  if (counts_.empty()) return std::clamp(bucket_lower(first_) + bucket_width(first_) / 2, min_, max_);
+  if (!counts_) return std::clamp(bucket_lower(first_) + bucket_width(first_) / 2, min_, max_);
   std::uint64_t seen = 0;
-  for (std::size_t i = 0; i < counts_.size(); ++i) {
+  for (std::uint32_t i = 0; i < size_; ++i) {
     seen += counts_[i];
     if (seen >= rank) {
-      const auto b = first_ + static_cast<std::uint32_t>(i);
+      const auto b = first_ + i;
       const std::int64_t mid = bucket_lower(b) + bucket_width(b) / 2;
       return std::clamp(mid, min_, max_);
     }

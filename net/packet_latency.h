@@ -12,7 +12,7 @@
 // (64 - kSubBits + 1) * 2^kSubBits counters; 256 per power of two of latency actually spanned);
 // none allocated while a single bucket was seen.
 #include <cstdint>
-#include <vector>
+#include <memory>
 
 namespace railcosim::net {
 
@@ -20,6 +20,12 @@ class LatencyHistogram {
  public:
   static constexpr int kSubBits = 8;
   static constexpr double kMaxRelativeError = 1.0 / 512.0;  // 2^-(kSubBits + 1)
+
+  LatencyHistogram() = default;
+  LatencyHistogram(const LatencyHistogram& other);
+  LatencyHistogram(LatencyHistogram&&) noexcept = default;
+  LatencyHistogram& operator=(const LatencyHistogram& other);
+  LatencyHistogram& operator=(LatencyHistogram&&) noexcept = default;
 
   // Adds one latency in ns (>= 0; negative values count as 0).
   void add(std::int64_t ns);
@@ -37,18 +43,20 @@ class LatencyHistogram {
   static std::int64_t bucket_width(std::uint32_t bucket);
 
  private:
+  // Adds n values to `bucket` (count_ included).
   void add_to_bucket(std::uint32_t bucket, std::uint64_t n);
 
   // While every value lies in one bucket (as all do on an ideal network), that bucket is
-  // first_ with first_count_ values and counts_ is empty: no allocation per histogram (a log
-  // keeps three per train: issue 12, scale). Otherwise counts_ holds buckets first_ ..
-  // first_ + size - 1 and first_count_ is 0.
+  // first_, holding all count_ values, and counts_ is null: no allocation per histogram (a log
+  // keeps three per train: issue 12, scale). Otherwise counts_ holds size_ buckets first_ ..
+  // first_ + size_ - 1. An array and its size rather than a std::vector: 40 B a histogram
+  // instead of 64.
   std::uint32_t first_ = 0;
-  std::uint64_t first_count_ = 0;
-  std::vector<std::uint64_t> counts_;
+  std::uint32_t size_ = 0;
   std::uint64_t count_ = 0;
   std::int64_t min_ = 0;
   std::int64_t max_ = 0;
+  std::unique_ptr<std::uint64_t[]> counts_;
 };
 
 }  // namespace railcosim::net

@@ -39,15 +39,33 @@ Counts& Counts::operator+=(const Counts& o) {
   return *this;
 }
 
-PacketLog::PacketLog(std::size_t followers)
-    : by_train_(followers + 1), latency_(followers + 1) {}
+PacketLog::PacketLog(std::size_t followers) : by_train_(followers + 1) {}
 
-Counts& PacketLog::slot(NodeId train, MessageKind kind) {
-  if (train >= by_train_.size()) {
-    by_train_.resize(train + 1);
-    latency_.resize(train + 1);
-  }
+PacketLog::KindCounts& PacketLog::slot(NodeId train, MessageKind kind) {
+  if (train >= by_train_.size()) by_train_.resize(train + 1);
   return by_train_[train][static_cast<std::size_t>(kind)];
+}
+
+DropCounts& PacketLog::drops_of(KindCounts& k) {
+  if (k.drops == 0) {
+    drop_counts_.emplace_back();
+    k.drops = static_cast<std::uint32_t>(drop_counts_.size());
+  }
+  return drop_counts_[k.drops - 1];
+}
+
+Counts PacketLog::counts_of(const KindCounts& k) const {
+  Counts c;
+  c.samples = k.samples;
+  c.sent = k.sent;
+  c.suppressed = k.samples - k.sent;
+  c.copies = k.copies;
+  c.delivered = k.latency.count();
+  if (k.drops != 0) c.dropped = drop_counts_[k.drops - 1];
+  c.in_flight = c.copies - c.delivered - c.dropped_total();
+  c.latency_sum_ns = k.latency_sum_ns;
+  c.latency_max_ns = std::max<std::int64_t>(0, k.latency.max_ns());
+  return c;
 }
 
 CopyRow& PacketLog::row(std::size_t copy, const char* caller) {
@@ -64,9 +82,9 @@ CopyRow& PacketLog::row(std::size_t copy, const char* caller) {
 void PacketLog::record_sample(core::Time t, NodeId train, MessageKind kind, bool sent,
                               std::uint64_t message_id) {
   if (keep_samples_) samples_.push_back(SampleRow{t, train, kind, sent, message_id});
-  Counts& c = slot(train, kind);
+  KindCounts& c = slot(train, kind);
   ++c.samples;
-  ++(sent ? c.sent : c.suppressed);
+  if (sent) ++c.sent;
 }
 
 std::uint32_t PacketLog::add_link(LinkName name) {
@@ -78,17 +96,28 @@ std::uint32_t PacketLog::add_link(LinkName name) {
 
 std::uint32_t PacketLog::add_link(std::string name) {
   other_link_names_.push_back(std::move(name));
-  return add_link(LinkName{nullptr, static_cast<std::uint32_t>(other_link_names_.size() - 1), LinkName::kNoSecond});
+  return add_link(LinkName{LinkName::kOther, static_cast<std::uint32_t>(other_link_names_.size() - 1),
+                           LinkName::kNoSecond});
 }
+
+namespace {
+// The index of `prefix` in `prefixes`, added if new (a network uses a handful of literals).
+std::uint32_t intern(std::vector<const char*>& prefixes, const char* prefix) {
+  const auto it = std::find(prefixes.begin(), prefixes.end(), prefix);
+  if (it != prefixes.end()) return static_cast<std::uint32_t>(it - prefixes.begin());
+  prefixes.push_back(prefix);
+  return static_cast<std::uint32_t>(prefixes.size() - 1);
+}
+}  // namespace
 
 std::uint32_t PacketLog::add_link(const char* prefix, std::uint32_t a) {
   if (prefix == nullptr) throw std::invalid_argument("PacketLog::add_link: no prefix");
-  return add_link(LinkName{prefix, a, LinkName::kNoSecond});
+  return add_link(LinkName{intern(prefixes_, prefix), a, LinkName::kNoSecond});
 }
 
 std::uint32_t PacketLog::add_link(const char* prefix, std::uint32_t a, std::uint32_t b) {
   if (prefix == nullptr || b == LinkName::kNoSecond) throw std::invalid_argument("PacketLog::add_link: no prefix, or b out of range");
-  return add_link(LinkName{prefix, a, b});
+  return add_link(LinkName{intern(prefixes_, prefix), a, b});
 }
 
 void PacketLog::reserve_links(std::size_t n) {
@@ -99,8 +128,8 @@ void PacketLog::reserve_links(std::size_t n) {
 
 std::string PacketLog::link_name(std::uint32_t link) const {
   const LinkName& n = link_names_.at(link);
-  if (n.prefix == nullptr) return other_link_names_[n.a];
-  std::string out = n.prefix + std::to_string(n.a);
+  if (n.prefix == LinkName::kOther) return other_link_names_[n.a];
+  std::string out = prefixes_[n.prefix] + std::to_string(n.a);
   if (n.b != LinkName::kNoSecond) out += "->" + std::to_string(n.b);
   return out;
 }
@@ -112,36 +141,26 @@ const std::vector<std::string>& PacketLog::links() const {
   return link_name_cache_;
 }
 
+const DropCounts& PacketLog::link_drops(std::uint32_t link) const {
+  static const DropCounts kNone{};
+  const std::uint32_t d = link_names_[link].drops;
+  return d == 0 ? kNone : link_drops_[d - 1];
+}
+
+std::uint64_t PacketLog::link_passed(std::uint32_t link) const {
+  const LinkCounts& l = link_counts_.at(link);
+  const std::uint64_t rest = l.in_flight + total_drops(link_drops(link));
+  return l.entered >= rest ? l.entered - rest : 0;  // less only on an overdrawn link
+}
+
 Counts PacketLog::link(std::uint32_t link) const {
   const LinkCounts& l = link_counts_.at(link);
   Counts c;
   c.copies = l.entered;
-  c.delivered = l.passed;
+  c.delivered = link_passed(link);
   c.in_flight = l.in_flight;
-  c.dropped = l.dropped;
+  c.dropped = link_drops(link);
   return c;
-}
-
-void PacketLog::count_link_entry(std::uint32_t link, std::uint64_t copies) {
-  LinkCounts& c = link_counts_.at(link);
-  c.entered += copies;
-  c.in_flight += copies;
-}
-
-namespace {
-// Takes `n` copies off a link's in_flight; returns false (and takes none) if fewer are on it.
-template <class C>
-bool leave_link(C& c, std::uint64_t n) {
-  if (c.in_flight < n) return false;
-  c.in_flight -= n;
-  return true;
-}
-}  // namespace
-
-void PacketLog::count_link_pass(std::uint32_t link, std::uint64_t copies) {
-  LinkCounts& c = link_counts_.at(link);
-  c.passed += copies;
-  if (!leave_link(c, copies)) link_overdrawn_[link] = true;
 }
 
 std::uint32_t PacketLog::add_attack(AttackRow row) {
@@ -150,23 +169,31 @@ std::uint32_t PacketLog::add_attack(AttackRow row) {
   return static_cast<std::uint32_t>(attacks_.size() - 1);
 }
 
-std::size_t PacketLog::open_copy(const Message& message, NodeId destination) {
+std::size_t PacketLog::open_copies(const Message& message, std::span<const NodeId> destinations) {
+  const std::size_t first = copies_opened();
+  if (destinations.empty()) return first;
   CopyRow row;
   row.message_id = message.id;
   row.kind = message.kind;
   row.source = message.source;
-  row.destination = destination;
   row.size_bytes = message.size_bytes;
   row.sent_at = message.sent_at;
   row.resolved_at = message.sent_at;
-  if (keep_messages_) {
-    row.body.set(message.sampled_at, message.body);
+  for (NodeId d : destinations) {
+    row.destination = d;
+    if (keep_messages_) {
+      row.body.set(message.sampled_at, message.body);
+      copies_.push_back(std::move(row));  // leaves row.body empty, the rest as it was
+    } else {
+      copies_.push_back(row);
+    }
   }
-  copies_.push_back(std::move(row));
-  Counts& c = slot(message.source, message.kind);
-  ++c.copies;
-  ++c.in_flight;
-  return drained_ + copies_.size() - 1;
+  slot(message.source, message.kind).copies += destinations.size();
+  return first;
+}
+
+std::size_t PacketLog::open_copy(const Message& message, NodeId destination) {
+  return open_copies(message, std::span<const NodeId>(&destination, 1));
 }
 
 void PacketLog::deliver(std::size_t copy, core::Time t) {
@@ -175,13 +202,10 @@ void PacketLog::deliver(std::size_t copy, core::Time t) {
   row.resolved = true;
   row.delivered = true;
   row.resolved_at = t;
-  Counts& c = slot(row.source, row.kind);
-  --c.in_flight;
-  ++c.delivered;
+  KindCounts& c = slot(row.source, row.kind);
   const std::int64_t latency = row.latency().ns();
   c.latency_sum_ns += latency;
-  c.latency_max_ns = std::max(c.latency_max_ns, latency);
-  latency_[row.source][static_cast<std::size_t>(row.kind)].add(latency);
+  c.latency.add(latency);  // counts the delivery
 }
 
 void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32_t link,
@@ -200,13 +224,23 @@ void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32
   row.link = link;
   row.attack = attack;
   const auto ci = static_cast<std::size_t>(cause);
-  Counts& c = slot(row.source, row.kind);
-  --c.in_flight;
-  ++c.dropped[ci];
+  ++drops_of(slot(row.source, row.kind))[ci];
   if (link != kNoLink) {
-    LinkCounts& lc = link_counts_.at(static_cast<std::size_t>(link));
-    ++lc.dropped[ci];
-    if (!leave_link(lc, 1)) link_overdrawn_[static_cast<std::size_t>(link)] = true;
+    const auto l = static_cast<std::uint32_t>(link);
+    LinkName& name = link_names_.at(l);
+    LinkCounts& lc = link_counts_[l];
+    // The drop is counted even if the copy was not on the link (unlike a pass): the drop counts
+    // of rows and links must agree. An overdrawn link's passed reads one lower then.
+    if (lc.in_flight == 0) {
+      overdraw(l);
+    } else {
+      --lc.in_flight;
+    }
+    if (name.drops == 0) {
+      link_drops_.emplace_back();
+      name.drops = static_cast<std::uint32_t>(link_drops_.size());
+    }
+    ++link_drops_[name.drops - 1][ci];
   }
   if (attack != kNoAttack) ++attack_counts_.at(static_cast<std::size_t>(attack)).dropped[ci];
 }
@@ -257,70 +291,67 @@ std::size_t PacketLog::drain_all(const CopySink& sink) {
   return n;
 }
 
-const Counts& PacketLog::train(NodeId train, MessageKind kind) const {
-  static const Counts kEmpty{};
-  if (train >= by_train_.size()) return kEmpty;
-  return by_train_[train][static_cast<std::size_t>(kind)];
+Counts PacketLog::train(NodeId train, MessageKind kind) const {
+  if (train >= by_train_.size()) return Counts{};
+  return counts_of(by_train_[train][static_cast<std::size_t>(kind)]);
 }
 
 Counts PacketLog::train(NodeId train) const {
   Counts sum;
   if (train < by_train_.size()) {
-    for (const Counts& c : by_train_[train]) sum += c;
+    for (const KindCounts& c : by_train_[train]) sum += counts_of(c);
   }
   return sum;
 }
 
 Counts PacketLog::kind(MessageKind kind) const {
   Counts sum;
-  for (const auto& per_kind : by_train_) sum += per_kind[static_cast<std::size_t>(kind)];
+  for (const auto& per_kind : by_train_) sum += counts_of(per_kind[static_cast<std::size_t>(kind)]);
   return sum;
 }
 
 Counts PacketLog::total() const {
   Counts sum;
   for (const auto& per_kind : by_train_) {
-    for (const Counts& c : per_kind) sum += c;
+    for (const KindCounts& c : per_kind) sum += counts_of(c);
   }
   return sum;
 }
 
 const LatencyHistogram& PacketLog::latency(NodeId train, MessageKind kind) const {
   static const LatencyHistogram kEmpty{};
-  if (train >= latency_.size()) return kEmpty;
-  return latency_[train][static_cast<std::size_t>(kind)];
+  if (train >= by_train_.size()) return kEmpty;
+  return by_train_[train][static_cast<std::size_t>(kind)].latency;
 }
 
 LatencyHistogram PacketLog::latency_of_kind(MessageKind kind) const {
   LatencyHistogram sum;
-  for (const auto& per_kind : latency_) sum.merge(per_kind[static_cast<std::size_t>(kind)]);
+  for (const auto& per_kind : by_train_) sum.merge(per_kind[static_cast<std::size_t>(kind)].latency);
   return sum;
 }
 
 LatencyHistogram PacketLog::latency_total() const {
   LatencyHistogram sum;
-  for (const auto& per_kind : latency_) {
-    for (const LatencyHistogram& h : per_kind) sum.merge(h);
+  for (const auto& per_kind : by_train_) {
+    for (const KindCounts& c : per_kind) sum.merge(c.latency);
   }
   return sum;
 }
 
 std::string PacketLog::check() const {
+  // A train's counts are kept with in_flight derived (KindCounts): a resolution beyond its
+  // copies shows as delivered + dropped > copies.
   for (std::size_t i = 0; i < by_train_.size(); ++i) {
     for (std::size_t k = 0; k < kKinds; ++k) {
-      const Counts& c = by_train_[i][k];
-      if (!c.balanced()) {
+      const KindCounts& kc = by_train_[i][k];
+      const Counts c = counts_of(kc);
+      if (kc.sent > kc.samples || c.delivered + c.dropped_total() > c.copies) {
         return "train " + std::to_string(i) + " kind " + to_string(static_cast<MessageKind>(k)) +
                ": copies " + std::to_string(c.copies) + " != delivered " +
                std::to_string(c.delivered) + " + dropped " + std::to_string(c.dropped_total()) +
                " + in_flight " + std::to_string(c.in_flight) + ", or samples " +
                std::to_string(c.samples) + " != suppressed " + std::to_string(c.suppressed) +
                " + sent " + std::to_string(c.sent);
-      }
-      if (latency_[i][k].count() != c.delivered) {
-        return "train " + std::to_string(i) + " kind " + to_string(static_cast<MessageKind>(k)) +
-               ": latency histogram holds " + std::to_string(latency_[i][k].count()) +
-               " values for " + std::to_string(c.delivered) + " delivered copies";
       }
     }
   }
@@ -347,13 +378,13 @@ std::string PacketLog::check() const {
     }
   }
   for (std::size_t l = 0; l < link_names_.size(); ++l) {
-    const LinkCounts& c = link_counts_[l];
+    const Counts c = link(static_cast<std::uint32_t>(l));
     const auto name = [&] { return link_name(static_cast<std::uint32_t>(l)); };
     if (recount.link_drops[l] != c.dropped) return "link " + name() + ": drop counts differ";
     if (link_overdrawn_[l]) {
       return "link " + name() + ": a copy passed or was dropped without entering it";
     }
-    if (c.entered != c.passed + c.dropped_total() + c.in_flight) {
+    if (c.copies != c.delivered + c.dropped_total() + c.in_flight) {
       return "link " + name() + ": entered != passed + dropped + in_flight";
     }
     if (t.in_flight == 0 && c.in_flight != 0) {
@@ -420,7 +451,7 @@ void PacketLog::write_summary_csv(std::ostream& out) const {
   for (std::size_t i = 0; i < by_train_.size(); ++i) {
     for (std::size_t k = 0; k < kKinds; ++k) {
       write_counts(out, "train", std::to_string(i) + ":" + to_string(static_cast<MessageKind>(k)),
-                   by_train_[i][k]);
+                   counts_of(by_train_[i][k]));
     }
   }
   // Link rows: copies = entered, delivered = passed onwards, in_flight = still on the link.

@@ -42,6 +42,7 @@
 #include <iosfwd>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -219,8 +220,23 @@ class PacketLog {
   void reserve_links(std::size_t n);
   // Counts `copies` copies entering the link (before any check that may drop them there), and
   // `copies` copies leaving it onwards. A drop on a link is counted by drop().
-  void count_link_entry(std::uint32_t link, std::uint64_t copies = 1);
-  void count_link_pass(std::uint32_t link, std::uint64_t copies = 1);
+  void count_link_entry(std::uint32_t link, std::uint64_t copies = 1) {
+    LinkCounts& c = link_counts_.at(link);
+    c.entered += copies;
+    c.in_flight += copies;
+  }
+  void count_link_pass(std::uint32_t link, std::uint64_t copies = 1) {
+    LinkCounts& c = link_counts_.at(link);
+    if (c.in_flight < copies) {
+      overdraw(link);
+      return;
+    }
+    c.in_flight -= copies;
+  }
+  // count_link_entry and count_link_pass at one instant: `copies` copies cross the link.
+  void count_link_transit(std::uint32_t link, std::uint64_t copies = 1) {
+    link_counts_.at(link).entered += copies;
+  }
   // Registers an attack (or failure: row.failure) interval; returns its index.
   // cut_off/classification may be set later.
   std::uint32_t add_attack(AttackRow row);
@@ -228,6 +244,9 @@ class PacketLog {
   // A copy of `message` (already carrying id, kind, source, size, sent_at) towards destination.
   // Returns its index: the number of copies opened before it.
   std::size_t open_copy(const Message& message, NodeId destination);
+  // open_copy() for each destination in order; returns the index of the first (the next index
+  // if `destinations` is empty).
+  std::size_t open_copies(const Message& message, std::span<const NodeId> destinations);
   void deliver(std::size_t copy, core::Time t);
   // A drop with cause attack whose `attack` is a failure interval (AttackRow::failure) is counted
   // (and its row marked) with cause failure.
@@ -260,13 +279,13 @@ class PacketLog {
   // Counters by source train and kind, summed over kinds, per link (copies = entered,
   // delivered = passed, dropped by cause, in_flight = still on it), per attack interval (drops it
   // caused), and in total.
-  const Counts& train(NodeId train, MessageKind kind) const;
+  Counts train(NodeId train, MessageKind kind) const;
   Counts train(NodeId train) const;
   Counts kind(MessageKind kind) const;
   Counts total() const;
   Counts link(std::uint32_t link) const;
   std::uint64_t link_entries(std::uint32_t link) const { return link_counts_.at(link).entered; }
-  std::uint64_t link_passed(std::uint32_t link) const { return link_counts_.at(link).passed; }
+  std::uint64_t link_passed(std::uint32_t link) const;
   const Counts& attack_counts(std::uint32_t attack) const { return attack_counts_.at(attack); }
   std::size_t trains() const { return by_train_.size(); }
 
@@ -296,7 +315,22 @@ class PacketLog {
     void add(const CopyRow& row);
   };
 
-  Counts& slot(NodeId train, MessageKind kind);
+  // What a log keeps per (train, kind): the Counts fields that are not derived from others
+  // (suppressed = samples - sent; delivered, the latency maximum = the histogram's count and
+  // maximum; in_flight = copies - delivered - drops), drops in drop_counts_ from the first one on
+  // (most trains never lose a copy), 80 B instead of a Counts and a histogram's 168 (a log keeps
+  // three per train: issue 12, scale).
+  struct KindCounts {
+    std::uint64_t samples = 0;
+    std::uint64_t sent = 0;
+    std::uint64_t copies = 0;
+    std::int64_t latency_sum_ns = 0;
+    std::uint32_t drops = 0;  // 1 + index into drop_counts_; 0: no drop yet
+    LatencyHistogram latency;
+  };
+  KindCounts& slot(NodeId train, MessageKind kind);
+  Counts counts_of(const KindCounts& k) const;
+  DropCounts& drops_of(KindCounts& k);
   CopyRow& row(std::size_t copy, const char* caller);
 
   bool keep_samples_ = false;
@@ -306,32 +340,37 @@ class PacketLog {
   std::size_t drained_ = 0;  // rows handed to a sink and forgotten
   Tally drained_tally_;      // recount of those rows
   std::vector<AttackRow> attacks_;
-  // A link's name: prefix + a (+ "->" + b unless b == kNoSecond); prefix nullptr: the name is
-  // other_link_names_[a] (add_link(std::string)).
+  // A link's name, prefixes_[prefix] + a (+ "->" + b unless b == kNoSecond); prefix kOther: the
+  // name is other_link_names_[a] (add_link(std::string)). With the link's drops: 16 B a link.
   struct LinkName {
     static constexpr std::uint32_t kNoSecond = 0xffffffffu;
-    const char* prefix = nullptr;
+    static constexpr std::uint32_t kOther = 0xffffffffu;
+    std::uint32_t prefix = kOther;
     std::uint32_t a = 0;
     std::uint32_t b = kNoSecond;
+    std::uint32_t drops = 0;  // 1 + index into link_drops_; 0: no drop on it yet
   };
-  // What a link counts (a Counts has more fields than a link uses: 64 B instead of 104).
+  // What a link counts besides its drops; passed = entered - in_flight - drops (16 B, where a
+  // Counts takes 104: a network registers about four links per train, issue 12, scale).
   struct LinkCounts {
     std::uint64_t entered = 0;
-    std::uint64_t passed = 0;
     std::uint64_t in_flight = 0;
-    DropCounts dropped{};
-    std::uint64_t dropped_total() const { return total_drops(dropped); }
   };
   std::uint32_t add_link(LinkName name);
+  const DropCounts& link_drops(std::uint32_t link) const;
+  // A pass or drop of more copies than are on the link: flagged for check(), nothing counted.
+  void overdraw(std::uint32_t link) { link_overdrawn_.at(link) = true; }
 
   std::vector<LinkName> link_names_;
+  std::vector<const char*> prefixes_;  // LinkName::prefix
   std::vector<std::string> other_link_names_;
+  std::vector<DropCounts> link_drops_;  // LinkName::drops
   mutable std::vector<std::string> link_name_cache_;  // links()
   std::vector<bool> link_overdrawn_;  // a pass or drop without a matching entry was counted
   std::vector<LinkCounts> link_counts_;
   std::vector<Counts> attack_counts_;
-  std::vector<std::array<Counts, kKinds>> by_train_;
-  std::vector<std::array<LatencyHistogram, kKinds>> latency_;
+  std::vector<std::array<KindCounts, kKinds>> by_train_;
+  std::vector<DropCounts> drop_counts_;  // KindCounts::drops
 };
 
 }  // namespace railcosim::net

@@ -511,4 +511,56 @@ TEST(GsmrNetwork, InconsistentLayoutIsRejectedWithAMessageNamingTheTrain) {
 }
 
 }  // namespace
+// Issue 12 (scale): radio links without a rate limit, unlimited and with an ideal channel keep
+// no FIFO: every copy, also of a burst, arrives radio_delay after it was offered, as a FIFO of
+// that kind would deliver it.
+TEST(GsmrNetwork, UnlimitedRadioWithoutFifoDeliversABurstAfterTheFixedDelays) {
+  GsmrConfig c = GsmrConfig::ideal();
+  c.radio_delay = milliseconds(250);
+  c.core_latency = milliseconds(10);
+  c.rbc_processing = milliseconds(500);
+  core::Scheduler s;
+  core::RandomStreams streams(1);
+  GsmrNetwork net(s, streams, Topology::star(2), c);
+  PacketLog log(2);
+  net.set_packet_log(&log);
+  std::vector<Received> got;
+  for (NodeId n : {NodeId{1}, NodeId{2}}) {
+    net.attach(n, [&, n](const Message& m) { got.push_back({n, m.id, s.now()}); });
+  }
+  for (int k = 0; k < 3; ++k) net.broadcast(sample(0));  // a burst at t = 0
+  s.schedule_at(milliseconds(100), [&] { net.broadcast(sample(0)); }, "later");
+  s.run();
+  ASSERT_EQ(got.size(), 8u);
+  for (const Received& r : got) {
+    EXPECT_EQ(r.at, (r.id == 4 ? milliseconds(100) : Time::zero()) + milliseconds(2 * 260 + 500)) << r.id;
+  }
+  EXPECT_EQ(net.nominal_delay(0, 1, MessageKind::state_sample), milliseconds(1020));
+  EXPECT_EQ(log.total().delivered, 8u);
+  EXPECT_EQ(log.check(), "");
+}
+
+// A train's covering cells, kept inline up to two and on the heap beyond, read back in order.
+TEST(GsmrNetwork, CellsOfATrainReadBackInOrderForOneTwoAndMoreCells) {
+  core::Scheduler s;
+  core::RandomStreams streams(1);
+  GsmrConfig c = deterministic();
+  c.cells = {CellConfig{{0, 1, 2}}, CellConfig{{1, 2}}, CellConfig{{2}}, CellConfig{{2}}};
+  GsmrNetwork net(s, streams, Topology::chain(2), c);
+  EXPECT_EQ(std::vector<std::uint32_t>(net.cells_of(0).begin(), net.cells_of(0).end()), (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(std::vector<std::uint32_t>(net.cells_of(1).begin(), net.cells_of(1).end()), (std::vector<std::uint32_t>{0, 1}));
+  EXPECT_EQ(std::vector<std::uint32_t>(net.cells_of(2).begin(), net.cells_of(2).end()),
+            (std::vector<std::uint32_t>{0, 1, 2, 3}));
+  net.serve(2, {3});
+  EXPECT_EQ(std::vector<std::uint32_t>(net.cells_of(2).begin(), net.cells_of(2).end()), (std::vector<std::uint32_t>{3}));
+  net.serve(1, {3, 2, 1});
+  EXPECT_EQ(std::vector<std::uint32_t>(net.cells_of(1).begin(), net.cells_of(1).end()),
+            (std::vector<std::uint32_t>{3, 2, 1}));
+  // Denying cell 3 cuts train 2 off (its only cell) but not train 1, which still has 2 and 1.
+  net.schedule_attacks({AttackWindow{AttackTarget::cell(3), milliseconds(10), milliseconds(20)}});
+  s.run_until(milliseconds(15));
+  EXPECT_TRUE(net.reaches_leader(1));
+  EXPECT_FALSE(net.reaches_leader(2));
+}
+
 }  // namespace railcosim::net

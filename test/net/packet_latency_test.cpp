@@ -141,4 +141,28 @@ TEST(LatencyHistogram, OneBucketThenManyAndMergesEitherWayKeepTheBound) {
 }
 
 }  // namespace
+// Issue 12 (scale): the buckets live in an array the histogram owns; a copy (construction or
+// assignment) owns its own, so adding to the original changes no copy.
+TEST(LatencyHistogram, ACopyKeepsItsBucketsWhenTheOriginalChanges) {
+  LatencyHistogram h;
+  for (std::int64_t v : {std::int64_t{10}, std::int64_t{1'000'000}, std::int64_t{2'000'000'000}}) h.add(v);
+  const LatencyHistogram copy = h;
+  LatencyHistogram assigned;
+  assigned.add(7);
+  assigned = h;
+  for (int i = 0; i < 100; ++i) h.add(3);  // below every bucket of the copies
+  for (const LatencyHistogram* c : std::initializer_list<const LatencyHistogram*>{&copy, &assigned}) {
+    EXPECT_EQ(c->count(), 3u);
+    EXPECT_EQ(c->min_ns(), 10);
+    EXPECT_EQ(c->percentile_ns(0), 10);
+    EXPECT_EQ(c->percentile_ns(100), 2'000'000'000);
+    expect_within_bound(*c, {10, 1'000'000, 2'000'000'000});
+  }
+  EXPECT_EQ(h.count(), 103u);
+  EXPECT_EQ(h.percentile_ns(50), 3);
+  LatencyHistogram moved = std::move(assigned);
+  EXPECT_EQ(moved.count(), 3u);
+  EXPECT_EQ(moved.percentile_ns(100), 2'000'000'000);
+}
+
 }  // namespace railcosim::net

@@ -320,4 +320,93 @@ TEST(PacketLog, LinksRegisteredByIndexAreSpeltLikeNamedOnes) {
 }
 
 }  // namespace
+// Issue 12 (scale): the log keeps per train and per link only what is not derived (in_flight,
+// suppressed, delivered, the latency maximum) and drop counters from a first drop on; the Counts
+// it answers are those of every copy all the same.
+TEST(PacketLog, DerivedCountersMatchTheCopiesOfEveryTrainAndLink) {
+  PacketLog log(3);
+  const std::uint32_t up = log.add_link("radio_up:", 1);
+  const std::uint32_t relay = log.add_link("relay:", 1, 2);
+  std::vector<std::size_t> rows;
+  for (std::uint64_t id = 1; id <= 4; ++id) {
+    Message m;
+    m.id = id;
+    m.source = id <= 2 ? 1 : 3;
+    m.kind = id == 4 ? MessageKind::estimate : MessageKind::state_sample;
+    m.sent_at = core::whole_seconds(static_cast<std::int64_t>(id));
+    log.record_sample(m.sent_at, m.source, m.kind, true, id);
+    rows.push_back(log.open_copy(m, 2));
+  }
+  log.record_sample(core::whole_seconds(9), 1, MessageKind::state_sample, false);
+  log.count_link_entry(up, 2);  // the copies of train 1
+  log.count_link_pass(up, 2);
+  log.count_link_entry(relay, 2);
+  log.count_link_pass(relay, 1);
+  log.deliver(rows[0], core::milliseconds(1250));
+  log.drop(rows[1], core::milliseconds(2100), DropCause::loss, static_cast<std::int32_t>(relay));
+  log.deliver(rows[2], core::milliseconds(3400));  // train 3's estimate (rows[3]) stays in flight
+  const Counts one = log.train(1, MessageKind::state_sample);
+  EXPECT_EQ(one.samples, 3u);
+  EXPECT_EQ(one.suppressed, 1u);
+  EXPECT_EQ(one.sent, 2u);
+  EXPECT_EQ(one.copies, 2u);
+  EXPECT_EQ(one.delivered, 1u);
+  EXPECT_EQ(one.drops(DropCause::loss), 1u);
+  EXPECT_EQ(one.in_flight, 0u);
+  EXPECT_EQ(one.latency_max_ns, 250'000'000);
+  const Counts three = log.train(3, MessageKind::state_sample);
+  EXPECT_EQ(three.dropped_total(), 0u);  // no drop: no drop counters kept for it
+  EXPECT_EQ(three.latency_max_ns, 400'000'000);
+  EXPECT_EQ(log.train(3, MessageKind::estimate).in_flight, 1u);
+  EXPECT_EQ(log.train(3).copies, 2u);
+  EXPECT_EQ(log.train(2).copies, 0u);
+  EXPECT_EQ(log.total().in_flight, 1u);
+  EXPECT_EQ(log.total().latency_sum_ns, 650'000'000);
+  EXPECT_EQ(log.latency(1, MessageKind::state_sample).count(), 1u);
+  const Counts r = log.link(relay);
+  EXPECT_EQ(r.copies, 2u);
+  EXPECT_EQ(r.delivered, 1u);
+  EXPECT_EQ(r.drops(DropCause::loss), 1u);
+  EXPECT_EQ(r.in_flight, 0u);
+  EXPECT_EQ(log.link(up).dropped_total(), 0u);
+  EXPECT_EQ(log.check(), "");
+  log.count_link_pass(up, 1);  // more left the link than entered it
+  EXPECT_NE(log.check().find("radio_up:1: a copy passed or was dropped without entering it"), std::string::npos)
+      << log.check();
+}
+
+// open_copies() opens one row per destination, in order, as open_copy() would one by one; a
+// transit counts copies entering and passing a link at once.
+TEST(PacketLog, OpenCopiesOpensARowPerDestinationAndTransitEntersAndPasses) {
+  PacketLog log(4);
+  Message m;
+  m.id = 9;
+  m.source = 2;
+  m.size_bytes = 33;
+  m.sent_at = core::whole_seconds(2);
+  EXPECT_EQ(log.open_copy(m, 1), 0u);
+  const std::vector<NodeId> to = {1, 3, 4};
+  EXPECT_EQ(log.open_copies(m, to), 1u);
+  EXPECT_EQ(log.open_copies(m, {}), 4u);  // nothing opened: the next index
+  ASSERT_EQ(log.copies().size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(log.copies()[1 + i].destination, to[i]);
+    EXPECT_EQ(log.copies()[1 + i].size_bytes, 33u);
+    EXPECT_EQ(log.copies()[1 + i].sent_at, core::whole_seconds(2));
+    EXPECT_FALSE(log.copies()[1 + i].resolved);
+  }
+  EXPECT_EQ(log.train(2).copies, 4u);
+  EXPECT_EQ(log.train(2).in_flight, 4u);
+  const std::uint32_t link = log.add_link("relay:", 2, 3);
+  log.count_link_transit(link, 3);
+  log.count_link_entry(link, 1);
+  EXPECT_EQ(log.link_entries(link), 4u);
+  EXPECT_EQ(log.link_passed(link), 3u);
+  EXPECT_EQ(log.link(link).in_flight, 1u);
+  for (std::size_t c = 0; c < 4; ++c) log.deliver(c, core::whole_seconds(3));
+  EXPECT_NE(log.check().find("still on it"), std::string::npos) << log.check();
+  log.count_link_pass(link, 1);
+  EXPECT_EQ(log.check(), "");
+}
+
 }  // namespace railcosim::net
