@@ -68,15 +68,51 @@ Counts PacketLog::counts_of(const KindCounts& k) const {
   return c;
 }
 
-CopyRow& PacketLog::row(std::size_t copy, const char* caller) {
+std::size_t CopyRows::size() const { return log_->rows_.size(); }
+CopyRow CopyRows::operator[](std::size_t i) const {
+  if (i >= size()) throw std::out_of_range("PacketLog::copies: no row " + std::to_string(i));
+  return log_->make_row(i, true);
+}
+CopyRow CopyRows::iterator::operator*() const { return log_->make_row(i_, true); }
+
+CopyRow PacketLog::make_row(std::size_t i, bool with_body) const {
+  static_assert(sizeof(StoredRow) == 40, "a held copy row is meant to take 40 B");
+  const StoredRow& s = rows_[i];
+  CopyRow r;
+  r.message_id = s.message_id;
+  r.source = s.source;
+  r.destination = s.destination;
+  r.size_bytes = s.size_bytes;
+  r.kind = s.kind;
+  r.resolved = s.resolved;
+  r.delivered = s.delivered;
+  r.cause = s.cause;
+  r.sent_at = core::Time::from_ns(s.sent_at_ns);
+  r.resolved_at = core::Time::from_ns(s.resolved_at_ns);
+  if (extras_on_) {
+    const RowExtra& e = extras_[i];
+    r.link = e.link;
+    r.attack = e.attack;
+    if (with_body) r.body = e.body;
+  }
+  return r;
+}
+
+void PacketLog::keep_extras() {
+  if (extras_on_) return;
+  extras_on_ = true;
+  for (std::size_t i = 0; i < rows_.size(); ++i) extras_.push_back(RowExtra{});
+}
+
+PacketLog::StoredRow& PacketLog::row(std::size_t copy, const char* caller) {
   if (copy < drained_) {
     throw std::logic_error(std::string("PacketLog::") + caller + ": copy " + std::to_string(copy) +
                            " was already drained");
   }
-  if (copy - drained_ >= copies_.size()) {
+  if (copy - drained_ >= rows_.size()) {
     throw std::out_of_range(std::string("PacketLog::") + caller + ": no copy " + std::to_string(copy));
   }
-  return copies_[copy - drained_];
+  return rows_[copy - drained_];
 }
 
 void PacketLog::record_sample(core::Time t, NodeId train, MessageKind kind, bool sent,
@@ -172,20 +208,21 @@ std::uint32_t PacketLog::add_attack(AttackRow row) {
 std::size_t PacketLog::open_copies(const Message& message, std::span<const NodeId> destinations) {
   const std::size_t first = copies_opened();
   if (destinations.empty()) return first;
-  CopyRow row;
+  StoredRow row;
   row.message_id = message.id;
   row.kind = message.kind;
   row.source = message.source;
   row.size_bytes = message.size_bytes;
-  row.sent_at = message.sent_at;
-  row.resolved_at = message.sent_at;
+  row.sent_at_ns = message.sent_at.ns();
+  row.resolved_at_ns = message.sent_at.ns();
+  if (keep_messages_) keep_extras();
   for (NodeId d : destinations) {
     row.destination = d;
-    if (keep_messages_) {
-      row.body.set(message.sampled_at, message.body);
-      copies_.push_back(std::move(row));  // leaves row.body empty, the rest as it was
-    } else {
-      copies_.push_back(row);
+    rows_.push_back(row);
+    if (extras_on_) {
+      RowExtra extra;
+      if (keep_messages_) extra.body.set(message.sampled_at, message.body);
+      extras_.push_back(std::move(extra));
     }
   }
   slot(message.source, message.kind).copies += destinations.size();
@@ -197,13 +234,13 @@ std::size_t PacketLog::open_copy(const Message& message, NodeId destination) {
 }
 
 void PacketLog::deliver(std::size_t copy, core::Time t) {
-  CopyRow& row = this->row(copy, "deliver");
+  StoredRow& row = this->row(copy, "deliver");
   if (row.resolved) throw std::logic_error("PacketLog::deliver: copy resolved twice");
   row.resolved = true;
   row.delivered = true;
-  row.resolved_at = t;
+  row.resolved_at_ns = t.ns();
   KindCounts& c = slot(row.source, row.kind);
-  const std::int64_t latency = row.latency().ns();
+  const std::int64_t latency = (t - core::Time::from_ns(row.sent_at_ns)).ns();
   c.latency_sum_ns += latency;
   c.latency.add(latency);  // counts the delivery
 }
@@ -211,7 +248,7 @@ void PacketLog::deliver(std::size_t copy, core::Time t) {
 void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32_t link,
                      std::int32_t attack) {
   if (cause == DropCause::none) throw std::invalid_argument("PacketLog::drop: cause none");
-  CopyRow& row = this->row(copy, "drop");
+  StoredRow& row = this->row(copy, "drop");
   if (row.resolved) throw std::logic_error("PacketLog::drop: copy resolved twice");
   if (cause == DropCause::attack && attack != kNoAttack &&
       attacks_.at(static_cast<std::size_t>(attack)).failure) {
@@ -220,9 +257,13 @@ void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32
   row.resolved = true;
   row.delivered = false;
   row.cause = cause;
-  row.resolved_at = t;
-  row.link = link;
-  row.attack = attack;
+  row.resolved_at_ns = t.ns();
+  if (link != kNoLink || attack != kNoAttack) {
+    keep_extras();
+    RowExtra& extra = extras_[copy - drained_];
+    extra.link = link;
+    extra.attack = attack;
+  }
   const auto ci = static_cast<std::size_t>(cause);
   ++drops_of(slot(row.source, row.kind))[ci];
   if (link != kNoLink) {
@@ -269,10 +310,15 @@ void PacketLog::Tally::add(const CopyRow& r) {
 
 std::size_t PacketLog::drain_resolved(const CopySink& sink) {
   std::size_t n = 0;
-  while (!copies_.empty() && copies_.front().resolved) {
-    drained_tally_.add(copies_.front());
-    sink(copies_.front());
-    copies_.pop_front();
+  while (!rows_.empty() && rows_.front().resolved) {
+    CopyRow r = make_row(0, false);
+    if (extras_on_) {
+      r.body = std::move(extras_.front().body);  // forgotten below: moved, not copied
+      extras_.pop_front();
+    }
+    drained_tally_.add(r);
+    sink(r);
+    rows_.pop_front();
     ++drained_;
     ++n;
   }
@@ -280,13 +326,15 @@ std::size_t PacketLog::drain_resolved(const CopySink& sink) {
 }
 
 std::size_t PacketLog::drain_all(const CopySink& sink) {
-  const std::size_t n = copies_.size();
-  for (const CopyRow& r : copies_) {
+  const std::size_t n = rows_.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    CopyRow r = make_row(i, false);
+    if (extras_on_) r.body = std::move(extras_[i].body);
     drained_tally_.add(r);
     sink(r);
   }
-  copies_.clear();
-  copies_.shrink_to_fit();
+  rows_.clear();
+  extras_.clear();
   drained_ += n;
   return n;
 }
@@ -357,7 +405,7 @@ std::string PacketLog::check() const {
   }
   // Recount from the rows (the drained ones through their tally): the counters must match.
   Tally recount = drained_tally_;
-  for (const CopyRow& r : copies_) recount.add(r);
+  for (std::size_t i = 0; i < rows_.size(); ++i) recount.add(make_row(i, false));
   recount.link_drops.resize(std::max(recount.link_drops.size(), link_names_.size()));
   recount.attack_drops.resize(std::max(recount.attack_drops.size(), attacks_.size()), 0);
   if (recount.link_drops.size() != link_names_.size()) return "a row names an unregistered link";
@@ -411,7 +459,8 @@ void PacketLog::write_samples_csv(std::ostream& out) const {
 void PacketLog::write_copies_csv(std::ostream& out) const {
   out << "message_id,kind,source,destination,size_bytes,sent_at,resolved_at,outcome,latency,link,"
          "attack\n";
-  for (const CopyRow& r : copies_) {
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    const CopyRow r = make_row(i, false);
     out << r.message_id << ',' << to_string(r.kind) << ',' << r.source << ',' << r.destination
         << ',' << r.size_bytes << ',' << r.sent_at.to_string() << ','
         << r.resolved_at.to_string() << ','

@@ -37,9 +37,9 @@
 // amortised.
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <iosfwd>
+#include <iterator>
 #include <memory>
 #include <optional>
 #include <span>
@@ -47,6 +47,7 @@
 #include <vector>
 
 #include "core/time.h"
+#include "net/chunked_fifo.h"
 #include "net/message.h"
 #include "net/packet_latency.h"
 
@@ -113,7 +114,7 @@ class MessageBox {
   std::unique_ptr<Carried> carried_;
 };
 
-// Fields ordered so that a row is 56 B (a slice's rows are most of a large run's memory).
+// One copy's row as read (PacketLog keeps it denser: PacketLog::StoredRow).
 struct CopyRow {
   std::uint64_t message_id = 0;
   NodeId source = 0;
@@ -189,6 +190,52 @@ struct Counts {
   Counts& operator+=(const Counts& o);
 };
 
+class PacketLog;
+
+// The rows a PacketLog holds (PacketLog::copies()), in open order: a view that spells each one out
+// as a CopyRow, by value, from the denser form the log keeps. Valid while the log is alive; it
+// sees later changes.
+class CopyRows {
+ public:
+  class iterator {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = CopyRow;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = CopyRow;
+    iterator() = default;
+    CopyRow operator*() const;
+    iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    iterator operator++(int) {
+      iterator old = *this;
+      ++i_;
+      return old;
+    }
+    friend bool operator==(const iterator& a, const iterator& b) { return a.i_ == b.i_; }
+
+   private:
+    friend class CopyRows;
+    iterator(const PacketLog* log, std::size_t i) : log_(log), i_(i) {}
+    const PacketLog* log_ = nullptr;
+    std::size_t i_ = 0;
+  };
+  std::size_t size() const;
+  bool empty() const { return size() == 0; }
+  CopyRow operator[](std::size_t i) const;
+  CopyRow front() const { return (*this)[0]; }
+  iterator begin() const { return iterator(log_, 0); }
+  iterator end() const { return iterator(log_, size()); }
+
+ private:
+  friend class PacketLog;
+  explicit CopyRows(const PacketLog& log) : log_(&log) {}
+  const PacketLog* log_;
+};
+
 class PacketLog {
  public:
   static constexpr std::size_t kKinds = 3;  // MessageKind values
@@ -261,13 +308,13 @@ class PacketLog {
   // and forgets it; for the end of the run (a later deliver()/drop() of such a row throws).
   std::size_t drain_all(const CopySink& sink);
   // Rows opened so far, and rows already drained (the index of copies().front()).
-  std::size_t copies_opened() const { return drained_ + copies_.size(); }
+  std::size_t copies_opened() const { return drained_ + rows_.size(); }
   std::size_t copies_drained() const { return drained_; }
 
   // --- read after (or during) the run -----------------------------------------------------
   const std::vector<SampleRow>& samples() const { return samples_; }
   // The rows not drained yet, in open order; copies()[i] has index copies_drained() + i.
-  const std::deque<CopyRow>& copies() const { return copies_; }
+  CopyRows copies() const { return CopyRows(*this); }
   const std::vector<AttackRow>& attacks() const { return attacks_; }
   std::size_t link_count() const { return link_names_.size(); }
   std::string link_name(std::uint32_t link) const;
@@ -331,12 +378,41 @@ class PacketLog {
   KindCounts& slot(NodeId train, MessageKind kind);
   Counts counts_of(const KindCounts& k) const;
   DropCounts& drops_of(KindCounts& k);
-  CopyRow& row(std::size_t copy, const char* caller);
+  // A copy row as kept: 40 B in place of a CopyRow's 56, the fields that most rows leave at their
+  // defaults (link, attack, body) in a RowExtra aside (issue 12, scale: a run holds a slice's
+  // rows, ~18 per train per simulated second).
+  struct StoredRow {
+    std::uint64_t message_id = 0;
+    std::int64_t sent_at_ns = 0;
+    std::int64_t resolved_at_ns = 0;
+    NodeId source = 0;
+    NodeId destination = 0;
+    std::uint32_t size_bytes = 0;
+    MessageKind kind = MessageKind::state_sample;
+    bool resolved = false;
+    bool delivered = false;
+    DropCause cause = DropCause::none;
+  };
+  struct RowExtra {
+    std::int32_t link = kNoLink;
+    std::int32_t attack = kNoAttack;
+    MessageBox body;
+  };
+  friend class CopyRows;
+  StoredRow& row(std::size_t copy, const char* caller);
+  // Row i of those held as a CopyRow; the body copied only if with_body.
+  CopyRow make_row(std::size_t i, bool with_body) const;
+  // From now on every held row has its RowExtra (extras_ as long as rows_).
+  void keep_extras();
 
   bool keep_samples_ = false;
   bool keep_messages_ = false;
   std::vector<SampleRow> samples_;
-  std::deque<CopyRow> copies_;
+  ChunkedFifo<StoredRow> rows_;
+  // Empty until a row needs one (a drop on a link or by an attack, keep_messages); from then on
+  // one per row of rows_, in step with it.
+  ChunkedFifo<RowExtra> extras_;
+  bool extras_on_ = false;
   std::size_t drained_ = 0;  // rows handed to a sink and forgotten
   Tally drained_tally_;      // recount of those rows
   std::vector<AttackRow> attacks_;

@@ -409,4 +409,82 @@ TEST(PacketLog, OpenCopiesOpensARowPerDestinationAndTransitEntersAndPasses) {
   EXPECT_EQ(log.check(), "");
 }
 
+// Issue 12 (scale): rows are kept 40 B each, the link, attack and body of a row aside from the
+// first row that has one; across many storage blocks, before and after that, every row reads
+// back and drains in open order with its own fields, its body included.
+TEST(PacketLog, RowsReadBackAndDrainInOrderWithTheirLinkAttackAndBody) {
+  for (const bool keep : {false, true}) {
+    PacketLog log(3);
+    log.keep_messages(keep);
+    const std::uint32_t link = log.add_link("cell:", 0);
+    AttackRow a;
+    a.target = "cell:0";
+    const std::uint32_t attack = log.add_attack(a);
+    constexpr std::size_t kRows = 1500;
+    for (std::size_t k = 0; k < kRows; ++k) {
+      Message m = Message::make(1 + k % 3, core::milliseconds(static_cast<std::int64_t>(k)),
+                                Identification{static_cast<double>(k)});
+      m.id = 1000 + k;
+      m.sent_at = core::milliseconds(static_cast<std::int64_t>(k));
+      EXPECT_EQ(log.open_copy(m, 0), k);
+    }
+    log.count_link_entry(link, 2);
+    for (std::size_t k = 0; k < kRows; ++k) {
+      const core::Time t = core::milliseconds(static_cast<std::int64_t>(k) + 5);
+      if (k == 900) {
+        log.drop(k, t, DropCause::attack, static_cast<std::int32_t>(link), static_cast<std::int32_t>(attack));
+      } else if (k == 1200) {
+        log.drop(k, t, DropCause::queue, static_cast<std::int32_t>(link));
+      } else if (k == 1300) {
+        log.drop(k, t, DropCause::loss);
+      } else if (k != 1400) {  // 1400 stays in flight
+        log.deliver(k, t);
+      }
+    }
+    const CopyRows rows = log.copies();
+    ASSERT_EQ(rows.size(), kRows);
+    EXPECT_EQ(rows[900].link, static_cast<std::int32_t>(link));
+    EXPECT_EQ(rows[900].attack, static_cast<std::int32_t>(attack));
+    EXPECT_EQ(rows[1200].cause, DropCause::queue);
+    EXPECT_EQ(rows[1200].attack, kNoAttack);
+    EXPECT_EQ(rows[1300].link, kNoLink);
+    EXPECT_EQ(rows[5].link, kNoLink);
+    EXPECT_EQ(rows[5].body.has_value(), keep);
+    EXPECT_EQ(log.check(), "");
+    std::size_t next = 0;
+    const auto expect_row = [&](const CopyRow& r) {
+      EXPECT_EQ(r.message_id, 1000 + next);
+      EXPECT_EQ(r.source, 1 + next % 3);
+      EXPECT_EQ(r.sent_at, core::milliseconds(static_cast<std::int64_t>(next)));
+      EXPECT_EQ(r.resolved, next != 1400);
+      if (next != 1400) {
+        EXPECT_EQ(r.latency(), core::milliseconds(5));
+      }
+      EXPECT_EQ(r.delivered, next != 900 && next != 1200 && next != 1300 && next != 1400);
+      EXPECT_EQ(r.link, next == 900 || next == 1200 ? static_cast<std::int32_t>(link) : kNoLink);
+      ASSERT_EQ(r.body.has_value(), keep);
+      if (keep) {
+        EXPECT_EQ(std::get<Identification>(*r.body).value, static_cast<double>(next));
+        EXPECT_EQ(r.sampled_at(), core::milliseconds(static_cast<std::int64_t>(next)));
+      }
+      ++next;
+    };
+    std::size_t seen = 0;
+    for (const CopyRow& r : log.copies()) {  // iteration reads like indexing
+      EXPECT_EQ(r.message_id, 1000 + seen);
+      ++seen;
+    }
+    EXPECT_EQ(seen, kRows);
+    EXPECT_EQ(log.drain_resolved(expect_row), 1400u);
+    EXPECT_EQ(log.copies().size(), kRows - 1400);
+    EXPECT_EQ(log.copies()[0].message_id, 1000u + 1400);
+    EXPECT_EQ(log.drain_all(expect_row), kRows - 1400);
+    EXPECT_EQ(next, kRows);
+    EXPECT_TRUE(log.copies().empty());
+    EXPECT_EQ(log.total().in_flight, 1u);
+    EXPECT_EQ(log.total().drops(DropCause::attack), 1u);
+    EXPECT_EQ(log.attack_counts(attack).dropped_total(), 1u);
+  }
+}
+
 }  // namespace railcosim::net
