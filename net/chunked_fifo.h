@@ -1,11 +1,13 @@
 #pragma once
-// A FIFO of values in blocks of about 4 KiB: push at the back, pop at the front, index from the
-// front. What std::deque does, with blocks eight times larger than libstdc++'s 512 B (less
-// allocator overhead per element, and a 40-byte element fills a block to 99.6 % instead of 94 %),
+// A FIFO of values in blocks of 4-8 KiB: push at the back, pop at the front, index from the
+// front. What std::deque does, with blocks 8-16 times larger than libstdc++'s 512 B (less
+// allocator overhead per element, and a 40-byte element fills its block completely where a 512 B
+// block holds 12 of them in 480 B), a power of two elements per block (indexing by shifts),
 // and with one emptied block kept for reuse, so that a queue that is filled and drained over and
 // over (the packet log's copy rows, issue 12, scale) does not allocate in its steady state.
 // Elements live in default-constructed slots: a popped slot is reset to T{} (releasing what it
 // held) and reused. References stay valid until their element is popped or the FIFO cleared.
+#include <bit>
 #include <cstddef>
 #include <deque>
 #include <iterator>
@@ -18,8 +20,8 @@ namespace railcosim::net {
 template <class T>
 class ChunkedFifo {
  public:
-  // Elements per block: a block of about 4 KiB (at least one element).
-  static constexpr std::size_t kBlock = sizeof(T) >= 4096 ? 1 : 4096 / sizeof(T);
+  // Elements per block: the smallest power of two that fills 4 KiB (at least one element).
+  static constexpr std::size_t kBlock = std::bit_ceil((4096 + sizeof(T) - 1) / sizeof(T));
 
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }

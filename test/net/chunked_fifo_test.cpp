@@ -19,7 +19,7 @@ TEST(ChunkedFifo, HoldsWhatADequeHoldsInOrderAcrossBlockBoundaries) {
   std::mt19937 rng(5);
   std::uint64_t next = 0;
   const std::size_t block = ChunkedFifo<std::uint64_t>::kBlock;
-  EXPECT_EQ(block, 512u);
+  EXPECT_EQ(block, 512u);  // 4 KiB of 8-byte values
   for (int round = 0; round < 200; ++round) {
     const auto pushes = std::uniform_int_distribution<std::size_t>(0, 3 * block)(rng);
     for (std::size_t i = 0; i < pushes; ++i) {
