@@ -37,15 +37,17 @@
 // amortised.
 #include <array>
 #include <cstdint>
-#include <deque>
 #include <functional>
 #include <iosfwd>
+#include <iterator>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/time.h"
+#include "net/chunked_fifo.h"
 #include "net/message.h"
 #include "net/packet_latency.h"
 
@@ -112,7 +114,7 @@ class MessageBox {
   std::unique_ptr<Carried> carried_;
 };
 
-// Fields ordered so that a row is 56 B (a slice's rows are most of a large run's memory).
+// One copy's row as read (PacketLog keeps it denser: PacketLog::StoredRow).
 struct CopyRow {
   std::uint64_t message_id = 0;
   NodeId source = 0;
@@ -188,6 +190,52 @@ struct Counts {
   Counts& operator+=(const Counts& o);
 };
 
+class PacketLog;
+
+// The rows a PacketLog holds (PacketLog::copies()), in open order: a view that spells each one out
+// as a CopyRow, by value, from the denser form the log keeps. Valid while the log is alive; it
+// sees later changes.
+class CopyRows {
+ public:
+  class iterator {
+   public:
+    using iterator_category = std::input_iterator_tag;
+    using value_type = CopyRow;
+    using difference_type = std::ptrdiff_t;
+    using pointer = void;
+    using reference = CopyRow;
+    iterator() = default;
+    CopyRow operator*() const;
+    iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    iterator operator++(int) {
+      iterator old = *this;
+      ++i_;
+      return old;
+    }
+    friend bool operator==(const iterator& a, const iterator& b) { return a.i_ == b.i_; }
+
+   private:
+    friend class CopyRows;
+    iterator(const PacketLog* log, std::size_t i) : log_(log), i_(i) {}
+    const PacketLog* log_ = nullptr;
+    std::size_t i_ = 0;
+  };
+  std::size_t size() const;
+  bool empty() const { return size() == 0; }
+  CopyRow operator[](std::size_t i) const;
+  CopyRow front() const { return (*this)[0]; }
+  iterator begin() const { return iterator(log_, 0); }
+  iterator end() const { return iterator(log_, size()); }
+
+ private:
+  friend class PacketLog;
+  explicit CopyRows(const PacketLog& log) : log_(&log) {}
+  const PacketLog* log_;
+};
+
 class PacketLog {
  public:
   static constexpr std::size_t kKinds = 3;  // MessageKind values
@@ -219,8 +267,23 @@ class PacketLog {
   void reserve_links(std::size_t n);
   // Counts `copies` copies entering the link (before any check that may drop them there), and
   // `copies` copies leaving it onwards. A drop on a link is counted by drop().
-  void count_link_entry(std::uint32_t link, std::uint64_t copies = 1);
-  void count_link_pass(std::uint32_t link, std::uint64_t copies = 1);
+  void count_link_entry(std::uint32_t link, std::uint64_t copies = 1) {
+    LinkCounts& c = link_counts_.at(link);
+    c.entered += copies;
+    c.in_flight += copies;
+  }
+  void count_link_pass(std::uint32_t link, std::uint64_t copies = 1) {
+    LinkCounts& c = link_counts_.at(link);
+    if (c.in_flight < copies) {
+      overdraw(link);
+      return;
+    }
+    c.in_flight -= copies;
+  }
+  // count_link_entry and count_link_pass at one instant: `copies` copies cross the link.
+  void count_link_transit(std::uint32_t link, std::uint64_t copies = 1) {
+    link_counts_.at(link).entered += copies;
+  }
   // Registers an attack (or failure: row.failure) interval; returns its index.
   // cut_off/classification may be set later.
   std::uint32_t add_attack(AttackRow row);
@@ -228,6 +291,9 @@ class PacketLog {
   // A copy of `message` (already carrying id, kind, source, size, sent_at) towards destination.
   // Returns its index: the number of copies opened before it.
   std::size_t open_copy(const Message& message, NodeId destination);
+  // open_copy() for each destination in order; returns the index of the first (the next index
+  // if `destinations` is empty).
+  std::size_t open_copies(const Message& message, std::span<const NodeId> destinations);
   void deliver(std::size_t copy, core::Time t);
   // A drop with cause attack whose `attack` is a failure interval (AttackRow::failure) is counted
   // (and its row marked) with cause failure.
@@ -242,13 +308,13 @@ class PacketLog {
   // and forgets it; for the end of the run (a later deliver()/drop() of such a row throws).
   std::size_t drain_all(const CopySink& sink);
   // Rows opened so far, and rows already drained (the index of copies().front()).
-  std::size_t copies_opened() const { return drained_ + copies_.size(); }
+  std::size_t copies_opened() const { return drained_ + rows_.size(); }
   std::size_t copies_drained() const { return drained_; }
 
   // --- read after (or during) the run -----------------------------------------------------
   const std::vector<SampleRow>& samples() const { return samples_; }
   // The rows not drained yet, in open order; copies()[i] has index copies_drained() + i.
-  const std::deque<CopyRow>& copies() const { return copies_; }
+  CopyRows copies() const { return CopyRows(*this); }
   const std::vector<AttackRow>& attacks() const { return attacks_; }
   std::size_t link_count() const { return link_names_.size(); }
   std::string link_name(std::uint32_t link) const;
@@ -260,13 +326,13 @@ class PacketLog {
   // Counters by source train and kind, summed over kinds, per link (copies = entered,
   // delivered = passed, dropped by cause, in_flight = still on it), per attack interval (drops it
   // caused), and in total.
-  const Counts& train(NodeId train, MessageKind kind) const;
+  Counts train(NodeId train, MessageKind kind) const;
   Counts train(NodeId train) const;
   Counts kind(MessageKind kind) const;
   Counts total() const;
   Counts link(std::uint32_t link) const;
   std::uint64_t link_entries(std::uint32_t link) const { return link_counts_.at(link).entered; }
-  std::uint64_t link_passed(std::uint32_t link) const { return link_counts_.at(link).passed; }
+  std::uint64_t link_passed(std::uint32_t link) const;
   const Counts& attack_counts(std::uint32_t attack) const { return attack_counts_.at(attack); }
   std::size_t trains() const { return by_train_.size(); }
 
@@ -296,42 +362,91 @@ class PacketLog {
     void add(const CopyRow& row);
   };
 
-  Counts& slot(NodeId train, MessageKind kind);
-  CopyRow& row(std::size_t copy, const char* caller);
+  // What a log keeps per (train, kind): the Counts fields that are not derived from others
+  // (suppressed = samples - sent; delivered, the latency maximum = the histogram's count and
+  // maximum; in_flight = copies - delivered - drops), drops in drop_counts_ from the first one on
+  // (most trains never lose a copy), 80 B instead of a Counts and a histogram's 168 (a log keeps
+  // three per train: issue 12, scale).
+  struct KindCounts {
+    std::uint64_t samples = 0;
+    std::uint64_t sent = 0;
+    std::uint64_t copies = 0;
+    std::int64_t latency_sum_ns = 0;
+    std::uint32_t drops = 0;  // 1 + index into drop_counts_; 0: no drop yet
+    LatencyHistogram latency;
+  };
+  KindCounts& slot(NodeId train, MessageKind kind);
+  Counts counts_of(const KindCounts& k) const;
+  DropCounts& drops_of(KindCounts& k);
+  // A copy row as kept: 40 B in place of a CopyRow's 56, the fields that most rows leave at their
+  // defaults (link, attack, body) in a RowExtra aside (issue 12, scale: a run holds a slice's
+  // rows, ~18 per train per simulated second).
+  struct StoredRow {
+    std::uint64_t message_id = 0;
+    std::int64_t sent_at_ns = 0;
+    std::int64_t resolved_at_ns = 0;
+    NodeId source = 0;
+    NodeId destination = 0;
+    std::uint32_t size_bytes = 0;
+    MessageKind kind = MessageKind::state_sample;
+    bool resolved = false;
+    bool delivered = false;
+    DropCause cause = DropCause::none;
+  };
+  struct RowExtra {
+    std::int32_t link = kNoLink;
+    std::int32_t attack = kNoAttack;
+    MessageBox body;
+  };
+  friend class CopyRows;
+  StoredRow& row(std::size_t copy, const char* caller);
+  // Row i of those held as a CopyRow; the body copied only if with_body.
+  CopyRow make_row(std::size_t i, bool with_body) const;
+  // From now on every held row has its RowExtra (extras_ as long as rows_).
+  void keep_extras();
 
   bool keep_samples_ = false;
   bool keep_messages_ = false;
   std::vector<SampleRow> samples_;
-  std::deque<CopyRow> copies_;
+  ChunkedFifo<StoredRow> rows_;
+  // Empty until a row needs one (a drop on a link or by an attack, keep_messages); from then on
+  // one per row of rows_, in step with it.
+  ChunkedFifo<RowExtra> extras_;
+  bool extras_on_ = false;
   std::size_t drained_ = 0;  // rows handed to a sink and forgotten
   Tally drained_tally_;      // recount of those rows
   std::vector<AttackRow> attacks_;
-  // A link's name: prefix + a (+ "->" + b unless b == kNoSecond); prefix nullptr: the name is
-  // other_link_names_[a] (add_link(std::string)).
+  // A link's name, prefixes_[prefix] + a (+ "->" + b unless b == kNoSecond); prefix kOther: the
+  // name is other_link_names_[a] (add_link(std::string)). With the link's drops: 16 B a link.
   struct LinkName {
     static constexpr std::uint32_t kNoSecond = 0xffffffffu;
-    const char* prefix = nullptr;
+    static constexpr std::uint32_t kOther = 0xffffffffu;
+    std::uint32_t prefix = kOther;
     std::uint32_t a = 0;
     std::uint32_t b = kNoSecond;
+    std::uint32_t drops = 0;  // 1 + index into link_drops_; 0: no drop on it yet
   };
-  // What a link counts (a Counts has more fields than a link uses: 64 B instead of 104).
+  // What a link counts besides its drops; passed = entered - in_flight - drops (16 B, where a
+  // Counts takes 104: a network registers about four links per train, issue 12, scale).
   struct LinkCounts {
     std::uint64_t entered = 0;
-    std::uint64_t passed = 0;
     std::uint64_t in_flight = 0;
-    DropCounts dropped{};
-    std::uint64_t dropped_total() const { return total_drops(dropped); }
   };
   std::uint32_t add_link(LinkName name);
+  const DropCounts& link_drops(std::uint32_t link) const;
+  // A pass or drop of more copies than are on the link: flagged for check(), nothing counted.
+  void overdraw(std::uint32_t link) { link_overdrawn_.at(link) = true; }
 
   std::vector<LinkName> link_names_;
+  std::vector<const char*> prefixes_;  // LinkName::prefix
   std::vector<std::string> other_link_names_;
+  std::vector<DropCounts> link_drops_;  // LinkName::drops
   mutable std::vector<std::string> link_name_cache_;  // links()
   std::vector<bool> link_overdrawn_;  // a pass or drop without a matching entry was counted
   std::vector<LinkCounts> link_counts_;
   std::vector<Counts> attack_counts_;
-  std::vector<std::array<Counts, kKinds>> by_train_;
-  std::vector<std::array<LatencyHistogram, kKinds>> latency_;
+  std::vector<std::array<KindCounts, kKinds>> by_train_;
+  std::vector<DropCounts> drop_counts_;  // KindCounts::drops
 };
 
 }  // namespace railcosim::net

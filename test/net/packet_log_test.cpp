@@ -320,4 +320,171 @@ TEST(PacketLog, LinksRegisteredByIndexAreSpeltLikeNamedOnes) {
 }
 
 }  // namespace
+// Issue 12 (scale): the log keeps per train and per link only what is not derived (in_flight,
+// suppressed, delivered, the latency maximum) and drop counters from a first drop on; the Counts
+// it answers are those of every copy all the same.
+TEST(PacketLog, DerivedCountersMatchTheCopiesOfEveryTrainAndLink) {
+  PacketLog log(3);
+  const std::uint32_t up = log.add_link("radio_up:", 1);
+  const std::uint32_t relay = log.add_link("relay:", 1, 2);
+  std::vector<std::size_t> rows;
+  for (std::uint64_t id = 1; id <= 4; ++id) {
+    Message m;
+    m.id = id;
+    m.source = id <= 2 ? 1 : 3;
+    m.kind = id == 4 ? MessageKind::estimate : MessageKind::state_sample;
+    m.sent_at = core::whole_seconds(static_cast<std::int64_t>(id));
+    log.record_sample(m.sent_at, m.source, m.kind, true, id);
+    rows.push_back(log.open_copy(m, 2));
+  }
+  log.record_sample(core::whole_seconds(9), 1, MessageKind::state_sample, false);
+  log.count_link_entry(up, 2);  // the copies of train 1
+  log.count_link_pass(up, 2);
+  log.count_link_entry(relay, 2);
+  log.count_link_pass(relay, 1);
+  log.deliver(rows[0], core::milliseconds(1250));
+  log.drop(rows[1], core::milliseconds(2100), DropCause::loss, static_cast<std::int32_t>(relay));
+  log.deliver(rows[2], core::milliseconds(3400));  // train 3's estimate (rows[3]) stays in flight
+  const Counts one = log.train(1, MessageKind::state_sample);
+  EXPECT_EQ(one.samples, 3u);
+  EXPECT_EQ(one.suppressed, 1u);
+  EXPECT_EQ(one.sent, 2u);
+  EXPECT_EQ(one.copies, 2u);
+  EXPECT_EQ(one.delivered, 1u);
+  EXPECT_EQ(one.drops(DropCause::loss), 1u);
+  EXPECT_EQ(one.in_flight, 0u);
+  EXPECT_EQ(one.latency_max_ns, 250'000'000);
+  const Counts three = log.train(3, MessageKind::state_sample);
+  EXPECT_EQ(three.dropped_total(), 0u);  // no drop: no drop counters kept for it
+  EXPECT_EQ(three.latency_max_ns, 400'000'000);
+  EXPECT_EQ(log.train(3, MessageKind::estimate).in_flight, 1u);
+  EXPECT_EQ(log.train(3).copies, 2u);
+  EXPECT_EQ(log.train(2).copies, 0u);
+  EXPECT_EQ(log.total().in_flight, 1u);
+  EXPECT_EQ(log.total().latency_sum_ns, 650'000'000);
+  EXPECT_EQ(log.latency(1, MessageKind::state_sample).count(), 1u);
+  const Counts r = log.link(relay);
+  EXPECT_EQ(r.copies, 2u);
+  EXPECT_EQ(r.delivered, 1u);
+  EXPECT_EQ(r.drops(DropCause::loss), 1u);
+  EXPECT_EQ(r.in_flight, 0u);
+  EXPECT_EQ(log.link(up).dropped_total(), 0u);
+  EXPECT_EQ(log.check(), "");
+  log.count_link_pass(up, 1);  // more left the link than entered it
+  EXPECT_NE(log.check().find("radio_up:1: a copy passed or was dropped without entering it"), std::string::npos)
+      << log.check();
+}
+
+// open_copies() opens one row per destination, in order, as open_copy() would one by one; a
+// transit counts copies entering and passing a link at once.
+TEST(PacketLog, OpenCopiesOpensARowPerDestinationAndTransitEntersAndPasses) {
+  PacketLog log(4);
+  Message m;
+  m.id = 9;
+  m.source = 2;
+  m.size_bytes = 33;
+  m.sent_at = core::whole_seconds(2);
+  EXPECT_EQ(log.open_copy(m, 1), 0u);
+  const std::vector<NodeId> to = {1, 3, 4};
+  EXPECT_EQ(log.open_copies(m, to), 1u);
+  EXPECT_EQ(log.open_copies(m, {}), 4u);  // nothing opened: the next index
+  ASSERT_EQ(log.copies().size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(log.copies()[1 + i].destination, to[i]);
+    EXPECT_EQ(log.copies()[1 + i].size_bytes, 33u);
+    EXPECT_EQ(log.copies()[1 + i].sent_at, core::whole_seconds(2));
+    EXPECT_FALSE(log.copies()[1 + i].resolved);
+  }
+  EXPECT_EQ(log.train(2).copies, 4u);
+  EXPECT_EQ(log.train(2).in_flight, 4u);
+  const std::uint32_t link = log.add_link("relay:", 2, 3);
+  log.count_link_transit(link, 3);
+  log.count_link_entry(link, 1);
+  EXPECT_EQ(log.link_entries(link), 4u);
+  EXPECT_EQ(log.link_passed(link), 3u);
+  EXPECT_EQ(log.link(link).in_flight, 1u);
+  for (std::size_t c = 0; c < 4; ++c) log.deliver(c, core::whole_seconds(3));
+  EXPECT_NE(log.check().find("still on it"), std::string::npos) << log.check();
+  log.count_link_pass(link, 1);
+  EXPECT_EQ(log.check(), "");
+}
+
+// Issue 12 (scale): rows are kept 40 B each, the link, attack and body of a row aside from the
+// first row that has one; across many storage blocks, before and after that, every row reads
+// back and drains in open order with its own fields, its body included.
+TEST(PacketLog, RowsReadBackAndDrainInOrderWithTheirLinkAttackAndBody) {
+  for (const bool keep : {false, true}) {
+    PacketLog log(3);
+    log.keep_messages(keep);
+    const std::uint32_t link = log.add_link("cell:", 0);
+    AttackRow a;
+    a.target = "cell:0";
+    const std::uint32_t attack = log.add_attack(a);
+    constexpr std::size_t kRows = 1500;
+    for (std::size_t k = 0; k < kRows; ++k) {
+      Message m = Message::make(1 + k % 3, core::milliseconds(static_cast<std::int64_t>(k)),
+                                Identification{static_cast<double>(k)});
+      m.id = 1000 + k;
+      m.sent_at = core::milliseconds(static_cast<std::int64_t>(k));
+      EXPECT_EQ(log.open_copy(m, 0), k);
+    }
+    log.count_link_entry(link, 2);
+    for (std::size_t k = 0; k < kRows; ++k) {
+      const core::Time t = core::milliseconds(static_cast<std::int64_t>(k) + 5);
+      if (k == 900) {
+        log.drop(k, t, DropCause::attack, static_cast<std::int32_t>(link), static_cast<std::int32_t>(attack));
+      } else if (k == 1200) {
+        log.drop(k, t, DropCause::queue, static_cast<std::int32_t>(link));
+      } else if (k == 1300) {
+        log.drop(k, t, DropCause::loss);
+      } else if (k != 1400) {  // 1400 stays in flight
+        log.deliver(k, t);
+      }
+    }
+    const CopyRows rows = log.copies();
+    ASSERT_EQ(rows.size(), kRows);
+    EXPECT_EQ(rows[900].link, static_cast<std::int32_t>(link));
+    EXPECT_EQ(rows[900].attack, static_cast<std::int32_t>(attack));
+    EXPECT_EQ(rows[1200].cause, DropCause::queue);
+    EXPECT_EQ(rows[1200].attack, kNoAttack);
+    EXPECT_EQ(rows[1300].link, kNoLink);
+    EXPECT_EQ(rows[5].link, kNoLink);
+    EXPECT_EQ(rows[5].body.has_value(), keep);
+    EXPECT_EQ(log.check(), "");
+    std::size_t next = 0;
+    const auto expect_row = [&](const CopyRow& r) {
+      EXPECT_EQ(r.message_id, 1000 + next);
+      EXPECT_EQ(r.source, 1 + next % 3);
+      EXPECT_EQ(r.sent_at, core::milliseconds(static_cast<std::int64_t>(next)));
+      EXPECT_EQ(r.resolved, next != 1400);
+      if (next != 1400) {
+        EXPECT_EQ(r.latency(), core::milliseconds(5));
+      }
+      EXPECT_EQ(r.delivered, next != 900 && next != 1200 && next != 1300 && next != 1400);
+      EXPECT_EQ(r.link, next == 900 || next == 1200 ? static_cast<std::int32_t>(link) : kNoLink);
+      ASSERT_EQ(r.body.has_value(), keep);
+      if (keep) {
+        EXPECT_EQ(std::get<Identification>(*r.body).value, static_cast<double>(next));
+        EXPECT_EQ(r.sampled_at(), core::milliseconds(static_cast<std::int64_t>(next)));
+      }
+      ++next;
+    };
+    std::size_t seen = 0;
+    for (const CopyRow& r : log.copies()) {  // iteration reads like indexing
+      EXPECT_EQ(r.message_id, 1000 + seen);
+      ++seen;
+    }
+    EXPECT_EQ(seen, kRows);
+    EXPECT_EQ(log.drain_resolved(expect_row), 1400u);
+    EXPECT_EQ(log.copies().size(), kRows - 1400);
+    EXPECT_EQ(log.copies()[0].message_id, 1000u + 1400);
+    EXPECT_EQ(log.drain_all(expect_row), kRows - 1400);
+    EXPECT_EQ(next, kRows);
+    EXPECT_TRUE(log.copies().empty());
+    EXPECT_EQ(log.total().in_flight, 1u);
+    EXPECT_EQ(log.total().drops(DropCause::attack), 1u);
+    EXPECT_EQ(log.attack_counts(attack).dropped_total(), 1u);
+  }
+}
+
 }  // namespace railcosim::net
