@@ -370,6 +370,8 @@ struct Fleet::Impl {
 
   void tick(std::int64_t k, core::Time t) {
     if (diverged) return;
+    // Shared: a tick (of any fleet) that threw before its flush left its messages behind.
+    if (!outbox().empty()) outbox().discard();
     if (staged) apply_staged();
     for (Agent& ag : agents) ag.propagate(t, k > 0);
     const LeaderKinematics lk = cfg.leader.at((t - start).seconds());

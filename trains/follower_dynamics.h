@@ -177,6 +177,7 @@ class FollowerModel {
   struct Borrowed {};
   FollowerModel(Borrowed, const FollowerModelSpec& spec, double step, double max_substep,
                 FollowerModelCache* cache = nullptr);
+  FollowerModel(Borrowed, const FollowerModelSpec&& spec, double, double, FollowerModelCache* = nullptr) = delete;
   void rebind(const FollowerModelSpec& spec);
   const FollowerModelSpec& spec() const { return *spec_; }
 

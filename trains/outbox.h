@@ -24,6 +24,12 @@ class Outbox {
   }
   void log_suppressed(net::NodeId source, net::MessageKind kind) { rows_.push_back({source, kind, -1}); }
   bool empty() const { return sends_.empty() && rows_.empty(); }
+  // Forgets what is queued (a tick that threw before its flush left it: the next fleet must not
+  // send it as its own).
+  void discard() {
+    sends_.clear();
+    rows_.clear();
+  }
 
   // Broadcasts the queued messages, records the rows in `log` and empties the outbox.
   // `offset`: FleetConfig::train_id_offset (the log is the shared network's).

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
+#include "core/scheduler.h"
 #include "core/sim_context.h"
 #include "net/ideal_network.h"
 #include "trains/fleet.h"
@@ -54,6 +56,47 @@ TEST(FleetDeterminism, AFleetOnASharedModelCacheRunsBitIdenticallyAndReusesItsPa
   EXPECT_EQ(first, second);
   EXPECT_EQ(a, run_bits(11));
   EXPECT_EQ(a, b);
+}
+
+// An ideal network that records the sender of every broadcast and throws at its `fail_at`-th.
+class RecordingNetwork final : public net::DeliveryModel {
+ public:
+  RecordingNetwork(core::Scheduler& s, const net::Topology& topology, int fail_at = -1)
+      : inner_(s, topology), fail_at_(fail_at) {}
+  void attach(net::NodeId node, Receiver receiver) override { inner_.attach(node, std::move(receiver)); }
+  std::uint64_t broadcast(net::Message m) override {
+    if (++broadcasts_ == fail_at_) throw std::runtime_error("broadcast failed");
+    senders.push_back(m.source);
+    return inner_.broadcast(std::move(m));
+  }
+  std::vector<net::NodeId> senders;
+
+ private:
+  net::IdealNetwork inner_;
+  int fail_at_;
+  int broadcasts_ = 0;
+};
+
+// Fleets sharing an outbox: when one fleet's tick throws in the middle of its flush, the
+// messages it had queued must not go out as the next fleet's (with its train ids, on its
+// network).
+TEST(FleetDeterminism, WhatAThrowingTickLeftInTheSharedOutboxIsNotSentByTheNextFleet) {
+  FleetConfig config = FleetConfig::paper_example();
+  config.duration = core::whole_seconds(1);
+  core::SimContext ctx(3);
+  FleetShared shared;
+  RecordingNetwork failing(ctx.scheduler, config.topology, 2);
+  RecordingNetwork next(ctx.scheduler, config.topology);
+  Fleet first(ctx, failing, config, &shared);
+  Fleet second(ctx, next, config, &shared);
+  EXPECT_THROW(ctx.scheduler.run_until(core::Time::zero()), core::EventError);  // first's tick at t_0
+  ctx.scheduler.run_until(core::Time::zero());                                  // second's tick at t_0
+  core::SimContext alone_ctx(3);
+  RecordingNetwork alone(alone_ctx.scheduler, config.topology);
+  Fleet fleet(alone_ctx, alone, config);
+  alone_ctx.scheduler.run_until(core::Time::zero());
+  ASSERT_GT(alone.senders.size(), 2u);  // the leader's state and every follower's hello
+  EXPECT_EQ(next.senders, alone.senders);
 }
 
 TEST(FleetDeterminism, ARunInOneThreadEqualsTheSameRunsInTwoParallelThreads) {
