@@ -87,15 +87,20 @@ RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_
   e.engine_events = e.sampling_instants + e.identification_ticks + grid_points(D, s.outputs.record_period_s) + packet_rows;
   // Memory: the rows of one slice (the whole run if shorter) wait in memory, whatever the files;
   // under the row budget a slice ends at the first sampling instant past slice_rows rows
-  // (Simulation::run), so it holds at most slice_rows plus one sampling period's rows.
+  // (Simulation::run), so it holds at most slice_rows plus one sampling period's rows. Packet
+  // copies are drained only up to the oldest one still in flight: on a network with delays
+  // (gsmr: ~1 s end to end at 4.8 kbit/s) the copies opened meanwhile stay too, so there the
+  // packet rows keep the whole slice's share (the estimate before the budget).
   const double slice = std::min(D, std::max(slice_s, h));
-  double share = D > 0.0 ? slice / D : 1.0;
+  const double slice_share = D > 0.0 ? slice / D : 1.0;
+  double share = slice_share;
   const double all_rows = ts_rows + packet_rows + event_rows;
   if (slice_rows > 0 && D > 0.0 && all_rows > 0.0) {
     share = std::min(share, (static_cast<double>(slice_rows) + all_rows * std::min(h, D) / D) / all_rows);
   }
-  e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + packet_rows * kPacketRowMemory +
-                                               event_rows * kEventRowMemory);
+  const double packet_share = s.network.model == "ideal" ? share : slice_share;
+  e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + event_rows * kEventRowMemory) +
+                   packet_share * packet_rows * kPacketRowMemory;
   // results.mat is written after the simulation is freed: its columns replace the slice's rows.
   e.memory_bytes = std::max(e.memory_bytes, kBaseMemoryBytes + mat_memory);
   return e;

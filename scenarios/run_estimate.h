@@ -20,8 +20,10 @@
 //                      longest row the format allows (bound)
 //   memory             a base of 24 MiB + one slice (RunOptions::slice_s) of rows in memory, or
 //                      under the row budget (RunOptions::slice_rows) at most slice_rows + one
-//                      sampling period's rows (Simulation::run, SLICES); with outputs.mat, the
-//                      largest CSV's columns while results.mat is written
+//                      sampling period's rows (Simulation::run, SLICES), packet rows with the
+//                      whole slice's share on a network with delays (copies wait for the oldest
+//                      in flight); with outputs.mat, the largest CSV's columns while results.mat
+//                      is written
 //   packets.pcap       one record per packets row; results.mat: the rows of the three CSVs
 // Expected sizes are within a factor 3 of the real files on the shipped scenarios (the timeseries
 // within 1 %, unless the run diverges and stops early); the bounds are never below them

@@ -36,9 +36,10 @@ struct RunOptions {
   // see slice_rows.
   double slice_s = 1.0;
   // The rows (record table rows and packet copies) a slice may produce: past them, it ends at
-  // the next sampling instant (Simulation::run, SLICES), so that the rows held between drains
-  // stay near this however many trains run: 2^15 rows are ~2 MB (56 B per packet copy, 8 B per
-  // cell of a table row). 0: every slice is slice_s long.
+  // a sampling instant (Simulation::run, SLICES), so that the rows held between drains stay near
+  // this however many trains run: 2^15 packet copies are ~1.3 MB (40 B each held, 56 B with a
+  // link, attack or kept body), 2^15 rows of the 15-column time series ~4 MB (8 B per cell).
+  // Copies still in flight are held longer (Simulation::run). 0: every slice is slice_s long.
   std::uint64_t slice_rows = kDefaultSliceRows;
   // Live pacing (live/): called before each event with its simulated time; returns when the event
   // may run (it may schedule events of its own, which then run first). Unset: run at full speed.

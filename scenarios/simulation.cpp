@@ -534,13 +534,19 @@ void Simulation::run(const RunOptions& options, const std::function<void()>& aft
   if (progress_step <= core::Time::zero() || longest <= core::Time::zero()) {
     throw std::invalid_argument("Simulation::run: progress_interval_s and slice_s must be 0 (off) or >= 1 ns");
   }
-  // The row budget (RunOptions::slice_rows): every sampling period (the instants that make most
-  // rows) the rows produced since the last drain are counted, and past the budget the slice ends
-  // there. Counted, not timed: the drains are the same on every machine (and the files do not
-  // depend on them anyway).
+  // The row budget (RunOptions::slice_rows): at sampling instants (those make most rows) the
+  // rows produced since the last drain are counted, and past the budget the slice ends there.
+  // The next count is as many sampling periods later as the rest of the budget lasts at the
+  // highest rate per period seen so far (at least one): a run far below the budget (the paper
+  // case at h = 1 ms: ~10 rows per period) counts about once per slice, not 1000 times.
+  // Counted, not timed: the drains are the same on every machine (and the files do not depend
+  // on them anyway).
   const core::Time check_step = impl_->fleet_config.sampling_period;
   const bool checking = draining && options.slice_rows > 0 && check_step > core::Time::zero() && check_step < longest;
   std::uint64_t rows_at_drain = rows_produced();
+  std::uint64_t rows_at_check = rows_at_drain;
+  core::Time last_check = start;
+  std::uint64_t peak_per_period = 1;
   core::Time next_progress = std::min(end, start + progress_step);
   core::Time next_drain = std::min(end, start + longest);
   core::Time next_check = checking ? std::min(end, start + check_step) : end;
@@ -555,8 +561,18 @@ void Simulation::run(const RunOptions& options, const std::function<void()>& aft
     scheduler.run_until(t);
     impl_->slice_end = t;
     if (checking && t == next_check) {
-      next_check = std::min(end, t + check_step);
-      if (rows_produced() - rows_at_drain > options.slice_rows) next_drain = t;
+      const std::uint64_t rows = rows_produced();
+      const auto periods = static_cast<std::uint64_t>(std::max<std::int64_t>(1, (t - last_check).ns() / check_step.ns()));
+      peak_per_period = std::max(peak_per_period, (rows - rows_at_check + periods - 1) / periods);
+      rows_at_check = rows;
+      last_check = t;
+      const std::uint64_t since_drain = rows - rows_at_drain;
+      if (since_drain > options.slice_rows) next_drain = t;
+      const std::uint64_t left = next_drain == t ? options.slice_rows : options.slice_rows - since_drain;
+      // At most to the end of the run (so that a huge budget cannot overflow the time).
+      const auto to_end = static_cast<std::uint64_t>((end - t).ns() / check_step.ns()) + 1;
+      const auto steps = static_cast<std::int64_t>(std::clamp<std::uint64_t>(left / peak_per_period, 1, to_end));
+      next_check = std::min(end, t + check_step * steps);
     }
     if (t == next_drain) {
       next_drain = std::min(end, t + longest);

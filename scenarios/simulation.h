@@ -80,10 +80,14 @@ class Simulation {
   // `after_slice` is called: that is where a caller drains the record tables (and the packet log)
   // to its sinks, so that no table grows with simulated time. Without it the tables keep every
   // row until the Simulation is destroyed. The time spent in after_slice is not counted in
-  // wall_time_s(). With options.slice_rows (the default), a slice also ends at the first
-  // sampling instant (a multiple of simulation.sampling_period) by which it produced more than
-  // slice_rows rows (rows_produced(): packet copies and table rows): the rows held between two
-  // drains are then at most slice_rows plus one sampling period's, however many trains run.
+  // wall_time_s(). With options.slice_rows (the default), a slice also ends at a sampling
+  // instant (a multiple of simulation.sampling_period) by which it produced more than
+  // slice_rows rows (rows_produced(): packet copies and table rows), counted as often as the
+  // rest of the budget lasts at the highest rate per sampling period seen so far: the rows a
+  // slice produces are then at most slice_rows plus about one sampling period's, however many
+  // trains run (more if the rate jumps above every earlier period's). The packet log keeps, on
+  // top, the copies opened after the oldest copy still in flight (it drains in the network's
+  // order): on a network with delays, the rows of about one end-to-end delay.
   // The drains depend on the row counts alone (deterministic); a caller's files must not depend
   // on them.
   void run(const RunOptions& options, const std::function<void()>& after_slice = {});

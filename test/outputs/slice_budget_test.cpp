@@ -77,8 +77,10 @@ void expect_same_folders(const fs::path& a, const fs::path& b) {
 
 TEST(SliceBudget, ARunsFilesAreByteIdenticalWithATinyRowBudget) {
   // Attacks, a link failure and timeline actions (link-failure-and-gust); 50 trains, an attack
-  // that cuts 26 off (fifty-trains); packets.pcap too, which is written in time order.
-  for (const char* rel : {"what-if/link-failure-and-gust.yaml", "what-if/fifty-trains.yaml"}) {
+  // that cuts 26 off (fifty-trains); the GSM-R model, whose copies are in flight across drains
+  // and dropped on queues and the channel (realistic-gsmr); packets.pcap too, which is written
+  // in time order.
+  for (const char* rel : {"what-if/link-failure-and-gust.yaml", "what-if/fifty-trains.yaml", "what-if/realistic-gsmr.yaml"}) {
     SCOPED_TRACE(rel);
     Scenario s = scenario(rel, 45);
     s.outputs.pcap = true;
