@@ -75,6 +75,16 @@ CopyRow CopyRows::operator[](std::size_t i) const {
 }
 CopyRow CopyRows::iterator::operator*() const { return log_->make_row(i_, true); }
 
+std::optional<core::Time> PacketLog::earliest_resolution_held() const {
+  std::optional<std::int64_t> earliest;
+  for (std::size_t i = 0; i < rows_.size(); ++i) {
+    const StoredRow& s = rows_[i];
+    if (s.resolved && (!earliest || s.resolved_at_ns < *earliest)) earliest = s.resolved_at_ns;
+  }
+  if (!earliest) return std::nullopt;
+  return core::Time::from_ns(*earliest);
+}
+
 CopyRow PacketLog::make_row(std::size_t i, bool with_body) const {
   static_assert(sizeof(StoredRow) == 40, "a held copy row is meant to take 40 B");
   const StoredRow& s = rows_[i];

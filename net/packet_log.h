@@ -315,6 +315,9 @@ class PacketLog {
   const std::vector<SampleRow>& samples() const { return samples_; }
   // The rows not drained yet, in open order; copies()[i] has index copies_drained() + i.
   CopyRows copies() const { return CopyRows(*this); }
+  // The earliest resolution instant among the held rows already resolved (none: nullopt);
+  // reads no message body (copies() builds each row with its body under keep_messages).
+  std::optional<core::Time> earliest_resolution_held() const;
   const std::vector<AttackRow>& attacks() const { return attacks_; }
   std::size_t link_count() const { return link_names_.size(); }
   std::string link_name(std::uint32_t link) const;

@@ -1,6 +1,8 @@
 #include "outputs/run_streams.h"
 
+#include <algorithm>
 #include <filesystem>
+#include <optional>
 
 #include "outputs/packet_accounting.h"
 #include "scenarios/platoons.h"
@@ -69,9 +71,7 @@ void RunStreams::drain() {
     // A copy the log still holds may be resolved already (behind an in-flight one) or resolve
     // later, at or after the end of the slice: everything before the earliest of those is final.
     core::Time bound = sim_.slice_end();
-    for (const net::CopyRow& r : sim_.packet_log().copies()) {
-      if (r.resolved && r.resolved_at < bound) bound = r.resolved_at;
-    }
+    if (const std::optional<core::Time> t = sim_.packet_log().earliest_resolution_held()) bound = std::min(bound, *t);
     pcap_->advance(bound);
   }
 }

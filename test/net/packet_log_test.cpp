@@ -52,6 +52,29 @@ TEST(PacketLog, SuppressedAndSentSamplesAndResolvedCopiesAddUp) {
             "7,state_sample,1,2,0,1,1.2,queue,,radio_up:1,\n");
 }
 
+// What packets.pcap may write up to: the earliest resolution among the rows held (a resolved
+// copy may wait behind one still in flight), without the message bodies kept for it.
+TEST(PacketLog, TheEarliestResolutionHeldIgnoresCopiesInFlightAndDrainedOnes) {
+  PacketLog log(3);
+  log.keep_messages(true);
+  Message m;
+  m.id = 1;
+  m.source = 1;
+  m.sent_at = core::whole_seconds(1);
+  EXPECT_FALSE(log.earliest_resolution_held().has_value());
+  const std::size_t a = log.open_copy(m, 0);
+  const std::size_t b = log.open_copy(m, 2);
+  const std::size_t c = log.open_copy(m, 3);
+  EXPECT_FALSE(log.earliest_resolution_held().has_value());  // all in flight
+  log.deliver(c, core::milliseconds(1900));
+  log.drop(b, core::milliseconds(1300), DropCause::queue);
+  EXPECT_EQ(log.earliest_resolution_held(), core::milliseconds(1300));
+  log.deliver(a, core::milliseconds(1700));
+  EXPECT_EQ(log.earliest_resolution_held(), core::milliseconds(1300));
+  log.drain_resolved([](const CopyRow&) {});
+  EXPECT_FALSE(log.earliest_resolution_held().has_value());
+}
+
 TEST(PacketLog, CheckRejectsALinkWhoseCopiesDoNotBalance) {
   Message m;
   m.id = 1;
