@@ -13,17 +13,18 @@
 // (diverged: a platoon stopped at its divergence limit, the first at diverged_at_s; it does no
 // work after that, so the cost figures of such a run are not those of N trains.)
 // setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself,
-// draining the record tables and packet copies after every slice (--slice S simulated seconds,
-// default 1 s as railcosim run does; the slice's packet copies, 56 B each and ~18 per train per
-// simulated second, are most of the peak's growth above the set-up, a smaller slice trades calls
-// for memory), without the files.
+// draining the record tables and packet copies after every slice, as railcosim run does (at most
+// --slice S simulated seconds, default 1 s, and ended early at the sampling instant past
+// --slice-rows R rows, default RunOptions::slice_rows = 2^15; 0: slices of S only): at 10^4 trains, ~2·10^5 rows per simulated second, slices
+// of a few sampling periods; the packet copies, 40 B each and ~18 per train per simulated second,
+// are most of what a slice holds), without the files.
 //
 // USE
 //   scale_benchmark                                  # 1000..10000 trains in platoons of 10, 10 s
 //   scale_benchmark --trains 1000,2000,4000,8000,10000 --duration 3600 --estimate-prediction nominal
 //                                    # the figures (closed_loop, the default, diverges at ~1400 s)
 //   scale_benchmark --followers 1000,10000 --duration 60 --sampling-period 0.1 --record-period 10
-//   scale_benchmark --trains 10000 --slice 0.1                   # drain 10x as often (memory)
+//   scale_benchmark --trains 10000 --slice-rows 0 --slice 0.1    # drain every 0.1 s, no row budget
 //   scale_benchmark --write-scenario 1000 ... > chain-1000.yaml   # the scenario file, for
 //                                                                 # `railcosim run` (memory)
 //   scale_benchmark --write-platoons 1000 [--line] ... > p.yaml   # 1000 trains in platoons
@@ -44,6 +45,7 @@
 #include "scenarios/scenario_loader.h"
 #include "core/record_table.h"
 #include "scenarios/platoons.h"
+#include "scenarios/run_options.h"
 #include "scenarios/simulation.h"
 
 namespace {
@@ -65,6 +67,7 @@ struct Options {
   double sampling_period_s = 0.1;
   double record_period_s = 10.0;
   double slice_s = 1.0;  // RunOptions::slice_s, the drain period (`railcosim run` uses 1 s)
+  std::uint64_t slice_rows = scenarios::kDefaultSliceRows;  // RunOptions::slice_rows (the same)
   long one = -1;    // child mode: run this N and print its line
   long write = -1;  // print the scenario for this N and exit (a chain of N followers)
   bool write_platoons = false;  // --write-platoons N: N trains in platoons instead
@@ -196,6 +199,7 @@ int run_one(long n, const Options& o) {
   const std::string prefix = sim.fleet_config().table_prefix;
   scenarios::RunOptions run;
   run.slice_s = o.slice_s;
+  run.slice_rows = o.slice_rows;
   sim.run(run, [&] {
     for (const char* t : {"series", "events"}) {
       if (core::RecordTable* table = sim.recorder().find(prefix + t)) table->drain(discard);
@@ -211,12 +215,12 @@ int run_one(long n, const Options& o) {
   const auto* h = sim.handovers();
   std::printf(
       "{\"bench\":\"scale\",\"shape\":\"%s\",\"trains\":%ld,\"platoons\":%zu,\"followers\":%ld,\"sim_s\":%g,"
-      "\"sampling_period_s\":%g,\"record_period_s\":%g,\"slice_s\":%g,\"setup_s\":%.4f,\"wall_s\":%.4f,\"cpu_s\":%.4f,\"peak_rss_kib\":%ld,"
+      "\"sampling_period_s\":%g,\"record_period_s\":%g,\"slice_s\":%g,\"slice_rows\":%llu,\"setup_s\":%.4f,\"wall_s\":%.4f,\"cpu_s\":%.4f,\"peak_rss_kib\":%ld,"
       "\"rss_start_kib\":%ld,\"rss_loaded_kib\":%ld,\"rss_built_kib\":%ld,\"rss_end_kib\":%ld,"
       "\"heap_loaded_kib\":%ld,\"heap_built_kib\":%ld,\"heap_end_kib\":%ld,\"us_per_train_s\":%.3f,\"cpu_us_per_train_s\":%.3f,\"realtime_factor\":%.1f,\"cpu_realtime_factor\":%.1f,\"cell_handovers\":%llu,\"rbc_handovers\":%llu,"
       "\"diverged\":%s,\"diverged_at_s\":%g}\n",
       o.chain ? "chain" : (o.line ? "platoons+line" : "platoons"), trains, sim.platoons(), followers, o.duration_s,
-      o.sampling_period_s, o.record_period_s, o.slice_s, setup, wall, cpu, peak_rss_kib(), rss_start, rss_loaded, rss_built, rss_kib(), heap_loaded, heap_built, heap_kib(),
+      o.sampling_period_s, o.record_period_s, o.slice_s, static_cast<unsigned long long>(o.slice_rows), setup, wall, cpu, peak_rss_kib(), rss_start, rss_loaded, rss_built, rss_kib(), heap_loaded, heap_built, heap_kib(),
       1e6 * wall / (static_cast<double>(trains) * o.duration_s),
       1e6 * cpu / (static_cast<double>(trains) * o.duration_s), o.duration_s / wall, o.duration_s / cpu,
       static_cast<unsigned long long>(h ? h->cell : 0), static_cast<unsigned long long>(h ? h->rbc : 0),
@@ -253,6 +257,7 @@ int main(int argc, char** argv) {
     else if (a == "--sampling-period") o.sampling_period_s = std::atof(value());
     else if (a == "--record-period") o.record_period_s = std::atof(value());
     else if (a == "--slice") o.slice_s = std::atof(value());
+    else if (a == "--slice-rows") o.slice_rows = std::strtoull(value(), nullptr, 10);
     else if (a == "--one") o.one = std::atol(value());
     else if (a == "--estimate-prediction") o.estimate_prediction = value();
     else if (a == "--write-scenario") o.write = std::atol(value());
@@ -288,6 +293,7 @@ int main(int argc, char** argv) {
                                        "--sampling-period", std::to_string(o.sampling_period_s),
                                        "--record-period", std::to_string(o.record_period_s),
                                        "--slice", std::to_string(o.slice_s),
+                                       "--slice-rows", std::to_string(o.slice_rows),
                                        "--platoon-size", std::to_string(o.platoon_size)};
       if (chain) args.push_back("--chain");
       if (o.line) args.push_back("--line");
