@@ -15,9 +15,10 @@
 // setup_s: scenario reading + building the network, fleet and processes; wall_s: the run itself,
 // draining the record tables and packet copies after every slice, as railcosim run does (at most
 // --slice S simulated seconds, default 1 s, and ended early at the sampling instant past
-// --slice-rows R rows, default RunOptions::slice_rows = 2^15; 0: slices of S only): at 10^4 trains, ~2·10^5 rows per simulated second, slices
-// of a few sampling periods; the packet copies, 40 B each and ~18 per train per simulated second,
-// are most of what a slice holds), without the files.
+// --slice-rows R rows, default RunOptions::slice_rows = 2^15; 0: slices of S only). At 10^4 trains
+// a simulated second makes ~1.4·10^5 rows (railcosim run, 60 s: 6.81 M packet copies, 1.34 M
+// events, 70 k time-series rows), so a slice is a few sampling periods; the packet copies, 40 B
+// each and ~11 per train per simulated second, are most of what it holds. Without the files.
 //
 // USE
 //   scale_benchmark                                  # 1000..10000 trains in platoons of 10, 10 s
