@@ -76,29 +76,19 @@ CopyRow CopyRows::operator[](std::size_t i) const {
 CopyRow CopyRows::iterator::operator*() const { return log_->make_row(i_, true); }
 
 std::optional<core::Time> PacketLog::earliest_resolution_held() const {
-  std::optional<std::int64_t> earliest;
+  std::optional<core::Time> earliest;
   for (std::size_t i = 0; i < rows_.size(); ++i) {
     const StoredRow& s = rows_[i];
-    if (s.resolved && (!earliest || s.resolved_at_ns < *earliest)) earliest = s.resolved_at_ns;
+    if (s.resolved && (!earliest || s.resolved_at < *earliest)) earliest = s.resolved_at;
   }
-  if (!earliest) return std::nullopt;
-  return core::Time::from_ns(*earliest);
+  return earliest;
 }
 
 CopyRow PacketLog::make_row(std::size_t i, bool with_body) const {
   static_assert(sizeof(StoredRow) == 40, "a held copy row is meant to take 40 B");
   const StoredRow& s = rows_[i];
   CopyRow r;
-  r.message_id = s.message_id;
-  r.source = s.source;
-  r.destination = s.destination;
-  r.size_bytes = s.size_bytes;
-  r.kind = s.kind;
-  r.resolved = s.resolved;
-  r.delivered = s.delivered;
-  r.cause = s.cause;
-  r.sent_at = core::Time::from_ns(s.sent_at_ns);
-  r.resolved_at = core::Time::from_ns(s.resolved_at_ns);
+  static_cast<CopyRowCore&>(r) = s;
   if (extras_on_) {
     const RowExtra& e = extras_[i];
     r.link = e.link;
@@ -223,8 +213,8 @@ std::size_t PacketLog::open_copies(const Message& message, std::span<const NodeI
   row.kind = message.kind;
   row.source = message.source;
   row.size_bytes = message.size_bytes;
-  row.sent_at_ns = message.sent_at.ns();
-  row.resolved_at_ns = message.sent_at.ns();
+  row.sent_at = message.sent_at;
+  row.resolved_at = message.sent_at;
   if (keep_messages_) keep_extras();
   for (NodeId d : destinations) {
     row.destination = d;
@@ -248,9 +238,9 @@ void PacketLog::deliver(std::size_t copy, core::Time t) {
   if (row.resolved) throw std::logic_error("PacketLog::deliver: copy resolved twice");
   row.resolved = true;
   row.delivered = true;
-  row.resolved_at_ns = t.ns();
+  row.resolved_at = t;
   KindCounts& c = slot(row.source, row.kind);
-  const std::int64_t latency = (t - core::Time::from_ns(row.sent_at_ns)).ns();
+  const std::int64_t latency = (t - row.sent_at).ns();
   c.latency_sum_ns += latency;
   c.latency.add(latency);  // counts the delivery
 }
@@ -267,7 +257,7 @@ void PacketLog::drop(std::size_t copy, core::Time t, DropCause cause, std::int32
   row.resolved = true;
   row.delivered = false;
   row.cause = cause;
-  row.resolved_at_ns = t.ns();
+  row.resolved_at = t;
   if (link != kNoLink || attack != kNoAttack) {
     keep_extras();
     RowExtra& extra = extras_[copy - drained_];

@@ -114,9 +114,12 @@ class MessageBox {
   std::unique_ptr<Carried> carried_;
 };
 
-// One copy's row as read (PacketLog keeps it denser: PacketLog::StoredRow).
-struct CopyRow {
+// What every copy's row has: 40 B, the form in which PacketLog holds a slice of them (issue 12,
+// scale); the rest of a CopyRow is kept aside only for the rows that need it.
+struct CopyRowCore {
   std::uint64_t message_id = 0;
+  core::Time sent_at;
+  core::Time resolved_at;  // delivery or drop time; equals sent_at while in flight
   NodeId source = 0;
   NodeId destination = 0;
   std::uint32_t size_bytes = 0;
@@ -124,8 +127,10 @@ struct CopyRow {
   bool resolved = false;
   bool delivered = false;
   DropCause cause = DropCause::none;  // set when dropped
-  core::Time sent_at;
-  core::Time resolved_at;             // delivery or drop time; equals sent_at while in flight
+};
+
+// One copy's row as read.
+struct CopyRow : CopyRowCore {
   std::int32_t link = kNoLink;        // link where it was dropped (index into links())
   std::int32_t attack = kNoAttack;    // attack interval that dropped it (index into attacks())
   // What the copy carried, kept only under PacketLog::keep_messages(true) (packets.pcap writes
@@ -182,10 +187,6 @@ struct Counts {
   std::uint64_t drops(DropCause c) const { return dropped[static_cast<std::size_t>(c)]; }
   double mean_latency_seconds() const {
     return delivered == 0 ? 0.0 : static_cast<double>(latency_sum_ns) * 1e-9 / delivered;
-  }
-  // copies == delivered + dropped + in_flight and samples == suppressed + sent.
-  bool balanced() const {
-    return copies == delivered + dropped_total() + in_flight && samples == suppressed + sent;
   }
   Counts& operator+=(const Counts& o);
 };
@@ -381,21 +382,10 @@ class PacketLog {
   KindCounts& slot(NodeId train, MessageKind kind);
   Counts counts_of(const KindCounts& k) const;
   DropCounts& drops_of(KindCounts& k);
-  // A copy row as kept: 40 B in place of a CopyRow's 56, the fields that most rows leave at their
-  // defaults (link, attack, body) in a RowExtra aside (issue 12, scale: a run holds a slice's
-  // rows, ~18 per train per simulated second).
-  struct StoredRow {
-    std::uint64_t message_id = 0;
-    std::int64_t sent_at_ns = 0;
-    std::int64_t resolved_at_ns = 0;
-    NodeId source = 0;
-    NodeId destination = 0;
-    std::uint32_t size_bytes = 0;
-    MessageKind kind = MessageKind::state_sample;
-    bool resolved = false;
-    bool delivered = false;
-    DropCause cause = DropCause::none;
-  };
+  // A copy row as kept: its core, 40 B in place of a CopyRow's 56; the fields that most rows
+  // leave at their defaults (link, attack, body) in a RowExtra aside (issue 12, scale: a run
+  // holds a slice's rows, ~11 per train per simulated second at 10^4 trains).
+  using StoredRow = CopyRowCore;
   struct RowExtra {
     std::int32_t link = kNoLink;
     std::int32_t attack = kNoAttack;
