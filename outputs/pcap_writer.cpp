@@ -96,7 +96,8 @@ void PcapWriter::add(const net::CopyRow& row) {
                            " ns were written");
   }
   const bool on_link = row.link >= 0 && static_cast<std::size_t>(row.link) < log_.link_count();
-  const std::string link = on_link ? log_.link_name(static_cast<std::uint32_t>(row.link)) : std::string();
+  // links(): the log's spelt names, kept (also for links registered during the run).
+  const std::string_view link = on_link ? std::string_view(log_.links()[static_cast<std::size_t>(row.link)]) : std::string_view();
   held_.push(Held{row.resolved_at, index, pcap_record_data(row, link)});
 }
 
