@@ -29,25 +29,26 @@ std::string shortest_decimal(double v) {
   return std::string(buf, end);
 }
 
-std::vector<PacketRow> packet_rows(std::uint64_t run_id, const nlohmann::json& packets) {
+std::vector<PacketRow> packet_rows(std::uint64_t run_id, const std::optional<outputs::PacketAccounting>& packets) {
   std::vector<PacketRow> rows;
-  if (!packets.is_object()) return rows;  // a record written before the accounting existed
-  static const char* const kCauses[] = {"attack", "loss", "queue", "failure"};
-  auto add = [&](std::optional<std::uint32_t> sender, std::string kind, std::string cause, std::string link,
+  if (!packets) return rows;  // a record written before the accounting existed
+  auto add = [&](std::optional<std::uint32_t> sender, const std::string& kind, const char* cause, const std::string& link,
                  std::uint64_t count) {
-    if (count > 0) rows.push_back({run_id, sender, std::move(kind), std::move(cause), std::move(link), count});
+    if (count > 0) rows.push_back({run_id, sender, kind, cause, link, count});
   };
-  for (const auto& s : packets.value("by_sender", nlohmann::json::array())) {
-    const auto sender = s.at("train").get<std::uint32_t>();
-    const auto kind = s.at("kind").get<std::string>();
-    add(sender, kind, "delivered", "", s.at("delivered").get<std::uint64_t>());
-    for (const char* cause : kCauses) add(sender, kind, cause, "", s.at("dropped").at(cause).get<std::uint64_t>());
-    add(sender, kind, "in_flight", "", s.at("in_flight").get<std::uint64_t>());
+  auto add_drops = [&](std::optional<std::uint32_t> sender, const std::string& kind, const std::string& link,
+                       const outputs::DropCounts& d) {
+    add(sender, kind, "attack", link, d.attack);
+    add(sender, kind, "loss", link, d.loss);
+    add(sender, kind, "queue", link, d.queue);
+    add(sender, kind, "failure", link, d.failure);
+  };
+  for (const outputs::SenderCounts& s : packets->by_sender) {
+    add(s.train, s.kind, "delivered", "", s.counts.delivered);
+    add_drops(s.train, s.kind, "", s.counts.dropped);
+    add(s.train, s.kind, "in_flight", "", s.counts.in_flight);
   }
-  for (const auto& l : packets.value("by_link", nlohmann::json::array())) {
-    const auto link = l.at("link").get<std::string>();
-    for (const char* cause : kCauses) add(std::nullopt, "", cause, link, l.at("dropped").at(cause).get<std::uint64_t>());
-  }
+  for (const outputs::LinkCounts& l : packets->by_link) add_drops(std::nullopt, "", l.link, l.dropped);
   return rows;
 }
 

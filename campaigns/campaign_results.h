@@ -94,7 +94,7 @@ struct RunResult {
 std::string shortest_decimal(double v);
 
 // The packet rows of one run from its summary.json-style `packets` section (outputs/packet_accounting.h).
-std::vector<PacketRow> packet_rows(std::uint64_t run_id, const nlohmann::json& packets);
+std::vector<PacketRow> packet_rows(std::uint64_t run_id, const std::optional<outputs::PacketAccounting>& packets);
 
 // A whole campaign as read back from its database (rows ordered by run_id, then train / index).
 struct CampaignData {

@@ -2,10 +2,12 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
 
+#include "outputs/json_sink.h"
 #include "outputs/report_table.h"
 
 namespace railcosim::outputs {
@@ -19,68 +21,89 @@ constexpr std::array<net::MessageKind, net::PacketLog::kKinds> kKinds{
 // Exact decimal seconds of a ns count (as packets.csv writes times), as a JSON number.
 double seconds(std::int64_t ns) { return std::stod(core::Time::from_ns(ns).to_string()); }
 
-nlohmann::ordered_json dropped_json(const net::Counts& c) {
-  nlohmann::ordered_json d;
-  for (net::DropCause cause : kCauses) d[net::to_string(cause)] = c.drops(cause);
-  d["total"] = c.dropped_total();
-  return d;
+CopyCounts copy_counts(const net::Counts& c, const net::LatencyHistogram& h) {
+  CopyCounts o;
+  o.samples = c.samples;
+  o.suppressed = c.suppressed;
+  o.broadcasts = c.sent;
+  o.copies = c.copies;
+  o.delivered = c.delivered;
+  o.in_flight = c.in_flight;
+  o.dropped = drops_of(c);
+  o.latency_s = {h.count(), seconds(h.percentile_ns(50)), seconds(h.percentile_ns(90)), seconds(h.percentile_ns(99)),
+                 seconds(h.max_ns()), c.mean_latency_seconds()};
+  return o;
 }
 
-nlohmann::ordered_json latency_json(const net::LatencyHistogram& h, const net::Counts& c) {
-  nlohmann::ordered_json l;
-  l["count"] = h.count();
-  l["p50"] = seconds(h.percentile_ns(50));
-  l["p90"] = seconds(h.percentile_ns(90));
-  l["p99"] = seconds(h.percentile_ns(99));
-  l["max"] = seconds(h.max_ns());
-  l["mean"] = c.mean_latency_seconds();
-  return l;
+// The file's key order is nlohmann::json's (sorted): the section was first written from such a
+// tree, and summary.json keeps its bytes.
+using Sorted = nlohmann::json;
+
+Sorted dropped_json(const DropCounts& d, bool with_total) {
+  Sorted j{{"attack", d.attack}, {"loss", d.loss}, {"queue", d.queue}, {"failure", d.failure}};
+  if (with_total) j["total"] = d.total();
+  return j;
 }
 
-// Adds the Counts keys of a sender, kind or total row to `o`.
-void counts_json(nlohmann::ordered_json& o, const net::Counts& c, const net::LatencyHistogram& h) {
-  o["samples"] = c.samples;
-  o["suppressed"] = c.suppressed;
-  o["broadcasts"] = c.sent;
-  o["copies"] = c.copies;
-  o["delivered"] = c.delivered;
-  o["dropped"] = dropped_json(c);
-  o["in_flight"] = c.in_flight;
-  o["latency_s"] = latency_json(h, c);
+Sorted counts_json(const CopyCounts& c) {
+  const LatencyNumbers& l = c.latency_s;
+  return {{"samples", c.samples},
+          {"suppressed", c.suppressed},
+          {"broadcasts", c.broadcasts},
+          {"copies", c.copies},
+          {"delivered", c.delivered},
+          {"dropped", dropped_json(c.dropped, true)},
+          {"in_flight", c.in_flight},
+          {"latency_s", {{"count", l.count}, {"p50", l.p50}, {"p90", l.p90}, {"p99", l.p99}, {"max", l.max}, {"mean", l.mean}}}};
 }
 
+Sorted kind_json(const KindCounts& k) {
+  Sorted j = counts_json(k.counts);
+  j["kind"] = k.kind;
+  return j;
+}
 
-// A JSON value as table text: integers as they are, seconds in shortest round-trip form.
-std::string cell(const nlohmann::ordered_json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_unsigned()) return std::to_string(v.get<std::uint64_t>());
-  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
-  if (v.is_number()) {
-    char buf[64];
-    auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v.get<double>());
-    return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
-  }
-  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
-  return {};
+Sorted sender_json(const SenderCounts& s) {
+  Sorted j = counts_json(s.counts);
+  j["train"] = s.train;
+  j["kind"] = s.kind;
+  return j;
+}
+
+Sorted link_json(const LinkCounts& l) {
+  return {{"link", l.link}, {"entered", l.entered}, {"passed", l.passed}, {"dropped", dropped_json(l.dropped, true)},
+          {"in_flight", l.in_flight}};
+}
+
+// A count or seconds as table text: integers as they are, seconds in shortest round-trip form
+// (empty for a missing one, NaN).
+std::string cell(std::uint64_t v) { return std::to_string(v); }
+std::string cell(double v) {
+  if (std::isnan(v)) return {};
+  char buf[64];
+  auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
+  return ec == std::errc() ? std::string(buf, ptr) : std::string("nan");
 }
 
 using Table = ReportTable;
 
-// A number of summary.json is 0 (absent counts as 0). Compared as a double: value<int>() of a
-// float beyond int's range (a damaged file, 8e74) is undefined behaviour; a value that is not a
-// number throws type_error (the section is damaged).
-bool is_zero(const nlohmann::ordered_json& o, const char* key) {
-  if (!o.is_object()) return o.at(key).get<double>() == 0.0;  // throws type_error: not an object
-  const auto it = o.find(key);
-  return it == o.end() || it->get<double>() == 0.0;
+std::uint64_t drops(const DropCounts& d, net::DropCause cause) {
+  switch (cause) {
+    case net::DropCause::attack: return d.attack;
+    case net::DropCause::loss: return d.loss;
+    case net::DropCause::queue: return d.queue;
+    case net::DropCause::failure: return d.failure;
+    case net::DropCause::none: return 0;
+  }
+  return 0;
 }
 
 // The sender x kind columns of one Counts object (after the leading key columns).
-std::vector<std::string> counts_cells(const nlohmann::ordered_json& c) {
-  std::vector<std::string> r{cell(c.at("broadcasts")), cell(c.at("copies")), cell(c.at("delivered"))};
-  for (net::DropCause cause : kCauses) r.push_back(cell(c.at("dropped").at(net::to_string(cause))));
-  r.push_back(cell(c.at("in_flight")));
-  for (const char* p : {"p50", "p90", "p99", "max"}) r.push_back(cell(c.at("latency_s").at(p)));
+std::vector<std::string> counts_cells(const CopyCounts& c) {
+  std::vector<std::string> r{cell(c.broadcasts), cell(c.copies), cell(c.delivered)};
+  for (net::DropCause cause : kCauses) r.push_back(cell(drops(c.dropped, cause)));
+  r.push_back(cell(c.in_flight));
+  for (double p : {c.latency_s.p50, c.latency_s.p90, c.latency_s.p99, c.latency_s.max}) r.push_back(cell(p));
   return r;
 }
 
@@ -89,52 +112,43 @@ struct Tables {
   Table causes, senders, links;
 };
 
-Tables make_tables(const nlohmann::ordered_json& p) {
+Tables make_tables(const PacketAccounting& p) {
   Tables t;
-  const auto& tot = p.at("totals");
-  t.identity = "copies = delivered + dropped + in flight: " + cell(tot.at("copies")) + " = " +
-               cell(tot.at("delivered")) + " + " + cell(tot.at("dropped").at("total")) + " + " +
-               cell(tot.at("in_flight")) + (p.value("balanced", false)
-                                             ? " (holds per sender and kind, per link and in total)"
-                                             : " (VIOLATED: " + p.value("violation", std::string()) + ")");
+  const CopyCounts& tot = p.totals;
+  t.identity = "copies = delivered + dropped + in flight: " + cell(tot.copies) + " = " + cell(tot.delivered) + " + " +
+               cell(tot.dropped.total()) + " + " + cell(tot.in_flight) +
+               (p.balanced ? " (holds per sender and kind, per link and in total)"
+                           : " (VIOLATED: " + p.violation.value_or("") + ")");
   t.causes.header = {"cause", "copies dropped"};
-  for (net::DropCause cause : kCauses) {
-    t.causes.rows.push_back({net::to_string(cause), cell(p.at("by_cause").at(net::to_string(cause)))});
-  }
-  t.causes.rows.push_back({"total", cell(tot.at("dropped").at("total"))});
+  for (net::DropCause cause : kCauses) t.causes.rows.push_back({net::to_string(cause), cell(drops(p.by_cause, cause))});
+  t.causes.rows.push_back({"total", cell(tot.dropped.total())});
   t.senders.header = {"train", "kind", "broadcasts", "copies", "delivered", "attack", "loss",
                     "queue", "failure", "in flight", "p50 s", "p90 s", "p99 s", "max s"};
-  for (const auto& s : p.at("by_sender")) {
-    if (is_zero(s, "broadcasts") && is_zero(s, "copies")) continue;  // kind not used
-    std::vector<std::string> r{cell(s.at("train")) + (is_zero(s, "train") ? " (leader)" : ""),
-                               cell(s.at("kind"))};
-    for (auto& c : counts_cells(s)) r.push_back(std::move(c));
+  for (const SenderCounts& s : p.by_sender) {
+    if (s.counts.broadcasts == 0 && s.counts.copies == 0) continue;  // kind not used
+    std::vector<std::string> r{cell(std::uint64_t{s.train}) + (s.train == 0 ? " (leader)" : ""), s.kind};
+    for (auto& c : counts_cells(s.counts)) r.push_back(std::move(c));
     t.senders.rows.push_back(std::move(r));
   }
   std::vector<std::string> total{"all", "all"};
   for (auto& c : counts_cells(tot)) total.push_back(std::move(c));
   t.senders.rows.push_back(std::move(total));
   t.links.header = {"link", "entered", "passed", "attack", "loss", "queue", "failure", "in flight"};
-  for (const auto& l : p.at("by_link")) {
-    std::vector<std::string> r{cell(l.at("link")), cell(l.at("entered")), cell(l.at("passed"))};
-    for (net::DropCause cause : kCauses) r.push_back(cell(l.at("dropped").at(net::to_string(cause))));
-    r.push_back(cell(l.at("in_flight")));
+  for (const LinkCounts& l : p.by_link) {
+    std::vector<std::string> r{l.link, cell(l.entered), cell(l.passed)};
+    for (net::DropCause cause : kCauses) r.push_back(cell(drops(l.dropped, cause)));
+    r.push_back(cell(l.in_flight));
     t.links.rows.push_back(std::move(r));
   }
   return t;
 }
 
-// The tables, or std::runtime_error naming summary.json when the section is damaged (a folder's
-// summary.json is input: a missing key or a wrong type must not reach nlohmann's unchecked access).
-Tables checked_tables(const nlohmann::ordered_json& p) {
-  try {
-    return make_tables(p);
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(std::string("summary.json: 'packets' is damaged: ") + e.what());
-  }
-}
-
 }  // namespace
+
+DropCounts drops_of(const net::Counts& c) {
+  return {c.drops(net::DropCause::attack), c.drops(net::DropCause::loss), c.drops(net::DropCause::queue),
+          c.drops(net::DropCause::failure)};
+}
 
 void write_packets_csv_header(std::ostream& out) {
   out << "t_s,message_id,kind,source,destination,size_bytes,resolved_s,outcome,latency_s,link,attack\n";
@@ -180,62 +194,68 @@ void write_held_packets_csv(std::ostream& out, const net::PacketLog& log) {
   for (const net::CopyRow& r : log.copies()) write_packets_csv_row(out, r, log.links());
 }
 
-nlohmann::ordered_json packet_accounting_json(const net::PacketLog& log) {
-  nlohmann::ordered_json p;
+PacketAccounting packet_accounting(const net::PacketLog& log) {
+  PacketAccounting p;
   const std::string violation = log.check();
-  p["identity"] = "copies = delivered + dropped + in_flight";
-  p["balanced"] = violation.empty();
-  p["violation"] = violation.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(violation);
-  p["latency_error"] = net::LatencyHistogram::kMaxRelativeError;
+  p.identity = "copies = delivered + dropped + in_flight";
+  p.balanced = violation.empty();
+  if (!violation.empty()) p.violation = violation;
+  p.latency_error = net::LatencyHistogram::kMaxRelativeError;
   const net::Counts total = log.total();
-  nlohmann::ordered_json totals;
-  counts_json(totals, total, log.latency_total());
-  p["totals"] = totals;
-  nlohmann::ordered_json by_kind = nlohmann::ordered_json::array();
-  for (net::MessageKind k : kKinds) {
-    nlohmann::ordered_json o;
-    o["kind"] = net::to_string(k);
-    counts_json(o, log.kind(k), log.latency_of_kind(k));
-    by_kind.push_back(o);
-  }
-  p["by_kind"] = by_kind;
-  nlohmann::ordered_json by_sender = nlohmann::ordered_json::array();
+  p.totals = copy_counts(total, log.latency_total());
+  for (net::MessageKind k : kKinds) p.by_kind.push_back({net::to_string(k), copy_counts(log.kind(k), log.latency_of_kind(k))});
+  p.by_sender.reserve(log.trains() * kKinds.size());
   for (std::size_t i = 0; i < log.trains(); ++i) {
     const auto train = static_cast<net::NodeId>(i);
     for (net::MessageKind k : kKinds) {
-      nlohmann::ordered_json o;
-      o["train"] = train;
-      o["kind"] = net::to_string(k);
-      counts_json(o, log.train(train, k), log.latency(train, k));
-      by_sender.push_back(o);
+      p.by_sender.push_back({train, net::to_string(k), copy_counts(log.train(train, k), log.latency(train, k))});
     }
   }
-  p["by_sender"] = by_sender;
-  nlohmann::ordered_json by_link = nlohmann::ordered_json::array();
+  p.by_link.reserve(log.links().size());
   for (std::size_t l = 0; l < log.links().size(); ++l) {
     const net::Counts& c = log.link(static_cast<std::uint32_t>(l));
-    nlohmann::ordered_json o;
-    o["link"] = log.links()[l];
-    o["entered"] = c.copies;
-    o["passed"] = c.delivered;
-    o["dropped"] = dropped_json(c);
-    o["in_flight"] = c.in_flight;
-    by_link.push_back(o);
+    p.by_link.push_back({log.links()[l], c.copies, c.delivered, c.in_flight, drops_of(c)});
   }
-  p["by_link"] = by_link;
-  nlohmann::ordered_json by_cause;
-  for (net::DropCause cause : kCauses) by_cause[net::to_string(cause)] = total.drops(cause);
-  p["by_cause"] = by_cause;
+  p.by_cause = drops_of(total);
   return p;
 }
 
-std::string packet_accounting_html(const nlohmann::ordered_json& packets) {
-  const Tables t = checked_tables(packets);
+void write_packet_accounting(const PacketAccounting& p, JsonSink& out) {
+  // In sorted key order (see Sorted above), the long arrays an element at a time.
+  out.value("balanced", p.balanced);
+  out.value("by_cause", dropped_json(p.by_cause, false));
+  out.begin_array("by_kind");
+  for (const KindCounts& k : p.by_kind) out.value(nullptr, kind_json(k));
+  out.end();
+  out.begin_array("by_link");
+  for (const LinkCounts& l : p.by_link) out.value(nullptr, link_json(l));
+  out.end();
+  out.begin_array("by_sender");
+  for (const SenderCounts& s : p.by_sender) out.value(nullptr, sender_json(s));
+  out.end();
+  out.value("identity", p.identity);
+  out.value("latency_error", p.latency_error);
+  out.value("totals", counts_json(p.totals));
+  out.value("violation", p.violation ? nlohmann::ordered_json(*p.violation) : nlohmann::ordered_json(nullptr));
+}
+
+nlohmann::json packet_accounting_json(const PacketAccounting& packets) {
+  JsonTreeBuilder tree;
+  tree.begin_object(nullptr);
+  write_packet_accounting(packets, tree);
+  tree.end();
+  return tree.take();
+}
+
+nlohmann::json packet_accounting_json(const net::PacketLog& log) { return packet_accounting_json(packet_accounting(log)); }
+
+std::string packet_accounting_html(const PacketAccounting& packets) {
+  const Tables t = make_tables(packets);
   std::ostringstream o;
   o << "<h2>Packets</h2>\n<p class=\"note\">A packet is one copy of a message for one listener. "
        "Every number below comes from the run's single packet accounting (summary.json "
        "<code>packets</code>, packets.csv). Latency percentiles are nearest-rank, within "
-    << cell(packets["latency_error"]) << " relative error; max is exact.</p>\n"
+    << cell(packets.latency_error) << " relative error; max is exact.</p>\n"
     << "<p id=\"packet_identity\">" << html_escape(t.identity) << "</p>\n"
     << "<h3>Dropped copies by cause</h3>\n" << t.causes.html("packets_by_cause")
     << "<h3>By sender and kind</h3>\n" << t.senders.html("packets_by_sender");
@@ -245,8 +265,8 @@ std::string packet_accounting_html(const nlohmann::ordered_json& packets) {
   return o.str();
 }
 
-std::string packet_accounting_markdown(const nlohmann::ordered_json& packets) {
-  const Tables t = checked_tables(packets);
+std::string packet_accounting_markdown(const PacketAccounting& packets) {
+  const Tables t = make_tables(packets);
   std::ostringstream o;
   o << "## Packets\n\n" << t.identity << "\n\n### Dropped copies by cause\n\n" << t.causes.md()
     << "### By sender and kind\n\n" << t.senders.md();

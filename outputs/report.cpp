@@ -307,11 +307,9 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   table(html, md, detection, "detection_delays");
 
   // The packet accounting (with the record's `packets` section: every run since it exists).
-  if (record.packets.is_object() && record.packets.contains("by_cause")) {  // it has its own heading
-    // The record keeps the section as nlohmann::json; the renderers take ordered_json: one copy.
-    const nlohmann::ordered_json packets = nlohmann::ordered_json::parse(record.packets.dump());
-    html << packet_accounting_html(packets);
-    md << packet_accounting_markdown(packets);
+  if (record.packets) {  // it has its own heading
+    html << packet_accounting_html(*record.packets);
+    md << packet_accounting_markdown(*record.packets);
   } else if (!record.link_drops.empty() || packets_recorded) {
     heading(html, md, "packets", "Packets");
     note(html, md, "This folder was written before the packet accounting existed: dropped copies per link, from packets.csv.");
@@ -421,7 +419,7 @@ RunFolder read_run_folder(const std::string& dir_text) {
     CsvReader csv(ev.string());
     data.read_events(csv);
   }
-  const bool accounting = record.packets.is_object() && record.packets.contains("by_cause");
+  const bool accounting = record.packets.has_value();
   folder.packets_recorded = accounting || fs::exists(pk);
   if (fs::exists(pk)) {
     // Checked through to the end; a summary.json older than link_drops gets them from here.

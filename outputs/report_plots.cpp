@@ -225,9 +225,10 @@ std::vector<ReportPlot> report_plots(const RunRecord& record, const ReportSeries
     causes["loss"] += static_cast<double>(t.packets_dropped.loss);
     causes["queue"] += static_cast<double>(t.packets_dropped.queue);
   }
-  if (record.packets.is_object() && record.packets.contains("by_cause")) {
-    causes.clear();
-    for (const auto& [cause, n] : record.packets["by_cause"].items()) causes[cause] = n.get<double>();
+  if (record.packets) {
+    const DropCounts& d = record.packets->by_cause;
+    causes = {{"attack", static_cast<double>(d.attack)}, {"failure", static_cast<double>(d.failure)},
+              {"loss", static_cast<double>(d.loss)}, {"queue", static_cast<double>(d.queue)}};
   }
   for (const auto& [cause, n] : causes) by_cause.emplace_back(cause, n);
   for (const LinkDrops& l : record.link_drops) by_link.emplace_back(l.link, static_cast<double>(l.dropped.total()));

@@ -8,12 +8,12 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "outputs/buffered_file.h"
+#include "outputs/json_sink.h"
 #include "outputs/packet_accounting.h"
 #include "outputs/scenario_text.h"
 #include "outputs/version.h"
@@ -24,11 +24,6 @@ namespace railcosim::outputs {
 namespace {
 
 using Json = nlohmann::ordered_json;
-
-DropCounts drops_of(const net::Counts& c) {
-  return {c.drops(net::DropCause::attack), c.drops(net::DropCause::loss), c.drops(net::DropCause::queue),
-          c.drops(net::DropCause::failure)};
-}
 
 // Seconds as the exact decimal of the integer time, read back: 0.1 stays 0.1, not ns * 1e-9.
 double exact_seconds(core::Time t) { return std::stod(t.to_string()); }
@@ -171,6 +166,107 @@ void get(const nlohmann::json& j, const char* key, DropCounts& d, const std::str
   get(*m, "failure", d.failure, here);
 }
 
+// --- summary.json's `packets` -----------------------------------------------------------------
+// The keys the report's tables show must be there: a section without them is damaged. The
+// others keep their defaults when missing, as everywhere in the file.
+[[noreturn]] void missing(const std::string& where) {
+  throw std::runtime_error("summary.json: '" + where + "' is missing");
+}
+const nlohmann::json& need_object(const nlohmann::json& j, const char* key, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr) missing(at + key);
+  if (!m->is_object()) bad(at + key, "an object");
+  return *m;
+}
+const nlohmann::json& need_array(const nlohmann::json& j, const char* key, const std::string& at) {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr) missing(at + key);
+  if (!m->is_array()) bad(at + key, "an array");
+  return *m;
+}
+template <class T>
+void need(const nlohmann::json& j, const char* key, T& v, const std::string& at) {
+  if (member(j, key) == nullptr) missing(at + key);
+  get(j, key, v, at);
+}
+void need_drops(const nlohmann::json& j, const char* key, DropCounts& d, const std::string& at) {
+  const nlohmann::json& m = need_object(j, key, at);
+  const std::string here = at + key + ".";
+  need(m, "attack", d.attack, here);
+  need(m, "loss", d.loss, here);
+  need(m, "queue", d.queue, here);
+  need(m, "failure", d.failure, here);
+}
+void read_counts(const nlohmann::json& o, CopyCounts& c, const std::string& at) {
+  get(o, "samples", c.samples, at);
+  get(o, "suppressed", c.suppressed, at);
+  need(o, "broadcasts", c.broadcasts, at);
+  need(o, "copies", c.copies, at);
+  need(o, "delivered", c.delivered, at);
+  need(o, "in_flight", c.in_flight, at);
+  need_drops(o, "dropped", c.dropped, at);
+  const nlohmann::json& l = need_object(o, "latency_s", at);
+  const std::string here = at + "latency_s.";
+  get(l, "count", c.latency_s.count, here);
+  need(l, "p50", c.latency_s.p50, here);
+  need(l, "p90", c.latency_s.p90, here);
+  need(l, "p99", c.latency_s.p99, here);
+  need(l, "max", c.latency_s.max, here);
+  get(l, "mean", c.latency_s.mean, here);
+}
+PacketAccounting read_packets(const nlohmann::json& p) {
+  if (!p.is_object()) bad("packets", "an object");
+  const std::string at = "packets.";
+  PacketAccounting a;
+  get(p, "identity", a.identity, at);
+  need(p, "balanced", a.balanced, at);
+  if (const nlohmann::json* v = member(p, "violation"); v != nullptr && !v->is_null()) {
+    if (!v->is_string()) bad(at + "violation", "a string or null");
+    a.violation = v->get<std::string>();
+  }
+  get(p, "latency_error", a.latency_error, at);
+  read_counts(need_object(p, "totals", at), a.totals, at + "totals.");
+  const nlohmann::json& kinds = array_at(p, "by_kind", at);
+  for (std::size_t i = 0; i < kinds.size(); ++i) {
+    const std::string here = at + "by_kind[" + std::to_string(i) + "].";
+    const nlohmann::json& k = object_at(kinds, i, at + "by_kind");
+    KindCounts n;
+    need(k, "kind", n.kind, here);
+    read_counts(k, n.counts, here);
+    a.by_kind.push_back(std::move(n));
+  }
+  const nlohmann::json& senders = need_array(p, "by_sender", at);
+  a.by_sender.reserve(senders.size());
+  for (std::size_t i = 0; i < senders.size(); ++i) {
+    const std::string here = at + "by_sender[" + std::to_string(i) + "].";
+    const nlohmann::json& s = object_at(senders, i, at + "by_sender");
+    SenderCounts n;
+    get(s, "train", n.train, here);
+    need(s, "kind", n.kind, here);
+    read_counts(s, n.counts, here);
+    a.by_sender.push_back(std::move(n));
+  }
+  const nlohmann::json& links = need_array(p, "by_link", at);
+  a.by_link.reserve(links.size());
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const std::string here = at + "by_link[" + std::to_string(i) + "].";
+    const nlohmann::json& l = object_at(links, i, at + "by_link");
+    LinkCounts n;
+    need(l, "link", n.link, here);
+    need(l, "entered", n.entered, here);
+    need(l, "passed", n.passed, here);
+    need(l, "in_flight", n.in_flight, here);
+    need_drops(l, "dropped", n.dropped, here);
+    a.by_link.push_back(std::move(n));
+  }
+  const nlohmann::json& causes = need_object(p, "by_cause", at);
+  need(causes, "attack", a.by_cause.attack, at + "by_cause.");
+  need(causes, "loss", a.by_cause.loss, at + "by_cause.");
+  need(causes, "queue", a.by_cause.queue, at + "by_cause.");
+  need(causes, "failure", a.by_cause.failure, at + "by_cause.");
+  return a;
+}
+
 }  // namespace
 
 const char* railcosim_version() { return kRailcosimVersion; }
@@ -269,7 +365,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
     r.gains.data_conditions_hold = sim.synthesis()->verification.data_conditions_hold;
   }
   r.gains.verification = std::move(verification);
-  r.packets = nlohmann::json::parse(packet_accounting_json(log).dump());
+  r.packets = packet_accounting(log);
   r.warnings = warnings_of(r);
   return r;
 }
@@ -305,33 +401,33 @@ std::vector<Warning> warnings_of(const RunRecord& r) {
   }
   // copies = delivered + dropped + in flight, per sender x kind, per link and in total: a
   // violation is a bookkeeping bug; the run's numbers are kept but flagged.
-  if (r.packets.is_object() && r.packets.contains("balanced") && r.packets["balanced"] == false) {
+  if (r.packets && !r.packets->balanced) {
     out.push_back({"packet_accounting", "The packet accounting does not balance (" +
-                                            r.packets.value("violation", std::string("?")) +
+                                            r.packets->violation.value_or("?") +
                                             "): the packet numbers of this run are not reliable."});
   }
   return out;
 }
 
-Json to_json(const RunRecord& r) {
-  Json j;
+void write_summary(const RunRecord& r, JsonSink& out) {
   // The keys summary.json always had keep their order; a new key goes beside its kin or last.
-  j["scenario"] = r.provenance.scenario;
-  j["scenario_name"] = r.provenance.scenario_name;
-  j["scenario_description"] = r.provenance.scenario_description;
-  j["scenario_sha256"] = r.provenance.scenario_sha256;
-  j["seed"] = r.provenance.seed;
-  j["railcosim_version"] = r.provenance.railcosim_version;
-  j["wall_time_s"] = r.wall_time_s;
-  j["duration_s"] = r.duration_s;
-  j["sampling_period_s"] = r.sampling_period_s;
-  j["record_period_s"] = r.record_period_s;
-  j["network"] = r.network;
-  j["network_summary"] = r.network_summary;
-  j["diverged"] = r.diverged();
-  j["diverged_at_s"] = r.diverged() ? Json(r.diverged_at_s) : Json(nullptr);
-  j["divergence_limit_m"] = r.divergence_limit_m;
-  Json trains = Json::array();
+  out.begin_object(nullptr);
+  out.value("scenario", r.provenance.scenario);
+  out.value("scenario_name", r.provenance.scenario_name);
+  out.value("scenario_description", r.provenance.scenario_description);
+  out.value("scenario_sha256", r.provenance.scenario_sha256);
+  out.value("seed", r.provenance.seed);
+  out.value("railcosim_version", r.provenance.railcosim_version);
+  out.value("wall_time_s", r.wall_time_s);
+  out.value("duration_s", r.duration_s);
+  out.value("sampling_period_s", r.sampling_period_s);
+  out.value("record_period_s", r.record_period_s);
+  out.value("network", r.network);
+  out.value("network_summary", r.network_summary);
+  out.value("diverged", r.diverged());
+  out.value("diverged_at_s", r.diverged() ? Json(r.diverged_at_s) : Json(nullptr));
+  out.value("divergence_limit_m", r.divergence_limit_m);
+  out.begin_array("trains");
   for (const TrainNumbers& f : r.trains) {
     Json t;
     t["id"] = f.id;
@@ -358,10 +454,10 @@ Json to_json(const RunRecord& r) {
                      {"missed_detections", f.detector.missed_detections},
                      {"flagged_time_s", f.detector.flagged_time_s}};
     t["packets_copies"] = f.packets_copies;
-    trains.push_back(std::move(t));
+    out.value(nullptr, t);
   }
-  j["trains"] = std::move(trains);
-  Json attacks = Json::array();
+  out.end();
+  out.begin_array("attacks");
   for (const AttackNumbers& a : r.attacks) {
     Json o;
     o["target"] = a.target;
@@ -371,28 +467,32 @@ Json to_json(const RunRecord& r) {
     o["cause"] = a.cause;
     o["cut_off"] = a.cut_off;
     o["packets_dropped"] = a.packets_dropped;
-    attacks.push_back(std::move(o));
+    out.value(nullptr, o);
   }
-  j["attacks"] = std::move(attacks);
-  Json timeline = Json::array();
-  for (const TimelineEntry& e : r.timeline) timeline.push_back({{"t_s", e.at_s}, {"action", e.action}, {"detail", e.detail}});
-  j["timeline"] = std::move(timeline);
-  j["condition31"] = {{"max_attempts", r.condition31.max_attempts},
-                      {"rate_per_s", r.condition31.rate_per_s},
-                      {"bound_per_s", r.condition31.bound_per_s},
-                      {"holds", r.condition31.holds}};
-  j["outcome"] = to_string(r.outcome);
-  j["leader"] = {{"packets_sent", r.leader.packets_sent},
-                 {"identification_sent", r.leader.identification_sent},
-                 {"packets_copies", r.leader.packets_copies},
-                 {"packets_delivered", r.leader.packets_delivered},
-                 {"packets_dropped", drops_json(r.leader.packets_dropped)}};
-  Json links = Json::array();
-  for (const LinkDrops& l : r.link_drops) links.push_back({{"link", l.link}, {"dropped", drops_json(l.dropped)}});
-  j["link_drops"] = std::move(links);
-  if (!r.packets.is_null()) j["packets"] = Json::parse(r.packets.dump());
+  out.end();
+  out.begin_array("timeline");
+  for (const TimelineEntry& e : r.timeline) out.value(nullptr, {{"t_s", e.at_s}, {"action", e.action}, {"detail", e.detail}});
+  out.end();
+  out.value("condition31", {{"max_attempts", r.condition31.max_attempts},
+                            {"rate_per_s", r.condition31.rate_per_s},
+                            {"bound_per_s", r.condition31.bound_per_s},
+                            {"holds", r.condition31.holds}});
+  out.value("outcome", to_string(r.outcome));
+  out.value("leader", {{"packets_sent", r.leader.packets_sent},
+                       {"identification_sent", r.leader.identification_sent},
+                       {"packets_copies", r.leader.packets_copies},
+                       {"packets_delivered", r.leader.packets_delivered},
+                       {"packets_dropped", drops_json(r.leader.packets_dropped)}});
+  out.begin_array("link_drops");
+  for (const LinkDrops& l : r.link_drops) out.value(nullptr, {{"link", l.link}, {"dropped", drops_json(l.dropped)}});
+  out.end();
+  if (r.packets) {
+    out.begin_object("packets");
+    write_packet_accounting(*r.packets, out);
+    out.end();
+  }
   auto optional_bool = [](const std::optional<bool>& b) { return b ? Json(*b) : Json(nullptr); };
-  j["gains"] = {{"L", r.gains.L},
+  Json gains = {{"L", r.gains.L},
                 {"K", r.gains.K},
                 {"synthesized", r.gains.synthesized},
                 {"gains_accepted", optional_bool(r.gains.gains_accepted)},
@@ -403,22 +503,31 @@ Json to_json(const RunRecord& r) {
     for (const GainCheck& c : v->checks) {
       checks.push_back({{"name", c.name}, {"holds", c.holds}, {"margin", finite_or_null(c.margin)}});
     }
-    j["gains"]["verification"] = {{"gains_accepted", v->gains_accepted},
-                                  {"data_conditions_hold", v->data_conditions_hold},
-                                  {"summary", v->summary},
-                                  {"checks", std::move(checks)}};
+    gains["verification"] = {{"gains_accepted", v->gains_accepted},
+                             {"data_conditions_hold", v->data_conditions_hold},
+                             {"summary", v->summary},
+                             {"checks", std::move(checks)}};
   }
+  out.value("gains", gains);
   Json warnings = Json::array();
   for (const Warning& w : r.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
-  j["warnings"] = std::move(warnings);
-  j["command_line"] = r.provenance.command_line;
-  j["files"] = r.files;
-  return j;
+  out.value("warnings", warnings);
+  out.value("command_line", r.provenance.command_line);
+  out.value("files", r.files);
+  out.end();
+}
+
+Json to_json(const RunRecord& r) {
+  JsonTreeBuilder tree;
+  write_summary(r, tree);
+  return tree.take();
 }
 
 void write_summary_json(const RunRecord& record, const std::string& path) {
   BufferedFile file(path);
-  file.stream() << std::setw(2) << to_json(record) << "\n";
+  JsonStreamWriter json(file.stream());
+  write_summary(record, json);
+  file.stream() << "\n";
   file.commit();
 }
 
@@ -519,17 +628,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(links[i], "dropped", l.dropped, at);
     r.link_drops.push_back(std::move(l));
   }
-  if (const nlohmann::json* p = member(j, "packets"); p != nullptr && !p->is_null()) {
-    if (!p->is_object()) bad("packets", "an object");
-    // Every key the report reads must be there with its type (throws naming summary.json).
-    (void)packet_accounting_markdown(nlohmann::ordered_json::parse(p->dump()));
-    if (const nlohmann::json* causes = member(*p, "by_cause")) {
-      for (const auto& [cause, n] : causes->items()) {
-        if (!n.is_number()) bad("packets.by_cause." + cause, "a number");
-      }
-    }
-    r.packets = *p;
-  }
+  if (const nlohmann::json* p = member(j, "packets"); p != nullptr && !p->is_null()) r.packets = read_packets(*p);
   if (const nlohmann::json* c = member(j, "condition31")) {
     get(*c, "max_attempts", r.condition31.max_attempts, "condition31.");
     get(*c, "rate_per_s", r.condition31.rate_per_s, "condition31.");

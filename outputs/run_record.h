@@ -16,6 +16,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "outputs/packet_accounting.h"
+
 namespace railcosim::scenarios {
 class GainCache;
 class Simulation;
@@ -44,12 +46,6 @@ struct Provenance {
   std::string scenario_name;
   std::string scenario_sha256;  // of the file and its base: chain
   std::string scenario_description;  // `description` of the scenario (may be empty)
-};
-
-// Dropped copies by cause (net::DropCause): failure = an element denied by a timeline link_fail.
-struct DropCounts {
-  std::uint64_t attack = 0, loss = 0, queue = 0, failure = 0;
-  std::uint64_t total() const { return attack + loss + queue + failure; }
 };
 
 struct DetectorNumbers {
@@ -164,10 +160,9 @@ struct RunRecord {
   std::vector<AttackNumbers> attacks;
   std::vector<LinkDrops> link_drops;  // links with at least one drop, in link order
   // summary.json's `packets`: the run's one packet accounting, by sender (leader included) x kind,
-  // by link, by cause, with latency percentiles (outputs/packet_accounting.h); null in folders
-  // written before it existed. Keys sorted (nlohmann::json), so that a record read back from
-  // summary.json is the same record.
-  nlohmann::json packets;
+  // by link, by cause, with latency percentiles (outputs/packet_accounting.h); empty in folders
+  // written before it existed.
+  std::optional<PacketAccounting> packets;
   Condition31 condition31;
   GainsUsed gains;
   std::vector<Warning> warnings;
@@ -205,8 +200,12 @@ std::vector<Warning> warnings_of(const RunRecord& record);
 
 // summary.json. Non-finite numbers are written as null.
 nlohmann::ordered_json to_json(const RunRecord& record);
+// summary.json's members in order, the per-train, per-sender and per-link arrays an element at a
+// time (to_json is this into a JsonTreeBuilder).
+void write_summary(const RunRecord& record, JsonSink& out);
 // Writes to_json(record), indented by 2 and with a final newline, to `path` under a temporary
-// name renamed when complete, serialised straight to the file (no copy of the text in memory).
+// name renamed when complete, streamed (JsonStreamWriter): neither the document's tree nor its
+// text is ever whole in memory.
 void write_summary_json(const RunRecord& record, const std::string& path);
 // Reads summary.json back (keys missing in older files keep their defaults). Throws
 // std::runtime_error naming the key when a value has the wrong type.

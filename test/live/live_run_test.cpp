@@ -106,7 +106,8 @@ TEST(LiveRun, ThePaperExampleAtSpeedOneGivesTheDesOutputsByteForByte) {
     if (e.contains("delivered")) delivered += e["delivered"].get<std::uint64_t>();
   }
   EXPECT_GT(delivered, 1000u);
-  EXPECT_EQ(delivered, reference.packets.at("totals").at("delivered").get<std::uint64_t>());
+  ASSERT_TRUE(reference.packets.has_value());
+  EXPECT_EQ(delivered, reference.packets->totals.delivered);
   // The RBC relayed each uplink datagram to every listener.
   const auto& rbc = endpoint(j, "rbc:0");
   EXPECT_EQ(rbc["sent"].get<std::uint64_t>(), delivered);

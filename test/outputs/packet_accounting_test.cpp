@@ -128,7 +128,7 @@ class MixedRun : public ::testing::Test {
     std::ostringstream csv;
     write_packets_csv(*sim_, csv);
     csv_ = new std::string(csv.str());
-    json_ = new nlohmann::ordered_json(packet_accounting_json(sim_->packet_log()));
+    json_ = new nlohmann::json(packet_accounting_json(sim_->packet_log()));
   }
   static void TearDownTestSuite() {
     delete sim_;
@@ -137,11 +137,11 @@ class MixedRun : public ::testing::Test {
   }
   static Simulation* sim_;
   static std::string* csv_;
-  static nlohmann::ordered_json* json_;
+  static nlohmann::json* json_;
 };
 Simulation* MixedRun::sim_ = nullptr;
 std::string* MixedRun::csv_ = nullptr;
-nlohmann::ordered_json* MixedRun::json_ = nullptr;
+nlohmann::json* MixedRun::json_ = nullptr;
 
 TEST_F(MixedRun, HasQueueDropsChannelLossesAttackDropsAndFailureDropsAtOnce) {
   const auto& c = (*json_)["by_cause"];
@@ -247,8 +247,9 @@ TEST_F(MixedRun, StreamingPacketsCsvBetweenSlicesGivesTheSameBytesInBoundedMemor
 }
 
 TEST_F(MixedRun, TheReportFragmentsShowTheSameNumbers) {
-  const std::string html = packet_accounting_html(*json_);
-  const std::string md = packet_accounting_markdown(*json_);
+  const PacketAccounting packets = packet_accounting(sim_->packet_log());
+  const std::string html = packet_accounting_html(packets);
+  const std::string md = packet_accounting_markdown(packets);
   const auto& t = (*json_)["totals"];
   const std::string identity = "copies = delivered + dropped + in flight: " + t["copies"].dump() + " = " +
                                t["delivered"].dump() + " + " + t["dropped"]["total"].dump() + " + " +
@@ -266,7 +267,7 @@ TEST(PacketAccounting, AnIdealRunHasNoDropsAndZeroLatency) {
   s.simulation.duration_s = 5.0;
   Simulation sim(s, 1);
   sim.run(RunOptions{});
-  const nlohmann::ordered_json j = packet_accounting_json(sim.packet_log());
+  const nlohmann::json j = packet_accounting_json(sim.packet_log());
   EXPECT_TRUE(j["balanced"].get<bool>());
   EXPECT_EQ(j["totals"]["dropped"]["total"].get<std::uint64_t>(), 0u);
   EXPECT_GT(j["totals"]["delivered"].get<std::uint64_t>(), 0u);

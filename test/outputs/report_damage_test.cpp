@@ -171,8 +171,9 @@ TEST(ReportOfAFolder, ADamagedPacketsSectionIsAnErrorNamingTheFileNotACrash) {
 
 // Found by a 1 h run of fuzz_run_folder (test/fuzz/regressions/fuzz_run_folder/huge-float-count.json):
 // a count beyond uint64 is read as a double, and value("broadcasts", 0) converted it to int —
-// undefined behaviour (UBSan aborts the asan suite here before the fix). Shown as the number.
-TEST(ReportOfAFolder, ACountBeyondIntegerRangeInPacketsIsShownNotConverted) {
+// undefined behaviour (UBSan aborted the asan suite here before the fix). The section is now read
+// into integer counts, so such a count is a damaged file, named, like any count of trains[].
+TEST(ReportOfAFolder, ACountBeyondIntegerRangeInPacketsIsADamagedFileNotAConversion) {
   const fs::path dir = fresh_run("huge-count");
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(slurp(dir / "summary.json"));
   ASSERT_FALSE(j["packets"]["by_sender"].empty());
@@ -182,8 +183,8 @@ TEST(ReportOfAFolder, ACountBeyondIntegerRangeInPacketsIsShownNotConverted) {
   ASSERT_NE(at, std::string::npos);
   s.replace(at, key.size(), "\"broadcasts\": 802222222222222222222222222222222222222222222222222222222222222222");
   put(dir / "summary.json", s);
-  write_report(dir.string());
-  EXPECT_NE(slurp(dir / "report.md").find("8.02222222222222"), std::string::npos);
+  const std::string e = report_error(dir);
+  EXPECT_NE(e.find("'packets.by_sender[0].broadcasts' is not a non-negative integer"), std::string::npos) << e;
 }
 
 TEST(ReportOfAFolder, ANullNumberInSummaryJsonIsShownAsMissingNotACrash) {

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <limits>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -82,6 +83,27 @@ TEST(RunRecord, ReadingSummaryJsonBackGivesTheSameRecord) {
   EXPECT_EQ(to_json(run_record_from_json(j)).dump(), to_json(r).dump());
 }
 
+// summary.json is streamed (write_summary_json: JsonStreamWriter), never held whole; its bytes are
+// those of the whole document's dump, and the packets section keeps the sorted key order it
+// always had (it was first written from an nlohmann::json tree).
+TEST(RunRecord, SummaryJsonIsStreamedWithTheBytesOfTheWholeDocument) {
+  const RunRecord r = run_into(scenario("paper/attack-train3.yaml", 20), "streamed");
+  const std::string text = slurp(fs::path(r.out_dir) / "summary.json");
+  EXPECT_EQ(text, to_json(r).dump(2) + "\n");
+  const nlohmann::ordered_json j = nlohmann::ordered_json::parse(text);
+  ASSERT_FALSE(j["attacks"].empty());
+  const std::vector<std::string> sorted{"balanced", "by_cause",      "by_kind", "by_link",  "by_sender",
+                                        "identity", "latency_error", "totals",  "violation"};
+  EXPECT_EQ(keys(j["packets"]), sorted);
+  EXPECT_EQ(keys(j["packets"]["by_sender"][0]),
+            (std::vector<std::string>{"broadcasts", "copies", "delivered", "dropped", "in_flight", "kind", "latency_s",
+                                      "samples", "suppressed", "train"}));
+  EXPECT_EQ(keys(j["packets"]["totals"]["latency_s"]), (std::vector<std::string>{"count", "max", "mean", "p50", "p90", "p99"}));
+  ASSERT_TRUE(r.packets.has_value());
+  EXPECT_EQ(j["packets"]["by_sender"].size(), r.packets->by_sender.size());
+  EXPECT_EQ(j["packets"]["totals"]["copies"].get<std::uint64_t>(), r.packets->totals.copies);
+}
+
 TEST(RunRecord, ATimelineAndAGainsCheckReadBackAreTheSame) {
   const RunRecord r = run_into(scenario("what-if/link-failure-and-gust.yaml", 50), "roundtrip-timeline");
   ASSERT_EQ(r.timeline.size(), 3u);
@@ -153,6 +175,42 @@ TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
             "summary.json: 'gains.verification.checks' is not an array");
   EXPECT_EQ(error_reading({{"gains", {{"verification", {{"checks", {{{"name", "x"}, {"margin", "big"}}}}}}}}}),
             "summary.json: 'gains.verification.checks[0].margin' is not a number");
+}
+
+// The packets section is read into numbers: what the report's tables show must be there with its
+// type, named by its path; the rest keeps its default (older files).
+TEST(RunRecord, ADamagedPacketsSectionIsAnErrorNamingTheKey) {
+  const RunRecord r = run_into(scenario("paper/attack-train3.yaml", 5), "packets-read");
+  const nlohmann::json good = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  auto error_after = [&](const std::function<void(nlohmann::json&)>& edit) {
+    nlohmann::json j = good;
+    edit(j["packets"]);
+    return error_reading(j);
+  };
+  EXPECT_EQ(error_after([](nlohmann::json&) {}), "(no error)");
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p.erase("totals"); }), "summary.json: 'packets.totals' is missing");
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p = 3; }), "summary.json: 'packets' is not an object");
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p["by_sender"] = 3; }), "summary.json: 'packets.by_sender' is not an array");
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p["by_sender"][1]["latency_s"].erase("p90"); }),
+            "summary.json: 'packets.by_sender[1].latency_s.p90' is missing");
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p["by_link"][0]["dropped"]["queue"] = -1; }),
+            "summary.json: 'packets.by_link[0].dropped.queue' is not a non-negative integer");
+  // A count beyond uint64 reads as a double: damaged, not converted (undefined behaviour).
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p["by_sender"][0]["broadcasts"] = 8.02e63; }),
+            "summary.json: 'packets.by_sender[0].broadcasts' is not a non-negative integer");
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p["violation"] = 1; }),
+            "summary.json: 'packets.violation' is not a string or null");
+  // Keys the tables do not show may be missing.
+  const RunRecord old = run_record_from_json([&] {
+    nlohmann::json j = good;
+    j["packets"]["totals"].erase("samples");
+    j["packets"].erase("by_kind");
+    return j;
+  }());
+  ASSERT_TRUE(old.packets.has_value());
+  EXPECT_EQ(old.packets->totals.samples, 0u);
+  EXPECT_TRUE(old.packets->by_kind.empty());
+  EXPECT_EQ(old.packets->totals.copies, r.packets->totals.copies);
 }
 
 TEST(Provenance, TheVersionIsTheBuildsGitDescriptionNotAFixedString) {

@@ -197,9 +197,10 @@ TEST(RunResultText, IsTheSameFromTheRunsRecordAndFromItsSummaryJsonReadBack) {
   EXPECT_EQ(run_result_text(run_record_from_json(nlohmann::json::parse(in))), text);
   EXPECT_EQ(line(text, 4), "detection: 1 of 1 cut-off detected (delay 0.002 s), 0 missed; 0 false alarms");
   // The drops line is the run's one packet accounting (summary.json `packets`).
-  const auto& totals = r.packets["totals"];
-  const std::string copies = std::to_string(totals["copies"].get<std::uint64_t>());
-  const std::string dropped = std::to_string(totals["dropped"]["total"].get<std::uint64_t>());
+  ASSERT_TRUE(r.packets.has_value());
+  const CopyCounts& totals = r.packets->totals;
+  const std::string copies = std::to_string(totals.copies);
+  const std::string dropped = std::to_string(totals.dropped.total());
   ASSERT_EQ(copies.size(), 5u);  // 10 000 to 99 999 copies in 40 s (11 376): grouped as "dd ddd"
   EXPECT_EQ(line(text, 3).substr(0, line(text, 3).find(" (")),
             "drops: " + dropped + " of " + copies.substr(0, 2) + " " + copies.substr(2) + " copies");
