@@ -107,40 +107,49 @@ std::vector<std::string> counts_cells(const CopyCounts& c) {
   return r;
 }
 
-struct Tables {
-  std::string identity;
-  Table causes, senders, links;
-};
-
-Tables make_tables(const PacketAccounting& p) {
-  Tables t;
+std::string identity_line(const PacketAccounting& p) {
   const CopyCounts& tot = p.totals;
-  t.identity = "copies = delivered + dropped + in flight: " + cell(tot.copies) + " = " + cell(tot.delivered) + " + " +
-               cell(tot.dropped.total()) + " + " + cell(tot.in_flight) +
-               (p.balanced ? " (holds per sender and kind, per link and in total)"
-                           : " (VIOLATED: " + p.violation.value_or("") + ")");
-  t.causes.header = {"cause", "copies dropped"};
-  for (net::DropCause cause : kCauses) t.causes.rows.push_back({net::to_string(cause), cell(drops(p.by_cause, cause))});
-  t.causes.rows.push_back({"total", cell(tot.dropped.total())});
-  t.senders.header = {"train", "kind", "broadcasts", "copies", "delivered", "attack", "loss",
-                    "queue", "failure", "in flight", "p50 s", "p90 s", "p99 s", "max s"};
+  return "copies = delivered + dropped + in flight: " + cell(tot.copies) + " = " + cell(tot.delivered) + " + " +
+         cell(tot.dropped.total()) + " + " + cell(tot.in_flight) +
+         (p.balanced ? " (holds per sender and kind, per link and in total)"
+                     : " (VIOLATED: " + p.violation.value_or("") + ")");
+}
+
+Table causes_table(const PacketAccounting& p) {
+  Table t;
+  t.header = {"cause", "copies dropped"};
+  for (net::DropCause cause : kCauses) t.rows.push_back({net::to_string(cause), cell(drops(p.by_cause, cause))});
+  t.rows.push_back({"total", cell(p.totals.dropped.total())});
+  return t;
+}
+
+// The two long tables (a row per sender and kind, per link) go to the page a row at a time.
+const std::vector<std::string> kSenderHeader{"train", "kind",   "broadcasts", "copies", "delivered",
+                                             "attack", "loss",  "queue",      "failure", "in flight",
+                                             "p50 s", "p90 s", "p99 s",      "max s"};
+const std::vector<std::string> kLinkHeader{"link", "entered", "passed", "attack", "loss", "queue", "failure", "in flight"};
+
+template <class Row>
+void sender_rows(const PacketAccounting& p, Row&& row) {
   for (const SenderCounts& s : p.by_sender) {
     if (s.counts.broadcasts == 0 && s.counts.copies == 0) continue;  // kind not used
     std::vector<std::string> r{cell(std::uint64_t{s.train}) + (s.train == 0 ? " (leader)" : ""), s.kind};
     for (auto& c : counts_cells(s.counts)) r.push_back(std::move(c));
-    t.senders.rows.push_back(std::move(r));
+    row(r);
   }
   std::vector<std::string> total{"all", "all"};
-  for (auto& c : counts_cells(tot)) total.push_back(std::move(c));
-  t.senders.rows.push_back(std::move(total));
-  t.links.header = {"link", "entered", "passed", "attack", "loss", "queue", "failure", "in flight"};
+  for (auto& c : counts_cells(p.totals)) total.push_back(std::move(c));
+  row(total);
+}
+
+template <class Row>
+void link_rows(const PacketAccounting& p, Row&& row) {
   for (const LinkCounts& l : p.by_link) {
     std::vector<std::string> r{l.link, cell(l.entered), cell(l.passed)};
     for (net::DropCause cause : kCauses) r.push_back(cell(drops(l.dropped, cause)));
     r.push_back(cell(l.in_flight));
-    t.links.rows.push_back(std::move(r));
+    row(r);
   }
-  return t;
 }
 
 }  // namespace
@@ -249,30 +258,50 @@ nlohmann::json packet_accounting_json(const PacketAccounting& packets) {
 
 nlohmann::json packet_accounting_json(const net::PacketLog& log) { return packet_accounting_json(packet_accounting(log)); }
 
-std::string packet_accounting_html(const PacketAccounting& packets) {
-  const Tables t = make_tables(packets);
-  std::ostringstream o;
+void write_packet_accounting_html(std::ostream& o, const PacketAccounting& packets) {
   o << "<h2>Packets</h2>\n<p class=\"note\">A packet is one copy of a message for one listener. "
        "Every number below comes from the run's single packet accounting (summary.json "
        "<code>packets</code>, packets.csv). Latency percentiles are nearest-rank, within "
     << cell(packets.latency_error) << " relative error; max is exact.</p>\n"
-    << "<p id=\"packet_identity\">" << html_escape(t.identity) << "</p>\n"
-    << "<h3>Dropped copies by cause</h3>\n" << t.causes.html("packets_by_cause")
-    << "<h3>By sender and kind</h3>\n" << t.senders.html("packets_by_sender");
-  if (!t.links.rows.empty()) {
-    o << "<h3>By link (entered = passed + dropped + in flight)</h3>\n" << t.links.html("packets_by_link");
+    << "<p id=\"packet_identity\">" << html_escape(identity_line(packets)) << "</p>\n"
+    << "<h3>Dropped copies by cause</h3>\n";
+  causes_table(packets).write_html(o, "packets_by_cause");
+  o << "<h3>By sender and kind</h3>\n";
+  html_table_begin(o, kSenderHeader, "packets_by_sender");
+  sender_rows(packets, [&](const std::vector<std::string>& r) { html_table_row(o, r); });
+  html_table_end(o);
+  if (!packets.by_link.empty()) {
+    o << "<h3>By link (entered = passed + dropped + in flight)</h3>\n";
+    html_table_begin(o, kLinkHeader, "packets_by_link");
+    link_rows(packets, [&](const std::vector<std::string>& r) { html_table_row(o, r); });
+    html_table_end(o);
   }
+}
+
+void write_packet_accounting_markdown(std::ostream& o, const PacketAccounting& packets) {
+  o << "## Packets\n\n" << identity_line(packets) << "\n\n### Dropped copies by cause\n\n";
+  causes_table(packets).write_md(o);
+  o << "### By sender and kind\n\n";
+  md_table_begin(o, kSenderHeader);
+  sender_rows(packets, [&](const std::vector<std::string>& r) { md_table_row(o, r); });
+  md_table_end(o);
+  if (!packets.by_link.empty()) {
+    o << "### By link (entered = passed + dropped + in flight)\n\n";
+    md_table_begin(o, kLinkHeader);
+    link_rows(packets, [&](const std::vector<std::string>& r) { md_table_row(o, r); });
+    md_table_end(o);
+  }
+}
+
+std::string packet_accounting_html(const PacketAccounting& packets) {
+  std::ostringstream o;
+  write_packet_accounting_html(o, packets);
   return o.str();
 }
 
 std::string packet_accounting_markdown(const PacketAccounting& packets) {
-  const Tables t = make_tables(packets);
   std::ostringstream o;
-  o << "## Packets\n\n" << t.identity << "\n\n### Dropped copies by cause\n\n" << t.causes.md()
-    << "### By sender and kind\n\n" << t.senders.md();
-  if (!t.links.rows.empty()) {
-    o << "### By link (entered = passed + dropped + in flight)\n\n" << t.links.md();
-  }
+  write_packet_accounting_markdown(o, packets);
   return o.str();
 }
 

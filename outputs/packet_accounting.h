@@ -105,7 +105,10 @@ void write_packet_accounting(const PacketAccounting& packets, JsonSink& out);
 nlohmann::json packet_accounting_json(const PacketAccounting& packets);
 nlohmann::json packet_accounting_json(const net::PacketLog& log);
 
-// Report fragments from that section: identity line, tables by cause, by sender x kind, by link.
+// Report fragments from that section: identity line, tables by cause, by sender x kind, by link;
+// written to `out` a row at a time, or returned as text.
+void write_packet_accounting_html(std::ostream& out, const PacketAccounting& packets);
+void write_packet_accounting_markdown(std::ostream& out, const PacketAccounting& packets);
 std::string packet_accounting_html(const PacketAccounting& packets);
 std::string packet_accounting_markdown(const PacketAccounting& packets);
 

@@ -43,20 +43,20 @@ std::string list(const std::vector<double>& v, const char* unit) {
 }
 
 // A section heading in both files.
-void heading(std::ostream& html, std::ostringstream& md, const std::string& id, const std::string& title) {
+void heading(std::ostream& html, std::ostream& md, const std::string& id, const std::string& title) {
   html << "<h2 id=\"" << id << "\">" << html_escape(title) << "</h2>\n";
   md << "## " << title << "\n\n";
 }
 
 // A note in both files: why a section has nothing to show.
-void note(std::ostream& html, std::ostringstream& md, const std::string& text) {
+void note(std::ostream& html, std::ostream& md, const std::string& text) {
   html << "<p class=\"note\">" << html_escape(text) << "</p>\n";
   md << "_" << text << "_\n\n";
 }
 
-void table(std::ostream& html, std::ostringstream& md, const ReportTable& t, const std::string& id) {
-  html << t.html(id);
-  md << t.md();
+void table(std::ostream& html, std::ostream& md, const ReportTable& t, const std::string& id) {
+  t.write_html(html, id);
+  t.write_md(md);
 }
 
 std::string link_of(const RunRecord& r) {
@@ -109,7 +109,7 @@ void check_live_json(const nlohmann::json& j, const std::string& file) {
 }
 
 // `railcosim live` (live.json, docs/live.md): per endpoint, the pacing, the floods.
-void live_section(std::ostream& html, std::ostringstream& md, const nlohmann::json& live) {
+void live_section(std::ostream& html, std::ostream& md, const nlohmann::json& live) {
   heading(html, md, "live", "Live co-simulation");
   auto u = [](const nlohmann::json& j, const char* key) { return j.contains(key) ? count(j.at(key).get<std::uint64_t>()) : std::string("-"); };
   auto ms = [](const nlohmann::json& j) { return f(j.get<double>() * 1e3); };
@@ -164,10 +164,11 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   const double duration = record.duration_s;
   const std::string& name = p.scenario_name;
 
-  // report.html goes straight to its file (a 10^3-train report is tens of MB); report.md is small.
+  // Both files go straight to disk: at 10^4 trains report.html is 13 MB and report.md 5.5 MB.
   BufferedFile html_file((dir / "report.html").string());
   std::ostream& html = html_file.stream();
-  std::ostringstream md;
+  BufferedFile md_file((dir / "report.md").string());
+  std::ostream& md = md_file.stream();
   html << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
           "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><title>railcosim report: "
        << html_escape(name)
@@ -308,8 +309,8 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
 
   // The packet accounting (with the record's `packets` section: every run since it exists).
   if (record.packets) {  // it has its own heading
-    html << packet_accounting_html(*record.packets);
-    md << packet_accounting_markdown(*record.packets);
+    write_packet_accounting_html(html, *record.packets);
+    write_packet_accounting_markdown(md, *record.packets);
   } else if (!record.link_drops.empty() || packets_recorded) {
     heading(html, md, "packets", "Packets");
     note(html, md, "This folder was written before the packet accounting existed: dropped copies per link, from packets.csv.");
@@ -347,7 +348,7 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   }
   html << "</body></html>\n";
   html_file.commit();
-  write_file_atomically((dir / "report.md").string(), md.str());
+  md_file.commit();
 }
 
 RunRecord read_run_record(const std::string& dir_text) {
