@@ -178,7 +178,7 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
     // The budget of `railcosim run` (scenarios/run_estimate.h), per run: an oversized point is a
     // failed run with the estimate and how to shrink it, not a machine out of memory or disk.
     const scenarios::Scenario sized = with_kept_outputs(scenario, context.campaign.keep);
-    scenarios::check_run_budget(sized, scenarios::estimate_run(sized),
+    scenarios::check_run_budget(sized, scenarios::estimate_run(sized, 1.0, scenarios::kDefaultSliceRows, context.campaign.keep.report),
                                 {scenarios::kDefaultMaxOutputBytes, scenarios::kDefaultMaxMemoryBytes});
   } catch (const std::exception& e) {
     row.status = RunStatus::failed;

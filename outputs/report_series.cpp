@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "outputs/csv_reader.h"
+#include "scenarios/run_estimate.h"
 
 namespace railcosim::outputs {
 namespace {
@@ -38,9 +39,8 @@ double larger(double a, double b) { return std::fmax(a, b); }
 
 ReportSeries::ReportSeries(std::size_t trains)
     // ~12k points per plot in total (1500 per train for the paper's four trains), at least 64
-    // per train.
-    : series_cap_(std::clamp<std::size_t>(12000 / std::max<std::size_t>(1, trains), 64, 1500)),
-      points_cap_(std::clamp<std::size_t>(40000 / std::max<std::size_t>(1, trains), 64, 5000)) {
+    // per train (scenarios/run_estimate.h: the run's memory estimate counts them).
+    : series_cap_(scenarios::report_series_cap(trains)), points_cap_(scenarios::report_events_cap(trains)) {
   series_sink_.self = this;
   events_sink_.self = this;
 }

@@ -205,7 +205,7 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
     {
       // The CSV files stream into tmp while the run goes (their temporary names are removed by
       // the streams if anything throws).
-      RunStreams streams(*simulation, tmp.string());
+      RunStreams streams(*simulation, tmp.string(), options.write_report);
       streams.set_series_observer(hooks.series_observer);
       // The gains' verification (CSDP) needs nothing run() computes: in a second thread, while
       // the simulation runs (if run() throws, the future's destructor waits for it). At the lowest

@@ -23,8 +23,8 @@ struct Fanout : core::RowSink {
 
 }  // namespace
 
-RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir)
-    : sim_(sim), series_(scenarios::total_trains(sim.scenario())) {
+RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir, bool report_series)
+    : sim_(sim), series_(scenarios::total_trains(sim.scenario())), keep_series_(report_series) {
   namespace fs = std::filesystem;
   const scenarios::OutputSpec& o = sim.scenario().outputs;
   const std::string& prefix = sim.fleet_config().table_prefix;
@@ -57,11 +57,11 @@ RunStreams::~RunStreams() = default;
 
 void RunStreams::drain() {
   if (series_table_) {
-    Fanout sink(timeseries_.get(), &series_.series_sink(), series_observer_);
+    Fanout sink(timeseries_.get(), keep_series_ ? &series_.series_sink() : nullptr, series_observer_);
     series_table_->drain(sink);
   }
   if (events_table_) {
-    Fanout sink(events_.get(), &series_.events_sink());
+    Fanout sink(events_.get(), keep_series_ ? &series_.events_sink() : nullptr);
     events_table_->drain(sink);
   }
   if (events_) events_->advance(sim_.slice_end());

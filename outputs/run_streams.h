@@ -25,7 +25,9 @@ namespace railcosim::outputs {
 class RunStreams {
  public:
   // Opens the selected files in the existing folder `dir`. `simulation` must outlive this.
-  RunStreams(scenarios::Simulation& simulation, const std::string& dir);
+  // `report_series`: keep the report's thinned plots (false when no report is written: at 10^4
+  // trains and 1 h they are ~22 KiB per train, five times the simulation's own bytes).
+  RunStreams(scenarios::Simulation& simulation, const std::string& dir, bool report_series = true);
   ~RunStreams();
   RunStreams(const RunStreams&) = delete;
   RunStreams& operator=(const RunStreams&) = delete;
@@ -38,6 +40,7 @@ class RunStreams {
   // After Simulation::run(): the remaining rows; commits every file.
   void finish();
 
+  // Empty (no train) when not kept.
   const ReportSeries& report_series() const { return series_; }
   // After finish(): hands the plots over (the streams are then of no further use).
   ReportSeries take_report_series() { return std::move(series_); }
@@ -49,6 +52,7 @@ class RunStreams {
 
   scenarios::Simulation& sim_;
   ReportSeries series_;
+  bool keep_series_;
   std::unique_ptr<BufferedFile> timeseries_file_, events_file_, packets_file_;
   std::unique_ptr<TimeseriesCsv> timeseries_;
   std::unique_ptr<EventsCsv> events_;

@@ -24,7 +24,15 @@ constexpr double kTimeseriesRowMemory = 160, kPacketRowMemory = 64, kEventRowMem
 
 }  // namespace
 
-RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_rows) {
+std::size_t report_series_cap(std::size_t trains) {
+  return std::clamp<std::size_t>(12000 / std::max<std::size_t>(1, trains), 64, 1500);
+}
+
+std::size_t report_events_cap(std::size_t trains) {
+  return std::clamp<std::size_t>(40000 / std::max<std::size_t>(1, trains), 64, 5000);
+}
+
+RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_rows, bool report) {
   RunEstimate e;
   const double D = s.simulation.duration_s, h = s.simulation.sampling_period_s;
   // With platoons: every platoon's followers, the union topology and every leader's listeners.
@@ -103,6 +111,16 @@ RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_
                    packet_share * packet_rows * kPacketRowMemory;
   // results.mat is written after the simulation is freed: its columns replace the slice's rows.
   e.memory_bytes = std::max(e.memory_bytes, kBaseMemoryBytes + mat_memory);
+  // What each train holds for the whole run: its simulation and record, and the report's plots
+  // (a point per record instant and per broadcast, thinned to at most 2 cap).
+  e.fleet_memory_bytes = all * kTrainMemoryBytes;
+  if (report) {
+    const std::size_t trains = total_trains(s);
+    const double series_points = std::min(grid_points(D, s.outputs.record_period_s), 2.0 * report_series_cap(trains));
+    const double event_points = std::min(per_train, 2.0 * report_events_cap(trains));
+    e.fleet_memory_bytes += all * (series_points * kReportSeriesPointBytes + event_points * kReportEventPointBytes);
+  }
+  e.memory_bytes += e.fleet_memory_bytes;
   return e;
 }
 

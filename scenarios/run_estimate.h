@@ -18,7 +18,9 @@
 //                      β change per follower and instant
 //   bytes              rows x bytes per row measured on the shipped scenarios (expected) and the
 //                      longest row the format allows (bound)
-//   memory             a base of 24 MiB + one slice (RunOptions::slice_s) of rows in memory, or
+//   memory             a base of 24 MiB + per train what the simulation and its record hold
+//                      (kTrainMemoryBytes) and, with a report, its plots (at most 2 cap points
+//                      per train, report_series_cap) + one slice (RunOptions::slice_s) of rows in memory, or
 //                      under the row budget (RunOptions::slice_rows) at most slice_rows + one
 //                      sampling period's rows (Simulation::run, SLICES), packet rows with the
 //                      whole slice's share on a network with delays (copies wait for the oldest
@@ -66,6 +68,21 @@ inline constexpr double kMatTimeseriesRowMax = 15 * 8, kMatPacketsRowMax = 8 * 8
 inline constexpr double kMatTimeseriesRowMemory = 15 * 8, kMatPacketsRowMemory = 8 * 8 + 3 * (14 + 9 + 13) + 3 * 8,
                         kMatEventsRowMemory = 3 * 8 + 3 * (12 + 60) + 2 * 8;
 
+// Bytes per train (leaders included) the simulation and its run record hold however long the run:
+// the state, models and counters (measured 4.6 KiB per train by tools/bench/scale_benchmark at
+// 10^3..10^4 trains) and the record's numbers (`railcosim run --no-report` of the benchmark's
+// platoons for 1 h: 5.8 KiB per train of peak RSS, fit over 1000, 2000 and 4000 trains).
+inline constexpr double kTrainMemoryBytes = 6 * 1024;
+// The report's plots (outputs/report_series.h) thin each train's series to between cap and 2 cap
+// points, the cap shared out over the fleet: ~12 000 time-series points per plot in total (at
+// least 64, at most 1500 per train) and ~40 000 inter-event points (at least 64, at most 5000).
+// Defined here so that the report and this estimate read the same numbers.
+std::size_t report_series_cap(std::size_t trains);
+std::size_t report_events_cap(std::size_t trains);
+// A kept time-series point: its time and each of 7 columns' value, low and high; an inter-event
+// point: its time and interval.
+inline constexpr double kReportSeriesPointBytes = 22 * 8, kReportEventPointBytes = 2 * 8;
+
 struct FileEstimate {
   std::string name;  // "timeseries.csv", "packets.csv", "events.csv", "packets.pcap", "results.mat"
   double rows = 0.0, rows_bound = 0.0;
@@ -81,12 +98,15 @@ struct RunEstimate {
                                        // packets.pcap and results.mat if outputs.pcap / mat
   double output_bytes = 0.0, output_bytes_bound = 0.0;  // sum over files
   double memory_bytes = 0.0;           // expected peak
+  double fleet_memory_bytes = 0.0;     // the part of it per train (simulation, record, plots)
   // One or two lines for `railcosim validate`.
   std::string to_text() const;
 };
 
-// slice_s, slice_rows: the run's RunOptions (scenarios/run_options.h).
-RunEstimate estimate_run(const Scenario& s, double slice_s = 1.0, std::uint64_t slice_rows = kDefaultSliceRows);
+// slice_s, slice_rows: the run's RunOptions (scenarios/run_options.h); report: whether report.html
+// / report.md are written (their plots are kept while the run goes).
+RunEstimate estimate_run(const Scenario& s, double slice_s = 1.0, std::uint64_t slice_rows = kDefaultSliceRows,
+                         bool report = true);
 
 // The run is refused when the expected output or memory exceeds its limit.
 struct RunBudget {

@@ -18,6 +18,7 @@
 #include "outputs/report.h"
 #include "outputs/run.h"
 #include "outputs/run_record.h"
+#include "outputs/run_streams.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/simulation.h"
 
@@ -482,6 +483,23 @@ TEST(Streaming, BetweenSlicesTheTablesHoldOnlyOneSlicesRows) {
   EXPECT_LE(most, 44u);
   EXPECT_EQ(total, 4u * 301u);
   EXPECT_EQ(series->rows(), 0u);
+}
+
+// Without a report, the streams keep no plots: they were ~22 KiB per train at 10^4 trains and 1 h.
+TEST(Streaming, TheReportsPlotsAreKeptOnlyWhenAReportIsWritten) {
+  const Scenario s = scenario("paper/no-attack.yaml", 5);
+  for (bool report : {true, false}) {
+    Simulation sim(s, 1);
+    const fs::path dir = kWork / (report ? "streams-plots" : "streams-no-plots");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    RunStreams streams(sim, dir.string(), report);
+    sim.run(RunOptions{}, [&streams] { streams.drain(); });
+    streams.finish();
+    EXPECT_EQ(streams.report_series().series().size(), report ? 4u : 0u);
+    EXPECT_EQ(streams.report_series().inter_event().empty(), !report);
+    EXPECT_GT(fs::file_size(dir / "timeseries.csv"), 0u);  // the files are written either way
+  }
 }
 
 TEST(Report, TheReportOfARunEqualsTheReportReadBackFromItsFolder) {

@@ -66,7 +66,10 @@ TEST(RunEstimate, TheExportsAreEstimatedAndWritingResultsMatRaisesThePeakMemory)
   EXPECT_DOUBLE_EQ(mat.rows, file(b, "timeseries.csv").rows + file(b, "packets.csv").rows + file(b, "events.csv").rows);
   EXPECT_GT(b.output_bytes, a.output_bytes + pcap.bytes);
   // The packets columns (8 numbers, 3 text fields) are the largest held while results.mat is written.
-  EXPECT_DOUBLE_EQ(b.memory_bytes, std::max(a.memory_bytes, 24.0 * 1024 * 1024 + pcap.rows * kMatPacketsRowMemory));
+  EXPECT_DOUBLE_EQ(a.fleet_memory_bytes, b.fleet_memory_bytes);
+  EXPECT_DOUBLE_EQ(b.memory_bytes, std::max(a.memory_bytes - a.fleet_memory_bytes,
+                                            24.0 * 1024 * 1024 + pcap.rows * kMatPacketsRowMemory) +
+                                       b.fleet_memory_bytes);
   // Without packets.csv there is no packets variable to hold.
   const Scenario no_packets = load_scenario(kPaper, {"simulation.duration=60", "outputs.mat=true", "outputs.files=[timeseries, events]"});
   EXPECT_DOUBLE_EQ(file(estimate_run(no_packets), "results.mat").rows,
@@ -113,6 +116,51 @@ TEST(RunEstimate, AMemoryBudgetRefusesARunWhoseSliceIsTooLarge) {
   // Under the default row budget a slice ends past 2^15 rows: 27.3 MB, accepted.
   EXPECT_EQ(budget_error(s, RunBudget{kDefaultMaxOutputBytes, 50'000'000}), "(accepted)");
   EXPECT_NE(estimate_run(s).to_text().find("memory ~27.3 MB"), std::string::npos) << estimate_run(s).to_text();
+}
+
+// `platoons` platoons of 10 trains as tools/bench/scale_benchmark writes them (--write-platoons),
+// h = 0.1 s, record period 10 s, timeseries.csv only.
+Scenario scale_platoons(int platoons, double duration) {
+  std::string y = "name: platoons\nsimulation: {duration: " + std::to_string(duration) +
+                  ", sampling_period: 0.1, seed: 1}\namets: {attack_period: 0.25}\ndetector: {period: 0.5}\n"
+                  "network: {model: ideal}\ncontroller: {estimate_prediction: nominal}\n"
+                  "outputs: {record_period: 10, files: [timeseries]}\nplatoons:\n";
+  for (int p = 0; p < platoons; ++p) {
+    const double lead = 28000.0 * (platoons - 1 - p) + 19000.0;
+    y += "  - name: p" + std::to_string(p) + "\n    trains:\n      spacing: 2000\n      leader: {position: " +
+         std::to_string(lead) + ", velocity: 80}\n      followers:\n";
+    for (int i = 1; i < 10; ++i) y += "        - {position: " + std::to_string(lead - 2000.0 * i) + ", velocity: 80}\n";
+  }
+  return load_scenario_text(y, "platoons.yaml");
+}
+
+// The memory a run holds per train, beyond the slice's rows: measured peak RSS of `railcosim run`
+// of the benchmark's platoons for 1 h (timeseries.csv only): 47.3 MiB at 1000 trains and 78.4 MiB
+// at 2000 with the report (32 KiB per train: its plots are at their cap of 2 x 64 points), 22.5
+// and 28.7 MiB with --no-report (the 6 KiB per train of kTrainMemoryBytes).
+TEST(RunEstimate, EachTrainAddsItsSimulationRecordAndWithAReportItsPlots) {
+  const Scenario s1000 = scale_platoons(100, 3600), s2000 = scale_platoons(200, 3600);
+  const double MiB = 1024.0 * 1024.0;
+  const RunEstimate with = estimate_run(s1000), without = estimate_run(s1000, 1.0, kDefaultSliceRows, false);
+  EXPECT_DOUBLE_EQ(without.fleet_memory_bytes, 1000 * kTrainMemoryBytes);
+  // Per train: 128 points of 22 numbers and 128 inter-event points of 2 (the caps at 1000 trains).
+  EXPECT_EQ(report_series_cap(1000), 64u);
+  EXPECT_DOUBLE_EQ(with.fleet_memory_bytes - without.fleet_memory_bytes, 1000 * 128 * (22 * 8 + 2 * 8.0));
+  EXPECT_GT(with.memory_bytes, 47.3 * MiB / 1.5);
+  EXPECT_LT(with.memory_bytes, 47.3 * MiB * 1.5);
+  EXPECT_GT(without.memory_bytes, 22.5 * MiB / 1.5);
+  EXPECT_LT(without.memory_bytes, 22.5 * MiB * 1.5);
+  // The growth per train, which the base does not hide: 31.1 MiB per 1000 trains measured with
+  // the report, 6.2 without.
+  const double growth = estimate_run(s2000).memory_bytes - with.memory_bytes;
+  EXPECT_GT(growth, 31.1 * MiB / 1.5);
+  EXPECT_LT(growth, 31.1 * MiB * 1.5);
+  const double growth_without = estimate_run(s2000, 1.0, kDefaultSliceRows, false).memory_bytes - without.memory_bytes;
+  EXPECT_GT(growth_without, 6.2 * MiB / 1.5);
+  EXPECT_LT(growth_without, 6.2 * MiB * 1.5);
+  // A short run keeps fewer points than the cap: 61 record instants in 600 s.
+  const RunEstimate short_run = estimate_run(scale_platoons(100, 600));
+  EXPECT_DOUBLE_EQ(short_run.fleet_memory_bytes, 1000 * (kTrainMemoryBytes + 61 * 22 * 8.0 + 128 * 2 * 8.0));
 }
 
 TEST(RunEstimate, ByteSizesAcceptSuffixes) {

@@ -131,7 +131,7 @@ int do_run(const std::string& path, const std::vector<std::string>& overrides, r
            const railcosim::scenarios::RunBudget& budget, const std::string& figures_dir) {
   using namespace railcosim;
   const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
-  scenarios::check_run_budget(s, scenarios::estimate_run(s, options.slice_s, options.slice_rows), budget);  // before anything is written
+  scenarios::check_run_budget(s, scenarios::estimate_run(s, options.slice_s, options.slice_rows, options.write_report), budget);  // before anything is written
   if (!figures_dir.empty()) outputs::check_figures_folder(figures_dir);  // refused before the run, not after
   // Whether a progress line is open on stderr (an error message must start on a line of its own).
   auto progress_open = std::make_shared<bool>(false);
