@@ -38,10 +38,9 @@ std::vector<PacketRow> packet_rows(std::uint64_t run_id, const std::optional<out
   };
   auto add_drops = [&](std::optional<std::uint32_t> sender, const std::string& kind, const std::string& link,
                        const outputs::DropCounts& d) {
-    add(sender, kind, "attack", link, d.attack);
-    add(sender, kind, "loss", link, d.loss);
-    add(sender, kind, "queue", link, d.queue);
-    add(sender, kind, "failure", link, d.failure);
+    for (net::DropCause cause : {net::DropCause::attack, net::DropCause::loss, net::DropCause::queue, net::DropCause::failure}) {
+      add(sender, kind, net::to_string(cause), link, d.of(cause));
+    }
   };
   for (const outputs::SenderCounts& s : packets->by_sender) {
     add(s.train, s.kind, "delivered", "", s.counts.delivered);

@@ -1,5 +1,6 @@
 #include "outputs/json_sink.h"
 
+#include <algorithm>
 #include <ostream>
 #include <stdexcept>
 #include <string>
@@ -17,6 +18,12 @@ void JsonStreamWriter::member(const char* key) {
   }
   Open& o = open_.back();
   if (o.object != (key != nullptr)) throw std::logic_error("JsonStreamWriter: a key is needed in an object only");
+  if (key != nullptr) {
+    if (std::find(o.keys.begin(), o.keys.end(), key) != o.keys.end()) {
+      throw std::logic_error(std::string("JsonStreamWriter: key '") + key + "' given twice");
+    }
+    o.keys.emplace_back(key);
+  }
   out_ << (o.empty ? "\n" : ",\n");
   o.empty = false;
   indent(open_.size());
@@ -41,13 +48,13 @@ void JsonStreamWriter::value(const char* key, const nlohmann::ordered_json& v) {
 void JsonStreamWriter::begin_object(const char* key) {
   member(key);
   out_ << '{';
-  open_.push_back({true});
+  open_.push_back({true, true, {}});
 }
 
 void JsonStreamWriter::begin_array(const char* key) {
   member(key);
   out_ << '[';
-  open_.push_back({false});
+  open_.push_back({false, true, {}});
 }
 
 void JsonStreamWriter::end() {
@@ -68,7 +75,10 @@ nlohmann::ordered_json& JsonTreeBuilder::slot(const char* key) {
   }
   nlohmann::ordered_json& parent = *open_.back();
   if (parent.is_object() != (key != nullptr)) throw std::logic_error("JsonTreeBuilder: a key is needed in an object only");
-  if (key != nullptr) return parent[key];
+  if (key != nullptr) {
+    if (parent.contains(key)) throw std::logic_error(std::string("JsonTreeBuilder: key '") + key + "' given twice");
+    return parent[key];
+  }
   parent.push_back(nullptr);
   return parent.back();
 }

@@ -11,6 +11,7 @@
 //   sink.end();
 //   sink.end();
 #include <iosfwd>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -21,6 +22,8 @@ class JsonSink {
  public:
   virtual ~JsonSink() = default;
   // `key`: the member's name inside an object; nullptr for an array's element or the document.
+  // Misuse (a key in an array, none in an object, a key given twice, end() without begin)
+  // throws std::logic_error.
   virtual void value(const char* key, const nlohmann::ordered_json& v) = 0;
   virtual void begin_object(const char* key) = 0;
   virtual void begin_array(const char* key) = 0;
@@ -41,6 +44,7 @@ class JsonStreamWriter final : public JsonSink {
   struct Open {
     bool object;
     bool empty = true;
+    std::vector<std::string> keys;  // an object's, to refuse one given twice
   };
   void member(const char* key);  // separator, indentation and key of the next member or element
   void indent(std::size_t depth);
@@ -62,6 +66,8 @@ class JsonTreeBuilder final : public JsonSink {
   nlohmann::ordered_json& slot(const char* key);  // where the next value goes
 
   nlohmann::ordered_json root_;
+  // The open containers, outermost first: only ancestors of the next value, which inserting into
+  // the innermost one never moves (its siblings may move; none is held).
   std::vector<nlohmann::ordered_json*> open_;
 };
 

@@ -87,21 +87,10 @@ std::string cell(double v) {
 
 using Table = ReportTable;
 
-std::uint64_t drops(const DropCounts& d, net::DropCause cause) {
-  switch (cause) {
-    case net::DropCause::attack: return d.attack;
-    case net::DropCause::loss: return d.loss;
-    case net::DropCause::queue: return d.queue;
-    case net::DropCause::failure: return d.failure;
-    case net::DropCause::none: return 0;
-  }
-  return 0;
-}
-
 // The sender x kind columns of one Counts object (after the leading key columns).
 std::vector<std::string> counts_cells(const CopyCounts& c) {
   std::vector<std::string> r{cell(c.broadcasts), cell(c.copies), cell(c.delivered)};
-  for (net::DropCause cause : kCauses) r.push_back(cell(drops(c.dropped, cause)));
+  for (net::DropCause cause : kCauses) r.push_back(cell(c.dropped.of(cause)));
   r.push_back(cell(c.in_flight));
   for (double p : {c.latency_s.p50, c.latency_s.p90, c.latency_s.p99, c.latency_s.max}) r.push_back(cell(p));
   return r;
@@ -118,7 +107,7 @@ std::string identity_line(const PacketAccounting& p) {
 Table causes_table(const PacketAccounting& p) {
   Table t;
   t.header = {"cause", "copies dropped"};
-  for (net::DropCause cause : kCauses) t.rows.push_back({net::to_string(cause), cell(drops(p.by_cause, cause))});
+  for (net::DropCause cause : kCauses) t.rows.push_back({net::to_string(cause), cell(p.by_cause.of(cause))});
   t.rows.push_back({"total", cell(p.totals.dropped.total())});
   return t;
 }
@@ -146,13 +135,24 @@ template <class Row>
 void link_rows(const PacketAccounting& p, Row&& row) {
   for (const LinkCounts& l : p.by_link) {
     std::vector<std::string> r{l.link, cell(l.entered), cell(l.passed)};
-    for (net::DropCause cause : kCauses) r.push_back(cell(drops(l.dropped, cause)));
+    for (net::DropCause cause : kCauses) r.push_back(cell(l.dropped.of(cause)));
     r.push_back(cell(l.in_flight));
     row(r);
   }
 }
 
 }  // namespace
+
+std::uint64_t DropCounts::of(net::DropCause cause) const {
+  switch (cause) {
+    case net::DropCause::attack: return attack;
+    case net::DropCause::loss: return loss;
+    case net::DropCause::queue: return queue;
+    case net::DropCause::failure: return failure;
+    case net::DropCause::none: return 0;
+  }
+  return 0;
+}
 
 DropCounts drops_of(const net::Counts& c) {
   return {c.drops(net::DropCause::attack), c.drops(net::DropCause::loss), c.drops(net::DropCause::queue),

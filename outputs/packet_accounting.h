@@ -43,10 +43,11 @@ class JsonSink;
 struct DropCounts {
   std::uint64_t attack = 0, loss = 0, queue = 0, failure = 0;
   std::uint64_t total() const { return attack + loss + queue + failure; }
+  std::uint64_t of(net::DropCause cause) const;  // 0 for DropCause::none
 };
 DropCounts drops_of(const net::Counts& counts);
 
-// Over delivered copies, in seconds; mean is NaN (null in the file) when none was delivered.
+// Over delivered copies, in seconds (0 when none was delivered).
 struct LatencyNumbers {
   std::uint64_t count = 0;
   double p50 = 0.0, p90 = 0.0, p99 = 0.0, max = 0.0, mean = 0.0;
@@ -101,12 +102,12 @@ void write_held_packets_csv(std::ostream& out, const net::PacketLog& log);
 PacketAccounting packet_accounting(const net::PacketLog& log);
 // The section's members as summary.json has them (keys sorted), one sender or link at a time.
 void write_packet_accounting(const PacketAccounting& packets, JsonSink& out);
-// The section as one JSON value (the same keys and numbers).
+// The section as one JSON value (the same keys and numbers; tests compare it).
 nlohmann::json packet_accounting_json(const PacketAccounting& packets);
 nlohmann::json packet_accounting_json(const net::PacketLog& log);
 
 // Report fragments from that section: identity line, tables by cause, by sender x kind, by link;
-// written to `out` a row at a time, or returned as text.
+// written to `out` a row at a time (the report), or returned as text (tests).
 void write_packet_accounting_html(std::ostream& out, const PacketAccounting& packets);
 void write_packet_accounting_markdown(std::ostream& out, const PacketAccounting& packets);
 std::string packet_accounting_html(const PacketAccounting& packets);

@@ -383,12 +383,23 @@ RunRecord read_run_record(const std::string& dir_text) {
   throw std::logic_error("unreachable");
 }
 
+// Every train of the run, leaders included, as the run counted them when it sized its plots
+// (scenarios::total_trains): summary.json's trains[] lists the followers only, and a line has a
+// leader per platoon; the packet accounting lists every train. A folder older than it has one.
+std::size_t trains_of(const RunRecord& record) {
+  std::size_t trains = record.trains.size() + 1;
+  if (record.packets) {
+    for (const SenderCounts& s : record.packets->by_sender) trains = std::max<std::size_t>(trains, std::size_t{s.train} + 1);
+  }
+  return trains;
+}
+
 RunFolder read_run_folder(const std::string& dir_text) {
   const fs::path dir(dir_text);
   RunFolder folder{read_run_record(dir_text), ReportSeries(1), true};
   RunRecord& record = folder.record;
   ReportSeries& data = folder.series;
-  data = ReportSeries(record.trains.size() + 1);
+  data = ReportSeries(trains_of(record));
   const fs::path ts = dir / "timeseries.csv", ev = dir / "events.csv", pk = dir / "packets.csv";
   // A file summary.json lists must be there (a folder written before `files` lists none).
   for (const std::string& f : record.files) {

@@ -103,6 +103,10 @@ void get(const nlohmann::json& j, const char* key, Int& v, const std::string& at
   if (!m->is_number_integer() || (m->is_number_integer() && !m->is_number_unsigned() && m->get<std::int64_t>() < 0)) {
     bad(at + key, "a non-negative integer");
   }
+  // get<Int>() of a larger value would wrap (a train id of 2^32 read as 0, the leader).
+  if (m->get<std::uint64_t>() > std::numeric_limits<Int>::max()) {
+    bad(at + key, ("an integer up to " + std::to_string(std::numeric_limits<Int>::max())).c_str());
+  }
   v = m->get<Int>();
 }
 void get(const nlohmann::json& j, const char* key, bool& v, const std::string& at) {
@@ -167,8 +171,9 @@ void get(const nlohmann::json& j, const char* key, DropCounts& d, const std::str
 }
 
 // --- summary.json's `packets` -----------------------------------------------------------------
-// The keys the report's tables show must be there: a section without them is damaged. The
-// others keep their defaults when missing, as everywhere in the file.
+// What the report's tables show must be there (totals, by_sender, by_link, by_cause and their
+// counts, `balanced`): a section without it is damaged. The rest (samples, suppressed, by_kind,
+// ...) keeps its defaults when missing, as everywhere in the file.
 [[noreturn]] void missing(const std::string& where) {
   throw std::runtime_error("summary.json: '" + where + "' is missing");
 }
@@ -197,22 +202,29 @@ void need_drops(const nlohmann::json& j, const char* key, DropCounts& d, const s
   need(m, "queue", d.queue, here);
   need(m, "failure", d.failure, here);
 }
-void read_counts(const nlohmann::json& o, CopyCounts& c, const std::string& at) {
+// `shown`: a row of the report's tables, whose columns must be there.
+void read_counts(const nlohmann::json& o, CopyCounts& c, const std::string& at, bool shown = true) {
+  auto count = [&](const char* key, std::uint64_t& v) { shown ? need(o, key, v, at) : get(o, key, v, at); };
   get(o, "samples", c.samples, at);
   get(o, "suppressed", c.suppressed, at);
-  need(o, "broadcasts", c.broadcasts, at);
-  need(o, "copies", c.copies, at);
-  need(o, "delivered", c.delivered, at);
-  need(o, "in_flight", c.in_flight, at);
-  need_drops(o, "dropped", c.dropped, at);
-  const nlohmann::json& l = need_object(o, "latency_s", at);
+  count("broadcasts", c.broadcasts);
+  count("copies", c.copies);
+  count("delivered", c.delivered);
+  count("in_flight", c.in_flight);
+  if (shown) need_drops(o, "dropped", c.dropped, at);
+  else get(o, "dropped", c.dropped, at);
   const std::string here = at + "latency_s.";
-  get(l, "count", c.latency_s.count, here);
-  need(l, "p50", c.latency_s.p50, here);
-  need(l, "p90", c.latency_s.p90, here);
-  need(l, "p99", c.latency_s.p99, here);
-  need(l, "max", c.latency_s.max, here);
-  get(l, "mean", c.latency_s.mean, here);
+  const nlohmann::json* l = member(o, "latency_s");
+  if (l == nullptr && !shown) return;
+  if (l == nullptr) missing(here.substr(0, here.size() - 1));
+  if (!l->is_object()) bad(here.substr(0, here.size() - 1), "an object");
+  auto seconds = [&](const char* key, double& v) { shown ? need(*l, key, v, here) : get(*l, key, v, here); };
+  get(*l, "count", c.latency_s.count, here);
+  seconds("p50", c.latency_s.p50);
+  seconds("p90", c.latency_s.p90);
+  seconds("p99", c.latency_s.p99);
+  seconds("max", c.latency_s.max);
+  get(*l, "mean", c.latency_s.mean, here);
 }
 PacketAccounting read_packets(const nlohmann::json& p) {
   if (!p.is_object()) bad("packets", "an object");
@@ -231,8 +243,8 @@ PacketAccounting read_packets(const nlohmann::json& p) {
     const std::string here = at + "by_kind[" + std::to_string(i) + "].";
     const nlohmann::json& k = object_at(kinds, i, at + "by_kind");
     KindCounts n;
-    need(k, "kind", n.kind, here);
-    read_counts(k, n.counts, here);
+    get(k, "kind", n.kind, here);
+    read_counts(k, n.counts, here, false);
     a.by_kind.push_back(std::move(n));
   }
   const nlohmann::json& senders = need_array(p, "by_sender", at);

@@ -208,7 +208,8 @@ void write_summary(const RunRecord& record, JsonSink& out);
 // text is ever whole in memory.
 void write_summary_json(const RunRecord& record, const std::string& path);
 // Reads summary.json back (keys missing in older files keep their defaults). Throws
-// std::runtime_error naming the key when a value has the wrong type.
+// std::runtime_error naming the key when a value has the wrong type or is out of range, or when
+// the `packets` section lacks what the report's tables show ("... is missing").
 RunRecord run_record_from_json(const nlohmann::json& json);
 
 }  // namespace railcosim::outputs

@@ -25,8 +25,9 @@ namespace railcosim::outputs {
 class RunStreams {
  public:
   // Opens the selected files in the existing folder `dir`. `simulation` must outlive this.
-  // `report_series`: keep the report's thinned plots (false when no report is written: at 10^4
-  // trains and 1 h they are ~22 KiB per train, five times the simulation's own bytes).
+  // `report_series`: keep the report's thinned plots (false when no report is written: at 10^3
+  // trains and more, over an hour, they are up to 24 KiB per train, about four times the 6 KiB
+  // the simulation and record hold).
   RunStreams(scenarios::Simulation& simulation, const std::string& dir, bool report_series = true);
   ~RunStreams();
   RunStreams(const RunStreams&) = delete;

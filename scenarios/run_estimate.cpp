@@ -1,6 +1,7 @@
 #include "scenarios/run_estimate.h"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -85,7 +86,9 @@ RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_
     const double pk_bound = s.outputs.packets ? packet_bound : 0.0, ev_bound = s.outputs.events ? event_bound : 0.0;
     e.files.push_back({"results.mat", ts + pk + ev, ts + pk_bound + ev_bound, (ts + pk + ev) * kMatBytesPerRow,
                        ts * kMatTimeseriesRowMax + pk_bound * kMatPacketsRowMax + ev_bound * kMatEventsRowMax});
-    mat_memory = std::max({ts * kMatTimeseriesRowMemory, pk * kMatPacketsRowMemory, ev * kMatEventsRowMemory});
+    // + the summary as one tree (its struct in results.mat is made from to_json).
+    mat_memory = std::max({ts * kMatTimeseriesRowMemory, pk * kMatPacketsRowMemory, ev * kMatEventsRowMemory}) +
+                 all * kSummaryTreeBytesPerTrain;
   }
   for (const FileEstimate& f : e.files) {
     e.output_bytes += f.bytes;
@@ -111,14 +114,18 @@ RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_
                    packet_share * packet_rows * kPacketRowMemory;
   // results.mat is written after the simulation is freed: its columns replace the slice's rows.
   e.memory_bytes = std::max(e.memory_bytes, kBaseMemoryBytes + mat_memory);
-  // What each train holds for the whole run: its simulation and record, and the report's plots
-  // (a point per record instant and per broadcast, thinned to at most 2 cap).
+  // What each train holds for the whole run: its simulation and record, and the report's plots:
+  // every train's series a point per record instant, each follower's inter-event points one per
+  // broadcast, both thinned to at most 2 cap, in vectors grown by doubling (their capacity is
+  // kept when thinning halves them).
   e.fleet_memory_bytes = all * kTrainMemoryBytes;
   if (report) {
     const std::size_t trains = total_trains(s);
-    const double series_points = std::min(grid_points(D, s.outputs.record_period_s), 2.0 * report_series_cap(trains));
-    const double event_points = std::min(per_train, 2.0 * report_events_cap(trains));
-    e.fleet_memory_bytes += all * (series_points * kReportSeriesPointBytes + event_points * kReportEventPointBytes);
+    auto held = [](double points, std::size_t cap) {
+      return static_cast<double>(std::bit_ceil(static_cast<std::size_t>(std::min(points, 2.0 * static_cast<double>(cap)))));
+    };
+    e.fleet_memory_bytes += all * held(grid_points(D, s.outputs.record_period_s), report_series_cap(trains)) * kReportSeriesPointBytes +
+                            n * held(per_train, report_events_cap(trains)) * kReportEventPointBytes;
   }
   e.memory_bytes += e.fleet_memory_bytes;
   return e;

@@ -24,8 +24,8 @@
 //                      under the row budget (RunOptions::slice_rows) at most slice_rows + one
 //                      sampling period's rows (Simulation::run, SLICES), packet rows with the
 //                      whole slice's share on a network with delays (copies wait for the oldest
-//                      in flight); with outputs.mat, the largest CSV's columns while results.mat
-//                      is written
+//                      in flight); with outputs.mat, the largest CSV's columns and the summary's
+//                      tree while results.mat is written
 //   packets.pcap       one record per packets row; results.mat: the rows of the three CSVs
 // Expected sizes are within a factor 3 of the real files on the shipped scenarios (the timeseries
 // within 1 %, unless the run diverges and stops early); the bounds are never below them
@@ -65,6 +65,9 @@ inline constexpr double kMatTimeseriesRowMax = 15 * 8, kMatPacketsRowMax = 8 * 8
 // 8 B per number, per text field its characters and an 8-byte end, plus the rows x width matrix of
 // 2-byte characters. Per row, with typical widths (detail 60): measured 194 B per packets row on
 // what-if/fifty-trains.yaml (290 MB over 1 498 628 rows).
+// And summary.json as one tree (outputs::to_json): 111 MB at 10^4 trains (heaptrack of bc73f4d's
+// to_json, which summary.json no longer needs).
+inline constexpr double kSummaryTreeBytesPerTrain = 11 * 1024;
 inline constexpr double kMatTimeseriesRowMemory = 15 * 8, kMatPacketsRowMemory = 8 * 8 + 3 * (14 + 9 + 13) + 3 * 8,
                         kMatEventsRowMemory = 3 * 8 + 3 * (12 + 60) + 2 * 8;
 

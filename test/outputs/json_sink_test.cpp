@@ -87,6 +87,13 @@ TEST(JsonSink, AKeyInAnArrayOrNoneInAnObjectIsAProgrammingError) {
   tree.begin_object(nullptr);
   EXPECT_THROW(tree.value(nullptr, 1), std::logic_error);
   EXPECT_THROW(tree.take(), std::logic_error);  // still open
+  // A key given twice: the tree would keep the last, the text both; either way it is refused.
+  tree.value("k", 1);
+  EXPECT_THROW(tree.value("k", 2), std::logic_error);
+  JsonStreamWriter twice(text);
+  twice.begin_object(nullptr);
+  twice.value("k", 1);
+  EXPECT_THROW(twice.begin_array("k"), std::logic_error);
 }
 
 TEST(JsonSink, AStringThatIsNotUtf8ThrowsAsDumpDoes) {

@@ -201,6 +201,12 @@ TEST(RunRecord, ADamagedPacketsSectionIsAnErrorNamingTheKey) {
             "summary.json: 'packets.by_sender[0].broadcasts' is not a non-negative integer");
   EXPECT_EQ(error_after([](nlohmann::json& p) { p["violation"] = 1; }),
             "summary.json: 'packets.violation' is not a string or null");
+  // A train id beyond 32 bits would wrap to 0 and show as the leader.
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p["by_sender"][3]["train"] = 4294967296u; }),
+            "summary.json: 'packets.by_sender[3].train' is not an integer up to 4294967295");
+  // What no table shows may be missing: a kind's counts.
+  EXPECT_EQ(error_after([](nlohmann::json& p) { p["by_kind"][0].erase("copies"); p["by_kind"][1].erase("latency_s"); }),
+            "(no error)");
   // Keys the tables do not show may be missing.
   const RunRecord old = run_record_from_json([&] {
     nlohmann::json j = good;
@@ -485,7 +491,7 @@ TEST(Streaming, BetweenSlicesTheTablesHoldOnlyOneSlicesRows) {
   EXPECT_EQ(series->rows(), 0u);
 }
 
-// Without a report, the streams keep no plots: they were ~22 KiB per train at 10^4 trains and 1 h.
+// Without a report, the streams keep no plots: up to 24 KiB per train at 10^3 trains and more over 1 h.
 TEST(Streaming, TheReportsPlotsAreKeptOnlyWhenAReportIsWritten) {
   const Scenario s = scenario("paper/no-attack.yaml", 5);
   for (bool report : {true, false}) {
@@ -503,14 +509,17 @@ TEST(Streaming, TheReportsPlotsAreKeptOnlyWhenAReportIsWritten) {
 }
 
 TEST(Report, TheReportOfARunEqualsTheReportReadBackFromItsFolder) {
-  RunOptions o;
-  const RunRecord r = run_into(scenario("what-if/link-failure-and-gust.yaml"), "report-same", o);
-  const std::string html = slurp(fs::path(r.out_dir) / "report.html");
-  const std::string md = slurp(fs::path(r.out_dir) / "report.md");
-  fs::remove(fs::path(r.out_dir) / "report.html");
-  write_report(r.out_dir);
-  EXPECT_TRUE(slurp(fs::path(r.out_dir) / "report.html") == html);
-  EXPECT_EQ(slurp(fs::path(r.out_dir) / "report.md"), md);
+  // A line too: its plots are sized by every train, a leader per platoon, while summary.json's
+  // trains[] lists the followers (the read-back report thinned them differently before).
+  for (const char* name : {"what-if/link-failure-and-gust.yaml", "what-if/line-200km-rbc-attack.yaml"}) {
+    const RunRecord r = run_into(scenario(name), "report-same");
+    const std::string html = slurp(fs::path(r.out_dir) / "report.html");
+    const std::string md = slurp(fs::path(r.out_dir) / "report.md");
+    fs::remove(fs::path(r.out_dir) / "report.html");
+    write_report(r.out_dir);
+    EXPECT_TRUE(slurp(fs::path(r.out_dir) / "report.html") == html) << name;
+    EXPECT_EQ(slurp(fs::path(r.out_dir) / "report.md"), md) << name;
+  }
 }
 
 TEST(Report, LongSeriesAreThinnedToABoundedNumberOfPoints) {

@@ -65,10 +65,12 @@ TEST(RunEstimate, TheExportsAreEstimatedAndWritingResultsMatRaisesThePeakMemory)
   const FileEstimate& mat = file(b, "results.mat");
   EXPECT_DOUBLE_EQ(mat.rows, file(b, "timeseries.csv").rows + file(b, "packets.csv").rows + file(b, "events.csv").rows);
   EXPECT_GT(b.output_bytes, a.output_bytes + pcap.bytes);
-  // The packets columns (8 numbers, 3 text fields) are the largest held while results.mat is written.
+  // The packets columns (8 numbers, 3 text fields) are the largest held while results.mat is
+  // written, with the summary's tree (4 trains).
   EXPECT_DOUBLE_EQ(a.fleet_memory_bytes, b.fleet_memory_bytes);
   EXPECT_DOUBLE_EQ(b.memory_bytes, std::max(a.memory_bytes - a.fleet_memory_bytes,
-                                            24.0 * 1024 * 1024 + pcap.rows * kMatPacketsRowMemory) +
+                                            24.0 * 1024 * 1024 + pcap.rows * kMatPacketsRowMemory +
+                                                4 * kSummaryTreeBytesPerTrain) +
                                        b.fleet_memory_bytes);
   // Without packets.csv there is no packets variable to hold.
   const Scenario no_packets = load_scenario(kPaper, {"simulation.duration=60", "outputs.mat=true", "outputs.files=[timeseries, events]"});
@@ -143,9 +145,10 @@ TEST(RunEstimate, EachTrainAddsItsSimulationRecordAndWithAReportItsPlots) {
   const double MiB = 1024.0 * 1024.0;
   const RunEstimate with = estimate_run(s1000), without = estimate_run(s1000, 1.0, kDefaultSliceRows, false);
   EXPECT_DOUBLE_EQ(without.fleet_memory_bytes, 1000 * kTrainMemoryBytes);
-  // Per train: 128 points of 22 numbers and 128 inter-event points of 2 (the caps at 1000 trains).
+  // Per train 128 points of 22 numbers, per follower 128 inter-event points of 2 (the caps at
+  // 1000 trains).
   EXPECT_EQ(report_series_cap(1000), 64u);
-  EXPECT_DOUBLE_EQ(with.fleet_memory_bytes - without.fleet_memory_bytes, 1000 * 128 * (22 * 8 + 2 * 8.0));
+  EXPECT_DOUBLE_EQ(with.fleet_memory_bytes - without.fleet_memory_bytes, 1000 * 128 * 22 * 8.0 + 900 * 128 * 2 * 8.0);
   EXPECT_GT(with.memory_bytes, 47.3 * MiB / 1.5);
   EXPECT_LT(with.memory_bytes, 47.3 * MiB * 1.5);
   EXPECT_GT(without.memory_bytes, 22.5 * MiB / 1.5);
@@ -158,9 +161,9 @@ TEST(RunEstimate, EachTrainAddsItsSimulationRecordAndWithAReportItsPlots) {
   const double growth_without = estimate_run(s2000, 1.0, kDefaultSliceRows, false).memory_bytes - without.memory_bytes;
   EXPECT_GT(growth_without, 6.2 * MiB / 1.5);
   EXPECT_LT(growth_without, 6.2 * MiB * 1.5);
-  // A short run keeps fewer points than the cap: 61 record instants in 600 s.
+  // A short run keeps fewer points than the cap: 61 record instants in 600 s, in vectors of 64.
   const RunEstimate short_run = estimate_run(scale_platoons(100, 600));
-  EXPECT_DOUBLE_EQ(short_run.fleet_memory_bytes, 1000 * (kTrainMemoryBytes + 61 * 22 * 8.0 + 128 * 2 * 8.0));
+  EXPECT_DOUBLE_EQ(short_run.fleet_memory_bytes, 1000 * (kTrainMemoryBytes + 64 * 22 * 8.0) + 900 * 128 * 2 * 8.0);
 }
 
 TEST(RunEstimate, ByteSizesAcceptSuffixes) {
