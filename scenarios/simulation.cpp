@@ -375,17 +375,17 @@ std::vector<Interval> make_intervals(const Scenario& s) {
 
 struct Simulation::Impl {
   // `platoon_configs`: one fleet configuration per platoon (empty: the scenario's one fleet).
-  Impl(const Scenario& s, std::uint64_t seed_value, std::vector<trains::FleetConfig> platoon_configs,
+  // Takes `s` over (resolved_yaml already dropped): one copy of the scenario per run.
+  Impl(Scenario&& taken, std::uint64_t seed_value, std::vector<trains::FleetConfig> platoon_configs,
        const SimulationHooks& hooks)
-      : scenario(s),
+      : scenario(std::move(taken)),
         seed(seed_value),
         ctx(seed_value),
-        intervals(make_intervals(s)),
-        fleet_config(platoon_configs.empty() ? make_fleet_config(s) : platoon_configs.front()),
-        network(ctx.scheduler, ctx.random, platoon_configs.empty() ? fleet_config.topology : line_topology(s),
-                make_network_config(s)),
-        log(total_trains(s) - 1) {
-    std::string().swap(scenario.resolved_yaml);  // see Simulation::scenario()
+        intervals(make_intervals(scenario)),
+        fleet_config(platoon_configs.empty() ? make_fleet_config(scenario) : platoon_configs.front()),
+        network(ctx.scheduler, ctx.random, platoon_configs.empty() ? fleet_config.topology : line_topology(scenario),
+                make_network_config(scenario)),
+        log(total_trains(scenario) - 1) {
     network.set_packet_log(&log);
     std::vector<net::AttackWindow> windows;
     for (const Interval& i : intervals) windows.push_back(i.window);
@@ -403,7 +403,7 @@ struct Simulation::Impl {
       if (hooks.wrap_network || hooks.on_fleet) {
         throw std::invalid_argument("a scenario with platoons cannot be run with simulation hooks (railcosim live takes one platoon)");
       }
-      offsets = platoon_offsets(s);
+      offsets = platoon_offsets(scenario);
       for (std::size_t p = 0; p < platoon_configs.size(); ++p) {
         platoon_configs[p].train_id_offset = offsets[p];
         views.push_back(std::make_unique<net::PlatoonView>(network, offsets[p]));
@@ -412,9 +412,9 @@ struct Simulation::Impl {
       }
       fleet_config = fleets.front()->config();
     }
-    if (s.network.line.enabled) {
+    if (scenario.network.line.enabled) {
       handover = std::make_unique<net::LineHandover>(
-          ctx.scheduler, network, make_line_layout(s), [this](net::NodeId n) { return position(n); },
+          ctx.scheduler, network, make_line_layout(scenario), [this](net::NodeId n) { return position(n); },
           ctx.recorder.find(fleet_config.table_prefix + "events"));
     }
   }
@@ -471,7 +471,12 @@ struct Simulation::Impl {
 };
 
 Simulation::Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* gains,
-                       const SimulationHooks& hooks) {
+                       const SimulationHooks& hooks)
+    : Simulation(Scenario(scenario), seed, gains, hooks) {}
+
+Simulation::Simulation(Scenario&& taken, std::uint64_t seed, GainCache* gains, const SimulationHooks& hooks) {
+  std::string().swap(taken.resolved_yaml);  // see Simulation::scenario()
+  const Scenario& scenario = taken;
   if (!scenario.platoons.empty()) {
     // One fleet per platoon; platoons posing the same gain problem share one synthesis.
     GainCache local;
@@ -490,12 +495,12 @@ Simulation::Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* 
       }
       configs.push_back(make_fleet_config(q));
     }
-    impl_ = std::make_unique<Impl>(scenario, seed, std::move(configs), hooks);
+    impl_ = std::make_unique<Impl>(std::move(taken), seed, std::move(configs), hooks);
     impl_->synthesis = std::move(first);
     impl_->slice_end = impl_->ctx.scheduler.now();
     return;
   }
-  Scenario s = scenario;
+  Scenario& s = taken;
   std::optional<synthesis::SynthesisResult> synthesized;
   if (s.gains.synthesize) {
     const synthesis::GainProblem problem = make_gain_problem(s);
@@ -506,7 +511,7 @@ Simulation::Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* 
     s.gains.k = {r.K(0, 0), r.K(0, 1)};
     s.gains.l = {r.L(0, 0), r.L(1, 0)};
   }
-  impl_ = std::make_unique<Impl>(s, seed, std::vector<trains::FleetConfig>{}, hooks);
+  impl_ = std::make_unique<Impl>(std::move(taken), seed, std::vector<trains::FleetConfig>{}, hooks);
   impl_->synthesis = std::move(synthesized);
   impl_->slice_end = impl_->ctx.scheduler.now();
 }

@@ -67,6 +67,11 @@ class Simulation {
   // std::runtime_error / std::invalid_argument if the models reject the configuration.
   Simulation(const Scenario& scenario, std::uint64_t seed, GainCache* gains = nullptr,
              const SimulationHooks& hooks = {});
+  // The same run from a scenario the caller gives up (std::move): the Simulation keeps it
+  // instead of a copy (a caller that holds on to its own copy holds the scenario twice, 330 B
+  // per train with platoons, plus resolved_yaml). Runs bit-identically to the const& form.
+  Simulation(Scenario&& scenario, std::uint64_t seed, GainCache* gains = nullptr,
+             const SimulationHooks& hooks = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

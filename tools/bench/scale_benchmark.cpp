@@ -184,10 +184,13 @@ int run_one(long n, const Options& o) {
   const std::string text = o.chain ? chain_scenario(n, o) : platoon_scenario(n, o);
   const auto t0 = clock::now();
   const long rss_start = rss_kib();
-  const scenarios::Scenario s = scenarios::load_scenario_text(text, "scale-" + std::to_string(n) + ".yaml");
+  scenarios::Scenario loaded = scenarios::load_scenario_text(text, "scale-" + std::to_string(n) + ".yaml");
   const long rss_loaded = rss_kib();
   const long heap_loaded = heap_kib();
-  scenarios::Simulation sim(s, s.simulation.seed);
+  const std::uint64_t seed = loaded.simulation.seed;
+  // Moved in: the run keeps the only copy (sim.scenario() below).
+  scenarios::Simulation sim(std::move(loaded), seed);
+  const scenarios::Scenario& s = sim.scenario();
   const auto t1 = clock::now();
   const double cpu1 = cpu_s();
   const long rss_built = rss_kib();
