@@ -1027,13 +1027,16 @@ Scenario scenario_from_tree(const YamlNode& root) {
 
 namespace {
 
-// The scenario read from a tree that is gone now, copied (issue 12, scale). The reading grew its
-// lists by doubling, in the holes between the tree's nodes (the tree is ~30 times the text: 41 MB
-// at 10^4 trains): the copy has exact capacities (6.0 MB held instead of 8.3 MB at 10^4 trains)
-// and lies in memory the tree freed, together, so the simulation built next reuses the rest
-// instead of growing around the scattered original: peak RSS of the 10^4-train scale benchmark
-// 68.4 MB instead of 79.6 MB. (glibc's malloc_trim after it would lower the RSS between loading
-// and building, 48 -> 28 MB, but the peak by 1 % only: not done.)
+// The scenario read from a tree, copied while the tree is still alive (issue 12, scale). The
+// reading grew its lists by doubling, in the holes between the tree's nodes (the tree is ~30
+// times the text: 41 MB at 10^4 trains): the copy has exact capacities (6.0 MB held instead of
+// 8.3 MB at 10^4 trains) and, made before the tree is freed, lies together past it. The tree
+// then leaves one free region behind (not holes between the scenario's pieces), which the
+// simulation built next fills densely. Copied after the tree was freed instead, the copy was
+// spread over that region, and the simulation grew around it: peak RSS of the 10^4-train scale
+// benchmark (60 s, nominal) 46.5 MB instead of 54.6 MB, 3.5 KiB instead of 4.4 KiB per train.
+// (glibc's malloc_trim after the tree is freed lowers the RSS between loading and building,
+// 38 -> 19 MB, but not the peak: not done.)
 Scenario settled(Scenario read) {
   Scenario out = read;
   read = Scenario{};
@@ -1059,12 +1062,12 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   {
     YamlNode tree = resolve(parse_yaml_file(path), path, stack, &sources, &bytes);
     apply_overrides(tree, overrides);
-    s = scenario_from_tree(tree);
+    s = settled(scenario_from_tree(tree));  // before the tree is freed: see settled()
   }
   s.file = path;
   s.sources = sources;
   s.sha256 = sha256_hex(bytes);
-  return settled(std::move(s));
+  return s;
 }
 
 Scenario load_scenario_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
@@ -1074,11 +1077,11 @@ Scenario load_scenario_text(const std::string& text, const std::string& file, co
     // The text itself is not on disk: the hash is of the text only (its bases are merged, not hashed).
     YamlNode merged = resolve(parse_yaml(text, file), file, stack, nullptr, nullptr);
     apply_overrides(merged, overrides);
-    s = scenario_from_tree(merged);
+    s = settled(scenario_from_tree(merged));  // before the tree is freed: see settled()
   }
   s.file = file;
   s.sha256 = sha256_hex(text);
-  return settled(std::move(s));
+  return s;
 }
 
 }  // namespace railcosim::scenarios
