@@ -137,9 +137,9 @@ Scenario scale_platoons(int platoons, double duration) {
 }
 
 // The memory a run holds per train, beyond the slice's rows: measured peak RSS of `railcosim run`
-// of the benchmark's platoons for 1 h (timeseries.csv only): 47.3 MiB at 1000 trains and 78.4 MiB
-// at 2000 with the report (32 KiB per train: its plots are at their cap of 2 x 64 points), 22.5
-// and 28.7 MiB with --no-report (the 6 KiB per train of kTrainMemoryBytes).
+// of the benchmark's platoons for 1 h (timeseries.csv only): 48.4 MiB at 1000 trains and 79.1 MiB
+// at 2000 with the report (31 KiB per train: its plots are at their cap of 2 x 64 points), 22.7
+// and 28.3 MiB with --no-report (~6 KiB per train: kTrainMemoryBytes).
 TEST(RunEstimate, EachTrainAddsItsSimulationRecordAndWithAReportItsPlots) {
   const Scenario s1000 = scale_platoons(100, 3600), s2000 = scale_platoons(200, 3600);
   const double MiB = 1024.0 * 1024.0;
@@ -149,18 +149,18 @@ TEST(RunEstimate, EachTrainAddsItsSimulationRecordAndWithAReportItsPlots) {
   // 1000 trains).
   EXPECT_EQ(report_series_cap(1000), 64u);
   EXPECT_DOUBLE_EQ(with.fleet_memory_bytes - without.fleet_memory_bytes, 1000 * 128 * 22 * 8.0 + 900 * 128 * 2 * 8.0);
-  EXPECT_GT(with.memory_bytes, 47.3 * MiB / 1.5);
-  EXPECT_LT(with.memory_bytes, 47.3 * MiB * 1.5);
-  EXPECT_GT(without.memory_bytes, 22.5 * MiB / 1.5);
-  EXPECT_LT(without.memory_bytes, 22.5 * MiB * 1.5);
-  // The growth per train, which the base does not hide: 31.1 MiB per 1000 trains measured with
-  // the report, 6.2 without.
+  EXPECT_GT(with.memory_bytes, 48.4 * MiB / 1.5);
+  EXPECT_LT(with.memory_bytes, 48.4 * MiB * 1.5);
+  EXPECT_GT(without.memory_bytes, 22.7 * MiB / 1.5);
+  EXPECT_LT(without.memory_bytes, 22.7 * MiB * 1.5);
+  // The growth per train, which the base does not hide: 30.7 MiB per 1000 trains measured with
+  // the report, 5.6 without.
   const double growth = estimate_run(s2000).memory_bytes - with.memory_bytes;
-  EXPECT_GT(growth, 31.1 * MiB / 1.5);
-  EXPECT_LT(growth, 31.1 * MiB * 1.5);
+  EXPECT_GT(growth, 30.7 * MiB / 1.5);
+  EXPECT_LT(growth, 30.7 * MiB * 1.5);
   const double growth_without = estimate_run(s2000, 1.0, kDefaultSliceRows, false).memory_bytes - without.memory_bytes;
-  EXPECT_GT(growth_without, 6.2 * MiB / 1.5);
-  EXPECT_LT(growth_without, 6.2 * MiB * 1.5);
+  EXPECT_GT(growth_without, 5.6 * MiB / 1.5);
+  EXPECT_LT(growth_without, 5.6 * MiB * 1.5);
   // A short run keeps fewer points than the cap: 61 record instants in 600 s, in vectors of 64.
   const RunEstimate short_run = estimate_run(scale_platoons(100, 600));
   EXPECT_DOUBLE_EQ(short_run.fleet_memory_bytes, 1000 * (kTrainMemoryBytes + 64 * 22 * 8.0) + 900 * 128 * 2 * 8.0);
