@@ -1,6 +1,9 @@
 // Golden traces (STYLE.md item 11): every scenarios/paper/*.yaml is run with its own seed and the
 // SHA-256 of its timeseries.csv, packets.csv and events.csv is compared with
-// test/outputs/golden/paper-hashes.txt. Any change of behaviour shows up here.
+// test/outputs/golden/paper-hashes.txt. Any change of behaviour shows up here. So do summary.json
+// and report.md of `railcosim run` (a run folder), with what differs between runs or machines
+// set to fixed values first: the wall time, the version, the scenario's path, and the gains'
+// verification (CSDP's margins depend on the BLAS the machine has).
 //
 // REGENERATE after an intended change:
 //   RAILCOSIM_UPDATE_GOLDEN=1 ./build/<dir>/test/test_outputs --gtest_filter='GoldenTraces.*'
@@ -18,6 +21,7 @@
 #include <vector>
 
 #include "outputs/output_writer.h"
+#include "outputs/run.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/sha256.h"
 #include "scenarios/simulation.h"
@@ -30,6 +34,13 @@ namespace fs = std::filesystem;
 
 const fs::path kSource(RAILCOSIM_SOURCE_DIR);
 const fs::path kGolden = kSource / "test/outputs/golden/paper-hashes.txt";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 // "<scenario stem> <file> <sha256>" for every paper scenario, sorted.
 std::vector<std::string> current_hashes() {
@@ -51,6 +62,20 @@ std::vector<std::string> current_hashes() {
     lines.push_back(stem + " timeseries.csv " + sha256_hex(ts.str()));
     lines.push_back(stem + " packets.csv " + sha256_hex(pk.str()));
     lines.push_back(stem + " events.csv " + sha256_hex(ev.str()));
+    const fs::path dir = fs::path(RAILCOSIM_BINARY_DIR) / "test-golden" / stem;
+    RunOptions options;
+    options.out_dir = dir.string();
+    options.force = true;
+    RunHooks hooks;
+    hooks.before_commit = [&](const std::string&, RunRecord& r) {
+      r.wall_time_s = 0.0;
+      r.provenance.railcosim_version = "golden";
+      r.provenance.scenario = "scenarios/paper/" + f.filename().string();
+      r.gains.verification.reset();
+    };
+    run_scenario(s, options, hooks);
+    lines.push_back(stem + " summary.json " + sha256_hex(slurp(dir / "summary.json")));
+    lines.push_back(stem + " report.md " + sha256_hex(slurp(dir / "report.md")));
   }
   return lines;
 }
@@ -69,7 +94,8 @@ TEST(GoldenTraces, EveryPaperScenarioReproducesItsStoredOutputHashes) {
   const char* update = std::getenv("RAILCOSIM_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
     std::ofstream out(kGolden, std::ios::trunc);
-    out << "# SHA-256 of the CSV outputs of every scenarios/paper/*.yaml (test/outputs/golden_test.cpp).\n"
+    out << "# SHA-256 of the CSV outputs, summary.json and report.md of every scenarios/paper/*.yaml\n"
+           "# (test/outputs/golden_test.cpp).\n"
            "# Regenerate: RAILCOSIM_UPDATE_GOLDEN=1 test_outputs --gtest_filter='GoldenTraces.*'; explain the\n"
            "# behaviour change in the commit message.\n";
     for (const std::string& line : now) out << line << '\n';
