@@ -226,6 +226,14 @@ void read_counts(const nlohmann::json& o, CopyCounts& c, const std::string& at, 
   seconds("max", c.latency_s.max);
   get(*l, "mean", c.latency_s.mean, here);
 }
+// Every element of `array` (each an object; `name` is its path), read by read(element, "name[i].").
+template <class T, class Read>
+std::vector<T> read_list(const nlohmann::json& array, const std::string& name, Read read) {
+  std::vector<T> out;
+  out.reserve(array.size());
+  for (std::size_t i = 0; i < array.size(); ++i) out.push_back(read(object_at(array, i, name), name + "[" + std::to_string(i) + "]."));
+  return out;
+}
 PacketAccounting read_packets(const nlohmann::json& p) {
   if (!p.is_object()) bad("packets", "an object");
   const std::string at = "packets.";
@@ -238,44 +246,29 @@ PacketAccounting read_packets(const nlohmann::json& p) {
   }
   get(p, "latency_error", a.latency_error, at);
   read_counts(need_object(p, "totals", at), a.totals, at + "totals.");
-  const nlohmann::json& kinds = array_at(p, "by_kind", at);
-  for (std::size_t i = 0; i < kinds.size(); ++i) {
-    const std::string here = at + "by_kind[" + std::to_string(i) + "].";
-    const nlohmann::json& k = object_at(kinds, i, at + "by_kind");
+  a.by_kind = read_list<KindCounts>(array_at(p, "by_kind", at), at + "by_kind", [](const nlohmann::json& k, const std::string& here) {
     KindCounts n;
     get(k, "kind", n.kind, here);
     read_counts(k, n.counts, here, false);
-    a.by_kind.push_back(std::move(n));
-  }
-  const nlohmann::json& senders = need_array(p, "by_sender", at);
-  a.by_sender.reserve(senders.size());
-  for (std::size_t i = 0; i < senders.size(); ++i) {
-    const std::string here = at + "by_sender[" + std::to_string(i) + "].";
-    const nlohmann::json& s = object_at(senders, i, at + "by_sender");
+    return n;
+  });
+  a.by_sender = read_list<SenderCounts>(need_array(p, "by_sender", at), at + "by_sender", [](const nlohmann::json& s, const std::string& here) {
     SenderCounts n;
     get(s, "train", n.train, here);
     need(s, "kind", n.kind, here);
     read_counts(s, n.counts, here);
-    a.by_sender.push_back(std::move(n));
-  }
-  const nlohmann::json& links = need_array(p, "by_link", at);
-  a.by_link.reserve(links.size());
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    const std::string here = at + "by_link[" + std::to_string(i) + "].";
-    const nlohmann::json& l = object_at(links, i, at + "by_link");
+    return n;
+  });
+  a.by_link = read_list<LinkCounts>(need_array(p, "by_link", at), at + "by_link", [](const nlohmann::json& l, const std::string& here) {
     LinkCounts n;
     need(l, "link", n.link, here);
     need(l, "entered", n.entered, here);
     need(l, "passed", n.passed, here);
     need(l, "in_flight", n.in_flight, here);
     need_drops(l, "dropped", n.dropped, here);
-    a.by_link.push_back(std::move(n));
-  }
-  const nlohmann::json& causes = need_object(p, "by_cause", at);
-  need(causes, "attack", a.by_cause.attack, at + "by_cause.");
-  need(causes, "loss", a.by_cause.loss, at + "by_cause.");
-  need(causes, "queue", a.by_cause.queue, at + "by_cause.");
-  need(causes, "failure", a.by_cause.failure, at + "by_cause.");
+    return n;
+  });
+  need_drops(p, "by_cause", a.by_cause, at);
   return a;
 }
 
