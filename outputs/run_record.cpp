@@ -160,6 +160,14 @@ const nlohmann::json& object_at(const nlohmann::json& array, std::size_t i, cons
   if (!e.is_object()) bad(name + "[" + std::to_string(i) + "]", "an object");
   return e;
 }
+// Every element of `array` (each an object; `name` is its path), read by read(element, "name[i].").
+template <class T, class Read>
+std::vector<T> read_list(const nlohmann::json& array, const std::string& name, Read read) {
+  std::vector<T> out;
+  out.reserve(array.size());
+  for (std::size_t i = 0; i < array.size(); ++i) out.push_back(read(object_at(array, i, name), name + "[" + std::to_string(i) + "]."));
+  return out;
+}
 void get(const nlohmann::json& j, const char* key, DropCounts& d, const std::string& at) {
   const nlohmann::json* m = member(j, key);
   if (m == nullptr) return;
@@ -225,14 +233,6 @@ void read_counts(const nlohmann::json& o, CopyCounts& c, const std::string& at, 
   seconds("p99", c.latency_s.p99);
   seconds("max", c.latency_s.max);
   get(*l, "mean", c.latency_s.mean, here);
-}
-// Every element of `array` (each an object; `name` is its path), read by read(element, "name[i].").
-template <class T, class Read>
-std::vector<T> read_list(const nlohmann::json& array, const std::string& name, Read read) {
-  std::vector<T> out;
-  out.reserve(array.size());
-  for (std::size_t i = 0; i < array.size(); ++i) out.push_back(read(object_at(array, i, name), name + "[" + std::to_string(i) + "]."));
-  return out;
 }
 PacketAccounting read_packets(const nlohmann::json& p) {
   if (!p.is_object()) bad("packets", "an object");
@@ -557,11 +557,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   r.outcome = diverged ? Outcome::diverged : Outcome::completed;
   if (diverged) get(j, "diverged_at_s", r.diverged_at_s, "");
   get(j, "divergence_limit_m", r.divergence_limit_m, "");
-  const nlohmann::json& trains = array_at(j, "trains");
-  for (std::size_t i = 0; i < trains.size(); ++i) {
-    const nlohmann::json& t = trains[i];
-    const std::string at = "trains[" + std::to_string(i) + "].";
-    if (!t.is_object()) bad("trains[" + std::to_string(i) + "]", "an object");
+  r.trains = read_list<TrainNumbers>(array_at(j, "trains"), "trains", [](const nlohmann::json& t, const std::string& at) {
     TrainNumbers n;
     get(t, "id", n.id, at);
     get(t, "samples", n.samples, at);
@@ -590,8 +586,8 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
       get(*d, "missed_detections", n.detector.missed_detections, dat);
       get(*d, "flagged_time_s", n.detector.flagged_time_s, dat);
     }
-    r.trains.push_back(std::move(n));
-  }
+    return n;
+  });
   if (const nlohmann::json* l = member(j, "leader")) {
     get(*l, "packets_sent", r.leader.packets_sent, "leader.");
     get(*l, "identification_sent", r.leader.identification_sent, "leader.");
@@ -599,11 +595,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(*l, "packets_delivered", r.leader.packets_delivered, "leader.");
     get(*l, "packets_dropped", r.leader.packets_dropped, "leader.");
   }
-  const nlohmann::json& attacks = array_at(j, "attacks");
-  for (std::size_t i = 0; i < attacks.size(); ++i) {
-    const nlohmann::json& a = attacks[i];
-    const std::string at = "attacks[" + std::to_string(i) + "].";
-    if (!a.is_object()) bad("attacks[" + std::to_string(i) + "]", "an object");
+  r.attacks = read_list<AttackNumbers>(array_at(j, "attacks"), "attacks", [](const nlohmann::json& a, const std::string& at) {
     AttackNumbers n;
     get(a, "target", n.target, at);
     get(a, "start_s", n.start_s, at);
@@ -613,18 +605,15 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(a, "cause", n.cause, at);
     get(a, "cut_off", n.cut_off, at);
     get(a, "packets_dropped", n.packets_dropped, at);
-    r.attacks.push_back(std::move(n));
-  }
-  const nlohmann::json& timeline = array_at(j, "timeline");
-  for (std::size_t i = 0; i < timeline.size(); ++i) {
-    const nlohmann::json& e = object_at(timeline, i, "timeline");
-    const std::string at = "timeline[" + std::to_string(i) + "].";
+    return n;
+  });
+  r.timeline = read_list<TimelineEntry>(array_at(j, "timeline"), "timeline", [](const nlohmann::json& e, const std::string& at) {
     TimelineEntry t;
     get(e, "t_s", t.at_s, at);
     get(e, "action", t.action, at);
     get(e, "detail", t.detail, at);
-    r.timeline.push_back(std::move(t));
-  }
+    return t;
+  });
   const nlohmann::json& links = array_at(j, "link_drops");
   for (std::size_t i = 0; i < links.size(); ++i) {
     const std::string at = "link_drops[" + std::to_string(i) + "].";
@@ -653,16 +642,13 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
       get(*v, "gains_accepted", gv.gains_accepted, at);
       get(*v, "data_conditions_hold", gv.data_conditions_hold, at);
       get(*v, "summary", gv.summary, at);
-      const nlohmann::json& checks = array_at(*v, "checks", at);
-      for (std::size_t i = 0; i < checks.size(); ++i) {
-        const nlohmann::json& c = object_at(checks, i, at + "checks");
-        const std::string cat = at + "checks[" + std::to_string(i) + "].";
+      gv.checks = read_list<GainCheck>(array_at(*v, "checks", at), at + "checks", [](const nlohmann::json& c, const std::string& cat) {
         GainCheck check;
         get(c, "name", check.name, cat);
         get(c, "holds", check.holds, cat);
         get(c, "margin", check.margin, cat);
-        gv.checks.push_back(std::move(check));
-      }
+        return check;
+      });
       r.gains.verification = std::move(gv);
     }
   }
