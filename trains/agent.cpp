@@ -302,7 +302,8 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     if (heard_every_source()) {
       const Vec2 th = theta(t, own);
       fill_memory(th, amets);
-      d.threshold = state_.threshold = trigger_threshold(amets, th);
+      d.threshold = trigger_threshold(amets, th);
+      state_.threshold.set(d.threshold);
     }
     d.estimate = estimate_now();  // after the fill: its correction input holds θ_mem
     return d;
@@ -347,12 +348,10 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
   if (interrupted) {
     fire = t - state_.last_sent >= hybrid_period;
     attempt = fire;
-    state_.threshold = trigger_threshold(amets, th);
+    state_.threshold.defer(amets, th);
   } else {
-    const TriggerEvaluation ev = evaluate_trigger(amets, state_.memory, th);
+    TriggerEvaluation ev = evaluate_trigger_quiet_first(amets, state_.memory, th);
     fire = ev.fire;
-    d.h = ev.h;
-    state_.threshold = ev.threshold;
     if (!fire && params_.heartbeat > core::Time::zero() && t - state_.last_sent >= params_.heartbeat) {
       fire = heartbeat = true;
     }
@@ -360,13 +359,21 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     // of x̂_i need the new θ_mem in the correction input, so this instant sends (a trigger whose
     // sample is the fill itself: nothing more is stored).
     if (filled_now && params_.predict_neighbour_correction) fire = true;
+    // A sample sent although (12) is quiet still prints h_i and ϱ_i in its event.
+    if (fire && ev.deferred) ev = evaluate_trigger(amets, state_.memory, th);
+    d.h = ev.h;
+    if (ev.deferred) {
+      state_.threshold.defer(amets, th);
+    } else {
+      state_.threshold.set(ev.threshold);
+    }
   }
-  d.threshold = state_.threshold;
   if (!fire) {
     ++s.suppressed;
     d.action = Decision::Action::suppressed;
     return d;
   }
+  d.threshold = state_.threshold.value();
   d.action = attempt     ? Decision::Action::attempt
              : heartbeat ? Decision::Action::heartbeat
                          : Decision::Action::trigger;

@@ -24,7 +24,7 @@ struct Decision {
   std::optional<net::StateSample> sample;
   std::optional<net::Estimate> estimate;
   double h = 0.0;          // h_i of eq. (12) (trigger; 0 for the first sample and attempts)
-  double threshold = 0.0;  // ϱ_i
+  double threshold = 0.0;  // ϱ_i when sends() (otherwise 0: state().threshold has it)
   // A change of β_i at this instant, for the event record.
   struct BetaChange {
     bool beta = false;

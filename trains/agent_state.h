@@ -9,6 +9,7 @@
 
 #include "core/time.h"
 #include "trains/amets.h"
+#include "trains/lazy_threshold.h"
 
 namespace railcosim::trains {
 
@@ -57,7 +58,7 @@ struct AgentState {
   Vec2 x_start{0.0, 0.0};  // x_i(t_0), for θ_i(t_0) once the sources' t_0 samples arrived
   bool any_sent = false;
   core::Time last_sent;  // instant of the last state sample broadcast
-  double threshold = 0.0;  // ϱ_i at the last evaluation
+  LazyThreshold threshold;  // ϱ_i at the last evaluation
 };
 
 }  // namespace railcosim::trains

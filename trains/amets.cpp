@@ -36,9 +36,25 @@ void AmetsParams::validate() const {
 
 double trigger_threshold(const AmetsParams& params, const Vec2& theta) {
   if (params.law == ThresholdLaw::fixed) return params.fixed_threshold;
+  return adaptive_threshold(params.rho_min, params.rho_max, params.gamma, theta);
+}
+
+double adaptive_threshold(double rho_min, double rho_max, double gamma, const Vec2& theta) {
   const double n2 = theta[0] * theta[0] + theta[1] * theta[1];
-  const double t = std::tanh(params.gamma * n2);
-  return params.rho_min * t + params.rho_max * (1.0 - t);
+  const double t = std::tanh(gamma * n2);
+  return rho_min * t + rho_max * (1.0 - t);
+}
+
+double adaptive_threshold_lower_bound(double rho_min, double rho_max, double gamma, const Vec2& theta) {
+  // t_hi >= the t adaptive_threshold computes: its x = γ‖θ‖² is this one within a few ulp, and
+  // libm's tanh is within a few ulp of tanh x, which is <= x and <= 1 (std::min gives 1 for a
+  // NaN x; a NaN θ then fails the caller's comparison). So ϱ = ϱ_M - (ϱ_M - ϱ_i) t >=
+  // ϱ_M - (ϱ_M - ϱ_i) t_hi, and both evaluations err by a few ulp of ϱ_M at most: subtracting
+  // 1e-13 ϱ_M covers them with room to spare, a relative margin of at least 9e-14 of ϱ <= ϱ_M.
+  const double x = gamma * (theta[0] * theta[0] + theta[1] * theta[1]);
+  const double t_hi = std::min(1.0, x * (1.0 + 1e-13));
+  const double lo = rho_max - (rho_max - rho_min) * t_hi - 1e-13 * rho_max;
+  return lo > 0.0 ? lo : 0.0;
 }
 
 void TriggerMemory::store(const Vec2& theta) {
@@ -76,16 +92,46 @@ Vec2 TriggerMemory::weighted(const std::vector<double>& weights) const {
   return out;
 }
 
-TriggerEvaluation evaluate_trigger(const AmetsParams& params, const TriggerMemory& memory,
-                                   const Vec2& theta) {
+namespace {
+
+// C(θ_mem - θ) and Cθ of eq. (12).
+struct ProjectedErrors {
+  double ce = 0.0, ct = 0.0;
+};
+
+ProjectedErrors projected_errors(const AmetsParams& params, const TriggerMemory& memory, const Vec2& theta) {
   const Vec2 mem = memory.weighted(params.weights);
-  const double ce = params.c[0] * (mem[0] - theta[0]) + params.c[1] * (mem[1] - theta[1]);
-  const double ct = params.c[0] * theta[0] + params.c[1] * theta[1];
+  return {params.c[0] * (mem[0] - theta[0]) + params.c[1] * (mem[1] - theta[1]),
+          params.c[0] * theta[0] + params.c[1] * theta[1]};
+}
+
+TriggerEvaluation evaluate(const AmetsParams& params, const Vec2& theta, const ProjectedErrors& e) {
   TriggerEvaluation ev;
   ev.threshold = trigger_threshold(params, theta);
-  ev.h = ce * ce - ev.threshold * ct * ct;
+  ev.h = e.ce * e.ce - ev.threshold * e.ct * e.ct;
   ev.fire = ev.h > 0.0;
   return ev;
+}
+
+}  // namespace
+
+TriggerEvaluation evaluate_trigger(const AmetsParams& params, const TriggerMemory& memory,
+                                   const Vec2& theta) {
+  return evaluate(params, theta, projected_errors(params, memory, theta));
+}
+
+TriggerEvaluation evaluate_trigger_quiet_first(const AmetsParams& params, const TriggerMemory& memory,
+                                               const Vec2& theta) {
+  const ProjectedErrors e = projected_errors(params, memory, theta);
+  if (params.law == ThresholdLaw::adaptive) {
+    const double lo = adaptive_threshold_lower_bound(params.rho_min, params.rho_max, params.gamma, theta);
+    if (e.ce * e.ce <= lo * e.ct * e.ct) {
+      TriggerEvaluation ev;
+      ev.deferred = true;
+      return ev;
+    }
+  }
+  return evaluate(params, theta, e);
 }
 
 }  // namespace railcosim::trains

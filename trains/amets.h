@@ -46,6 +46,12 @@ struct AmetsParams {
 
 // ϱ_i(t) of eq. (13) for the given θ (or the fixed threshold).
 double trigger_threshold(const AmetsParams& params, const Vec2& theta);
+// The adaptive law of eq. (13) itself, in trigger_threshold's order of operations.
+double adaptive_threshold(double rho_min, double rho_max, double gamma, const Vec2& theta);
+// A lower bound of the adaptive law's ϱ_i(t) as trigger_threshold computes it, below it by a
+// relative margin of at least 9e-14, found without its tanh (0 <= tanh x <= min(x, 1) for x >= 0,
+// and libm's tanh is within a few ulp). 0 when there is no positive bound.
+double adaptive_threshold_lower_bound(double rho_min, double rho_max, double gamma, const Vec2& theta);
 
 // The trigger memory of one follower: what changes during a run.
 class TriggerMemory {
@@ -76,10 +82,20 @@ struct TriggerEvaluation {
   double h = 0.0;          // h_i(t) of eq. (12)
   double threshold = 0.0;  // ϱ_i(t)
   bool fire = false;       // h_i > 0
+  // evaluate_trigger_quiet_first only: the trigger is certainly quiet, and h and the threshold
+  // were not computed (0).
+  bool deferred = false;
 };
 
 // Evaluates eq. (12) against the memory.
 TriggerEvaluation evaluate_trigger(const AmetsParams& params, const TriggerMemory& memory,
                                    const Vec2& theta);
+// The same, but when (C e)² <= ϱ_lo (C θ)² with ϱ_lo = adaptive_threshold_lower_bound, the
+// trigger is quiet whatever ϱ_i(t) is, and nothing more is computed (deferred). The margin of
+// ϱ_lo (>= 9e-14 relative) is far beyond the rounding of (12)'s three products in any order of
+// evaluation (fused or not, a few 1e-16), so evaluate_trigger would find h_i <= 0 too: the
+// decision is the same, bit for bit. Otherwise it is evaluate_trigger.
+TriggerEvaluation evaluate_trigger_quiet_first(const AmetsParams& params, const TriggerMemory& memory,
+                                               const Vec2& theta);
 
 }  // namespace railcosim::trains

@@ -457,7 +457,7 @@ struct Fleet::Impl {
                   core::Cell::of_real(z(1)), core::Cell::of_real(z(0) - lk.position),
                   core::Cell::of_real(z(1) - lk.velocity),
                   core::Cell::of_real(model.demand(z)), core::Cell::of_real(applied),
-                  core::Cell::of_real(force), core::Cell::of_real(ag.state().threshold),
+                  core::Cell::of_real(force), core::Cell::of_real(ag.state().threshold.value()),
                   core::Cell::of_int(ag.state().beta ? 1 : 0),
                   core::Cell::of_real(z(FollowerLayout::xhat)),
                   core::Cell::of_real(z(FollowerLayout::xhat + 1)), core::Cell::of_real(dist),

@@ -175,7 +175,7 @@ TEST(Agent, ScriptedMessagesDriveHelloWaitMemoryFillAtTimeZeroAndSuppression) {
   agent.propagate(h * 3, true);
   d = agent.decide(h * 3, config.amets, config.hybrid_period, false);
   EXPECT_EQ(d.action, Decision::Action::suppressed);
-  EXPECT_GT(d.threshold, 0.0);
+  EXPECT_GT(agent.state().threshold.value(), 0.0);
   // A leader sample that moves θ by far more than the threshold allows fires it; an older one
   // arriving late changes neither the sample nor â0.
   const double hs = h.seconds();
