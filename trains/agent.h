@@ -78,6 +78,12 @@ class Agent {
   // over [t, t + h), set after decide(t): FollowerModel::control_law(state().z) or an external
   // controller's answer.
   void hold_control(double u);
+  // Hints, no effect on results: ask the cache for what the next instant reads, so that a driver
+  // can overlap the misses of many agents (at 10^4 trains the agents do not fit in the cache).
+  // prefetch_object: this object's own bytes (no load); prefetch_state: its state's heap blocks
+  // (loads their addresses from this object, so best after prefetch_object had time).
+  void prefetch_object() const;
+  void prefetch_state() const;
 
   net::NodeId id() const { return params_.id; }
   const AgentParams& params() const { return params_; }
@@ -150,6 +156,20 @@ inline void Agent::propagate(core::Time t, bool step) {
     p.pending = false;
   }
   if (params_.model.feedforward) z(ly.a0()) = state_.a0;
+}
+
+inline void Agent::prefetch_object() const {
+  const auto* self = reinterpret_cast<const char*>(this);
+  for (std::size_t b = 0; b < sizeof(Agent); b += 64) __builtin_prefetch(self + b);
+}
+
+inline void Agent::prefetch_state() const {
+  const auto* z = reinterpret_cast<const char*>(state_.z.data());
+  for (std::size_t b = 0; b < static_cast<std::size_t>(state_.z.size()) * sizeof(double); b += 64) {
+    __builtin_prefetch(z + b);
+  }
+  __builtin_prefetch(state_.latest.data());
+  __builtin_prefetch(state_.slots.data());
 }
 
 inline bool Agent::observe(const LeaderKinematics& lk, double& ahead, double divergence_limit) {

@@ -209,6 +209,7 @@ struct Fleet::Impl {
 
   ~Impl() {
     for (core::EventId id : change_events) ctx.scheduler.cancel(id);
+    if (shared != nullptr) shared->agents_by_fleet[order] = {};
   }
 
   core::SimContext& ctx;
@@ -227,6 +228,8 @@ struct Fleet::Impl {
   std::vector<Agent> agents;
   std::vector<std::pair<double, std::optional<core::Time>>> a0_snapshot;  // paper model: â0 per agent
   Outbox* outbox_ = nullptr;  // the shared one (empty between ticks)
+  FleetShared* shared = nullptr;  // the simulation's (or own_shared)
+  std::size_t order = 0;          // this fleet's index in shared->agents_by_fleet
   core::Time start;
   bool ff = true;
   // Leader.
@@ -373,6 +376,11 @@ struct Fleet::Impl {
     // Shared: a tick (of any fleet) that threw before its flush left its messages behind.
     if (!outbox().empty()) outbox().discard();
     if (staged) apply_staged();
+    const bool prefetch = shared->agent_bytes > shared->prefetch_above_bytes;
+    if (prefetch) {
+      for (const Agent& ag : agents) ag.prefetch_object();  // hits if the previous fleet asked
+      for (const Agent& ag : agents) ag.prefetch_state();
+    }
     for (Agent& ag : agents) ag.propagate(t, k > 0);
     const LeaderKinematics lk = cfg.leader.at((t - start).seconds());
     if (cfg.information == InformationModel::paper) inform(t, lk);
@@ -400,6 +408,9 @@ struct Fleet::Impl {
     outbox().flush(t, network, *log, cfg.train_id_offset);
     last_tick = t;
     ticked = true;
+    if (prefetch && order + 1 < shared->agents_by_fleet.size()) {
+      for (const Agent& ag : shared->agents_by_fleet[order + 1]) ag.prefetch_object();
+    }
   }
 
   // Sampled control: every follower's output for [t, t + h), from its control source if it has one.
@@ -492,6 +503,10 @@ Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig con
   for (std::size_t i = 0; i < n; ++i) {
     im.agents.emplace_back(agent_params(cf, static_cast<net::NodeId>(i + 1), im.start, &hops), cache);
   }
+  im.shared = &sh;
+  im.order = sh.agents_by_fleet.size();
+  sh.agents_by_fleet.emplace_back(im.agents);
+  sh.agent_bytes += n * sizeof(Agent);
   network.attach(net::kLeader, [](const net::Message&) {});
   for (Agent& agent : im.agents) {
     Agent* ag = &agent;

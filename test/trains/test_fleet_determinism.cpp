@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -56,6 +57,40 @@ TEST(FleetDeterminism, AFleetOnASharedModelCacheRunsBitIdenticallyAndReusesItsPa
   EXPECT_EQ(first, second);
   EXPECT_EQ(a, run_bits(11));
   EXPECT_EQ(a, b);
+}
+
+// The fleets' prefetch hints (FleetShared::prefetch_above_bytes) change nothing: two platoons
+// ticking with them give the tables they give without; a fleet destroyed while the others run
+// leaves no span to its agents behind.
+TEST(FleetDeterminism, PlatoonsThatPrefetchTheirAgentsRunBitIdentically) {
+  const auto two_platoons = [](std::size_t prefetch_above) {
+    FleetConfig config = FleetConfig::paper_example();
+    config.duration = core::whole_seconds(5);
+    config.record_period = core::milliseconds(10);
+    core::SimContext ctx(4);
+    FleetShared shared;
+    shared.prefetch_above_bytes = prefetch_above;
+    net::IdealNetwork first_net(ctx.scheduler, config.topology);
+    net::IdealNetwork second_net(ctx.scheduler, config.topology);
+    Fleet first(ctx, first_net, config, &shared);
+    std::vector<std::int64_t> bits;
+    {
+      Fleet second(ctx, second_net, config, &shared);
+      EXPECT_EQ(shared.agents_by_fleet.size(), 2u);
+      EXPECT_EQ(shared.agents_by_fleet[1].size(), config.followers.size());
+      ctx.scheduler.run_until(core::whole_seconds(2));
+    }
+    EXPECT_TRUE(shared.agents_by_fleet[1].empty());
+    ctx.scheduler.run_until(core::whole_seconds(5));
+    const core::RecordTable* t = ctx.recorder.find("series");
+    for (std::size_t r = 0; r < t->rows(); ++r) {
+      for (std::size_t c = 0; c < t->columns().size(); ++c) bits.push_back(t->at(r, c).integer);
+    }
+    return bits;
+  };
+  const std::vector<std::int64_t> without = two_platoons(std::numeric_limits<std::size_t>::max());
+  ASSERT_GT(without.size(), 1000u);
+  EXPECT_EQ(two_platoons(0), without);
 }
 
 // An ideal network that records the sender of every broadcast and throws at its `fail_at`-th.
