@@ -350,7 +350,7 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     attempt = fire;
     state_.threshold.defer(amets, th);
   } else {
-    TriggerEvaluation ev = evaluate_trigger_quiet_first(amets, state_.memory, th);
+    TriggerEvaluation ev = evaluate_trigger_quiet_first(amets, state_.theta_mem, th);
     fire = ev.fire;
     if (!fire && params_.heartbeat > core::Time::zero() && t - state_.last_sent >= params_.heartbeat) {
       fire = heartbeat = true;
@@ -360,7 +360,7 @@ Decision Agent::decide(core::Time t, const AmetsParams& amets, core::Time hybrid
     // sample is the fill itself: nothing more is stored).
     if (filled_now && params_.predict_neighbour_correction) fire = true;
     // A sample sent although (12) is quiet still prints h_i and ϱ_i in its event.
-    if (fire && ev.deferred) ev = evaluate_trigger(amets, state_.memory, th);
+    if (fire && ev.deferred) ev = evaluate_trigger(amets, state_.theta_mem, th);
     d.h = ev.h;
     if (ev.deferred) {
       state_.threshold.defer(amets, th);
@@ -395,7 +395,7 @@ void Agent::store(const Vec2& th, const AmetsParams& amets) {
   const FollowerLayout& ly = model_.layout();
   Eigen::VectorXd& z = state_.z;
   state_.memory.store(th);
-  const Vec2 mem = state_.memory.weighted(amets.weights);
+  const Vec2 mem = state_.theta_mem = state_.memory.weighted(amets.weights);
   z(ly.theta_mem()) = mem[0];
   z(ly.theta_mem() + 1) = mem[1];
   const Vec2& psi = state_.memory.newest();
@@ -421,7 +421,7 @@ void Agent::apply_amets(const AmetsParams& amets) {
   if (state_.memory.size() != amets.memory()) state_.memory = state_.memory.resized(amets.memory());
   if (state_.memory.empty()) return;
   const FollowerLayout& ly = model_.layout();
-  const Vec2 mem = state_.memory.weighted(amets.weights);
+  const Vec2 mem = state_.theta_mem = state_.memory.weighted(amets.weights);
   state_.z(ly.theta_mem()) = mem[0];
   state_.z(ly.theta_mem() + 1) = mem[1];
 }

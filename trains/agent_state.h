@@ -51,6 +51,9 @@ struct AgentState {
   double a0 = 0.0;                          // â0, the newest leader acceleration known
   std::optional<core::Time> a0_at;          // the leader sample it comes from
   TriggerMemory memory;
+  // θ_mem = memory.weighted(ω) under the weights in force, kept where the memory or the weights
+  // change (Agent::store, Agent::apply_amets) instead of summed at every instant.
+  Vec2 theta_mem{0.0, 0.0};
   bool beta = false;     // β_i at the last evaluation
   bool hello = false;    // the first state sample (at the first instant t_0) was sent
   bool started = false;  // the memory holds θ_i(t_0) (eq. 13: filled at t_0)

@@ -99,8 +99,7 @@ struct ProjectedErrors {
   double ce = 0.0, ct = 0.0;
 };
 
-ProjectedErrors projected_errors(const AmetsParams& params, const TriggerMemory& memory, const Vec2& theta) {
-  const Vec2 mem = memory.weighted(params.weights);
+ProjectedErrors projected_errors(const AmetsParams& params, const Vec2& mem, const Vec2& theta) {
   return {params.c[0] * (mem[0] - theta[0]) + params.c[1] * (mem[1] - theta[1]),
           params.c[0] * theta[0] + params.c[1] * theta[1]};
 }
@@ -117,12 +116,21 @@ TriggerEvaluation evaluate(const AmetsParams& params, const Vec2& theta, const P
 
 TriggerEvaluation evaluate_trigger(const AmetsParams& params, const TriggerMemory& memory,
                                    const Vec2& theta) {
-  return evaluate(params, theta, projected_errors(params, memory, theta));
+  return evaluate_trigger(params, memory.weighted(params.weights), theta);
 }
 
 TriggerEvaluation evaluate_trigger_quiet_first(const AmetsParams& params, const TriggerMemory& memory,
                                                const Vec2& theta) {
-  const ProjectedErrors e = projected_errors(params, memory, theta);
+  return evaluate_trigger_quiet_first(params, memory.weighted(params.weights), theta);
+}
+
+TriggerEvaluation evaluate_trigger(const AmetsParams& params, const Vec2& theta_mem, const Vec2& theta) {
+  return evaluate(params, theta, projected_errors(params, theta_mem, theta));
+}
+
+TriggerEvaluation evaluate_trigger_quiet_first(const AmetsParams& params, const Vec2& theta_mem,
+                                               const Vec2& theta) {
+  const ProjectedErrors e = projected_errors(params, theta_mem, theta);
   if (params.law == ThresholdLaw::adaptive) {
     const double lo = adaptive_threshold_lower_bound(params.rho_min, params.rho_max, params.gamma, theta);
     if (e.ce * e.ce <= lo * e.ct * e.ct) {

@@ -97,5 +97,10 @@ TriggerEvaluation evaluate_trigger(const AmetsParams& params, const TriggerMemor
 // decision is the same, bit for bit. Otherwise it is evaluate_trigger.
 TriggerEvaluation evaluate_trigger_quiet_first(const AmetsParams& params, const TriggerMemory& memory,
                                                const Vec2& theta);
+// Both with θ_mem = memory.weighted(params.weights) already known (an agent keeps it: it changes
+// only when the memory or the weights do).
+TriggerEvaluation evaluate_trigger(const AmetsParams& params, const Vec2& theta_mem, const Vec2& theta);
+TriggerEvaluation evaluate_trigger_quiet_first(const AmetsParams& params, const Vec2& theta_mem,
+                                               const Vec2& theta);
 
 }  // namespace railcosim::trains
