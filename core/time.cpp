@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 namespace railcosim::core {
@@ -23,14 +24,12 @@ void Time::throw_overflow() {
   throw std::overflow_error("Time: a product overflows the range of simulated time (+-292 years)");
 }
 
-std::string Time::to_string() const {
-  // Work on the magnitude as unsigned, so that INT64_MIN has one too. Formatted in a local
-  // buffer (no temporary strings): the CSV files print some 10^5 times per run.
+char* Time::format(char* out) const {
+  // Work on the magnitude as unsigned, so that INT64_MIN has one too.
   const std::uint64_t v = ns_ < 0 ? 0 - static_cast<std::uint64_t>(ns_) : static_cast<std::uint64_t>(ns_);
-  char buf[32];
-  char* p = buf;
+  char* p = out;
   if (ns_ < 0) *p++ = '-';
-  p = std::to_chars(p, buf + sizeof buf, v / 1'000'000'000).ptr;
+  p = std::to_chars(p, out + kMaxChars, v / 1'000'000'000).ptr;
   std::uint64_t frac = v % 1'000'000'000;
   if (frac != 0) {
     char digits[9];
@@ -43,7 +42,27 @@ std::string Time::to_string() const {
     *p++ = '.';
     for (int i = 0; i < len; ++i) *p++ = digits[i];
   }
-  return std::string(buf, p);
+  return p;
+}
+
+std::string Time::to_string() const {
+  char buf[kMaxChars];
+  return std::string(buf, format(buf));
+}
+
+double Time::decimal_seconds() const {
+  // Up to 2^53 ns (about 104 days) double(ns_) is exact, and IEEE 754 division is correctly
+  // rounded (to nearest, ties to even): ns_ / 1e9, with the exact 1e9, is the double nearest to
+  // the exact quotient ns_ / 10^9 — which is the number to_string() writes, and strtod too
+  // rounds that number correctly to nearest, ties to even. Both are one and the same rounding
+  // of one and the same rational, hence the same double (signs included: both roundings are
+  // symmetric, and 0 is +0 either way). Beyond 2^53 double(ns_) itself rounds, so the text is
+  // parsed.
+  constexpr std::int64_t kExact = std::int64_t{1} << 53;
+  if (ns_ >= -kExact && ns_ <= kExact) return seconds();
+  char buf[kMaxChars + 1];
+  *format(buf) = '\0';
+  return std::strtod(buf, nullptr);
 }
 
 }  // namespace railcosim::core

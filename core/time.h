@@ -3,6 +3,7 @@
 // floating-point error (ns-3's Time and OMNeT++'s simtime_t make the same choice); double seconds
 // appear only at the explicit conversions below, inside numerical code. Range: about +-292 years.
 #include <compare>
+#include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -24,6 +25,13 @@ class Time {
   constexpr double seconds() const { return static_cast<double>(ns_) / 1e9; }
   // Exact decimal seconds, e.g. "12.5" or "0.000000001": for logs and CSV files.
   std::string to_string() const;
+  // The same text written at `out` (room for kMaxChars), returning its end: for the CSV writers,
+  // which print some 10^5 times per run and need no string of their own.
+  static constexpr std::size_t kMaxChars = 24;  // the longest, "-9223372036.854775808", has 21
+  char* format(char* out) const;
+  // The double nearest to to_string()'s decimal, i.e. what a reader of a CSV file gets back
+  // (std::strtod of the text), without the text: seconds() wherever that is exact (see time.cpp).
+  double decimal_seconds() const;
 
   constexpr auto operator<=>(const Time&) const = default;
   constexpr Time operator+(Time o) const { return Time(ns_ + o.ns_); }

@@ -19,7 +19,7 @@ constexpr std::array<net::MessageKind, net::PacketLog::kKinds> kKinds{
     net::MessageKind::state_sample, net::MessageKind::estimate, net::MessageKind::identification};
 
 // Exact decimal seconds of a ns count (as packets.csv writes times), as a JSON number.
-double seconds(std::int64_t ns) { return std::stod(core::Time::from_ns(ns).to_string()); }
+double seconds(std::int64_t ns) { return core::Time::from_ns(ns).decimal_seconds(); }
 
 CopyCounts copy_counts(const net::Counts& c, const net::LatencyHistogram& h) {
   CopyCounts o;

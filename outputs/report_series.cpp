@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include "outputs/csv_reader.h"
 #include "scenarios/run_estimate.h"
@@ -11,7 +10,7 @@ namespace railcosim::outputs {
 namespace {
 
 // A time as the CSV file has it, read back: the same double either way of feeding.
-double as_read(core::Time t) { return std::strtod(t.to_string().c_str(), nullptr); }
+double as_read(core::Time t) { return t.decimal_seconds(); }
 
 template <class V>
 void keep_even(V& v) {

@@ -26,7 +26,7 @@ namespace {
 using Json = nlohmann::ordered_json;
 
 // Seconds as the exact decimal of the integer time, read back: 0.1 stays 0.1, not ns * 1e-9.
-double exact_seconds(core::Time t) { return std::stod(t.to_string()); }
+double exact_seconds(core::Time t) { return t.decimal_seconds(); }
 
 std::string short_num(double v) {
   std::ostringstream o;
