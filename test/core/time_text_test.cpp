@@ -5,6 +5,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <random>
@@ -48,6 +49,33 @@ TEST(TimeText, FormatWritesExactlyTheTextOfToString) {
   EXPECT_EQ(formatted(Time::from_ns(kMin)), "-9223372036.854775808");
   EXPECT_EQ(formatted(Time::from_ns(kMax)), "9223372036.854775807");
   for (std::int64_t ns : edges()) EXPECT_EQ(formatted(Time::from_ns(ns)), Time::from_ns(ns).to_string()) << ns;
+}
+
+// The same text by other means: printf's nine decimals, the trailing zeros (and a bare point) cut.
+std::string reference(std::int64_t ns) {
+  const std::uint64_t v = ns < 0 ? 0 - static_cast<std::uint64_t>(ns) : static_cast<std::uint64_t>(ns);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%s%llu.%09llu", ns < 0 ? "-" : "", static_cast<unsigned long long>(v / 1'000'000'000),
+                static_cast<unsigned long long>(v % 1'000'000'000));
+  std::string s = buf;
+  s.erase(s.find_last_not_of('0') + 1);
+  if (s.back() == '.') s.pop_back();
+  return s;
+}
+
+TEST(TimeText, FormatAgreesWithPrintfForRandomTimes) {
+  std::mt19937_64 rng(7);
+  std::uniform_int_distribution<std::int64_t> any(kMin, kMax);
+  std::uniform_int_distribution<std::int64_t> small(-100'000'000'000, 100'000'000'000);
+  for (std::int64_t ns : edges()) EXPECT_EQ(formatted(Time::from_ns(ns)), reference(ns)) << ns;
+  for (int i = 0; i < 100'000; ++i) {
+    // Any resolution from 1 ns to 1 s: every count of trailing zeros.
+    std::int64_t step = 1;
+    for (int k = static_cast<int>(rng() % 10); k > 0; --k) step *= 10;
+    for (const std::int64_t ns : {any(rng), small(rng) / step * step}) {
+      ASSERT_EQ(formatted(Time::from_ns(ns)), reference(ns)) << ns;
+    }
+  }
 }
 
 TEST(TimeText, FormatNeverWritesMoreThanMaxChars) {
