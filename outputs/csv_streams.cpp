@@ -11,6 +11,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "outputs/csv_line.h"
 #include "scenarios/simulation.h"
 
 namespace railcosim::outputs {
@@ -37,27 +38,14 @@ std::string line(core::Time t, const std::string& train, const std::string& even
   return s;
 }
 
-// Appends exactly core::format_cell(table, row, column) to `out`, without its temporary string.
-void append_cell(std::string& out, const core::RecordTable& table, std::size_t row, std::size_t column) {
+// Appends exactly core::format_cell(table, row, column), without its temporary string.
+void append_cell(CsvLine& out, const core::RecordTable& table, std::size_t row, std::size_t column) {
   const core::Cell c = table.at(row, column);
-  char buf[32];
   switch (table.columns()[column].kind) {
-    case core::ColumnKind::integer:
-      out.append(buf, std::to_chars(buf, buf + sizeof buf, c.integer).ptr);
-      return;
-    case core::ColumnKind::real:
-      if (std::isnan(c.real)) {
-        out += "nan";
-      } else if (std::isinf(c.real)) {
-        out += c.real > 0 ? "inf" : "-inf";
-      } else {
-        out.append(buf, std::to_chars(buf, buf + sizeof buf, c.real).ptr);
-      }
-      return;
-    case core::ColumnKind::time:
-    case core::ColumnKind::symbol:
-      out += core::format_cell(table, row, column);
-      return;
+    case core::ColumnKind::integer: out.integer(c.integer); break;
+    case core::ColumnKind::real: out.real(c.real); break;
+    case core::ColumnKind::time: out.time(core::Time::from_ns(c.integer)); break;
+    case core::ColumnKind::symbol: out.text(table.symbol_text(c.integer)); break;
   }
 }
 
@@ -77,16 +65,14 @@ void TimeseriesCsv::row(const core::RecordTable& table, std::size_t index) {
       columns_.push_back(table.column_index(n));
     }
   }
-  // One string per row and one write (a stream insertion and a temporary string per cell cost
-  // more than the simulation of the row); each cell is core::format_cell's text.
-  std::string text;
-  text.reserve(320);
+  // Each cell is core::format_cell's text (outputs/csv_line.h: why not through the stream).
+  CsvLine line;
   for (std::size_t c = 0; c < columns_.size(); ++c) {
-    if (c) text += ',';
-    append_cell(text, table, index, columns_[c]);
+    if (c) line.put(',');
+    append_cell(line, table, index, columns_[c]);
   }
-  text += '\n';
-  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+  line.put('\n');
+  line.write(out_);
 }
 
 EventsCsv::EventsCsv(std::ostream& out, const scenarios::Simulation& sim) : out_(out), sim_(sim) {
@@ -140,30 +126,47 @@ void EventsCsv::row(const core::RecordTable& ev, std::size_t r) {
   last_fleet_ = t;
   const std::int64_t train = ev.at(r, ctrain_).integer;
   const std::string& kind = ev.symbol_text(ev.at(r, ckind_).integer);
-  std::string value, detail;
+  const double h = ev.at(r, ch_).real, threshold = ev.at(r, cthreshold_).real;
+  // t_s,train,event, then value,detail by kind (as line() writes them, in place).
+  CsvLine text;
+  text.time(t);
+  text.put(',');
+  text.integer(train);
+  text.put(',');
+  text.text(kind);
+  text.put(',');
   if (kind == "trigger" || kind == "attempt" || kind == "hello" || kind == "heartbeat") {
     auto [it, first] = last_send_.try_emplace(train, t);
     if (!first) {
-      value = (t - it->second).to_string();
+      text.time(t - it->second);  // the interval since its previous broadcast
       it->second = t;
     }
-    if (kind != "hello") detail = "h=" + num(ev.at(r, ch_).real) + " threshold=" + num(ev.at(r, cthreshold_).real);
+    text.put(',');
+    if (kind != "hello") {
+      text.text("h=");
+      text.shortest(h);
+      text.text(" threshold=");
+      text.shortest(threshold);
+    }
   } else if (kind == "beta_set" || kind == "beta_clear") {
-    value = ev.at(r, ch_).real > 0.5 ? "1" : "0";
+    text.text(h > 0.5 ? "1," : "0,");
   } else if (kind == "cell_handover" || kind == "rbc_handover" || kind == "rbc_session") {
     // net/line_handover.h: h = the old cell/RBC, threshold = the new one.
-    value = num(ev.at(r, cthreshold_).real);
-    detail = "from=" + num(ev.at(r, ch_).real);
+    text.shortest(threshold);
+    text.text(",from=");
+    text.shortest(h);
   } else if (kind == "radio_gap") {  // h = the interruption (s), threshold 1 = RBC handover
-    value = num(ev.at(r, ch_).real);
-    detail = ev.at(r, cthreshold_).real > 0.5 ? "cause=rbc_handover" : "cause=cell_handover";
+    text.shortest(h);
+    text.text(threshold > 0.5 ? ",cause=rbc_handover" : ",cause=cell_handover");
+  } else {
+    text.put(',');
   }
-  std::string text = line(t, std::to_string(train), kind, value, detail);
+  text.put('\n');
   // Written at once unless an added row must come first (held_ keeps the order among fleet rows).
   if (held_.empty() && (next_added_ == added_.size() || t <= added_[next_added_].t)) {
-    out_ << text;
+    text.write(out_);
   } else {
-    held_.push_back({t, std::move(text)});
+    held_.push_back({t, std::string(text.view())});
   }
 }
 
@@ -175,7 +178,7 @@ void EventsCsv::write_ready(core::Time done, bool all) {
   for (;;) {
     const bool added_left = next_added_ < added_.size();
     if (!held_.empty() && (!added_left || held_.front().t <= added_[next_added_].t)) {
-      out_ << held_.front().line;
+      out_.write(held_.front().line.data(), static_cast<std::streamsize>(held_.front().line.size()));
       held_.pop_front();
       continue;
     }

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "outputs/csv_line.h"
 #include "outputs/json_sink.h"
 #include "outputs/report_table.h"
 
@@ -165,37 +166,32 @@ void write_packets_csv_header(std::ostream& out) {
 
 void write_packets_csv_row(std::ostream& out, const net::CopyRow& r,
                            const std::vector<std::string>& links) {
-  // One string per row and one write: a stream insertion per field cost more than the rest of
-  // the run's packet accounting (some 10^5 rows per paper-case run).
-  std::string line;
-  line.reserve(128);
-  const auto number = [&line](std::uint64_t v) {
-    char buf[24];
-    line.append(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
-  };
-  line += r.sent_at.to_string();
-  line += ',';
-  number(r.message_id);
-  line += ',';
-  line += net::to_string(r.kind);
-  line += ',';
-  number(r.source);
-  line += ',';
-  number(r.destination);
-  line += ',';
-  number(r.size_bytes);
-  line += ',';
-  if (r.resolved) line += r.resolved_at.to_string();
-  line += ',';
-  line += !r.resolved ? "in_flight" : r.delivered ? "delivered" : net::to_string(r.cause);
-  line += ',';
-  if (r.resolved && r.delivered) line += r.latency().to_string();
-  line += ',';
-  if (r.link != net::kNoLink) line += links.at(static_cast<std::size_t>(r.link));
-  line += ',';
-  if (r.attack != net::kNoAttack) line += std::to_string(r.attack);
-  line += '\n';
-  out.write(line.data(), static_cast<std::streamsize>(line.size()));
+  // Assembled in place and written at once (outputs/csv_line.h: why not field by field through
+  // the stream): some 10^5 rows per paper-case run.
+  CsvLine line;
+  line.time(r.sent_at);
+  line.put(',');
+  line.integer(r.message_id);
+  line.put(',');
+  line.text(net::to_string(r.kind));
+  line.put(',');
+  line.integer(r.source);
+  line.put(',');
+  line.integer(r.destination);
+  line.put(',');
+  line.integer(r.size_bytes);
+  line.put(',');
+  if (r.resolved) line.time(r.resolved_at);
+  line.put(',');
+  line.text(!r.resolved ? "in_flight" : r.delivered ? "delivered" : net::to_string(r.cause));
+  line.put(',');
+  if (r.resolved && r.delivered) line.time(r.latency());
+  line.put(',');
+  if (r.link != net::kNoLink) line.text(links.at(static_cast<std::size_t>(r.link)));
+  line.put(',');
+  if (r.attack != net::kNoAttack) line.integer(r.attack);
+  line.put('\n');
+  line.write(out);
 }
 
 void write_held_packets_csv(std::ostream& out, const net::PacketLog& log) {
