@@ -31,13 +31,18 @@ char* Time::format(char* out) const {
   if (ns_ < 0) *p++ = '-';
   p = std::to_chars(p, out + kMaxChars, v / 1'000'000'000).ptr;
   std::uint64_t frac = v % 1'000'000'000;
-  if (frac == 0) return p;
-  // The nine decimals without their trailing zeros (most times are whole milliseconds).
-  int len = 9;
-  for (; frac % 10 == 0; frac /= 10) --len;
-  *p++ = '.';
-  for (int i = len - 1; i >= 0; --i, frac /= 10) p[i] = static_cast<char>('0' + frac % 10);
-  return p + len;
+  if (frac != 0) {
+    char digits[9];
+    for (int i = 8; i >= 0; --i) {
+      digits[i] = static_cast<char>('0' + frac % 10);
+      frac /= 10;
+    }
+    int len = 9;
+    while (digits[len - 1] == '0') --len;
+    *p++ = '.';
+    for (int i = 0; i < len; ++i) *p++ = digits[i];
+  }
+  return p;
 }
 
 std::string Time::to_string() const {
