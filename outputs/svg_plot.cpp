@@ -17,8 +17,34 @@ namespace {
 
 using outputs::html_escape;
 
+// 10^k, as std::pow gives it (correctly rounded, exact for k <= 22), without its cost per number.
+double power_of_ten(int k) {
+  static constexpr double kExact[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  return k >= 0 && k <= 22 ? kExact[k] : std::pow(10.0, k);
+}
+
+// number(v, precision) appended to `out`, without a string of its own.
+void append_number(std::string& out, double v, int precision) {
+  if (!std::isfinite(v)) {
+    out += '-';
+    return;
+  }
+  // std::to_chars with a precision prints exactly what printf's %.*g (and %.*f) print, which is
+  // what an ostream with that precision (and std::fixed) prints; without a stream per number it
+  // is some 20 times cheaper, and a report formats some 50 000 of them.
+  char buf[400];  // %.0f of the largest double has 309 digits
+  // Large numbers whole (123457, not 1.235e+05): counts of copies reach millions.
+  const bool whole = std::abs(v) >= power_of_ten(precision);
+  const auto r = whole ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 0)
+                       : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general,
+                                       precision < 0 ? 6 : precision);
+  out.append(buf, r.ptr);
+}
+
 // Coordinates: 6 significant digits keep the text short and the drawing exact to a pixel.
-std::string c(double v) { return number(v, 6); }
+constexpr int kCoordinateDigits = 6;
+std::string c(double v) { return number(v, kCoordinateDigits); }
 
 std::string svg_open(const std::string& id, const std::string& title, double w, double h,
                      const char* cls = "plot") {
@@ -38,6 +64,36 @@ struct Frame {
   double X(double x) const { return L + (x - x0) / (x1 - x0) * (W - L - R); }
   double Y(double y) const { return T + (y1 - y) / (y1 - y0) * (H - T - B); }
 };
+
+// The text of the x coordinates of a series, kept for the next series with the same times: the
+// series of a run share them, and a coordinate's text (a std::to_chars with a precision) costs
+// more than the rest of its point. For one x mapping (a frame's L, R, W, x0, x1).
+class XTexts {
+ public:
+  explicit XTexts(const Frame& f) : f_(f) {}
+  const std::vector<std::string>& of(const std::vector<double>& x) {
+    if (x != x_) {  // a NaN never compares equal: computed again, as it must be
+      x_ = x;
+      texts_.clear();
+      texts_.reserve(x.size());
+      for (double v : x) texts_.push_back(c(f_.X(v)));
+    }
+    return texts_;
+  }
+
+ private:
+  Frame f_;
+  std::vector<double> x_;
+  std::vector<std::string> texts_;
+};
+
+// "x,y " of one point of a points attribute, y in pixels.
+void add_point(std::string& points, const std::string& x, double y) {
+  points += x;
+  points += ',';
+  append_number(points, y, kCoordinateDigits);
+  points += ' ';
+}
 
 void draw_frame(std::ostringstream& o, const Frame& f) {
   o << "<rect x=\"" << f.L << "\" y=\"" << f.T << "\" width=\"" << f.W - f.L - f.R << "\" height=\"" << f.H - f.T - f.B
@@ -160,17 +216,21 @@ std::string time_plot(const TimePlot& p) {
       << "\" text-anchor=\"middle\" font-size=\"12\" fill=\"#555\">no data</text>\n";
   }
   std::vector<Key> keys;
+  XTexts x_texts(f);
+  std::string points;  // one element's points attribute, inserted at once
   for (const Band& b : p.bands) {
     keys.push_back({b.name, b.color, true});
+    const std::vector<std::string>& xs = x_texts.of(b.x);
     // One polygon per stretch of points with finite bounds.
     for (std::size_t i = 0; i < b.x.size();) {
       std::size_t j = i;
       while (j < b.x.size() && std::isfinite(b.low[j]) && std::isfinite(b.high[j])) ++j;
       if (j > i) {
-        o << "<polygon class=\"band\" fill=\"" << b.color << "\" fill-opacity=\"" << b.opacity << "\" stroke=\"none\" points=\"";
-        for (std::size_t a = i; a < j; ++a) o << c(f.X(b.x[a])) << ',' << c(f.Y(b.high[a])) << ' ';
-        for (std::size_t a = j; a-- > i;) o << c(f.X(b.x[a])) << ',' << c(f.Y(b.low[a])) << ' ';
-        o << "\"><title>" << html_escape(b.name) << "</title></polygon>\n";
+        points.clear();
+        for (std::size_t a = i; a < j; ++a) add_point(points, xs[a], f.Y(b.high[a]));
+        for (std::size_t a = j; a-- > i;) add_point(points, xs[a], f.Y(b.low[a]));
+        o << "<polygon class=\"band\" fill=\"" << b.color << "\" fill-opacity=\"" << b.opacity << "\" stroke=\"none\" points=\""
+          << points << "\"><title>" << html_escape(b.name) << "</title></polygon>\n";
       }
       i = std::max(j, i + 1);
     }
@@ -185,13 +245,15 @@ std::string time_plot(const TimePlot& p) {
       o << "</g>\n";
       continue;
     }
-    o << "<polyline class=\"series\" fill=\"none\" stroke=\"" << t.color << "\" stroke-width=\"1.3\" points=\"";
+    const std::vector<std::string>& xs = x_texts.of(t.x);
+    points.clear();
     for (std::size_t i = 0; i < t.x.size(); ++i) {
       if (!std::isfinite(t.y[i])) continue;
-      if (p.style == Style::step && i > 0 && std::isfinite(t.y[i - 1])) o << c(f.X(t.x[i])) << ',' << c(f.Y(t.y[i - 1])) << ' ';
-      o << c(f.X(t.x[i])) << ',' << c(f.Y(t.y[i])) << ' ';
+      if (p.style == Style::step && i > 0 && std::isfinite(t.y[i - 1])) add_point(points, xs[i], f.Y(t.y[i - 1]));
+      add_point(points, xs[i], f.Y(t.y[i]));
     }
-    o << "\"><title>" << html_escape(t.name) << "</title></polyline>\n";
+    o << "<polyline class=\"series\" fill=\"none\" stroke=\"" << t.color << "\" stroke-width=\"1.3\" points=\"" << points
+      << "\"><title>" << html_escape(t.name) << "</title></polyline>\n";
   }
   draw_keys(o, f, keys);
   o << "</svg>";
@@ -210,6 +272,8 @@ std::string panels_plot(const TimePlot& p) {
   draw_note(o, p.note);
   const std::vector<double> yt = ticks(whole.y0 / p.y_scale, whole.y1 / p.y_scale, 3);
   const double ys = yt.size() > 1 ? yt[1] - yt[0] : 1;
+  XTexts x_texts(whole);  // a panel's x mapping is the whole plot's
+  std::string points;
   for (std::size_t k = 0; k < p.traces.size(); ++k) {
     const Trace& t = p.traces[k];
     Frame f = whole;
@@ -224,20 +288,24 @@ std::string panels_plot(const TimePlot& p) {
         << tick_label(v, ys) << "</text>\n";
     }
     for (const Band& b : p.bands) {
-      o << "<polygon class=\"band\" fill=\"" << b.color << "\" fill-opacity=\"" << b.opacity << "\" stroke=\"none\" points=\"";
+      const std::vector<std::string>& xs = x_texts.of(b.x);
+      points.clear();
       for (std::size_t a = 0; a < b.x.size(); ++a) {
-        if (std::isfinite(b.high[a])) o << c(f.X(b.x[a])) << ',' << c(f.Y(b.high[a])) << ' ';
+        if (std::isfinite(b.high[a])) add_point(points, xs[a], f.Y(b.high[a]));
       }
       for (std::size_t a = b.x.size(); a-- > 0;) {
-        if (std::isfinite(b.low[a])) o << c(f.X(b.x[a])) << ',' << c(f.Y(b.low[a])) << ' ';
+        if (std::isfinite(b.low[a])) add_point(points, xs[a], f.Y(b.low[a]));
       }
-      o << "\"><title>" << html_escape(b.name) << "</title></polygon>\n";
+      o << "<polygon class=\"band\" fill=\"" << b.color << "\" fill-opacity=\"" << b.opacity << "\" stroke=\"none\" points=\""
+        << points << "\"><title>" << html_escape(b.name) << "</title></polygon>\n";
     }
-    o << "<polyline class=\"series\" fill=\"none\" stroke=\"" << t.color << "\" stroke-width=\"1.1\" points=\"";
+    const std::vector<std::string>& xs = x_texts.of(t.x);
+    points.clear();
     for (std::size_t i = 0; i < t.x.size(); ++i) {
-      if (std::isfinite(t.y[i])) o << c(f.X(t.x[i])) << ',' << c(f.Y(t.y[i])) << ' ';
+      if (std::isfinite(t.y[i])) add_point(points, xs[i], f.Y(t.y[i]));
     }
-    o << "\"><title>" << html_escape(t.name) << "</title></polyline>\n";
+    o << "<polyline class=\"series\" fill=\"none\" stroke=\"" << t.color << "\" stroke-width=\"1.1\" points=\"" << points
+      << "\"><title>" << html_escape(t.name) << "</title></polyline>\n";
     o << "<rect x=\"" << f.W - f.R + 10 << "\" y=\"" << f.T + panel / 2 - 2 << "\" width=\"14\" height=\"3\" fill=\"" << t.color
       << "\"/><text x=\"" << f.W - f.R + 29 << "\" y=\"" << f.T + panel / 2 + 3 << "\" font-size=\"11\">"
       << html_escape(shorten(t.name, 24)) << "</text>\n";
@@ -327,17 +395,9 @@ std::string bar_chart(const std::string& id, const std::string& title, const std
 }
 
 std::string number(double v, int precision) {
-  if (!std::isfinite(v)) return "-";
-  // std::to_chars with a precision prints exactly what printf's %.*g (and %.*f) print, which is
-  // what an ostream with that precision (and std::fixed) prints; without a stream per number it
-  // is some 20 times cheaper, and a report formats some 50 000 of them.
-  char buf[400];  // %.0f of the largest double has 309 digits
-  // Large numbers whole (123457, not 1.235e+05): counts of copies reach millions.
-  const bool whole = std::abs(v) >= std::pow(10.0, precision);
-  const auto r = whole ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 0)
-                       : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general,
-                                       precision < 0 ? 6 : precision);
-  return std::string(buf, r.ptr);
+  std::string text;
+  append_number(text, v, precision);
+  return text;
 }
 
 std::vector<double> ticks(double lo, double hi, int target) {
