@@ -5,22 +5,29 @@ add_library(railcosim_outputs STATIC ${RAILCOSIM_OUTPUTS_SOURCES})
 target_include_directories(railcosim_outputs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railcosim_outputs PUBLIC railcosim_scenarios nlohmann_json::nlohmann_json Threads::Threads PRIVATE railcosim_warnings)
 # packets.pcap (libpcap) and results.mat (libmatio): Debian's libpcap-dev and libmatio-dev.
+# Both are opened with dlopen when a file is written (outputs/pcap_library.h, matio_library.h),
+# not linked: only their headers here, and the SONAME of each library found, the ABI of that
+# header. GLOBAL: test_outputs reads .pcap and .mat files back with the libraries themselves.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(RAILCOSIM_PCAP REQUIRED IMPORTED_TARGET libpcap)
-# GLOBAL: test_outputs reads .mat files back with matio itself.
+pkg_check_modules(RAILCOSIM_PCAP REQUIRED IMPORTED_TARGET GLOBAL libpcap)
 pkg_check_modules(RAILCOSIM_MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
-target_link_libraries(railcosim_outputs PUBLIC PkgConfig::RAILCOSIM_PCAP)
-# libmatio is opened with dlopen when a .mat file is written (outputs/matio_library.h), not linked:
-# only its header here, and the SONAME of the library found, the ABI of that header.
-target_include_directories(railcosim_outputs PRIVATE ${RAILCOSIM_MATIO_INCLUDE_DIRS})
+target_include_directories(railcosim_outputs PRIVATE ${RAILCOSIM_PCAP_INCLUDE_DIRS} ${RAILCOSIM_MATIO_INCLUDE_DIRS})
 target_link_libraries(railcosim_outputs PRIVATE ${CMAKE_DL_LIBS})
-find_library(RAILCOSIM_MATIO_FILE NAMES matio HINTS ${RAILCOSIM_MATIO_LIBRARY_DIRS} REQUIRED)
-execute_process(COMMAND objdump -p ${RAILCOSIM_MATIO_FILE} OUTPUT_VARIABLE _rc_matio_elf ERROR_QUIET)
-if(_rc_matio_elf MATCHES "SONAME +([^ \n]+)")
-  set(_rc_matio_soname ${CMAKE_MATCH_1})
-else()
-  get_filename_component(_rc_matio_soname ${RAILCOSIM_MATIO_FILE} NAME)
-endif()
+# rc_soname(VAR PKG LIB): the SONAME of the library LIB that pkg-config's PKG points to.
+function(rc_soname var pkg lib)
+  find_library(${pkg}_FILE NAMES ${lib} HINTS ${${pkg}_LIBRARY_DIRS} REQUIRED)
+  execute_process(COMMAND objdump -p ${${pkg}_FILE} OUTPUT_VARIABLE _elf ERROR_QUIET)
+  if(_elf MATCHES "SONAME +([^ \n]+)")
+    set(${var} ${CMAKE_MATCH_1} PARENT_SCOPE)
+  else()
+    get_filename_component(_name ${${pkg}_FILE} NAME)
+    set(${var} ${_name} PARENT_SCOPE)
+  endif()
+endfunction()
+rc_soname(_rc_pcap_soname RAILCOSIM_PCAP pcap)
+rc_soname(_rc_matio_soname RAILCOSIM_MATIO matio)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/pcap_library.cpp PROPERTIES
+  COMPILE_DEFINITIONS "RAILCOSIM_PCAP_SONAME=\"${_rc_pcap_soname}\"")
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/matio_library.cpp PROPERTIES
   COMPILE_DEFINITIONS "RAILCOSIM_MATIO_SONAME=\"${_rc_matio_soname}\"")
 

@@ -1,7 +1,5 @@
 #include "outputs/pcap_writer.h"
 
-#include <pcap/pcap.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <stdexcept>
@@ -10,6 +8,7 @@
 
 #include "net/message_codec.h"
 #include "outputs/buffered_file.h"
+#include "outputs/pcap_library.h"
 
 namespace railcosim::outputs {
 namespace {
@@ -60,30 +59,32 @@ std::vector<std::uint8_t> pcap_record_data(const net::CopyRow& row, std::string_
 
 PcapWriter::PcapWriter(std::string path, const net::PacketLog& log)
     : path_(std::move(path)), tmp_(path_ + ".tmp"), log_(log) {
-  dead_ = pcap_open_dead_with_tstamp_precision(DLT_USER0, 65535, PCAP_TSTAMP_PRECISION_NANO);
+  const PcapLibrary& pcap = libpcap();  // throws WriteError if libpcap cannot be loaded
+  dead_ = pcap.open_dead_with_tstamp_precision(DLT_USER0, 65535, PCAP_TSTAMP_PRECISION_NANO);
   if (!dead_) throw WriteError("cannot create " + path_ + ": libpcap pcap_open_dead failed");
   // Our own FILE (not pcap_dump_open's path) so that every write error can be seen with ferror.
   file_ = std::fopen(tmp_.c_str(), "wb");
   if (!file_) {
     const int error = errno;
-    pcap_close(dead_);
+    pcap.close(dead_);
     throw_write_error("create", tmp_, error);
   }
   errno = 0;
-  dumper_ = pcap_dump_fopen(dead_, file_);
+  dumper_ = pcap.dump_fopen(dead_, file_);
   if (!dumper_) {
-    const std::string why = pcap_geterr(dead_);
+    const std::string why = pcap.geterr(dead_);
     std::fclose(file_);
     std::remove(tmp_.c_str());
-    pcap_close(dead_);
+    pcap.close(dead_);
     throw WriteError("cannot write " + tmp_ + ": libpcap: " + why);
   }
   check_stream("write");
 }
 
 PcapWriter::~PcapWriter() {
-  if (dumper_) pcap_dump_close(dumper_);  // closes file_
-  if (dead_) pcap_close(dead_);
+  // dead_ is set only once libpcap() has loaded.
+  if (dumper_) libpcap().dump_close(dumper_);  // closes file_
+  if (dead_) libpcap().close(dead_);
   if (!committed_) std::remove(tmp_.c_str());
 }
 
@@ -116,7 +117,7 @@ void PcapWriter::write(const Held& h) {
   header.ts.tv_usec = static_cast<suseconds_t>(h.at.ns() % 1'000'000'000);  // ns: nanosecond precision
   header.caplen = header.len = static_cast<bpf_u_int32>(h.data.size());
   errno = 0;
-  pcap_dump(reinterpret_cast<u_char*>(dumper_), &header, h.data.data());
+  libpcap().dump(reinterpret_cast<u_char*>(dumper_), &header, h.data.data());
   ++records_;
   check_stream("write");
 }
@@ -132,11 +133,11 @@ void PcapWriter::commit() {
     held_.pop();
   }
   errno = 0;
-  if (pcap_dump_flush(dumper_) != 0) throw_write_error("write", tmp_, errno ? errno : EIO);
+  if (libpcap().dump_flush(dumper_) != 0) throw_write_error("write", tmp_, errno ? errno : EIO);
   check_stream("write");
   // pcap_dump_close() fclose()s without reporting; after the checked flush it has nothing left
   // to write.
-  pcap_dump_close(dumper_);
+  libpcap().dump_close(dumper_);
   dumper_ = nullptr;
   file_ = nullptr;
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) throw_write_error("rename " + tmp_ + " to", path_, errno);

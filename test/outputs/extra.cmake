@@ -3,8 +3,9 @@
 if(TARGET railcosim)
   # test_outputs runs the program itself (cli_output_faults_test.cpp: resource limits, kills, locks).
   target_compile_definitions(test_outputs PRIVATE RAILCOSIM_CLI="$<TARGET_FILE:railcosim>")
-  # exports_test.cpp reads results.mat back with matio (railcosim_outputs itself only dlopens it).
-  target_link_libraries(test_outputs PRIVATE PkgConfig::RAILCOSIM_MATIO)
+  # exports_test.cpp reads results.mat and packets.pcap back with matio and libpcap
+  # (railcosim_outputs itself only dlopens them).
+  target_link_libraries(test_outputs PRIVATE PkgConfig::RAILCOSIM_MATIO PkgConfig::RAILCOSIM_PCAP)
   add_dependencies(test_outputs railcosim)
   set(_rc_out ${PROJECT_BINARY_DIR}/test-outputs-cli)
   # The attack on train 3, whose folder and stdout (${_rc_out}-attack-train3.out) the tests below read.
@@ -15,6 +16,11 @@ if(TARGET railcosim)
   add_test(NAME cli_run_prints_the_five_line_result_then_the_files
     COMMAND sh -c "test \"$(cut -d: -f1 ${_rc_out}-attack-train3.out | tr '\\n' ' ')\" = 'outcome errors packets drops detection results report ' && grep -q '^outcome: completed, 100 s simulated, 3 followers, ideal network; warnings: none$' ${_rc_out}-attack-train3.out && grep -q '^detection: 1 of 1 cut-off detected (delay 0.002 s), 0 missed; 0 false alarms$' ${_rc_out}-attack-train3.out")
   set_tests_properties(cli_run_prints_the_five_line_result_then_the_files PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
+  # libpcap and libmatio (and their chains: libdbus, libsystemd, HDF5, ...) are dlopened by the
+  # runs that write packets.pcap or results.mat (outputs/pcap_library.h, matio_library.h), not
+  # loaded by every process at start-up.
+  add_test(NAME cli_start_up_loads_neither_libpcap_nor_libmatio
+    COMMAND sh -c "ldd $<TARGET_FILE:railcosim> > ${PROJECT_BINARY_DIR}/test-outputs-cli-ldd.out && grep -q 'libc[.]so' ${PROJECT_BINARY_DIR}/test-outputs-cli-ldd.out && ! grep -E 'lib(pcap|matio|hdf5|dbus-1|systemd)[.]' ${PROJECT_BINARY_DIR}/test-outputs-cli-ldd.out")
   # --version: the version summary.json records.
   add_test(NAME cli_version_is_the_one_in_summary_json
     COMMAND sh -c "out=\"$($<TARGET_FILE:railcosim> --version)\" && v=\"$(echo \"$out\" | sed -n 's/^railcosim \\([^ ][^ ]*\\)$/\\1/p')\" && test -n \"$v\" && grep -q \"^  .railcosim_version.: .$v.,$\" ${_rc_out}/attack-train3/summary.json")
