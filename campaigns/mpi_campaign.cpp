@@ -1,9 +1,11 @@
 #include "campaigns/mpi_campaign.h"
 
-#include <mpi.h>
-
 #include <chrono>
+#include <cstdint>
+#include <initializer_list>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_loader.h"
@@ -18,11 +20,20 @@ namespace {
 
 enum Tag : int { kReady = 1, kResult = 2, kWork = 3, kStop = 4, kCounts = 5 };
 
-void broadcast_text(std::string& text) {
-  unsigned long long n = text.size();
-  MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_COMM_WORLD);
-  text.resize(n);
-  if (n > 0) MPI_Bcast(text.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+// kWork's run index and kCounts' two counts: u64s, little-endian.
+std::string u64s(std::initializer_list<std::uint64_t> values) {
+  std::string out;
+  for (std::uint64_t v : values) {
+    for (int i = 0; i < 8; ++i) out.push_back(static_cast<char>(v >> (8 * i)));
+  }
+  return out;
+}
+
+std::uint64_t u64_at(const std::string& bytes, std::size_t i) {
+  if (bytes.size() < 8 * (i + 1)) throw std::runtime_error("MPI campaign: a message shorter than its counts");
+  std::uint64_t v = 0;
+  for (int b = 0; b < 8; ++b) v |= std::uint64_t(static_cast<unsigned char>(bytes[8 * i + b])) << (8 * b);
+  return v;
 }
 
 // The CLI's exit statuses (tools/railcosim/main.cpp), so that every rank of a job that could not
@@ -33,14 +44,14 @@ int exit_status_of(const std::exception& e) {
   return 1;
 }
 
-void worker() {
+void worker(MpiTransport& mpi) {
   std::string verdict;
-  broadcast_text(verdict);  // rank 0's verdict on the folder and the file: empty, or "<status> <message>"
+  mpi.broadcast(verdict);  // rank 0's verdict on the folder and the file: empty, or "<status> <message>"
   if (!verdict.empty()) throw MpiWorkerAbort(std::stoi(verdict), verdict.substr(verdict.find(' ') + 1));
   std::string file, out_dir, sha256;
-  broadcast_text(file);
-  broadcast_text(out_dir);
-  broadcast_text(sha256);
+  mpi.broadcast(file);
+  mpi.broadcast(out_dir);
+  mpi.broadcast(sha256);
   const CampaignContext context = make_campaign_context(load_campaign(file), out_dir);
   if (context.campaign.sha256 != sha256) {
     throw std::runtime_error(file + " changed while the job started (rank 0 read sha256 " + sha256 + ", this rank " +
@@ -48,40 +59,29 @@ void worker() {
   }
   GoldenCache goldens(8 + context.campaign.seeds.size());  // as campaign_runner.cpp
   scenarios::GainCache gains;
-  MPI_Send(nullptr, 0, MPI_BYTE, 0, kReady, MPI_COMM_WORLD);
+  mpi.send(0, kReady, {});
   for (;;) {
-    unsigned long long index = 0;
-    MPI_Status st;
-    MPI_Recv(&index, 1, MPI_UNSIGNED_LONG_LONG, 0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-    if (st.MPI_TAG == kStop) break;
-    const PlannedRun& run = context.plan.runs.at(index);
+    const MpiTransport::Message order = mpi.receive(0, MpiTransport::kAny);
+    if (order.tag == kStop) break;
+    const PlannedRun& run = context.plan.runs.at(u64_at(order.bytes, 0));
     RunResult result;
     try {
       result = execute_run(context, run, goldens, gains);
     } catch (const std::exception& e) {  // as on a thread: the run fails, the campaign goes on
       result = failed_run(run, e.what());
     }
-    const std::string bytes = encode(result);
-    MPI_Send(bytes.data(), static_cast<int>(bytes.size()), MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
+    mpi.send(0, kResult, encode(result));
   }
-  unsigned long long counts[2] = {goldens.computed(), gains.solved()};
-  MPI_Send(counts, 2, MPI_UNSIGNED_LONG_LONG, 0, kCounts, MPI_COMM_WORLD);
+  mpi.send(0, kCounts, u64s({goldens.computed(), gains.solved()}));
 }
 
 }  // namespace
 
-int mpi_rank() {
-  int rank = 0;
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
-  return rank;
-}
-
-CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const CampaignOptions& options) {
-  int size = 1;
-  MPI_Comm_size(MPI_COMM_WORLD, &size);
+CampaignOutcome run_campaign_mpi(MpiTransport& mpi, const std::string& campaign_file, const CampaignOptions& options) {
+  const int size = mpi.size();
   if (size == 1) return run_campaign(campaign_file, options);
-  if (mpi_rank() != 0) {
-    worker();
+  if (mpi.rank() != 0) {
+    worker(mpi);
     return {};
   }
 
@@ -112,30 +112,25 @@ CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const Campaig
     progress.failed = count_failed(*db, mine);
   } catch (const std::exception& e) {
     std::string verdict = std::to_string(exit_status_of(e)) + " " + e.what();
-    broadcast_text(verdict);
+    mpi.broadcast(verdict);
     throw;
   }
   std::string ok;
-  broadcast_text(ok);
+  mpi.broadcast(ok);
   std::string file = campaign_file, out = options.out_dir, sha256 = context->campaign.sha256;
-  broadcast_text(file);
-  broadcast_text(out);
-  broadcast_text(sha256);
+  mpi.broadcast(file);
+  mpi.broadcast(out);
+  mpi.broadcast(sha256);
   outcome.database = folder->database();
 
   std::size_t next = 0;
   int active = size - 1;
   std::exception_ptr fatal;
   while (active > 0) {
-    MPI_Status st;
-    MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-    int count = 0;
-    MPI_Get_count(&st, MPI_BYTE, &count);
-    std::string bytes(static_cast<std::size_t>(count), '\0');
-    MPI_Recv(bytes.data(), count, MPI_BYTE, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (st.MPI_TAG == kResult && !fatal) {
+    const MpiTransport::Message m = mpi.receive(MpiTransport::kAny, MpiTransport::kAny);
+    if (m.tag == kResult && !fatal) {
       try {
-        const RunResult result = decode_run_result(bytes);
+        const RunResult result = decode_run_result(m.bytes);
         db->record(result);
         count_recorded(progress, result.run.status == RunStatus::failed, ++outcome.ran,
                        std::chrono::duration<double>(clock::now() - started).count());
@@ -145,14 +140,12 @@ CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const Campaig
       }
     }
     if (next < todo.size() && !fatal) {
-      unsigned long long index = todo[next++];
-      MPI_Send(&index, 1, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kWork, MPI_COMM_WORLD);
+      mpi.send(m.source, kWork, u64s({todo[next++]}));
     } else {
-      unsigned long long none = 0, counts[2] = {0, 0};
-      MPI_Send(&none, 1, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kStop, MPI_COMM_WORLD);
-      MPI_Recv(counts, 2, MPI_UNSIGNED_LONG_LONG, st.MPI_SOURCE, kCounts, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      outcome.golden_runs += counts[0];
-      outcome.syntheses += counts[1];
+      mpi.send(m.source, kStop, u64s({0}));
+      const MpiTransport::Message counts = mpi.receive(m.source, kCounts);
+      outcome.golden_runs += u64_at(counts.bytes, 0);
+      outcome.syntheses += u64_at(counts.bytes, 1);
       --active;
     }
   }

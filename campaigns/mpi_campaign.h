@@ -5,15 +5,16 @@
 // readable on every node, as must DIR for kept run folders), runs a run exactly as a thread would
 // (campaigns/run_executor.h) and sends the encoded RunResult back; rank 0 records it. The rows are
 // those of `-j N`. With one rank, the runs go on a thread pool of options.jobs workers instead.
-// Built only when CMake finds MPI (RAILCOSIM_HAVE_MPI).
+// MPI itself is behind campaigns/mpi_transport.h (the railcosim command opens it only for --mpi).
 #include "campaigns/campaign_runner.h"
+#include "campaigns/mpi_transport.h"
 
 namespace railcosim::campaigns {
 
-// Call between MPI_Init and MPI_Finalize, on every rank. Rank 0 returns the outcome and throws
-// what run_campaign would; a worker returns an empty outcome, and throws MpiWorkerAbort when
-// rank 0 could not start (rank 0 reports why).
-CampaignOutcome run_campaign_mpi(const std::string& campaign_file, const CampaignOptions& options);
+// Call on every rank with its transport. Rank 0 returns the outcome and throws what run_campaign
+// would; a worker returns an empty outcome, and throws MpiWorkerAbort when rank 0 could not
+// start (rank 0 reports why).
+CampaignOutcome run_campaign_mpi(MpiTransport& mpi, const std::string& campaign_file, const CampaignOptions& options);
 
 class MpiWorkerAbort : public std::runtime_error {
  public:
@@ -24,8 +25,5 @@ class MpiWorkerAbort : public std::runtime_error {
  private:
   int exit_status_;
 };
-
-// This process's rank in MPI_COMM_WORLD.
-int mpi_rank();
 
 }  // namespace railcosim::campaigns

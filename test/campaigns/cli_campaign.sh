@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The campaign commands as a user meets them: exit statuses and messages, dry run, report rebuild,
-# merge of shards, and the same rows under `mpirun -np 2 ... --mpi` as at -j 1 (when mpirun is
-# installed). Usage: cli_campaign.sh RAILCOSIM SOURCE_DIR
+# merge of shards, and the same rows under `mpirun -np 2|3 ... --mpi` as at -j 1 (when mpirun is
+# installed), MPI's module opened for --mpi only. Usage: cli_campaign.sh RAILCOSIM SOURCE_DIR
 set -uo pipefail
 R="$1"
 SRC="$2"
@@ -122,7 +122,23 @@ if command -v mpirun >/dev/null; then
   timeout 120 mpirun -np 2 "$R" campaign "$T/bad.yaml" --out "$T/mpibad" --mpi >"$T/out" 2>&1; expect "mpirun: a bad campaign file exits 2 on every rank" 2 $?
   timeout 120 mpirun -np 2 "$R" campaign "$T/c.yaml" --out "$T/mine" --mpi >"$T/out" 2>&1; expect "mpirun: a folder refused exits 3" 3 $?
   contains "mpirun: notes kept" "$T/mine/notes.txt" "precious"
+  timeout 300 mpirun -np 3 "$R" campaign "$T/c.yaml" --out "$T/mpi3" --mpi >"$T/out" 2>&1; expect "mpirun -np 3 --mpi" 0 $?
+  same_rows "mpirun -np 3 --mpi: the same rows in every table as -j 1" "$T/j1" "$T/mpi3"
 else
   echo "skip: mpirun not installed"
+fi
+# MPI is in librailcosim_mpi.so next to railcosim, opened for --mpi only: no process loads libmpi
+# at start-up, and a railcosim without the module next to it says which file it could not load.
+module="$(dirname "$R")/librailcosim_mpi.so"
+if [[ -e "$module" ]]; then
+  ldd "$R" >"$T/ldd" 2>&1
+  if grep -q 'libmpi' "$T/ldd"; then echo "FAIL: railcosim loads MPI at start-up:"; grep libmpi "$T/ldd"; fail=1
+  else echo "ok: railcosim does not load MPI at start-up"; fi
+  mkdir -p "$T/alone" && cp "$R" "$T/alone/railcosim"
+  "$T/alone/railcosim" campaign "$T/c.yaml" --out "$T/alone/out" --mpi >"$T/out" 2>&1; expect "--mpi without the module" 2 $?
+  contains "--mpi without the module names it" "$T/out" "railcosim: --mpi: cannot load $T/alone/librailcosim_mpi.so: "
+  [[ -e "$T/alone/out" ]] && { echo "FAIL: --mpi without the module wrote $T/alone/out"; fail=1; }
+else
+  echo "skip: built without MPI ($module absent)"
 fi
 exit $fail

@@ -16,11 +16,9 @@
 #include "campaigns/campaign_loader.h"
 #include "campaigns/campaign_report.h"
 #include "campaigns/campaign_runner.h"
+#include "campaigns/mpi_campaign.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_plan.h"
-#ifdef RAILCOSIM_HAVE_MPI
-#include "campaigns/mpi_campaign.h"
-#endif
 
 namespace railcosim::cli {
 namespace {
@@ -88,7 +86,7 @@ int exit_status(const campaigns::CampaignOutcome& o) {
 
 }  // namespace
 
-int do_campaign(const CampaignArgs& args, int argc, char** argv) {
+int do_campaign(const CampaignArgs& args, int argc, char** argv, campaigns::MpiTransport* mpi) {
   (void)argc;
   (void)argv;
   campaigns::CampaignOptions options;
@@ -117,17 +115,16 @@ int do_campaign(const CampaignArgs& args, int argc, char** argv) {
   }
   ProgressPrinter printer;
   if (args.mpi) {
-#ifdef RAILCOSIM_HAVE_MPI
-    const bool root = campaigns::mpi_rank() == 0;
+    if (mpi == nullptr) {
+      std::cerr << "railcosim: --mpi: this railcosim was built without MPI (install libopenmpi-dev and rebuild)\n";
+      return 2;
+    }
+    const bool root = mpi->rank() == 0;
     if (root) options.progress = [&printer](const campaigns::Progress& p) { printer(p); };
-    const campaigns::CampaignOutcome o = campaigns::run_campaign_mpi(args.file, options);
+    const campaigns::CampaignOutcome o = campaigns::run_campaign_mpi(*mpi, args.file, options);
     if (!root) return 0;
     print_result(args.out_dir, o);
     return exit_status(o);
-#else
-    std::cerr << "railcosim: --mpi: this railcosim was built without MPI (install libopenmpi-dev and rebuild)\n";
-    return 2;
-#endif
   }
   options.progress = [&printer](const campaigns::Progress& p) { printer(p); };
   const campaigns::CampaignOutcome o = campaigns::run_campaign(args.file, options);

@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+namespace railcosim::campaigns {
+class MpiTransport;
+}
+
 namespace railcosim::cli {
 
 struct CampaignArgs {
@@ -13,7 +17,9 @@ struct CampaignArgs {
   bool dry_run = false;
 };
 
-int do_campaign(const CampaignArgs& args, int argc, char** argv);
+// `mpi`: this rank's transport under `--mpi` (tools/railcosim/main.cpp opens it), null in a
+// railcosim built without MPI.
+int do_campaign(const CampaignArgs& args, int argc, char** argv, campaigns::MpiTransport* mpi = nullptr);
 int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs);
 // `railcosim report DIR` on a campaign folder.
 int do_campaign_report(const std::string& dir);

@@ -25,9 +25,11 @@
 #include <vector>
 
 #ifdef RAILCOSIM_HAVE_MPI
-#include <mpi.h>
+#include <filesystem>
+#include <system_error>
 
 #include "campaigns/mpi_campaign.h"
+#include "campaigns/mpi_transport.h"
 #endif
 
 #include "campaign_command.h"
@@ -209,27 +211,42 @@ int do_params(const std::string& update_file) {
 }
 
 #ifdef RAILCOSIM_HAVE_MPI
-// `campaign --mpi`: MPI lives from here to the end of the campaign. Rank 0's errors go to main's
-// handlers (one message, the usual exit status); a worker whose rank 0 could not start exits 1
-// quietly (rank 0 says why); any other worker failure aborts the job rather than leave rank 0
-// waiting for a result that never comes.
+// librailcosim_mpi.so in the folder of this program (/proc/self/exe: the file, not argv[0]).
+std::string mpi_module_path() {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return RAILCOSIM_MPI_MODULE;  // dlopen's own search then, and its message if absent
+  return (self.parent_path() / RAILCOSIM_MPI_MODULE).string();
+}
+
+// `campaign --mpi`: MPI (opened from librailcosim_mpi.so, so that no other command loads it)
+// lives from here to the end of the campaign. Rank 0's errors go to main's handlers (one
+// message, the usual exit status); a worker whose rank 0 could not start exits 1 quietly (rank 0
+// says why); any other worker failure aborts the job rather than leave rank 0 waiting for a
+// result that never comes.
 int run_under_mpi(const railcosim::cli::CampaignArgs& args, int argc, char** argv) {
-  MPI_Init(&argc, &argv);
-  const bool root = railcosim::campaigns::mpi_rank() == 0;
+  std::unique_ptr<railcosim::campaigns::MpiTransport> mpi;
+  try {
+    mpi = railcosim::campaigns::open_mpi_transport(mpi_module_path(), argc, argv);
+  } catch (const railcosim::campaigns::MpiModuleError& e) {
+    std::cerr << "railcosim: --mpi: " << e.what() << "\n";
+    return kInvalid;  // as a railcosim built without MPI
+  }
+  const bool root = mpi->rank() == 0;
   std::exception_ptr error;
   int code = kOk;
   try {
-    code = railcosim::cli::do_campaign(args, argc, argv);
+    code = railcosim::cli::do_campaign(args, argc, argv, mpi.get());
   } catch (const railcosim::campaigns::MpiWorkerAbort& e) {
     code = e.exit_status();
   } catch (const std::exception& e) {
     if (!root) {
-      std::cerr << "railcosim: MPI rank " << railcosim::campaigns::mpi_rank() << " failed: " << e.what() << "\n";
-      MPI_Abort(MPI_COMM_WORLD, kRunFailed);
+      std::cerr << "railcosim: MPI rank " << mpi->rank() << " failed: " << e.what() << "\n";
+      mpi->abort(kRunFailed);
     }
     error = std::current_exception();
   }
-  MPI_Finalize();
+  mpi.reset();  // MPI_Finalize
   if (error) std::rethrow_exception(error);
   return code;
 }
