@@ -1,10 +1,6 @@
 #include "outputs/matio_library.h"
 
-#include <dlfcn.h>
-
-#include <string>
-
-#include "outputs/buffered_file.h"
+#include "outputs/dynamic_library.h"
 
 #ifndef RAILCOSIM_MATIO_SONAME
 #define RAILCOSIM_MATIO_SONAME "libmatio.so"
@@ -13,36 +9,21 @@
 namespace railcosim::outputs {
 namespace {
 
-template <class F>
-void resolve(void* handle, F& slot, const char* name) {
-  void* symbol = dlsym(handle, name);
-  if (symbol == nullptr) {
-    throw WriteError(std::string("cannot write results.mat: ") + RAILCOSIM_MATIO_SONAME + " has no " + name);
-  }
-  slot = reinterpret_cast<F>(symbol);
-}
-
 MatioLibrary load() {
-  // The library railcosim was built against (its SONAME, found by CMake): the same ABI as matio.h.
-  void* handle = dlopen(RAILCOSIM_MATIO_SONAME, RTLD_NOW | RTLD_LOCAL);
-  if (handle == nullptr) {
-    const char* why = dlerror();
-    throw WriteError(std::string("cannot write results.mat: cannot load ") + RAILCOSIM_MATIO_SONAME + ": " +
-                     (why ? why : "dlopen failed"));
-  }
+  const DynamicLibrary library(RAILCOSIM_MATIO_SONAME, "results.mat");
   MatioLibrary m{};
-  resolve(handle, m.LogInitFunc, "Mat_LogInitFunc");
-  resolve(handle, m.CreateVer, "Mat_CreateVer");
-  resolve(handle, m.Open, "Mat_Open");
-  resolve(handle, m.Close, "Mat_Close");
-  resolve(handle, m.VarCreate, "Mat_VarCreate");
-  resolve(handle, m.VarCreateStruct2, "Mat_VarCreateStruct2");
-  resolve(handle, m.VarSetStructFieldByIndex, "Mat_VarSetStructFieldByIndex");
-  resolve(handle, m.VarSetCell, "Mat_VarSetCell");
-  resolve(handle, m.VarWrite, "Mat_VarWrite");
-  resolve(handle, m.VarReadNextInfo, "Mat_VarReadNextInfo");
-  resolve(handle, m.VarFree, "Mat_VarFree");
-  return m;  // the handle stays open for the process
+  library.resolve(m.LogInitFunc, "Mat_LogInitFunc");
+  library.resolve(m.CreateVer, "Mat_CreateVer");
+  library.resolve(m.Open, "Mat_Open");
+  library.resolve(m.Close, "Mat_Close");
+  library.resolve(m.VarCreate, "Mat_VarCreate");
+  library.resolve(m.VarCreateStruct2, "Mat_VarCreateStruct2");
+  library.resolve(m.VarSetStructFieldByIndex, "Mat_VarSetStructFieldByIndex");
+  library.resolve(m.VarSetCell, "Mat_VarSetCell");
+  library.resolve(m.VarWrite, "Mat_VarWrite");
+  library.resolve(m.VarReadNextInfo, "Mat_VarReadNextInfo");
+  library.resolve(m.VarFree, "Mat_VarFree");
+  return m;
 }
 
 }  // namespace

@@ -1,10 +1,6 @@
 #include "outputs/pcap_library.h"
 
-#include <dlfcn.h>
-
-#include <string>
-
-#include "outputs/buffered_file.h"
+#include "outputs/dynamic_library.h"
 
 #ifndef RAILCOSIM_PCAP_SONAME
 #define RAILCOSIM_PCAP_SONAME "libpcap.so"
@@ -13,32 +9,17 @@
 namespace railcosim::outputs {
 namespace {
 
-template <class F>
-void resolve(void* handle, F& slot, const char* name) {
-  void* symbol = dlsym(handle, name);
-  if (symbol == nullptr) {
-    throw WriteError(std::string("cannot write packets.pcap: ") + RAILCOSIM_PCAP_SONAME + " has no " + name);
-  }
-  slot = reinterpret_cast<F>(symbol);
-}
-
 PcapLibrary load() {
-  // The library railcosim was built against (its SONAME, found by CMake): the same ABI as pcap.h.
-  void* handle = dlopen(RAILCOSIM_PCAP_SONAME, RTLD_NOW | RTLD_LOCAL);
-  if (handle == nullptr) {
-    const char* why = dlerror();
-    throw WriteError(std::string("cannot write packets.pcap: cannot load ") + RAILCOSIM_PCAP_SONAME + ": " +
-                     (why ? why : "dlopen failed"));
-  }
+  const DynamicLibrary library(RAILCOSIM_PCAP_SONAME, "packets.pcap");
   PcapLibrary p{};
-  resolve(handle, p.open_dead_with_tstamp_precision, "pcap_open_dead_with_tstamp_precision");
-  resolve(handle, p.close, "pcap_close");
-  resolve(handle, p.geterr, "pcap_geterr");
-  resolve(handle, p.dump_fopen, "pcap_dump_fopen");
-  resolve(handle, p.dump, "pcap_dump");
-  resolve(handle, p.dump_flush, "pcap_dump_flush");
-  resolve(handle, p.dump_close, "pcap_dump_close");
-  return p;  // the handle stays open for the process
+  library.resolve(p.open_dead_with_tstamp_precision, "pcap_open_dead_with_tstamp_precision");
+  library.resolve(p.close, "pcap_close");
+  library.resolve(p.geterr, "pcap_geterr");
+  library.resolve(p.dump_fopen, "pcap_dump_fopen");
+  library.resolve(p.dump, "pcap_dump");
+  library.resolve(p.dump_flush, "pcap_dump_flush");
+  library.resolve(p.dump_close, "pcap_dump_close");
+  return p;
 }
 
 }  // namespace
