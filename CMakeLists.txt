@@ -22,6 +22,12 @@ option(RAILCOSIM_BUILD_BENCH "Build the benchmarks in tools/bench" ON)
 # libraries the targets use (core .. outputs), instrumented for libFuzzer, ASan and UBSan.
 option(RAILCOSIM_FUZZ "Build the libFuzzer targets in test/fuzz (clang only)" OFF)
 
+# No fused multiply-add contraction anywhere: the outputs are pinned bit for bit (golden hashes),
+# and trains/amets.h's quiet-first decision equals the full evaluation of eq. (12) only if every
+# expression is evaluated as written. GCC contracts by default where the target has FMA (aarch64,
+# -march=native); x86-64's baseline has no FMA, so there this changes no instruction.
+add_compile_options(-ffp-contract=off)
+
 add_library(railcosim_warnings INTERFACE)
 target_compile_options(railcosim_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${RAILCOSIM_WERROR}>:-Werror>)

@@ -24,6 +24,7 @@ class CsvLine {
   // Time::to_string's text: exact decimal seconds.
   void time(core::Time t) { end_ = t.format(room(core::Time::kMaxChars)); }
   template <std::integral I>
+    requires(sizeof(I) <= 8)  // at most 20 characters: within kMaxNumber
   void integer(I v) {
     end_ = std::to_chars(room(kMaxNumber), cap_, v).ptr;
   }

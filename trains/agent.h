@@ -64,7 +64,9 @@ class Agent {
   // Whether decide() at this instant evaluates the detector (and so needs the ground truth).
   bool evaluates_detector() const;
   // AMETS at sampling instant t with the parameters in force; truly_cut_off is the ground truth
-  // (used only for statistics and the record). Updates the memory and the held inputs.
+  // (used only for statistics and the record). Updates the memory and the held inputs. `amets`
+  // must be the parameters of the last apply_amets (or, before any, of every call so far): the
+  // agent keeps θ_mem under their weights (AgentState::theta_mem).
   Decision decide(core::Time t, const AmetsParams& amets, core::Time hybrid_period,
                   bool truly_cut_off);
   // At a relay opportunity t (a τ_I tick; every instant under on_change), after decide(t): the

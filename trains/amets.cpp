@@ -51,6 +51,9 @@ double adaptive_threshold_lower_bound(double rho_min, double rho_max, double gam
   // NaN x; a NaN θ then fails the caller's comparison). So ϱ = ϱ_M - (ϱ_M - ϱ_i) t >=
   // ϱ_M - (ϱ_M - ϱ_i) t_hi, and both evaluations err by a few ulp of ϱ_M at most: subtracting
   // 1e-13 ϱ_M covers them with room to spare, a relative margin of at least 9e-14 of ϱ <= ϱ_M.
+  // With a subnormal ϱ_M the margin vanishes beside the roundings, which are absolute there (one
+  // subnormal ulp each): no bound then (0 is always one).
+  if (!(rho_max >= 0x1p-960)) return 0.0;
   const double x = gamma * (theta[0] * theta[0] + theta[1] * theta[1]);
   const double t_hi = std::min(1.0, x * (1.0 + 1e-13));
   const double lo = rho_max - (rho_max - rho_min) * t_hi - 1e-13 * rho_max;

@@ -92,9 +92,11 @@ TriggerEvaluation evaluate_trigger(const AmetsParams& params, const TriggerMemor
                                    const Vec2& theta);
 // The same, but when (C e)² <= ϱ_lo (C θ)² with ϱ_lo = adaptive_threshold_lower_bound, the
 // trigger is quiet whatever ϱ_i(t) is, and nothing more is computed (deferred). The margin of
-// ϱ_lo (>= 9e-14 relative) is far beyond the rounding of (12)'s three products in any order of
-// evaluation (fused or not, a few 1e-16), so evaluate_trigger would find h_i <= 0 too: the
-// decision is the same, bit for bit. Otherwise it is evaluate_trigger.
+// ϱ_lo (>= 9e-14 relative) is far beyond the rounding of (12)'s three products (a few 1e-16),
+// so evaluate_trigger would find h_i <= 0 too: the decision is the same, bit for bit. Otherwise
+// it is evaluate_trigger. Both as written: the build turns off FMA contraction
+// (-ffp-contract=off, CMakeLists.txt), which would evaluate one product of (12) differently here
+// and there.
 TriggerEvaluation evaluate_trigger_quiet_first(const AmetsParams& params, const TriggerMemory& memory,
                                                const Vec2& theta);
 // Both with θ_mem = memory.weighted(params.weights) already known (an agent keeps it: it changes

@@ -209,7 +209,10 @@ struct Fleet::Impl {
 
   ~Impl() {
     for (core::EventId id : change_events) ctx.scheduler.cancel(id);
-    if (shared != nullptr) shared->agents_by_fleet[order] = {};
+    if (shared != nullptr) {
+      shared->agents_by_fleet[order] = {};
+      shared->agent_bytes -= agents.size() * sizeof(Agent);
+    }
   }
 
   core::SimContext& ctx;
@@ -503,10 +506,10 @@ Fleet::Fleet(core::SimContext& ctx, net::DeliveryModel& network, FleetConfig con
   for (std::size_t i = 0; i < n; ++i) {
     im.agents.emplace_back(agent_params(cf, static_cast<net::NodeId>(i + 1), im.start, &hops), cache);
   }
-  im.shared = &sh;
   im.order = sh.agents_by_fleet.size();
   sh.agents_by_fleet.emplace_back(im.agents);
   sh.agent_bytes += n * sizeof(Agent);
+  im.shared = &sh;  // last: ~Impl undoes the two lines above only if they were done
   network.attach(net::kLeader, [](const net::Message&) {});
   for (Agent& agent : im.agents) {
     Agent* ag = &agent;

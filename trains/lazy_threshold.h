@@ -4,7 +4,8 @@
 // (evaluate_trigger_quiet_first, amets.h), and only the time series (at its record period) and
 // the events of sent samples print it. Its tanh was a tenth of the paper case's simulation time.
 // The value, once computed, is bit for bit what trigger_threshold gives for the same θ_i and
-// parameters, whenever it is read.
+// parameters, whenever it is read. value() caches what it computes: like the agent that holds it,
+// not to be read from two threads at once.
 #include "trains/amets.h"
 
 namespace railcosim::trains {

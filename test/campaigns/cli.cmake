@@ -2,7 +2,8 @@
 # mpirun -np 2 --mpi against -j 1. Included from extra.cmake.
 if(TARGET railcosim)
   add_test(NAME cli_campaign_commands
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/cli_campaign.sh $<TARGET_FILE:railcosim> ${PROJECT_SOURCE_DIR})
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/campaigns/cli_campaign.sh $<TARGET_FILE:railcosim> ${PROJECT_SOURCE_DIR}
+                   $<IF:$<TARGET_EXISTS:railcosim_mpi>,1,0>)
   set_tests_properties(cli_campaign_commands PROPERTIES TIMEOUT 900)
   # The paper reproduction campaign (tools/paper-reproduction.sh, docs/paper-reproduction.md) stays
   # valid against the paper scenarios: a dry run accepts it, plans its 14 runs and writes nothing.

@@ -2,9 +2,11 @@
 # The campaign commands as a user meets them: exit statuses and messages, dry run, report rebuild,
 # merge of shards, and the same rows under `mpirun -np 2|3 ... --mpi` as at -j 1 (when mpirun is
 # installed), MPI's module opened for --mpi only. Usage: cli_campaign.sh RAILCOSIM SOURCE_DIR
+# [HAVE_MPI] (1 when CMake built librailcosim_mpi.so: then it must be next to RAILCOSIM).
 set -uo pipefail
 R="$1"
 SRC="$2"
+HAVE_MPI="${3:-0}"
 T="$(mktemp -d)"
 trap 'rm -rf "$T"' EXIT
 fail=0
@@ -138,6 +140,8 @@ if [[ -e "$module" ]]; then
   "$T/alone/railcosim" campaign "$T/c.yaml" --out "$T/alone/out" --mpi >"$T/out" 2>&1; expect "--mpi without the module" 2 $?
   contains "--mpi without the module names it" "$T/out" "railcosim: --mpi: cannot load $T/alone/librailcosim_mpi.so: "
   [[ -e "$T/alone/out" ]] && { echo "FAIL: --mpi without the module wrote $T/alone/out"; fail=1; }
+elif [[ "$HAVE_MPI" == 1 ]]; then
+  echo "FAIL: built with MPI but $module is absent"; fail=1
 else
   echo "skip: built without MPI ($module absent)"
 fi

@@ -116,6 +116,45 @@ TEST(AmetsQuietFirst, NonFiniteOrZeroInputsDecideAsTheFullEvaluation) {
   }
 }
 
+// Valid but subnormal ϱ_i, ϱ_M: the roundings of (13) are absolute there, and a relative margin
+// would put the bound above ϱ (found by review: deferred while the full evaluation fires).
+TEST(AmetsQuietFirst, WithSubnormalThresholdsThereIsNoBoundAndTheDecisionIsTheFullOne) {
+  AmetsParams p;
+  p.weights = {1.0};
+  p.rho_min = 0x1p-1074;
+  p.rho_max = 0x1p-1073;
+  p.gamma = 0.4236;
+  p.c = {1e300, 1.0};
+  p.validate();
+  const Vec2 theta{1.0, 0.0};
+  EXPECT_EQ(adaptive_threshold_lower_bound(p.rho_min, p.rho_max, p.gamma, theta), 0.0);
+  const Vec2 theta_mem{1.0, 2.8e138};
+  const TriggerEvaluation full = evaluate_trigger(p, theta_mem, theta);
+  const TriggerEvaluation fast = evaluate_trigger_quiet_first(p, theta_mem, theta);
+  ASSERT_TRUE(full.fire);
+  EXPECT_TRUE(fast.fire);
+  EXPECT_FALSE(fast.deferred);
+  EXPECT_EQ(bits(fast.h), bits(full.h));
+  // Subnormal thresholds with ordinary data: every decision the full one.
+  core::RandomStream rng(31, "amets-subnormal");
+  for (int k = 0; k < 100000; ++k) {
+    AmetsParams q;
+    q.weights = {1.0};
+    q.rho_min = std::ldexp(1.0 + rng.uniform(), -1074 + static_cast<int>(rng.uniform_index(120)));
+    q.rho_max = std::min(1.0, q.rho_min * std::pow(2.0, rng.uniform(0.0, 200.0)));
+    q.gamma = std::pow(10.0, rng.uniform(-8.0, 4.0));
+    q.c = {std::pow(10.0, rng.uniform(-3.0, 300.0)), 1.0};
+    q.validate();
+    const double scale = std::pow(10.0, rng.uniform(-8.0, 150.0));
+    const Vec2 th{scale * rng.normal(), scale * rng.normal()};
+    const Vec2 mem{th[0] + scale * rng.normal(), th[1] + scale * rng.normal()};
+    const TriggerEvaluation f = evaluate_trigger(q, mem, th);
+    const TriggerEvaluation g = evaluate_trigger_quiet_first(q, mem, th);
+    ASSERT_EQ(g.fire, f.fire) << k;
+    ASSERT_TRUE(!g.deferred || !f.fire) << k;
+  }
+}
+
 TEST(AmetsQuietFirst, TheFixedLawIsNeverDeferred) {
   AmetsParams p;
   p.law = ThresholdLaw::fixed;
