@@ -72,9 +72,9 @@ inline constexpr double kMatTimeseriesRowMemory = 15 * 8, kMatPacketsRowMemory =
                         kMatEventsRowMemory = 3 * 8 + 3 * (12 + 60) + 2 * 8;
 
 // Bytes per train (leaders included) the simulation and its run record hold however long the run:
-// the state, models and counters (measured 3.5 KiB per train by tools/bench/scale_benchmark at
+// the state, models and counters (measured 3.6 KiB per train by tools/bench/scale_benchmark at
 // 10^3..10^4 trains) and the record's numbers (`railcosim run --no-report` of the benchmark's
-// platoons for 1 h: 5.6 KiB per train of peak RSS between 1000 and 2000 trains).
+// platoons for 1 h: 5.7 KiB per train of peak RSS between 1000 and 2000 trains).
 inline constexpr double kTrainMemoryBytes = 6 * 1024;
 // The report's plots (outputs/report_series.h) thin each train's series to between cap and 2 cap
 // points, the cap shared out over the fleet: ~12 000 time-series points per plot in total (at

@@ -24,7 +24,7 @@ struct FleetShared {
   // The fleets ask for their agents ahead of use (Agent::prefetch_object/prefetch_state) only
   // when agent_bytes exceeds this: beyond a core's L2 an instant no longer finds the agents in
   // cache (10^4 trains: 14 MB, more with their heap blocks), below it the hints are pure
-  // overhead (the paper case's 3 agents: +4 % instructions). A hint: results never depend on it.
+  // overhead (the paper case's 3 agents: +6.5 % of its event loop's instructions). A hint: results never depend on it.
   std::size_t prefetch_above_bytes = std::size_t{1} << 20;
 };
 
