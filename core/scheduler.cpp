@@ -92,6 +92,7 @@ EventId Scheduler::schedule_at(Time at, Handler&& handler, const char* label, Ph
   states_[index] = SlotState::pending;
   const Entry e{at.ns(), (static_cast<std::uint64_t>(phase) << kPhaseShift) |
                              (sequence_++ << kSlotBits) | index};
+  ++scheduled_;
   if (top_is_running_) {
     // The running event's record is still at the root: the new record takes its place.
     top_is_running_ = false;
@@ -268,7 +269,9 @@ void Scheduler::compact() {
 
 // Sequence numbers have 36 bits. Before they run out, renumber the pending records 0..n-1 in
 // their current order: the relative order of events at the same time and phase is kept.
+// The running event's record is renumbered with them, should it run again (run_again).
 void Scheduler::renumber_sequences() {
+  if (running_) heap_.push_back(running_entry_);
   Entry* h = heap();
   const std::size_t n = heap_size();
   std::sort(h, h + n, before);  // a sorted array is a valid heap
@@ -277,6 +280,14 @@ void Scheduler::renumber_sequences() {
     h[i].key = (h[i].key & keep) | (static_cast<std::uint64_t>(i) << kSlotBits);
   }
   sequence_ = n;
+  if (running_) {
+    const auto it = std::find_if(h, h + n, [this](const Entry& e) {
+      return slot_of(e) == slot_of(running_entry_);
+    });
+    running_entry_ = *it;
+    std::copy(it + 1, h + n, it);  // still sorted: still a heap
+    heap_.pop_back();
+  }
 }
 
 Time Scheduler::next_time() {
@@ -308,13 +319,16 @@ void Scheduler::execute_top() {
   Slot& s = slot(index);  // chunks are stable: `s` stays valid while the handler schedules
   states_[index] = SlotState::running;  // no longer pending: cancelling its id now is a no-op
   top_is_running_ = true;               // popped by the handler's first schedule_at, or below
+  running_entry_ = top;
+  running_ = true;
   ++executed_;
   try {
     s.handler();
   } catch (...) {
+    running_ = false;
     settle_running_top();
     const std::string label = name_or_default(s.label);
-    free_slot(index);
+    if (!requeue_if_asked(index)) free_slot(index);
     stop_requested_ = false;
     std::string cause = "unknown exception";
     try {
@@ -325,8 +339,19 @@ void Scheduler::execute_top() {
     }
     std::throw_with_nested(EventError(now_, label, cause));
   }
+  running_ = false;
   settle_running_top();
-  free_slot(index);
+  if (!requeue_if_asked(index)) free_slot(index);
+}
+
+// The same record as before (renumber_sequences keeps running_entry_ in step): the same place.
+bool Scheduler::requeue_if_asked(std::uint32_t index) {
+  if (!run_again_) return false;
+  run_again_ = false;
+  states_[index] = SlotState::pending;
+  ++live_;
+  push(running_entry_);
+  return true;
 }
 
 std::uint64_t Scheduler::run_until(Time end) {

@@ -119,6 +119,20 @@ class Scheduler {
   // Asks the current run to return after the event that is running now.
   void stop() { stop_requested_ = true; }
 
+  // --- events that do several pieces of work (net/delivery_batch.h) ------------------------
+  // Events scheduled so far. Equal counts before and after some code mean it scheduled nothing:
+  // an event scheduled last can then take more work that would have been the next event.
+  std::uint64_t scheduled() const { return scheduled_; }
+  // Whether a pending event now orders before the running one. Only one that the running
+  // handler scheduled at now() in an earlier phase can (a cancelled one may answer true too).
+  bool earlier_pending() const {
+    return running_ && !top_is_running_ && heap_size() > 0 && before(heap()[0], running_entry_);
+  }
+  // From the running handler: run this event once more, at its own place in the order (its
+  // time, phase and sequence), after the events that now precede it. Its EventId stays valid.
+  // It holds even if the handler then throws: the event runs again if the run is resumed.
+  void run_again() { run_again_ = running_; }
+
  private:
   friend struct SchedulerTestAccess;
   // A heap record is 16 bytes: the time, and a key ordering the phase, then the insertion
@@ -179,6 +193,7 @@ class Scheduler {
   void compact();
   void renumber_sequences();
   void execute_top();
+  bool requeue_if_asked(std::uint32_t index);  // after the handler: run_again's part
 
   // Heap storage: 64-byte aligned; from 2 MiB on, aligned to and advised as transparent huge
   // pages (Linux), since at 10^6 events the descent's TLB misses cost as much as its cache misses.
@@ -198,6 +213,7 @@ class Scheduler {
   };
   static constexpr std::size_t kHeapOffset = 3;  // 3 * 16 bytes: the first child group starts a line
   Entry* heap() { return heap_.data() + kHeapOffset; }
+  const Entry* heap() const { return heap_.data() + kHeapOffset; }
   std::size_t heap_size() const { return heap_.size() - kHeapOffset; }
 
   std::vector<Entry, CacheLineAllocator<Entry>> heap_;  // 4-ary min-heap after kHeapOffset pads
@@ -211,6 +227,10 @@ class Scheduler {
   std::size_t live_ = 0;
   std::size_t tombstones_ = 0;
   std::uint64_t executed_ = 0;
+  std::uint64_t scheduled_ = 0;
+  Entry running_entry_{0, 0};  // the running event's record (kept for run_again)
+  bool running_ = false;
+  bool run_again_ = false;
   Time now_ = Time::zero();
   bool stop_requested_ = false;
   bool top_is_running_ = false;  // heap()[0] is the running event's record, its pop deferred

@@ -378,6 +378,150 @@ TEST(Scheduler, RenumberingTriggeredByAHandlersScheduleKeepsTheOrder) {
   EXPECT_THAT(order, ElementsAre(0, 1, 2, 3, 4));
 }
 
+// --- an event that does several pieces of work (run_again, earlier_pending, scheduled) -----
+// A batch stands for consecutive events at one instant and phase: it must run its pieces where
+// those events would have run, also when a piece schedules something that precedes the next.
+
+// Pieces as separate events or as one batch; piece i may schedule, at now(), an event in phase
+// `phase_of[i]` (or none: -1). Returns the order of what ran.
+std::vector<std::string> pieces(bool batched, const std::vector<int>& phase_of) {
+  Scheduler s;
+  std::vector<std::string> order;
+  const Time t = milliseconds(7);
+  auto piece = [&](std::size_t i) {
+    order.push_back("piece " + std::to_string(i));
+    if (phase_of[i] >= 0) {
+      s.schedule_at(s.now(), [&order, i] { order.push_back("after " + std::to_string(i)); },
+                    "scheduled by a piece", static_cast<Phase>(phase_of[i]));
+    }
+  };
+  s.schedule_at(t, [&] { order.push_back("delivery before"); }, "d0", Phase::delivery);
+  std::size_t next = 0;
+  if (batched) {
+    s.schedule_at(t, [&] {
+      while (next < phase_of.size()) {
+        if (s.earlier_pending()) {
+          s.run_again();
+          return;
+        }
+        piece(next++);
+      }
+    }, "batch", Phase::delivery);
+  } else {
+    for (std::size_t i = 0; i < phase_of.size(); ++i) {
+      s.schedule_at(t, [&piece, i] { piece(i); }, "piece", Phase::delivery);
+    }
+  }
+  s.schedule_at(t, [&] { order.push_back("delivery after"); }, "d1", Phase::delivery);
+  s.schedule_at(t, [&] { order.push_back("control"); }, "c", Phase::control);
+  s.run();
+  return order;
+}
+
+TEST(Scheduler, AnEventRunAgainKeepsItsPlaceAmongTheEventsItStandsFor) {
+  const std::vector<std::vector<int>> cases = {
+      {-1, -1, -1, -1},  // nothing scheduled: one run
+      {0, -1, 0, 0},     // link_state events at now() precede the next piece
+      {1, 2, 3, -1},     // later phases and the same one: after every piece
+      {0, 1, 0, 2, 3, 0},
+  };
+  for (const auto& c : cases) {
+    const std::vector<std::string> separate = pieces(false, c);
+    EXPECT_EQ(pieces(true, c), separate);
+  }
+  EXPECT_THAT(pieces(true, {0, -1}),
+              ElementsAre("delivery before", "piece 0", "after 0", "piece 1", "delivery after",
+                          "control"));
+}
+
+TEST(Scheduler, EarlierPendingIsFalseOutsideAHandlerAndForLaterEvents) {
+  Scheduler s;
+  EXPECT_FALSE(s.earlier_pending());
+  std::vector<bool> seen;
+  s.schedule_at(whole_seconds(1), [&] {
+    seen.push_back(s.earlier_pending());  // nothing scheduled
+    s.schedule_at(whole_seconds(2), [] {}, "later", Phase::link_state);
+    s.schedule_at(s.now(), [] {}, "same phase", Phase::delivery);
+    seen.push_back(s.earlier_pending());
+    s.schedule_at(s.now(), [] {}, "earlier phase", Phase::link_state);
+    seen.push_back(s.earlier_pending());
+  }, "d", Phase::delivery);
+  s.run();
+  EXPECT_THAT(seen, ElementsAre(false, false, true));
+}
+
+TEST(Scheduler, ScheduledCountsEveryScheduleAndRunAgainSchedulesNothing) {
+  Scheduler s;
+  EXPECT_EQ(s.scheduled(), 0u);
+  int runs = 0;
+  std::uint64_t inside = 0;
+  const EventId id = s.schedule_at(whole_seconds(1), [&] {
+    if (++runs == 1) {
+      s.schedule_at(s.now(), [] {}, "l", Phase::link_state);
+      inside = s.scheduled();
+      s.run_again();
+    }
+  });
+  s.schedule_at(whole_seconds(1), [] {});
+  EXPECT_EQ(s.scheduled(), 2u);
+  EXPECT_TRUE(s.step());   // the event, which runs again
+  EXPECT_EQ(inside, 3u);
+  EXPECT_TRUE(s.is_pending(id));
+  EXPECT_EQ(s.pending(), 3u);
+  EXPECT_EQ(s.run(), 3u);  // the link_state event, the event again, the other one
+  EXPECT_EQ(runs, 2);
+  EXPECT_EQ(s.scheduled(), 3u);
+}
+
+TEST(Scheduler, AnEventToRunAgainCanBeCancelledBeforeItDoes) {
+  Scheduler s;
+  int runs = 0;
+  EventId id;
+  id = s.schedule_at(whole_seconds(1), [&] {
+    ++runs;
+    s.schedule_at(s.now(), [&] { EXPECT_TRUE(s.cancel(id)); }, "canceller", Phase::link_state);
+    s.run_again();
+  });
+  s.run();
+  EXPECT_EQ(runs, 1);
+  EXPECT_EQ(s.pending(), 0u);
+}
+
+TEST(Scheduler, AHandlerThrowingAfterRunAgainRunsAgainWhenTheRunResumes) {
+  Scheduler s;
+  int runs = 0;
+  s.schedule_at(whole_seconds(1), [&] {
+    if (++runs == 1) {
+      s.run_again();
+      throw std::runtime_error("boom");
+    }
+  });
+  s.schedule_at(whole_seconds(1), [&] { runs += 10; });
+  EXPECT_THROW(s.run(), EventError);
+  EXPECT_EQ(s.pending(), 2u);
+  EXPECT_EQ(s.run(), 2u);
+  EXPECT_EQ(runs, 12);
+}
+
+TEST(Scheduler, RenumberingWhileAnEventWillRunAgainKeepsItsPlace) {
+  Scheduler s;
+  std::vector<std::string> order;
+  s.schedule_at(whole_seconds(1), [&] { order.push_back("before"); }, "b", Phase::delivery);
+  int runs = 0;
+  s.schedule_at(whole_seconds(1), [&] {
+    order.push_back("batch " + std::to_string(++runs));
+    if (runs == 1) {
+      SchedulerTestAccess::set_sequence(s, SchedulerTestAccess::sequence_limit());
+      s.schedule_at(s.now(), [&] { order.push_back("same phase"); }, "s", Phase::delivery);
+      s.schedule_at(s.now(), [&] { order.push_back("link"); }, "l", Phase::link_state);
+      s.run_again();
+    }
+  }, "batch", Phase::delivery);
+  s.schedule_at(whole_seconds(1), [&] { order.push_back("after"); }, "a", Phase::delivery);
+  s.run();
+  EXPECT_THAT(order, ElementsAre("before", "batch 1", "link", "batch 2", "after", "same phase"));
+}
+
 // Random handlers that schedule 0-3 events (many at now(), in random phases), cancel random
 // events, ask for next_time() and trigger compactions, checked against a reference queue ordered
 // by (time, phase, insertion sequence).
