@@ -63,7 +63,8 @@ GsmrNetwork::GsmrNetwork(core::Scheduler& scheduler, const core::RandomStreams& 
       config_(std::move(config)),
       nodes_(topology_.followers() + 1),
       receivers_(nodes_),
-      jam_stream_(streams.stream(config_.stream_prefix + "/jam")) {
+      jam_stream_(streams.stream(config_.stream_prefix + "/jam")),
+      deliveries_(scheduler, [this](std::uint32_t f) { downlink_exit(f); }, "gsmr delivery") {
   config_.uplink.validate();
   config_.downlink.validate();
   if (config_.cells.empty()) config_.cells = GsmrConfig::single_cell(nodes_);
@@ -244,8 +245,8 @@ std::uint32_t GsmrNetwork::new_flight() {
 }
 
 void GsmrNetwork::at(core::Time when, std::uint32_t flight,
-                     void (GsmrNetwork::*step)(std::uint32_t), bool final_step) {
-  if (when == scheduler_.now() && !final_step) {
+                     void (GsmrNetwork::*step)(std::uint32_t)) {
+  if (when == scheduler_.now()) {
     (this->*step)(flight);
     return;
   }
@@ -397,45 +398,49 @@ bool GsmrNetwork::enter_stage(std::uint32_t f, NodeId train, bool uplink) {
   }
   const core::Time exit = arrival + config_.core_latency;
   if (uplink) {
-    at(exit, f, &GsmrNetwork::uplink_exit, false);
+    at(exit, f, &GsmrNetwork::uplink_exit);
   } else {
-    at(exit, f, &GsmrNetwork::downlink_exit, true);
+    deliveries_.add(exit, f);  // the final delivery: always an event (of a batch)
   }
   return true;
 }
 
 bool GsmrNetwork::check_exit(std::uint32_t f) {
   const core::Time now = scheduler_.now();
-  for (std::uint32_t e = 0; e < flights_[f].n_elements; ++e) {
-    const Element& el = *flights_[f].elements[e];
-    if (el.denied > 0 || el.epoch != flights_[f].epochs[e]) {
+  const Flight& fl = flights_[f];  // stage_advance and drop add no flight: stays valid
+  std::uint32_t jams = 0;          // any jamming window on an element (rare: most have none)
+  for (std::uint32_t e = 0; e < fl.n_elements; ++e) {
+    const Element& el = *fl.elements[e];
+    if (el.denied > 0 || el.epoch != fl.epochs[e]) {
       stage_advance(f, e);
-      drop(f, DropCause::attack, flights_[f].links[e], el.attack);
+      drop(f, DropCause::attack, fl.links[e], el.attack);
+      return false;
+    }
+    jams |= el.jam;
+  }
+  // Jamming over the whole occupancy [entry, exit]; every overlapping window is drawn.
+  if (jams != 0) {
+    std::uint32_t jam_at = 3;
+    std::int32_t jam_attack = kNoAttack;
+    for (std::uint32_t e = 0; e < fl.n_elements; ++e) {
+      const auto hit = jammed(*fl.elements[e], fl.entered, now);
+      if (hit && jam_at == 3) {
+        jam_at = e;
+        jam_attack = *hit;
+      }
+    }
+    if (jam_at < 3) {
+      stage_advance(f, jam_at);
+      drop(f, DropCause::loss, fl.links[jam_at], jam_attack);
       return false;
     }
   }
-  // Jamming over the whole occupancy [entry, exit]; every overlapping window is drawn.
-  std::uint32_t jam_at = 3;
-  std::int32_t jam_attack = kNoAttack;
-  for (std::uint32_t e = 0; e < flights_[f].n_elements; ++e) {
-    const auto hit = jammed(*flights_[f].elements[e], flights_[f].entered, now);
-    if (hit && jam_at == 3) {
-      jam_at = e;
-      jam_attack = *hit;
-    }
-  }
-  if (jam_at < 3) {
-    stage_advance(f, jam_at);
-    drop(f, DropCause::loss, flights_[f].links[jam_at], jam_attack);
-    return false;
-  }
-  if (flights_[f].lost) {
-    drop(f, DropCause::loss, flights_[f].links[0], kNoAttack);
+  if (fl.lost) {
+    drop(f, DropCause::loss, fl.links[0], kNoAttack);
     return false;
   }
   // Delivered: the radio link was entered at the stage entry; cell and core link are entered and
   // passed now.
-  const Flight& fl = flights_[f];
   link_pass(fl.links[0], fl.rows);
   link_transit(fl.links[1], fl.rows);
   link_transit(fl.links[2], fl.rows);
@@ -461,7 +466,7 @@ void GsmrNetwork::uplink_exit(std::uint32_t f) {
     }
     arrival = admitted->arrival;
   }
-  at(arrival, f, &GsmrNetwork::rbc_exit, false);
+  at(arrival, f, &GsmrNetwork::rbc_exit);
 }
 
 void GsmrNetwork::rbc_exit(std::uint32_t f) {
@@ -501,7 +506,7 @@ void GsmrNetwork::rbc_exit(std::uint32_t f) {
       link_pass(relay.link, 1);
     }
     if (rbc_of(dest) != rbc_index) {
-      at(now + config_.rbc_interconnect_latency, d, &GsmrNetwork::downlink_start, false);
+      at(now + config_.rbc_interconnect_latency, d, &GsmrNetwork::downlink_start);
     } else {
       downlink_start(d);
     }

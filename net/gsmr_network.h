@@ -57,8 +57,10 @@
 //
 // EVENTS. Stage exits are engine events in Phase::delivery; attack onsets/ends in
 // Phase::link_state (schedule_attacks). A stage of zero duration is passed through within the
-// same event, and the final delivery is always its own Phase::delivery event, so the ideal
-// configuration reproduces IdealNetwork event for event.
+// same event, and the final delivery always runs as its own Phase::delivery event would, so the
+// ideal configuration reproduces IdealNetwork event for event. Final deliveries scheduled back
+// to back at one instant share one engine event (net/delivery_batches.h), which keeps that order
+// exactly.
 //
 // SEVERAL PLATOONS, MOVING TRAINS (net/line_handover.h). GsmrConfig::leaders lists the leaders
 // of several consensus groups sharing the network (node ids allocated per platoon; the topology
@@ -88,6 +90,7 @@
 #include "core/scheduler.h"
 #include "net/attack.h"
 #include "net/channel.h"
+#include "net/delivery_batches.h"
 #include "net/delivery_model.h"
 #include "net/fifo_link.h"
 #include "net/packet_log.h"
@@ -250,8 +253,9 @@ class GsmrNetwork final : public DeliveryModel {
 
   void register_links();
   std::uint32_t new_flight();
-  void at(core::Time when, std::uint32_t flight, void (GsmrNetwork::*step)(std::uint32_t),
-          bool final_step);
+  // Runs step(flight) at `when`: at once if that is now (a stage of no duration), else as an
+  // event. Final deliveries go through deliveries_ instead.
+  void at(core::Time when, std::uint32_t flight, void (GsmrNetwork::*step)(std::uint32_t));
   void drop(std::uint32_t flight, DropCause cause, std::int32_t link, std::int32_t attack);
   bool enter_stage(std::uint32_t f, NodeId train, bool uplink);
   bool check_exit(std::uint32_t f);
@@ -294,6 +298,7 @@ class GsmrNetwork final : public DeliveryModel {
   bool rbc_trivial_ = false;  // no service time, unlimited: the arrival is rbc_processing later
   std::vector<ChannelState> up_channel_, down_channel_;  // per node; empty for an ideal channel
   core::RandomStream jam_stream_;
+  DeliveryBatches deliveries_;  // the final deliveries (downlink exits)
   std::vector<Element> radio_, cell_, core_, rbc_;
   std::vector<core::Time> gap_until_;  // per node; empty until the first set_gap()
   std::vector<bool> is_leader_;        // per node
