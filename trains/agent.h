@@ -100,6 +100,21 @@ class Agent {
   FollowerSummary summary(core::Time run_end) const;
 
  private:
+  // z.allFinite() in fewer instructions than Eigen's loop (which tests z - z == z - z one element
+  // at a time): x * 0 is ±0 for a finite x and NaN for an infinite or NaN one, and a sum of
+  // zeros is a zero, of anything with a NaN a NaN. Two sums, which the compiler packs in one.
+  static bool all_finite(const Eigen::VectorXd& z) {
+    const double* p = z.data();
+    const Eigen::Index n = z.size();
+    double a = 0.0, b = 0.0;
+    Eigen::Index i = 0;
+    for (; i + 1 < n; i += 2) {
+      a += p[i] * 0.0;
+      b += p[i + 1] * 0.0;
+    }
+    if (i < n) a += p[i] * 0.0;
+    return a + b == 0.0;
+  }
   bool heard_every_source() const;
   // propagate()'s neighbour-estimate part with predict_neighbour_correction.
   void propagate_predicted(core::Time t, bool step);
@@ -178,7 +193,7 @@ inline bool Agent::observe(const LeaderKinematics& lk, double& ahead, double div
   const Eigen::VectorXd& z = state_.z;
   const double pe = z(0) - lk.position;
   const double ve = z(1) - lk.velocity;
-  if (!z.allFinite() || std::abs(pe) > divergence_limit) return false;
+  if (!all_finite(z) || std::abs(pe) > divergence_limit) return false;
   FollowerSummary& s = stats_.summary;
   s.peak_abs_position_error = std::max(s.peak_abs_position_error, std::abs(pe));
   s.peak_abs_velocity_error = std::max(s.peak_abs_velocity_error, std::abs(ve));
