@@ -254,9 +254,21 @@ struct Fleet::Impl {
 
   void event(core::Time t, net::NodeId train, const char* kind, double a, double b) {
     core::RecordTable& ev = *events_table;
-    ev.append({core::Cell::of_time(t), core::Cell::of_int(cfg.train_id_offset + train), ev.symbol(kind),
+    ev.append({core::Cell::of_time(t), core::Cell::of_int(cfg.train_id_offset + train), symbol(kind),
                core::Cell::of_real(a), core::Cell::of_real(b)});
   }
+  // The events table's code of `kind` (a string literal), remembered by its address: the
+  // table's lookup hashes the text, at every triggered sample (2 % of the scale benchmark's
+  // instructions). Codes are still assigned by the table at first use, in the same order.
+  core::Cell symbol(const char* kind) {
+    for (const auto& [text, code] : symbol_cache) {
+      if (text == kind) return code;
+    }
+    const core::Cell code = events_table->symbol(kind);
+    if (symbol_cache.size() < 8) symbol_cache.emplace_back(kind, code);
+    return code;
+  }
+  std::vector<std::pair<const char*, core::Cell>> symbol_cache;
 
   // The leader's state [S0, v0, a0], if its receivers' prediction would be off by more than
   // the tolerances or the heartbeat has elapsed.
