@@ -269,24 +269,24 @@ void Scheduler::compact() {
 
 // Sequence numbers have 36 bits. Before they run out, renumber the pending records 0..n-1 in
 // their current order: the relative order of events at the same time and phase is kept.
-// The running event's record is renumbered with them, should it run again (run_again).
+// The running events' records are renumbered with them, should they run again (run_again).
 void Scheduler::renumber_sequences() {
-  if (running_) heap_.push_back(running_entry_);
+  for (const Running& r : running_) heap_.push_back(r.entry);
   Entry* h = heap();
-  const std::size_t n = heap_size();
+  std::size_t n = heap_size();
   std::sort(h, h + n, before);  // a sorted array is a valid heap
   const std::uint64_t keep = ~((kSequenceLimit - 1) << kSlotBits);
   for (std::size_t i = 0; i < n; ++i) {
     h[i].key = (h[i].key & keep) | (static_cast<std::uint64_t>(i) << kSlotBits);
   }
   sequence_ = n;
-  if (running_) {
-    const auto it = std::find_if(h, h + n, [this](const Entry& e) {
-      return slot_of(e) == slot_of(running_entry_);
-    });
-    running_entry_ = *it;
+  for (Running& r : running_) {  // slots are unique: a running one has no other record
+    const std::uint32_t slot = slot_of(r.entry);
+    Entry* it = std::find_if(h, h + n, [slot](const Entry& e) { return slot_of(e) == slot; });
+    r.entry = *it;
     std::copy(it + 1, h + n, it);  // still sorted: still a heap
     heap_.pop_back();
+    --n;
   }
 }
 
@@ -296,7 +296,7 @@ Time Scheduler::next_time() {
 
 // --- running --------------------------------------------------------------------------------
 
-void Scheduler::execute_top() {
+void Scheduler::execute_top(bool single) {
   const Entry top = heap()[0];
   const std::uint32_t index = slot_of(top);
   const std::size_t n = heap_size();
@@ -319,16 +319,16 @@ void Scheduler::execute_top() {
   Slot& s = slot(index);  // chunks are stable: `s` stays valid while the handler schedules
   states_[index] = SlotState::running;  // no longer pending: cancelling its id now is a no-op
   top_is_running_ = true;               // popped by the handler's first schedule_at, or below
-  running_entry_ = top;
-  running_ = true;
+  running_.push_back({top, false, single});
   ++executed_;
   try {
     s.handler();
   } catch (...) {
-    running_ = false;
+    const Running r = running_.back();
+    running_.pop_back();
     settle_running_top();
     const std::string label = name_or_default(s.label);
-    if (!requeue_if_asked(index)) free_slot(index);
+    if (!requeue_if_asked(index, r)) free_slot(index);
     stop_requested_ = false;
     std::string cause = "unknown exception";
     try {
@@ -339,18 +339,18 @@ void Scheduler::execute_top() {
     }
     std::throw_with_nested(EventError(now_, label, cause));
   }
-  running_ = false;
+  const Running r = running_.back();
+  running_.pop_back();
   settle_running_top();
-  if (!requeue_if_asked(index)) free_slot(index);
+  if (!requeue_if_asked(index, r)) free_slot(index);
 }
 
-// The same record as before (renumber_sequences keeps running_entry_ in step): the same place.
-bool Scheduler::requeue_if_asked(std::uint32_t index) {
-  if (!run_again_) return false;
-  run_again_ = false;
+// The same record as before (renumber_sequences keeps r.entry in step): the same place.
+bool Scheduler::requeue_if_asked(std::uint32_t index, const Running& r) {
+  if (!r.again) return false;
+  push(r.entry);  // first: if it throws, the slot is not left pending without a record
   states_[index] = SlotState::pending;
   ++live_;
-  push(running_entry_);
   return true;
 }
 
@@ -375,7 +375,7 @@ std::uint64_t Scheduler::run() {
 
 bool Scheduler::step() {
   if (!discard_tombstones_at_top()) return false;
-  execute_top();
+  execute_top(true);
   return true;
 }
 

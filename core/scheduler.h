@@ -20,6 +20,9 @@
 // An event scheduled at now() from a handler always runs in the same instant: in a later phase
 // or the same phase it runs after the events already waiting there; in an earlier phase it runs
 // right after the current event (its key is smaller than that of the rest of the instant).
+// A handler may ask to run again (run_again): its event is then queued once more with the very
+// same key, so it keeps its place (an event that stands for several consecutive ones at one
+// instant yields to what must run in between: net/delivery_batches.h).
 // Continuous dynamics are not events: each train agent integrates its state lazily up to now()
 // when one of its events runs, so "integration to the next event" happens at the start of that
 // event, before its discrete update.
@@ -119,19 +122,27 @@ class Scheduler {
   // Asks the current run to return after the event that is running now.
   void stop() { stop_requested_ = true; }
 
-  // --- events that do several pieces of work (net/delivery_batch.h) ------------------------
+  // --- events that do several pieces of work (net/delivery_batches.h) ----------------------
   // Events scheduled so far. Equal counts before and after some code mean it scheduled nothing:
   // an event scheduled last can then take more work that would have been the next event.
   std::uint64_t scheduled() const { return scheduled_; }
-  // Whether a pending event now orders before the running one. Only one that the running
-  // handler scheduled at now() in an earlier phase can (a cancelled one may answer true too).
-  bool earlier_pending() const {
-    return running_ && !top_is_running_ && heap_size() > 0 && before(heap()[0], running_entry_);
+  // For a running event that stands for several consecutive ones, after one of its pieces:
+  // whether it must stop here and run_again(), because the next piece would not have run next as
+  // an event of its own. That is when a pending event now orders before it (only one that its
+  // handler scheduled at now() in an earlier phase can; a cancelled one may answer true too,
+  // harmlessly), when stop() was called, or when it runs under step() (one event per call).
+  bool should_yield() const {
+    if (running_.empty()) return false;
+    const Running& r = running_.back();
+    return r.single || stop_requested_ ||
+           (!top_is_running_ && heap_size() > 0 && before(heap()[0], r.entry));
   }
   // From the running handler: run this event once more, at its own place in the order (its
   // time, phase and sequence), after the events that now precede it. Its EventId stays valid.
   // It holds even if the handler then throws: the event runs again if the run is resumed.
-  void run_again() { run_again_ = running_; }
+  void run_again() {
+    if (!running_.empty()) running_.back().again = true;
+  }
 
  private:
   friend struct SchedulerTestAccess;
@@ -192,8 +203,17 @@ class Scheduler {
   bool discard_tombstones_at_top();
   void compact();
   void renumber_sequences();
-  void execute_top();
-  bool requeue_if_asked(std::uint32_t index);  // after the handler: run_again's part
+  // single: under step() (see should_yield).
+  void execute_top(bool single = false);
+  // An event whose handler is running. Handlers may run events themselves (step() from a
+  // handler), hence a stack, innermost last; renumber_sequences renumbers their records too.
+  struct Running {
+    Entry entry;         // its heap record, queued again as it is if `again`
+    bool again = false;  // run_again() was called
+    bool single = false;
+  };
+  // After the handler: queues the record again if run_again() was called (else false).
+  bool requeue_if_asked(std::uint32_t index, const Running& r);
 
   // Heap storage: 64-byte aligned; from 2 MiB on, aligned to and advised as transparent huge
   // pages (Linux), since at 10^6 events the descent's TLB misses cost as much as its cache misses.
@@ -228,9 +248,7 @@ class Scheduler {
   std::size_t tombstones_ = 0;
   std::uint64_t executed_ = 0;
   std::uint64_t scheduled_ = 0;
-  Entry running_entry_{0, 0};  // the running event's record (kept for run_again)
-  bool running_ = false;
-  bool run_again_ = false;
+  std::vector<Running> running_;
   Time now_ = Time::zero();
   bool stop_requested_ = false;
   bool top_is_running_ = false;  // heap()[0] is the running event's record, its pop deferred

@@ -24,7 +24,12 @@ void DeliveryBatches::add(core::Time at, std::uint32_t item) {
     free_.pop_back();
   }
   batches_[b].items.push_back(item);
-  scheduler_.schedule_at(at, [this, b] { run(b); }, label_, core::Phase::delivery);
+  try {
+    scheduler_.schedule_at(at, [this, b] { run(b); }, label_, core::Phase::delivery);
+  } catch (...) {
+    close(b);  // not open yet: only freed
+    throw;
+  }
   open_ = b;
   open_at_ = at;
   open_mark_ = scheduler_.scheduled();
@@ -32,12 +37,9 @@ void DeliveryBatches::add(core::Time at, std::uint32_t item) {
 }
 
 void DeliveryBatches::run(std::uint32_t b) {
-  // batches_ may grow while a copy is delivered: index it again after each.
+  // batches_ may grow while a copy is delivered: index it again after each. Nothing can precede
+  // the first copy of a run (the batch was the next event), so the check comes after each.
   while (batches_[b].next < batches_[b].items.size()) {
-    if (scheduler_.earlier_pending()) {
-      scheduler_.run_again();
-      return;
-    }
     const std::uint32_t item = batches_[b].items[batches_[b].next++];
     try {
       deliver_(item);
@@ -45,6 +47,10 @@ void DeliveryBatches::run(std::uint32_t b) {
       if (batches_[b].next < batches_[b].items.size()) scheduler_.run_again();
       else close(b);
       throw;
+    }
+    if (batches_[b].next < batches_[b].items.size() && scheduler_.should_yield()) {
+      scheduler_.run_again();
+      return;
     }
   }
   close(b);

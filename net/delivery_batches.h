@@ -7,11 +7,13 @@
 // add() appends a copy to the batch scheduled last if nothing at all has been scheduled since
 // (Scheduler::scheduled()) and it is for the same instant; otherwise it schedules a new batch in
 // Phase::delivery. A batch delivers its copies in order, each as its own event would have run:
-// before each copy it yields (Scheduler::run_again) if something now precedes that copy (a
-// delivery scheduled an event at now() in an earlier phase), and if a delivery throws, the
-// copies after it stay queued (the run stops with the EventError, as it would have). So the
-// order of everything that runs is the order of separate events, event for event; only the
-// scheduler's count of events run (Scheduler::executed) is smaller.
+// after each copy it yields (Scheduler::should_yield, run_again) if the next would not have been
+// the next event (a delivery scheduled an event at now() in an earlier phase, stop() was called,
+// or the engine runs one event per step()), and if a delivery throws, the copies after it stay
+// queued (the run stops with the EventError, as it would have). So everything runs in the order
+// of separate events, step() and stop() act per copy; only the count of events a run() or
+// run_until() executes is smaller. The batch's EventId is never handed out: nothing can cancel
+// its copies.
 #include <cstdint>
 #include <functional>
 #include <vector>

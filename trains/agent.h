@@ -103,6 +103,11 @@ class Agent {
   // z.allFinite() in fewer instructions than Eigen's loop (which tests z - z == z - z one element
   // at a time): x * 0 is ±0 for a finite x and NaN for an infinite or NaN one, and a sum of
   // zeros is a zero, of anything with a NaN a NaN. Two sums, which the compiler packs in one.
+  // IEEE arithmetic is required: -ffast-math, -ffinite-math-only or -fno-signed-zeros would let
+  // the compiler fold x * 0 to 0 (the build sets none; the check below catches the first two).
+#if defined(__FAST_MATH__) || defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
+#error "Agent::all_finite needs IEEE semantics for x * 0 (no -ffast-math / -ffinite-math-only)"
+#endif
   static bool all_finite(const Eigen::VectorXd& z) {
     const double* p = z.data();
     const Eigen::Index n = z.size();

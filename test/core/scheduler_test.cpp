@@ -378,7 +378,7 @@ TEST(Scheduler, RenumberingTriggeredByAHandlersScheduleKeepsTheOrder) {
   EXPECT_THAT(order, ElementsAre(0, 1, 2, 3, 4));
 }
 
-// --- an event that does several pieces of work (run_again, earlier_pending, scheduled) -----
+// --- an event that does several pieces of work (run_again, should_yield, scheduled) -------
 // A batch stands for consecutive events at one instant and phase: it must run its pieces where
 // those events would have run, also when a piece schedules something that precedes the next.
 
@@ -400,11 +400,11 @@ std::vector<std::string> pieces(bool batched, const std::vector<int>& phase_of) 
   if (batched) {
     s.schedule_at(t, [&] {
       while (next < phase_of.size()) {
-        if (s.earlier_pending()) {
+        piece(next++);
+        if (next < phase_of.size() && s.should_yield()) {
           s.run_again();
           return;
         }
-        piece(next++);
       }
     }, "batch", Phase::delivery);
   } else {
@@ -434,20 +434,45 @@ TEST(Scheduler, AnEventRunAgainKeepsItsPlaceAmongTheEventsItStandsFor) {
                           "control"));
 }
 
-TEST(Scheduler, EarlierPendingIsFalseOutsideAHandlerAndForLaterEvents) {
+TEST(Scheduler, ShouldYieldOnlyForAnEarlierEventAStopOrAStep) {
   Scheduler s;
-  EXPECT_FALSE(s.earlier_pending());
+  EXPECT_FALSE(s.should_yield());
   std::vector<bool> seen;
   s.schedule_at(whole_seconds(1), [&] {
-    seen.push_back(s.earlier_pending());  // nothing scheduled
+    seen.push_back(s.should_yield());  // nothing scheduled
     s.schedule_at(whole_seconds(2), [] {}, "later", Phase::link_state);
     s.schedule_at(s.now(), [] {}, "same phase", Phase::delivery);
-    seen.push_back(s.earlier_pending());
+    seen.push_back(s.should_yield());
     s.schedule_at(s.now(), [] {}, "earlier phase", Phase::link_state);
-    seen.push_back(s.earlier_pending());
+    seen.push_back(s.should_yield());
   }, "d", Phase::delivery);
+  s.schedule_at(whole_seconds(3), [&] {
+    seen.push_back(s.should_yield());
+    s.stop();
+    seen.push_back(s.should_yield());
+  });
+  s.schedule_at(whole_seconds(4), [&] { seen.push_back(s.should_yield()); });
   s.run();
-  EXPECT_THAT(seen, ElementsAre(false, false, true));
+  EXPECT_TRUE(s.step());  // the event at 4 s, under step()
+  EXPECT_THAT(seen, ElementsAre(false, false, true, false, true, true));
+}
+
+TEST(Scheduler, AnEventRunAgainByOneThatRunsAnotherWithStepKeepsItsOwnPlace) {
+  Scheduler s;
+  std::vector<std::string> order;
+  int runs = 0;
+  s.schedule_at(whole_seconds(1), [&] { order.push_back("inner"); });
+  s.schedule_at(Time::zero(), [&] {
+    order.push_back("outer " + std::to_string(++runs));
+    if (runs == 1) {
+      s.run_again();
+      s.step();  // runs the inner event, which must not inherit the request
+      order.push_back(s.should_yield() ? "yield" : "no yield");  // the outer one's again
+    }
+  });
+  s.run();
+  EXPECT_THAT(order, ElementsAre("outer 1", "inner", "no yield", "outer 2"));
+  EXPECT_EQ(s.pending(), 0u);
 }
 
 TEST(Scheduler, ScheduledCountsEveryScheduleAndRunAgainSchedulesNothing) {

@@ -61,6 +61,9 @@ struct RandomRun {
       } else if (what == 9 && budget > 0) {
         --budget;
         throw std::runtime_error("thrown");
+      } else if (what == 9 && stops > 0) {
+        --stops;
+        s.stop();
       }
     }
   }
@@ -74,10 +77,16 @@ struct RandomRun {
   }
   std::vector<std::string> run() {
     for (int i = 0; i < 20; ++i) add(core::milliseconds(i % 4));
-    for (int resumes = 0; resumes < 100; ++resumes) {
+    // Runs, resumed after each error or stop, alternating with a few single steps.
+    for (int resumes = 0; resumes < 200 && s.pending() > 0; ++resumes) {
       try {
-        s.run();
-        break;
+        if (resumes % 3 == 1) {
+          for (int k = 0; k < 3; ++k) s.step();
+          trace.push_back("stepped");
+        } else {
+          s.run();
+          trace.push_back("returned");
+        }
       } catch (const core::EventError&) {
         trace.push_back("error");
       }
@@ -93,6 +102,7 @@ struct RandomRun {
   std::uint32_t next_item = 0;
   int next_event = 0;
   int budget = 5;  // exceptions
+  int stops = 5;   // stop() calls, after the exceptions
 };
 
 TEST(DeliveryBatches, EverythingRunsInTheOrderOfSeparateEvents) {
@@ -129,6 +139,26 @@ TEST(DeliveryBatches, ADeliveryThatSchedulesAnEarlierPhaseEventLetsItRunBeforeTh
   b.add(Time::zero(), 1);
   s.run();
   EXPECT_THAT(order, ::testing::ElementsAre("copy 0", "link down", "copy 1"));
+}
+
+// step() and stop() act per copy, as they did on separate events (Simulation's paced loop steps).
+TEST(DeliveryBatches, StepRunsOneCopyAndStopEndsTheRunAfterTheCopyThatAskedForIt) {
+  core::Scheduler s;
+  std::vector<std::uint32_t> got;
+  DeliveryBatches b(s, [&](std::uint32_t i) {
+    got.push_back(i);
+    if (i == 3) s.stop();
+  }, "d");
+  for (std::uint32_t i = 0; i < 6; ++i) b.add(Time::zero(), i);
+  EXPECT_TRUE(s.step());
+  EXPECT_THAT(got, ::testing::ElementsAre(0u));
+  EXPECT_TRUE(s.step());
+  EXPECT_THAT(got, ::testing::ElementsAre(0u, 1u));
+  s.run();
+  EXPECT_THAT(got, ::testing::ElementsAre(0u, 1u, 2u, 3u));
+  EXPECT_EQ(s.pending(), 1u);
+  s.run();
+  EXPECT_THAT(got, ::testing::ElementsAre(0u, 1u, 2u, 3u, 4u, 5u));
 }
 
 }  // namespace
