@@ -86,6 +86,10 @@ class Agent {
   // (loads their addresses from this object, so best after prefetch_object had time).
   void prefetch_object() const;
   void prefetch_state() const;
+  // prefetch_object in kPrefetchParts parts (part 0 .. kPrefetchParts - 1), so that a driver can
+  // spread the requests over its work instead of issuing ~23 at once per agent.
+  static constexpr int kPrefetchParts = 3;
+  void prefetch_object_part(int part) const;
 
   net::NodeId id() const { return params_.id; }
   const AgentParams& params() const { return params_; }
@@ -183,6 +187,14 @@ inline void Agent::propagate(core::Time t, bool step) {
 inline void Agent::prefetch_object() const {
   const auto* self = reinterpret_cast<const char*>(this);
   for (std::size_t b = 0; b < sizeof(Agent); b += 64) __builtin_prefetch(self + b);
+}
+
+inline void Agent::prefetch_object_part(int part) const {
+  constexpr std::size_t kLines = (sizeof(Agent) + 63) / 64;
+  const auto* self = reinterpret_cast<const char*>(this);
+  const std::size_t first = kLines * static_cast<std::size_t>(part) / kPrefetchParts;
+  const std::size_t last = kLines * static_cast<std::size_t>(part + 1) / kPrefetchParts;
+  for (std::size_t l = first; l < last; ++l) __builtin_prefetch(self + 64 * l);
 }
 
 inline void Agent::prefetch_state() const {

@@ -393,23 +393,41 @@ struct Fleet::Impl {
     if (staged) apply_staged();
     const bool prefetch = shared->agent_bytes > shared->prefetch_above_bytes;
     if (prefetch) {
-      for (const Agent& ag : agents) ag.prefetch_object();  // hits if the previous fleet asked
+      // Mostly hits (the previous fleet asked for them), yet leaving it out costs more at 10^4.
+      for (const Agent& ag : agents) ag.prefetch_object();
       for (const Agent& ag : agents) ag.prefetch_state();
     }
-    for (Agent& ag : agents) ag.propagate(t, k > 0);
+    // The next fleet's agents, a part per agent of ours in each of the three loops below (all
+    // of them at once, ~200 requests, stalled on the cache's few outstanding misses).
+    const std::span<const Agent> next =
+        prefetch && order + 1 < shared->agents_by_fleet.size() ? shared->agents_by_fleet[order + 1]
+                                                                : std::span<const Agent>{};
+    const auto ask_ahead = [&next](std::size_t j, int part) {
+      if (j >= next.size()) return;
+      next[j].prefetch_object_part(part);
+      if (part == Agent::kPrefetchParts - 1) next[j].prefetch_state();  // its pointers are here by now
+    };
+    for (std::size_t j = 0; j < agents.size(); ++j) {
+      ask_ahead(j, 0);
+      agents[j].propagate(t, k > 0);
+    }
     const LeaderKinematics lk = cfg.leader.at((t - start).seconds());
     if (cfg.information == InformationModel::paper) inform(t, lk);
     leader_step(t, lk);
     double ahead = lk.position;
     const double limit = cfg.effective_divergence_limit();
-    for (Agent& ag : agents) {
+    for (std::size_t j = 0; j < agents.size(); ++j) {
+      Agent& ag = agents[j];
+      ask_ahead(j, 1);
       if (!ag.observe(lk, ahead, limit)) {
         stop(t);
         outbox().flush(t, network, *log, cfg.train_id_offset);  // the leader's broadcast of this instant
         return;
       }
     }
-    for (Agent& ag : agents) {
+    for (std::size_t j = 0; j < agents.size(); ++j) {
+      Agent& ag = agents[j];
+      ask_ahead(j, 2);
       const bool cut_off = ag.evaluates_detector() && !network.reaches_leader(ag.id());
       route(ag, ag.decide(t, amets, hybrid_period, cut_off), t);
     }
@@ -423,9 +441,7 @@ struct Fleet::Impl {
     outbox().flush(t, network, *log, cfg.train_id_offset);
     last_tick = t;
     ticked = true;
-    if (prefetch && order + 1 < shared->agents_by_fleet.size()) {
-      for (const Agent& ag : shared->agents_by_fleet[order + 1]) ag.prefetch_object();
-    }
+    for (std::size_t j = agents.size(); j < next.size(); ++j) next[j].prefetch_object();
   }
 
   // Sampled control: every follower's output for [t, t + h), from its control source if it has one.
