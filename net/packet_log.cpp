@@ -39,11 +39,21 @@ Counts& Counts::operator+=(const Counts& o) {
   return *this;
 }
 
-PacketLog::PacketLog(std::size_t followers) : by_train_(followers + 1) {}
+PacketLog::PacketLog(std::size_t followers) : by_train_(followers + 1), tallies_(followers + 1) {}
+
+void PacketLog::grow_to(NodeId train) {
+  by_train_.resize(train + 1);
+  tallies_.resize(train + 1);
+}
 
 PacketLog::KindCounts& PacketLog::slot(NodeId train, MessageKind kind) {
-  if (train >= by_train_.size()) by_train_.resize(train + 1);
+  if (train >= by_train_.size()) grow_to(train);
   return by_train_[train][static_cast<std::size_t>(kind)];
+}
+
+PacketLog::KindTally& PacketLog::tally(NodeId train, MessageKind kind) {
+  if (train >= tallies_.size()) grow_to(train);
+  return tallies_[train][static_cast<std::size_t>(kind)];
 }
 
 DropCounts& PacketLog::drops_of(KindCounts& k) {
@@ -54,12 +64,14 @@ DropCounts& PacketLog::drops_of(KindCounts& k) {
   return drop_counts_[k.drops - 1];
 }
 
-Counts PacketLog::counts_of(const KindCounts& k) const {
+Counts PacketLog::counts_of(std::size_t train, std::size_t kind) const {
+  const KindTally& n = tallies_[train][kind];
+  const KindCounts& k = by_train_[train][kind];
   Counts c;
-  c.samples = k.samples;
-  c.sent = k.sent;
-  c.suppressed = k.samples - k.sent;
-  c.copies = k.copies;
+  c.samples = n.samples;
+  c.sent = n.sent;
+  c.suppressed = n.samples - n.sent;
+  c.copies = n.copies;
   c.delivered = k.latency.count();
   if (k.drops != 0) c.dropped = drop_counts_[k.drops - 1];
   c.in_flight = c.copies - c.delivered - c.dropped_total();
@@ -118,7 +130,7 @@ PacketLog::StoredRow& PacketLog::row(std::size_t copy, const char* caller) {
 void PacketLog::record_sample(core::Time t, NodeId train, MessageKind kind, bool sent,
                               std::uint64_t message_id) {
   if (keep_samples_) samples_.push_back(SampleRow{t, train, kind, sent, message_id});
-  KindCounts& c = slot(train, kind);
+  KindTally& c = tally(train, kind);
   ++c.samples;
   if (sent) ++c.sent;
 }
@@ -225,7 +237,7 @@ std::size_t PacketLog::open_copies(const Message& message, std::span<const NodeI
       extras_.push_back(std::move(extra));
     }
   }
-  slot(message.source, message.kind).copies += destinations.size();
+  tally(message.source, message.kind).copies += destinations.size();
   return first;
 }
 
@@ -341,27 +353,28 @@ std::size_t PacketLog::drain_all(const CopySink& sink) {
 
 Counts PacketLog::train(NodeId train, MessageKind kind) const {
   if (train >= by_train_.size()) return Counts{};
-  return counts_of(by_train_[train][static_cast<std::size_t>(kind)]);
+  return counts_of(train, static_cast<std::size_t>(kind));
 }
 
 Counts PacketLog::train(NodeId train) const {
   Counts sum;
   if (train < by_train_.size()) {
-    for (const KindCounts& c : by_train_[train]) sum += counts_of(c);
+    for (std::size_t k = 0; k < kKinds; ++k) sum += counts_of(train, k);
   }
   return sum;
 }
 
 Counts PacketLog::kind(MessageKind kind) const {
   Counts sum;
-  for (const auto& per_kind : by_train_) sum += counts_of(per_kind[static_cast<std::size_t>(kind)]);
+  const auto k = static_cast<std::size_t>(kind);
+  for (std::size_t i = 0; i < by_train_.size(); ++i) sum += counts_of(i, k);
   return sum;
 }
 
 Counts PacketLog::total() const {
   Counts sum;
-  for (const auto& per_kind : by_train_) {
-    for (const KindCounts& c : per_kind) sum += counts_of(c);
+  for (std::size_t i = 0; i < by_train_.size(); ++i) {
+    for (std::size_t k = 0; k < kKinds; ++k) sum += counts_of(i, k);
   }
   return sum;
 }
@@ -391,9 +404,9 @@ std::string PacketLog::check() const {
   // copies shows as delivered + dropped > copies.
   for (std::size_t i = 0; i < by_train_.size(); ++i) {
     for (std::size_t k = 0; k < kKinds; ++k) {
-      const KindCounts& kc = by_train_[i][k];
-      const Counts c = counts_of(kc);
-      if (kc.sent > kc.samples || c.delivered + c.dropped_total() > c.copies) {
+      const Counts c = counts_of(i, k);
+      if (tallies_[i][k].sent > tallies_[i][k].samples ||
+          c.delivered + c.dropped_total() > c.copies) {
         return "train " + std::to_string(i) + " kind " + to_string(static_cast<MessageKind>(k)) +
                ": copies " + std::to_string(c.copies) + " != delivered " +
                std::to_string(c.delivered) + " + dropped " + std::to_string(c.dropped_total()) +
@@ -500,7 +513,7 @@ void PacketLog::write_summary_csv(std::ostream& out) const {
   for (std::size_t i = 0; i < by_train_.size(); ++i) {
     for (std::size_t k = 0; k < kKinds; ++k) {
       write_counts(out, "train", std::to_string(i) + ":" + to_string(static_cast<MessageKind>(k)),
-                   counts_of(by_train_[i][k]));
+                   counts_of(i, k));
     }
   }
   // Link rows: copies = entered, delivered = passed onwards, in_flight = still on the link.

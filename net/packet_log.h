@@ -369,18 +369,25 @@ class PacketLog {
   // What a log keeps per (train, kind): the Counts fields that are not derived from others
   // (suppressed = samples - sent; delivered, the latency maximum = the histogram's count and
   // maximum; in_flight = copies - delivered - drops), drops in drop_counts_ from the first one on
-  // (most trains never lose a copy), 80 B instead of a Counts and a histogram's 168 (a log keeps
-  // three per train: issue 12, scale).
-  struct KindCounts {
+  // (most trains never lose a copy): 80 B in all instead of a Counts and a histogram's 168 (a log
+  // keeps three per train: issue 12, scale). The counts of every sample and broadcast (KindTally,
+  // 24 B) are kept apart from those of the resolutions (KindCounts, 56 B): at 10^4 trains the
+  // tallies, touched by every train at every instant, fit a core's cache (720 KB) where the
+  // whole (2.4 MB) did not, and open_copies and record_sample stalled on them (perf).
+  struct KindTally {
     std::uint64_t samples = 0;
     std::uint64_t sent = 0;
     std::uint64_t copies = 0;
+  };
+  struct KindCounts {
     std::int64_t latency_sum_ns = 0;
     std::uint32_t drops = 0;  // 1 + index into drop_counts_; 0: no drop yet
     LatencyHistogram latency;
   };
   KindCounts& slot(NodeId train, MessageKind kind);
-  Counts counts_of(const KindCounts& k) const;
+  KindTally& tally(NodeId train, MessageKind kind);
+  void grow_to(NodeId train);  // by_train_ and tallies_ cover `train`
+  Counts counts_of(std::size_t train, std::size_t kind) const;
   DropCounts& drops_of(KindCounts& k);
   // A copy row as kept: its core, 40 B in place of a CopyRow's 56; the fields that most rows
   // leave at their defaults (link, attack, body) in a RowExtra aside (issue 12, scale: a run
@@ -439,6 +446,7 @@ class PacketLog {
   std::vector<LinkCounts> link_counts_;
   std::vector<Counts> attack_counts_;
   std::vector<std::array<KindCounts, kKinds>> by_train_;
+  std::vector<std::array<KindTally, kKinds>> tallies_;  // as long as by_train_
   std::vector<DropCounts> drop_counts_;  // KindCounts::drops
 };
 
