@@ -402,12 +402,13 @@ struct Fleet::Impl {
     const std::span<const Agent> next =
         prefetch && order + 1 < shared->agents_by_fleet.size() ? shared->agents_by_fleet[order + 1]
                                                                 : std::span<const Agent>{};
+    const std::size_t n = agents.size();  // once: sizeof(Agent) is no power of two
     const auto ask_ahead = [&next](std::size_t j, int part) {
       if (j >= next.size()) return;
       next[j].prefetch_object_part(part);
       if (part == Agent::kPrefetchParts - 1) next[j].prefetch_state();  // its pointers are here by now
     };
-    for (std::size_t j = 0; j < agents.size(); ++j) {
+    for (std::size_t j = 0; j < n; ++j) {
       ask_ahead(j, 0);
       agents[j].propagate(t, k > 0);
     }
@@ -416,7 +417,7 @@ struct Fleet::Impl {
     leader_step(t, lk);
     double ahead = lk.position;
     const double limit = cfg.effective_divergence_limit();
-    for (std::size_t j = 0; j < agents.size(); ++j) {
+    for (std::size_t j = 0; j < n; ++j) {
       Agent& ag = agents[j];
       ask_ahead(j, 1);
       if (!ag.observe(lk, ahead, limit)) {
@@ -425,7 +426,7 @@ struct Fleet::Impl {
         return;
       }
     }
-    for (std::size_t j = 0; j < agents.size(); ++j) {
+    for (std::size_t j = 0; j < n; ++j) {
       Agent& ag = agents[j];
       ask_ahead(j, 2);
       const bool cut_off = ag.evaluates_detector() && !network.reaches_leader(ag.id());
@@ -441,7 +442,7 @@ struct Fleet::Impl {
     outbox().flush(t, network, *log, cfg.train_id_offset);
     last_tick = t;
     ticked = true;
-    for (std::size_t j = agents.size(); j < next.size(); ++j) next[j].prefetch_object();
+    for (std::size_t j = n; j < next.size(); ++j) next[j].prefetch_object();
   }
 
   // Sampled control: every follower's output for [t, t + h), from its control source if it has one.
