@@ -348,6 +348,11 @@ void Scheduler::execute_top(bool single) {
 // The same record as before (renumber_sequences keeps r.entry in step): the same place.
 bool Scheduler::requeue_if_asked(std::uint32_t index, const Running& r) {
   if (!r.again) return false;
+  if (r.entry.time < now_.ns()) {
+    // Its handler ran later events itself (step()): queued again, time would go backwards.
+    throw std::logic_error(
+        "Scheduler::run_again: the event's instant has passed (its handler ran later events)");
+  }
   push(r.entry);  // first: if it throws, the slot is not left pending without a record
   states_[index] = SlotState::pending;
   ++live_;

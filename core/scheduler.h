@@ -140,6 +140,7 @@ class Scheduler {
   // From the running handler: run this event once more, at its own place in the order (its
   // time, phase and sequence), after the events that now precede it. Its EventId stays valid.
   // It holds even if the handler then throws: the event runs again if the run is resumed.
+  // Throws std::logic_error after the handler if that let time pass (ran later events itself).
   void run_again() {
     if (!running_.empty()) running_.back().again = true;
   }

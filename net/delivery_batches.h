@@ -13,7 +13,8 @@
 // queued (the run stops with the EventError, as it would have). So everything runs in the order
 // of separate events, step() and stop() act per copy; only the count of events a run() or
 // run_until() executes is smaller. The batch's EventId is never handed out: nothing can cancel
-// its copies.
+// its copies. A delivery must not run events itself (step(), run(), next_time() from deliver):
+// the batch's later copies are not in the queue for it to find.
 #include <cstdint>
 #include <functional>
 #include <vector>

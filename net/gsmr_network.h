@@ -58,9 +58,9 @@
 // EVENTS. Stage exits are engine events in Phase::delivery; attack onsets/ends in
 // Phase::link_state (schedule_attacks). A stage of zero duration is passed through within the
 // same event, and the final delivery always runs as its own Phase::delivery event would, so the
-// ideal configuration reproduces IdealNetwork event for event. Final deliveries scheduled back
-// to back at one instant share one engine event (net/delivery_batches.h), which keeps that order
-// exactly.
+// ideal configuration reproduces IdealNetwork delivery for delivery. Final deliveries scheduled
+// back to back at one instant share one engine event (net/delivery_batches.h), which keeps that
+// order exactly.
 //
 // SEVERAL PLATOONS, MOVING TRAINS (net/line_handover.h). GsmrConfig::leaders lists the leaders
 // of several consensus groups sharing the network (node ids allocated per platoon; the topology

@@ -406,7 +406,7 @@ struct Fleet::Impl {
     const auto ask_ahead = [&next](std::size_t j, int part) {
       if (j >= next.size()) return;
       next[j].prefetch_object_part(part);
-      if (part == Agent::kPrefetchParts - 1) next[j].prefetch_state();  // its pointers are here by now
+      if (part == Agent::kPrefetchParts - 1) next[j].prefetch_state();  // its pointers arrived
     };
     for (std::size_t j = 0; j < n; ++j) {
       ask_ahead(j, 0);

@@ -461,7 +461,6 @@ TEST(Scheduler, AnEventRunAgainByOneThatRunsAnotherWithStepKeepsItsOwnPlace) {
   Scheduler s;
   std::vector<std::string> order;
   int runs = 0;
-  s.schedule_at(whole_seconds(1), [&] { order.push_back("inner"); });
   s.schedule_at(Time::zero(), [&] {
     order.push_back("outer " + std::to_string(++runs));
     if (runs == 1) {
@@ -470,9 +469,26 @@ TEST(Scheduler, AnEventRunAgainByOneThatRunsAnotherWithStepKeepsItsOwnPlace) {
       order.push_back(s.should_yield() ? "yield" : "no yield");  // the outer one's again
     }
   });
+  s.schedule_at(Time::zero(), [&] { order.push_back("inner"); });
+  s.schedule_at(Time::zero(), [&] { order.push_back("last"); });
   s.run();
-  EXPECT_THAT(order, ElementsAre("outer 1", "inner", "no yield", "outer 2"));
+  EXPECT_THAT(order, ElementsAre("outer 1", "inner", "no yield", "outer 2", "last"));
   EXPECT_EQ(s.pending(), 0u);
+}
+
+TEST(Scheduler, RunAgainAfterAHandlerLetTimePassIsRefused) {
+  Scheduler s;
+  s.schedule_at(whole_seconds(1), [] {});
+  s.schedule_at(Time::zero(), [&] {
+    s.run_again();
+    s.step();  // runs the event at 1 s: the clock is past this event's instant
+  });
+  try {
+    s.run();
+    FAIL() << "expected std::logic_error";
+  } catch (const std::logic_error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("instant has passed"));
+  }
 }
 
 TEST(Scheduler, ScheduledCountsEveryScheduleAndRunAgainSchedulesNothing) {

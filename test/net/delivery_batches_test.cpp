@@ -1,4 +1,5 @@
-// DeliveryBatches must run every delivery where its own event would have run (net/delivery_batches.h).
+// DeliveryBatches must run every delivery where its own event would have run
+// (net/delivery_batches.h).
 #include "net/delivery_batches.h"
 
 #include <gmock/gmock.h>
@@ -133,7 +134,9 @@ TEST(DeliveryBatches, ADeliveryThatSchedulesAnEarlierPhaseEventLetsItRunBeforeTh
   std::vector<std::string> order;
   DeliveryBatches b(s, [&](std::uint32_t i) {
     order.push_back("copy " + std::to_string(i));
-    if (i == 0) s.schedule_at(s.now(), [&] { order.push_back("link down"); }, "l", Phase::link_state);
+    if (i == 0) {
+      s.schedule_at(s.now(), [&] { order.push_back("link down"); }, "l", Phase::link_state);
+    }
   }, "d");
   b.add(Time::zero(), 0);
   b.add(Time::zero(), 1);
