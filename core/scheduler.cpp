@@ -350,6 +350,7 @@ bool Scheduler::requeue_if_asked(std::uint32_t index, const Running& r) {
   if (!r.again) return false;
   if (r.entry.time < now_.ns()) {
     // Its handler ran later events itself (step()): queued again, time would go backwards.
+    free_slot(index);
     throw std::logic_error(
         "Scheduler::run_again: the event's instant has passed (its handler ran later events)");
   }

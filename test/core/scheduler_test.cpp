@@ -489,6 +489,11 @@ TEST(Scheduler, RunAgainAfterAHandlerLetTimePassIsRefused) {
   } catch (const std::logic_error& e) {
     EXPECT_THAT(e.what(), HasSubstr("instant has passed"));
   }
+  EXPECT_EQ(s.pending(), 0u);  // the refused event is gone, its slot free: the engine goes on
+  int later = 0;
+  s.schedule_after(milliseconds(1), [&] { ++later; });
+  EXPECT_EQ(s.run(), 1u);
+  EXPECT_EQ(later, 1);
 }
 
 TEST(Scheduler, ScheduledCountsEveryScheduleAndRunAgainSchedulesNothing) {
