@@ -222,8 +222,8 @@ std::string mpi_module_path() {
 // `campaign --mpi`: MPI (opened from librailcosim_mpi.so, so that no other command loads it)
 // lives from here to the end of the campaign. Rank 0's errors go to main's handlers (one
 // message, the usual exit status); a worker whose rank 0 could not start exits quietly with
-// rank 0's status (rank 0 says why); any other worker failure aborts the job rather than leave rank 0 waiting for a
-// result that never comes.
+// rank 0's status (rank 0 says why); any other worker failure aborts the job rather than leave
+// rank 0 waiting for a result that never comes.
 int run_under_mpi(const railcosim::cli::CampaignArgs& args, int argc, char** argv) {
   std::unique_ptr<railcosim::campaigns::MpiTransport> mpi;
   try {
