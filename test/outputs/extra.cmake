@@ -48,6 +48,13 @@ if(TARGET railcosim)
   # ours is refused before the run (exit 3, no run folder, the folder untouched).
   add_test(NAME cli_run_figures_writes_the_papers_figure_set_in_one_command
     COMMAND sh -c "rm -rf ${_rc_out}/fig-run ${_rc_out}/fig-set ${_rc_out}/fig-mine ${_rc_out}/fig-run2 && $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/fig-run --figures ${_rc_out}/fig-set > /dev/null && for f in fig09-velocity-error fig10-position-error fig11-velocity fig12-position fig13-trigger-interval; do test -s ${_rc_out}/fig-set/$f.svg || exit 1; done && mkdir -p ${_rc_out}/fig-mine && echo mine > ${_rc_out}/fig-mine/notes.txt && { $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/fig-run2 --figures ${_rc_out}/fig-mine 2> ${_rc_out}-fig-mine.err; test $? -eq 3; } && test ! -e ${_rc_out}/fig-run2 && test \"$(cat ${_rc_out}/fig-mine/notes.txt)\" = mine && grep -q 'did not write figures into' ${_rc_out}-fig-mine.err")
+  # tools/check-output-identity.sh: a copy of the binary under another path writes the same files
+  # (the version, wall time and binary path masked); a run with another seed is told apart
+  # (exit 1, the differing files named).
+  add_test(NAME identity_check_finds_a_binary_and_its_copy_identical
+    COMMAND sh -c "mkdir -p ${_rc_out}/identity && cp $<TARGET_FILE:railcosim> ${_rc_out}/identity/railcosim-copy && ${PROJECT_SOURCE_DIR}/tools/check-output-identity.sh --base $<TARGET_FILE:railcosim> --new ${_rc_out}/identity/railcosim-copy ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml > ${_rc_out}-identity.out && grep -q '^attack-train3: 8 files, identical$' ${_rc_out}-identity.out && grep -q '^1 scenarios, 8 files compared, 0 differing, 0 failed runs$' ${_rc_out}-identity.out")
+  add_test(NAME identity_check_tells_another_seed_apart
+    COMMAND sh -c "RAILCOSIM=$<TARGET_FILE:railcosim> ${PROJECT_SOURCE_DIR}/tools/check-output-identity.sh --base $<TARGET_FILE:railcosim> --new ${PROJECT_SOURCE_DIR}/test/outputs/run-with-seed-2.sh ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml > ${_rc_out}-identity-seed.out; test $? -eq 1 && grep -q '^attack-train3: 8 files, DIFFERENT: .*summary.json' ${_rc_out}-identity-seed.out")
   find_program(RAILCOSIM_CHROMIUM NAMES chromium chromium-browser)
   if(RAILCOSIM_CHROMIUM)
     add_test(NAME report_renders_in_headless_chromium
