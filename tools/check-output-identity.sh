@@ -24,13 +24,8 @@ while [ $# -gt 0 ]; do
     *) break ;;
   esac
 done
-if [ -z "$base" ] || [ -z "$new" ]; then
-  echo "check-output-identity.sh: --base BINARY and --new BINARY are required (see --help)" >&2
-  exit 2
-fi
-for b in "$base" "$new"; do
-  [ -x "$b" ] || { echo "check-output-identity.sh: '$b' is not an executable" >&2; exit 2; }
-done
+. "$(dirname "$0")/lib/two-binaries.sh"
+require_two_binaries check-output-identity.sh "$base" "$new"
 [ $# -gt 0 ] || set -- "$here"/scenarios/paper/*.yaml "$here"/scenarios/what-if/*.yaml
 exec python3 - "$base" "$new" "$@" <<'EOF'
 import json, os, re, shutil, subprocess, sys, tempfile

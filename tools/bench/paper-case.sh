@@ -36,14 +36,9 @@ while [ $# -gt 0 ]; do
     *) echo "paper-case.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-if [ -z "$base" ] || [ -z "$new" ]; then
-  echo "paper-case.sh: --base BINARY and --new BINARY are required (see --help)" >&2
-  exit 2
-fi
+. "$(dirname "$0")/../lib/two-binaries.sh"
+require_two_binaries paper-case.sh "$base" "$new"
 [ -n "$base_scenario" ] || base_scenario=$scenario
-for b in "$base" "$new"; do
-  [ -x "$b" ] || { echo "paper-case.sh: '$b' is not an executable" >&2; exit 2; }
-done
 exec python3 - "$base" "$new" "$runs" "$scenario" "$base_scenario" "$label_base" "$label_new" <<'EOF'
 import json, os, shutil, statistics, subprocess, sys, tempfile, time
 base, new, runs, scenario, base_scenario, label_base, label_new = sys.argv[1:]

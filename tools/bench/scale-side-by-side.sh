@@ -32,13 +32,8 @@ while [ $# -gt 0 ]; do
     *) echo "scale-side-by-side.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-if [ -z "$base" ] || [ -z "$new" ]; then
-  echo "scale-side-by-side.sh: --base BINARY and --new BINARY are required (see --help)" >&2
-  exit 2
-fi
-for b in "$base" "$new"; do
-  [ -x "$b" ] || { echo "scale-side-by-side.sh: '$b' is not an executable" >&2; exit 2; }
-done
+. "$(dirname "$0")/../lib/two-binaries.sh"
+require_two_binaries scale-side-by-side.sh "$base" "$new"
 case "$rounds" in ''|*[!0-9]*|0) echo "scale-side-by-side.sh: --rounds must be a positive integer" >&2; exit 2 ;; esac
 [ $# -gt 0 ] || set -- --estimate-prediction nominal
 exec python3 - "$base" "$new" "$trains" "$duration" "$rounds" "$control" "$@" <<'EOF'

@@ -24,13 +24,8 @@ while [ $# -gt 0 ]; do
     *) echo "start-up.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-if [ -z "$base" ] || [ -z "$new" ]; then
-  echo "start-up.sh: --base BINARY and --new BINARY are required (see --help)" >&2
-  exit 2
-fi
-for b in "$base" "$new"; do
-  [ -x "$b" ] || { echo "start-up.sh: '$b' is not an executable" >&2; exit 2; }
-done
+. "$(dirname "$0")/../lib/two-binaries.sh"
+require_two_binaries start-up.sh "$base" "$new"
 [ $# -gt 0 ] || set -- --version
 exec python3 - "$base" "$new" "$runs" "$@" <<'PY'
 import json, os, statistics, subprocess, sys, time
