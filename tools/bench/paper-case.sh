@@ -20,10 +20,12 @@
 #   cmake -S /tmp/base -B /tmp/base/build -DCMAKE_BUILD_TYPE=Release -DRAILCOSIM_BUILD_TESTS=OFF
 #   cmake --build /tmp/base/build -j2 --target railcosim
 set -eu
+. "$(dirname "$0")/../lib/two-binaries.sh"
 here=$(cd "$(dirname "$0")/../.." && pwd)
 base="" new="" runs=7 scenario="$here/scenarios/paper/no-attack.yaml" base_scenario=""
 label_base=base label_new=new
 while [ $# -gt 0 ]; do
+  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new|--trains|--duration|--rounds) need_value paper-case.sh "$1" $# ;; esac
   case "$1" in
     --base) base=$2; shift 2 ;;
     --new) new=$2; shift 2 ;;
@@ -32,11 +34,10 @@ while [ $# -gt 0 ]; do
     --base-scenario) base_scenario=$2; shift 2 ;;
     --label-base) label_base=$2; shift 2 ;;
     --label-new) label_new=$2; shift 2 ;;
-    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     *) echo "paper-case.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-. "$(dirname "$0")/../lib/two-binaries.sh"
 require_two_binaries paper-case.sh "$base" "$new"
 [ -n "$base_scenario" ] || base_scenario=$scenario
 exec python3 - "$base" "$new" "$runs" "$scenario" "$base_scenario" "$label_base" "$label_new" <<'EOF'

@@ -11,15 +11,20 @@
 # nominal, as the issue's figures: closed_loop diverges at ~1400 s), one child process per N
 # (scale_benchmark's own). Output, JSON lines on stdout, medians over the rounds:
 #   {"binary":"base","path":...,"rounds":R,"cpu_us_per_train_s":{"1000":..,...},
-#    "doubling":{"2000":t(2000)/t(1000),...},"realtime_factor":{...},"peak_rss_kib":{...},
-#    "rss_kib_per_train":slope,"rss_fixed_mib":intercept}
+#    "ratio":{"2000":t(2000)/t(1000),...},"per_doubling":{...},"cpu_realtime_factor":{...},
+#    "peak_rss_kib":{...},"rss_kib_per_train":slope,"rss_fixed_mib":intercept}
 #   {"binary":"new",...}   {"binary":"base-again",...}   (with --control)
 #   {"bench":"scale-side-by-side","speedup":{"N":base/new,...},"control":{"N":base/base-again}}
-# doubling is the ratio of the cost per train between consecutive N (the goal: <= 1.15 per
-# doubling); the RSS fit is least squares over N. Progress goes to stderr.
+# ratio is the cost per train at N over that at the N before; per_doubling the same per doubling
+# of N, ratio^(1 / log2(N / N_before)) (the goal: <= 1.15; from 8000 to 10^4 trains, a quarter
+# more, a ratio of 1.046 is 1.15 per doubling). cpu_realtime_factor is simulated time over CPU
+# time for all N trains (scale_benchmark's field of that name). The RSS fit is least squares
+# over N. Progress goes to stderr.
 set -eu
+. "$(dirname "$0")/../lib/two-binaries.sh"
 base="" new="" trains="1000,2000,4000,8000,10000" duration=60 rounds=5 control=0
 while [ $# -gt 0 ]; do
+  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new|--trains|--duration|--rounds) need_value scale-side-by-side.sh "$1" $# ;; esac
   case "$1" in
     --base) base=$2; shift 2 ;;
     --new) new=$2; shift 2 ;;
@@ -28,16 +33,15 @@ while [ $# -gt 0 ]; do
     --rounds) rounds=$2; shift 2 ;;
     --control) control=1; shift ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,20p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     *) echo "scale-side-by-side.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-. "$(dirname "$0")/../lib/two-binaries.sh"
 require_two_binaries scale-side-by-side.sh "$base" "$new"
 case "$rounds" in ''|*[!0-9]*|0) echo "scale-side-by-side.sh: --rounds must be a positive integer" >&2; exit 2 ;; esac
 [ $# -gt 0 ] || set -- --estimate-prediction nominal
 exec python3 - "$base" "$new" "$trains" "$duration" "$rounds" "$control" "$@" <<'EOF'
-import json, statistics, subprocess, sys
+import json, math, statistics, subprocess, sys
 base, new, trains, duration, rounds, control = sys.argv[1:7]
 extra = sys.argv[7:]
 rounds, control = int(rounds), control == "1"
@@ -68,8 +72,10 @@ for label, binary in entries:
     rss = {n: median(label, n, "peak_rss_kib") for n in ns}
     out = {"binary": label, "path": binary, "rounds": rounds, "duration_s": float(duration),
            "cpu_us_per_train_s": {str(n): round(cost[n], 4) for n in ns},
-           "doubling": {str(b): round(cost[b] / cost[a], 3) for a, b in zip(ns, ns[1:])},
-           "realtime_factor": {str(n): round(1e6 / (cost[n] * n), 1) for n in ns},
+           "ratio": {str(b): round(cost[b] / cost[a], 3) for a, b in zip(ns, ns[1:])},
+           "per_doubling": {str(b): round((cost[b] / cost[a]) ** (1 / math.log2(b / a)), 3)
+                            for a, b in zip(ns, ns[1:]) if b != a},
+           "cpu_realtime_factor": {str(n): round(1e6 / (cost[n] * n), 1) for n in ns},
            "peak_rss_kib": {str(n): rss[n] for n in ns}}
     if len(ns) > 1:
         mn, mr = sum(ns) / len(ns), sum(rss.values()) / len(ns)

@@ -13,18 +13,19 @@
 #   {"binary":"new",...}
 #   {"bench":"start-up","wall_speedup":base/new,"cpu_speedup":base/new}   (ratios of medians)
 set -eu
+. "$(dirname "$0")/../lib/two-binaries.sh"
 base="" new="" runs=50
 while [ $# -gt 0 ]; do
+  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new|--trains|--duration|--rounds) need_value start-up.sh "$1" $# ;; esac
   case "$1" in
     --base) base=$2; shift 2 ;;
     --new) new=$2; shift 2 ;;
     --runs) runs=$2; shift 2 ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "start-up.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-. "$(dirname "$0")/../lib/two-binaries.sh"
 require_two_binaries start-up.sh "$base" "$new"
 [ $# -gt 0 ] || set -- --version
 exec python3 - "$base" "$new" "$runs" "$@" <<'PY'
