@@ -3,8 +3,9 @@
 # (default: scenarios/paper/*.yaml and scenarios/what-if/*.yaml) is run by each with
 # `railcosim run SCENARIO --out DIR --force` into the same temporary path, one after the other,
 # and every file of the two folders is compared byte for byte. What differs between builds by
-# design is masked first: the version (summary.json "railcosim_version", "railcosim <commit>" in
-# the reports), summary.json "wall_time_s" and the binary's path in summary.json "command_line".
+# design is masked first: the version (summary.json "railcosim_version", "railcosim <version>" in
+# the marker and the reports), summary.json "wall_time_s" and the first word of its
+# "command_line" (the binary's path, or the one a wrapper script execs).
 # results.mat holds the wall time in binary form and is not compared (none is written by default).
 #
 #   tools/check-output-identity.sh --base OLD_BINARY --new NEW_BINARY [SCENARIO.yaml ...]
@@ -18,11 +19,11 @@ set -eu
 here=$(cd "$(dirname "$0")/.." && pwd)
 base="" new=""
 while [ $# -gt 0 ]; do
-  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new|--trains|--duration|--rounds) need_value check-output-identity.sh "$1" $# ;; esac
+  case "$1" in --base|--new) need_value check-output-identity.sh "$1" $# ;; esac
   case "$1" in
     --base) base=$2; shift 2 ;;
     --new) new=$2; shift 2 ;;
-    -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     --*) echo "check-output-identity.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     *) break ;;
   esac

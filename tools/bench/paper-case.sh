@@ -25,7 +25,7 @@ here=$(cd "$(dirname "$0")/../.." && pwd)
 base="" new="" runs=7 scenario="$here/scenarios/paper/no-attack.yaml" base_scenario=""
 label_base=base label_new=new
 while [ $# -gt 0 ]; do
-  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new|--trains|--duration|--rounds) need_value paper-case.sh "$1" $# ;; esac
+  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new) need_value paper-case.sh "$1" $# ;; esac
   case "$1" in
     --base) base=$2; shift 2 ;;
     --new) new=$2; shift 2 ;;

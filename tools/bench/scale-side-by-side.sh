@@ -24,7 +24,7 @@ set -eu
 . "$(dirname "$0")/../lib/two-binaries.sh"
 base="" new="" trains="1000,2000,4000,8000,10000" duration=60 rounds=5 control=0
 while [ $# -gt 0 ]; do
-  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new|--trains|--duration|--rounds) need_value scale-side-by-side.sh "$1" $# ;; esac
+  case "$1" in --base|--new|--trains|--duration|--rounds) need_value scale-side-by-side.sh "$1" $# ;; esac
   case "$1" in
     --base) base=$2; shift 2 ;;
     --new) new=$2; shift 2 ;;

@@ -16,7 +16,7 @@ set -eu
 . "$(dirname "$0")/../lib/two-binaries.sh"
 base="" new="" runs=50
 while [ $# -gt 0 ]; do
-  case "$1" in --base|--new|--runs|--scenario|--base-scenario|--label-base|--label-new|--trains|--duration|--rounds) need_value start-up.sh "$1" $# ;; esac
+  case "$1" in --base|--new|--runs) need_value start-up.sh "$1" $# ;; esac
   case "$1" in
     --base) base=$2; shift 2 ;;
     --new) new=$2; shift 2 ;;
