@@ -81,6 +81,11 @@ if(TARGET railcosim AND TARGET scale_benchmark)
   add_test(NAME cli_ten_thousand_followers_validate_and_run
     COMMAND sh -c "mkdir -p ${PROJECT_BINARY_DIR}/test-outputs-cli && $<TARGET_FILE:scale_benchmark> --write-scenario 10000 --duration 2 --sampling-period 0.1 --record-period 1 > ${_big}.yaml && $<TARGET_FILE:railcosim> validate ${_big}.yaml | grep -q '10000 followers' && $<TARGET_FILE:railcosim> run ${_big}.yaml --no-report --out ${_big} --force > /dev/null && grep -q '\"outcome\": \"completed\"' ${_big}/summary.json && test $(grep -c '\"samples\": 21,' ${_big}/summary.json) -ge 10000")
   set_tests_properties(cli_ten_thousand_followers_validate_and_run PROPERTIES TIMEOUT 300)
+  # tools/bench/scale-side-by-side.sh: its ratios, figures per doubling, real-time factors, RSS
+  # fit and speed-ups follow from the medians it prints (small runs of the benchmark, 3 rounds).
+  add_test(NAME scale_side_by_side_summary_follows_from_its_medians
+    COMMAND python3 ${PROJECT_SOURCE_DIR}/test/outputs/check-scale-side-by-side.py
+            ${PROJECT_SOURCE_DIR}/tools/bench/scale-side-by-side.sh $<TARGET_FILE:scale_benchmark>)
 endif()
 # packets.pcap through the Wireshark dissector (tools/wireshark/railcosim.lua), when Debian's
 # tshark is installed (optional: PcapExport.TheWiresharkDissectorNamesTheFields is skipped without).
