@@ -62,6 +62,7 @@ if(NOT RAILCOSIM_FUZZ)
   find_package(MPI COMPONENTS CXX)
 endif()
 include(cmake/FindCSDP.cmake)
+include(cmake/StaticDependencies.cmake)
 # ns-3 is optional: only the comparison benchmark and the link-model validation use it.
 include(cmake/FindNS3.cmake)
 

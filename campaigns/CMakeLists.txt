@@ -6,7 +6,7 @@ file(GLOB RAILCOSIM_CAMPAIGNS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_D
 list(REMOVE_ITEM RAILCOSIM_CAMPAIGNS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/mpi_transport_module.cpp)
 add_library(railcosim_campaigns STATIC ${RAILCOSIM_CAMPAIGNS_SOURCES})
 target_include_directories(railcosim_campaigns PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(railcosim_campaigns PUBLIC railcosim_outputs SQLite::SQLite3 Boost::headers Threads::Threads
+target_link_libraries(railcosim_campaigns PUBLIC railcosim_outputs railcosim::sqlite Boost::headers Threads::Threads
   PRIVATE railcosim_warnings ${CMAKE_DL_LIBS})
 
 # librailcosim_mpi.so, when CMake finds MPI (Debian's OpenMPI): the one file that calls MPI, a

@@ -4,4 +4,4 @@
 file(GLOB RAILCOSIM_SYNTHESIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(railcosim_synthesis STATIC ${RAILCOSIM_SYNTHESIS_SOURCES})
 target_include_directories(railcosim_synthesis PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(railcosim_synthesis PUBLIC railcosim_trains Eigen3::Eigen csdp::csdp Threads::Threads PRIVATE railcosim_warnings)
+target_link_libraries(railcosim_synthesis PUBLIC railcosim_trains Eigen3::Eigen railcosim::csdp Threads::Threads PRIVATE railcosim_warnings)

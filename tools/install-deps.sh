@@ -20,6 +20,7 @@ required=(
   libopenmpi-dev openmpi-bin          # campaigns across machines (mpirun ... --mpi)
   libgtest-dev libgmock-dev           # the test suite
   libsdp-dev liblapack-dev libblas-dev  # CSDP semidefinite solver for the LMI gains
+  libgfortran-12-dev                  # libgfortran.a: the railcosim command links LAPACK statically (start-up)
   clang libclang-rt-14-dev            # libFuzzer + ASan/UBSan runtimes (tools/fuzz.sh, CI)
 )
 optional=(
