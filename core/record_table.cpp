@@ -45,6 +45,23 @@ void RecordTable::drain(RowSink& sink) {
   drained_ += n;
 }
 
+void RecordTable::hand_over(RecordTable& to) {
+  bool same = to.columns_.size() == columns_.size();
+  for (std::size_t i = 0; same && i < columns_.size(); ++i) {
+    same = to.columns_[i].name == columns_[i].name && to.columns_[i].kind == columns_[i].kind;
+  }
+  if (!same) throw std::invalid_argument("table '" + name_ + "': hand_over to a table with other columns");
+  if (to.size_ != 0) throw std::logic_error("table '" + name_ + "': hand_over to a table that still holds rows");
+  const std::size_t n = rows();
+  blocks_.swap(to.blocks_);
+  std::swap(size_, to.size_);
+  drained_ += n;
+  for (std::size_t code = to.symbols_.size(); code < symbols_.size(); ++code) {
+    to.symbols_.push_back(symbols_[code]);
+    to.symbol_codes_.emplace(symbols_[code], static_cast<std::int64_t>(code));
+  }
+}
+
 Cell RecordTable::symbol(std::string_view text) {
   auto it = symbol_codes_.find(text);
   if (it != symbol_codes_.end()) return Cell::of_int(it->second);

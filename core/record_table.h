@@ -64,6 +64,12 @@ class RecordTable {
   // stays: codes remain valid). Row indices restart at 0. If the sink throws, the table keeps
   // all its rows (a failed run is abandoned anyway).
   void drain(RowSink& sink);
+  // Moves every held row to `to` (a table with the same columns that holds no rows) without
+  // copying a cell: `to` takes this table's blocks and gives its own back for the next rows, and
+  // learns the symbols added since, so that its rows read the same. The rows count as drained
+  // here. Afterwards the two tables share nothing: `to` may be drained on another thread while
+  // this one is appended to (outputs/run_streams.h).
+  void hand_over(RecordTable& to);
 
  private:
   std::string name_;

@@ -137,3 +137,49 @@ TEST(RecordTable, RowsAcrossManyBlocksAndDrainsReadBackAsAppended) {
 
 }  // namespace
 }  // namespace railcosim::core
+
+namespace railcosim::core {
+namespace {
+
+// outputs/run_streams.h formats the series rows on another thread: hand_over moves the rows
+// without a copy, carries the symbols interned since, counts them as drained here, and leaves
+// both tables usable (the blocks go back and forth across many slices).
+TEST(RecordTable, HandOverMovesTheRowsAndTheirSymbolsAndCountsThemDrained) {
+  const std::vector<Column> columns{{"t", ColumnKind::time}, {"kind", ColumnKind::symbol}};
+  RecordTable main("events", columns);
+  RecordTable handed("events", columns);
+  Collect sink;
+  std::vector<std::string> expected;
+  for (int slice = 0; slice < 3; ++slice) {
+    const int rows = slice == 1 ? 5000 : 7;  // a slice over two blocks of cells
+    for (int r = 0; r < rows; ++r) {
+      const std::string kind = r == rows - 1 ? "new" + std::to_string(slice) : "trigger";
+      main.append({Cell::of_time(milliseconds(slice * 10000 + r)), main.symbol(kind)});
+      expected.push_back(format_cell(main, main.rows() - 1, 0) + "," + kind);
+    }
+    main.hand_over(handed);
+    EXPECT_EQ(main.rows(), 0u);
+    EXPECT_EQ(handed.rows(), static_cast<std::size_t>(rows));
+    main.append({Cell::of_time(milliseconds(1)), main.symbol("after")});  // while `handed` is drained
+    handed.drain(sink);
+    Collect ignore;
+    main.drain(ignore);
+  }
+  EXPECT_EQ(sink.seen, expected);
+  EXPECT_EQ(main.appended(), 7u + 5000u + 7u + 3u);
+}
+
+TEST(RecordTable, HandOverRefusesOtherColumnsOrATableStillHoldingRows) {
+  RecordTable t("x", {{"a", ColumnKind::integer}});
+  t.append({Cell::of_int(1)});
+  RecordTable other("x", {{"a", ColumnKind::real}});
+  EXPECT_THROW(t.hand_over(other), std::invalid_argument);
+  RecordTable full("x", {{"a", ColumnKind::integer}});
+  full.append({Cell::of_int(2)});
+  EXPECT_THROW(t.hand_over(full), std::logic_error);
+  EXPECT_EQ(t.rows(), 1u);  // nothing moved
+  EXPECT_EQ(full.rows(), 1u);
+}
+
+}  // namespace
+}  // namespace railcosim::core
