@@ -6,6 +6,7 @@
 
 #include "outputs/packet_accounting.h"
 #include "scenarios/platoons.h"
+#include "scenarios/run_options.h"
 
 namespace railcosim::outputs {
 namespace {
@@ -30,6 +31,7 @@ RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir, bool 
   const std::string& prefix = sim.fleet_config().table_prefix;
   series_table_ = sim.recorder().find(prefix + "series");
   events_table_ = sim.recorder().find(prefix + "events");
+  if (series_table_) series_handed_.emplace(series_table_->name(), series_table_->columns());
   auto open = [&](const char* name) {
     files_.emplace_back(name);
     return std::make_unique<BufferedFile>((fs::path(dir) / name).string());
@@ -56,17 +58,30 @@ RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir, bool 
 RunStreams::~RunStreams() = default;
 
 void RunStreams::drain() {
-  if (series_table_) {
-    Fanout sink(timeseries_.get(), keep_series_ ? &series_.series_sink() : nullptr, series_observer_);
-    series_table_->drain(sink);
-  }
+  writer_.wait();  // the previous slice is written: what was handed over is free again
+  if (series_table_) series_table_->hand_over(*series_handed_);
   if (events_table_) {
     Fanout sink(events_.get(), keep_series_ ? &series_.events_sink() : nullptr);
     events_table_->drain(sink);
   }
   if (events_) events_->advance(sim_.slice_end());
   // Drained even when packets.csv is not written: the log must not grow with simulated time.
-  sim_.packet_log().drain_resolved([this](const net::CopyRow& r) { write_packet(r); });
+  packets_next_.clear();
+  bool here = false;  // more rows than the writer is handed: this slice's are written on this thread
+  sim_.packet_log().drain_resolved([this, &here](const net::CopyRow& r) {
+    if (pcap_) pcap_->add(r);
+    if (!packets_file_) return;
+    if (!here && packets_next_.size() == scenarios::kMostHandedPacketRows) {
+      for (const net::CopyRow& held : packets_next_) write_packets_csv_row(packets_file_->stream(), held, sim_.packet_log().links());
+      packets_next_.clear();  // the writer is idle (waited for above): the file is this thread's now
+      here = true;
+    }
+    if (here) return write_packets_csv_row(packets_file_->stream(), r, sim_.packet_log().links());
+    net::CopyRow& c = packets_next_.emplace_back();  // without the body: packets.csv does not print it
+    static_cast<net::CopyRowCore&>(c) = r;
+    c.link = r.link;
+    c.attack = r.attack;
+  });
   if (pcap_) {
     // A copy the log still holds may be resolved already (behind an in-flight one) or resolve
     // later, at or after the end of the slice: everything before the earliest of those is final.
@@ -74,11 +89,29 @@ void RunStreams::drain() {
     if (const std::optional<core::Time> t = sim_.packet_log().earliest_resolution_held()) bound = std::min(bound, *t);
     pcap_->advance(bound);
   }
+  packets_handed_.swap(packets_next_);
+  if (packets_file_) {
+    // links() spells the names of links added since on this thread (it writes a cache).
+    const std::vector<std::string>& links = sim_.packet_log().links();
+    links_handed_.insert(links_handed_.end(), links.begin() + static_cast<std::ptrdiff_t>(links_handed_.size()), links.end());
+  }
+  writer_.post([this] { write_handed(); });
+}
+
+void RunStreams::write_handed() {
+  if (series_handed_) {
+    Fanout sink(timeseries_.get(), keep_series_ ? &series_.series_sink() : nullptr, series_observer_);
+    series_handed_->drain(sink);
+  }
+  if (packets_file_) {
+    for (const net::CopyRow& r : packets_handed_) write_packets_csv_row(packets_file_->stream(), r, links_handed_);
+  }
 }
 
 void RunStreams::finish() {
   drain();
   if (events_) events_->finish();
+  writer_.wait();  // the writer is idle from here on: the rest is written on this thread
   sim_.packet_log().drain_all([this](const net::CopyRow& r) { write_packet(r); });
   for (auto* f : {timeseries_file_.get(), packets_file_.get(), events_file_.get()}) {
     if (f) f->commit();

@@ -10,10 +10,23 @@
 // oldest one still in flight) to the file and the log forgets them; finish() writes the rest,
 // in-flight copies included. packets.pcap (outputs.pcap) gets the same rows (outputs/pcap_writer.h)
 // and writes them in time order, up to the earliest resolution the log may still hand over.
+//
+// IN THE BACKGROUND. timeseries.csv (with the report's plots of it and the series observer) and
+// packets.csv are formatted on a thread of their own (outputs/background_writer.h) while the
+// next slice runs: drain() waits for the previous slice's formatting, hands the series table's
+// rows over to a second table (core::RecordTable::hand_over, no copy) and the slice's packet
+// rows over in a vector, and returns. So up to two slices of those rows are in memory (the
+// estimate counts them: scenarios/run_estimate.h); a slice of more than
+// scenarios::kMostHandedPacketRows copies writes its packets.csv rows on the calling thread. events.csv and packets.pcap, which read the
+// simulation as they write, stay on the calling thread. The files are the same byte for byte:
+// each is written by one thread, in the same order. An error of the writer's thread surfaces in
+// the next drain() or in finish().
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "outputs/background_writer.h"
 #include "outputs/buffered_file.h"
 #include "outputs/csv_streams.h"
 #include "outputs/pcap_writer.h"
@@ -33,7 +46,8 @@ class RunStreams {
   RunStreams(const RunStreams&) = delete;
   RunStreams& operator=(const RunStreams&) = delete;
 
-  // Also hands every time-series row to `observer` (nullptr: none); must outlive this.
+  // Also hands every time-series row to `observer` (nullptr: none), on the writer's thread (see
+  // IN THE BACKGROUND; finish() returns after the last); must outlive this.
   void set_series_observer(core::RowSink* observer) { series_observer_ = observer; }
 
   // After a slice: every event up to simulation.slice_end() has been processed.
@@ -50,6 +64,8 @@ class RunStreams {
 
  private:
   void write_packet(const net::CopyRow& row);
+  // The writer's job for the rows handed over.
+  void write_handed();
 
   scenarios::Simulation& sim_;
   ReportSeries series_;
@@ -62,6 +78,15 @@ class RunStreams {
   core::RowSink* series_observer_ = nullptr;
   core::RecordTable* events_table_ = nullptr;
   std::vector<std::string> files_;
+  // The writer's side: the series rows and packet rows of the slice being formatted, and the
+  // log's link names as of its hand-over. The calling thread touches them only between the
+  // writer's jobs.
+  std::optional<core::RecordTable> series_handed_;
+  std::vector<net::CopyRow> packets_handed_;
+  std::vector<std::string> links_handed_;
+  std::vector<net::CopyRow> packets_next_;  // the calling thread's: this slice's packet rows
+  // Last: destroyed (joined) first, while the files and sinks its jobs use still exist.
+  BackgroundWriter writer_;
 };
 
 }  // namespace railcosim::outputs

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "net/packet_log.h"
 #include "scenarios/network_elements.h"
 #include "scenarios/platoons.h"
 
@@ -22,6 +23,10 @@ double grid_points(double duration, double period) {
 constexpr double kBaseMemoryBytes = 24.0 * 1024 * 1024;
 // Bytes one row holds in memory until the slice is drained (record tables, packet log).
 constexpr double kTimeseriesRowMemory = 160, kPacketRowMemory = 64, kEventRowMemory = 96;
+// While the next slice runs, the previous one's time-series rows (a second table) and up to
+// kMostHandedPacketRows packet rows (two vectors of copies, the one being filled and the one
+// being written) are formatted on the writer's thread (outputs/run_streams.h, IN THE BACKGROUND).
+constexpr double kHandedPacketRowMemory = 2.0 * sizeof(net::CopyRow);
 
 }  // namespace
 
@@ -110,8 +115,12 @@ RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_
     share = std::min(share, (static_cast<double>(slice_rows) + all_rows * std::min(h, D) / D) / all_rows);
   }
   const double packet_share = s.network.model == "ideal" ? share : slice_share;
-  e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + event_rows * kEventRowMemory) +
-                   packet_share * packet_rows * kPacketRowMemory;
+  const double handed_ts = ts_rows * kTimeseriesRowMemory;  // handed over with or without the file
+  const double handed_packets =
+      s.outputs.packets ? std::min(packet_share * packet_rows, static_cast<double>(kMostHandedPacketRows)) * kHandedPacketRowMemory
+                        : 0.0;
+  e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + handed_ts + event_rows * kEventRowMemory) +
+                   packet_share * packet_rows * kPacketRowMemory + handed_packets;
   // results.mat is written after the simulation is freed: its columns replace the slice's rows.
   e.memory_bytes = std::max(e.memory_bytes, kBaseMemoryBytes + mat_memory);
   // What each train holds for the whole run: its simulation and record, and the report's plots:

@@ -16,6 +16,10 @@ inline constexpr std::uint64_t kDefaultMaxOutputBytes = std::uint64_t{4} << 30; 
 inline constexpr std::uint64_t kDefaultMaxMemoryBytes = std::uint64_t{8} << 30;  // 8 GiB
 // RunOptions::slice_rows.
 inline constexpr std::uint64_t kDefaultSliceRows = std::uint64_t{1} << 15;
+// The most packet copies of one slice that outputs::RunStreams hands to its writer's thread for
+// packets.csv (held twice: the slice being written and the next one); the copies of a longer
+// slice are written on the run's own thread (outputs/run_streams.h, IN THE BACKGROUND).
+inline constexpr std::uint64_t kMostHandedPacketRows = std::uint64_t{1} << 15;
 
 struct RunOptions {
   std::string out_dir;                 // required: the folder the results go to

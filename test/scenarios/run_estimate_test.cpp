@@ -93,6 +93,8 @@ TEST(RunEstimate, ALongRunAtTinyRecordPeriodIsRefusedWithTheEstimateAndHowToShri
 TEST(RunEstimate, ATinyIdentificationPeriodIsEstimatedRight) {
   // The issue: τ_I = 2 µs, h = 1 µs for 2 s wrote a 306 MB packets.csv (measured: 306 392 599 bytes,
   // peak RSS 157 MB with 1 s slices; 18.8 MB under the default row budget, RunOptions::slice_rows).
+  // Measured again on 2026-12-24 with the CSV formatting on a writer thread (outputs/run_streams.h):
+  // 116 MB and 18.7 MB (111 MB and 14.3 MB without it, the same day).
   const Scenario s = load_scenario(kPaper, {"simulation.duration=2", "simulation.sampling_period=1e-6",
                                             "detector.period=2e-6", "amets.attack_period=1e-6"});
   const RunEstimate e = estimate_run(s);
@@ -112,12 +114,14 @@ TEST(RunEstimate, ATinyIdentificationPeriodIsEstimatedRight) {
 TEST(RunEstimate, AMemoryBudgetRefusesARunWhoseSliceIsTooLarge) {
   const Scenario s = load_scenario(kPaper, {"simulation.duration=2", "simulation.sampling_period=1e-6",
                                             "detector.period=2e-6", "amets.attack_period=1e-6"});
-  // With 1 s slices and no row budget (RunOptions::slice_rows = 0) a slice is 185 MB of rows.
+  // With 1 s slices and no row budget (RunOptions::slice_rows = 0) a slice is 185 MB of rows, and
+  // 2^15 packet rows handed to the writer's thread twice (scenarios::kMostHandedPacketRows, 56 B
+  // each) 3.7 MB more.
   const std::string e = budget_error(s, RunBudget{kDefaultMaxOutputBytes, 50'000'000}, 0);
-  EXPECT_NE(e.find("the run is too large: its memory is estimated at 185 MB (over --max-memory 50 MB)"), std::string::npos) << e;
-  // Under the default row budget a slice ends past 2^15 rows: 27.3 MB, accepted.
+  EXPECT_NE(e.find("the run is too large: its memory is estimated at 189 MB (over --max-memory 50 MB)"), std::string::npos) << e;
+  // Under the default row budget a slice ends past 2^15 rows: 27.3 MB + the same 3.7 MB, accepted.
   EXPECT_EQ(budget_error(s, RunBudget{kDefaultMaxOutputBytes, 50'000'000}), "(accepted)");
-  EXPECT_NE(estimate_run(s).to_text().find("memory ~27.3 MB"), std::string::npos) << estimate_run(s).to_text();
+  EXPECT_NE(estimate_run(s).to_text().find("memory ~31 MB"), std::string::npos) << estimate_run(s).to_text();
 }
 
 // `platoons` platoons of 10 trains as tools/bench/scale_benchmark writes them (--write-platoons),
