@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <future>
 #include <map>
 #include <set>
 
@@ -120,8 +122,64 @@ NodeColors node_colors(const RunRecord& record) {
   return out;
 }
 
+// A time plot whose SVG text is still to be drawn (plots[index].svg).
+struct PendingPlot {
+  std::size_t index;
+  svg::TimePlot plot;
+  bool panels;
+};
+
+// About the numbers a plot's SVG text formats, its cost: two per point of a points plot; a line's
+// x coordinates are formatted once for the traces that share them (svg_plot.cpp), so there one
+// per time and one per point; a band's two per time, behind each panel of a panels plot.
+std::size_t numbers_of(const svg::TimePlot& p, bool panels) {
+  std::size_t n = 0, longest = 0;
+  for (const svg::Trace& t : p.traces) {
+    n += p.style == svg::Style::points ? 2 * t.x.size() : t.x.size();
+    longest = std::max(longest, t.x.size());
+  }
+  if (p.style != svg::Style::points) n += longest;
+  for (const svg::Band& b : p.bands) n += 2 * b.x.size() * (panels ? std::max<std::size_t>(1, p.traces.size()) : 1);
+  return n;
+}
+
+// The time plots' SVG text is most of a report's work (34 M of the paper case's 41 M
+// instructions: some 50 000 numbers formatted), so they are shared out between this thread and
+// a second one, the costliest first, each to the one with less work so far (numbers_of). Each text depends
+// on its own TimePlot only: the report is the same byte for byte.
+void draw_pending(std::vector<ReportPlot>& plots, const std::vector<PendingPlot>& pending) {
+  std::vector<std::size_t> order(pending.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::vector<std::size_t> cost(pending.size());
+  for (std::size_t k = 0; k < cost.size(); ++k) cost[k] = numbers_of(pending[k].plot, pending[k].panels);
+  std::stable_sort(order.begin(), order.end(), [&cost](std::size_t a, std::size_t b) { return cost[a] > cost[b]; });
+  std::vector<std::size_t> mine, other;
+  std::size_t my_work = 0, other_work = 0;
+  for (std::size_t k : order) {
+    const std::size_t n = cost[k];
+    if (my_work <= other_work) {
+      mine.push_back(k);
+      my_work += n;
+    } else {
+      other.push_back(k);
+      other_work += n;
+    }
+  }
+  const auto draw = [&plots, &pending](const std::vector<std::size_t>& which) {
+    for (std::size_t k : which) {
+      const PendingPlot& p = pending[k];
+      plots[p.index].svg = p.panels ? svg::panels_plot(p.plot) : svg::time_plot(p.plot);
+    }
+  };
+  if (other.empty()) return draw(mine);
+  std::future<void> second = std::async(std::launch::async, draw, std::cref(other));  // waited for also if draw(mine) throws
+  draw(mine);
+  second.get();
+}
+
 std::vector<ReportPlot> report_plots(const RunRecord& record, const ReportSeries& data, bool packets_recorded) {
   std::vector<ReportPlot> plots;
+  std::vector<PendingPlot> pending;
   const NodeColors colors = node_colors(record);
   const std::size_t followers = record.trains.size();
   const double duration = record.duration_s;
@@ -167,7 +225,8 @@ std::vector<ReportPlot> report_plots(const RunRecord& record, const ReportSeries
         p.ylabel.replace(p.ylabel.find("[m]"), 3, "[km]");
       }
     }
-    plots.push_back({id, figure_file(file, attacked), "Tracking", panels ? svg::panels_plot(p) : svg::time_plot(p)});
+    pending.push_back({plots.size(), std::move(p), panels});
+    plots.push_back({id, figure_file(file, attacked), "Tracking", ""});
   };
 
   if (data.has_timeseries) {
@@ -209,8 +268,10 @@ std::vector<ReportPlot> report_plots(const RunRecord& record, const ReportSeries
       if (drawn.count(static_cast<std::uint32_t>(train)) == 0) continue;
       p.traces.push_back({train_name(train), colors.color_of(static_cast<std::uint32_t>(train)), pts.x, pts.y});
     }
-    plots.push_back({"inter_event", figure_file("inter-event", attacked), "Triggering and detection", svg::time_plot(p)});
+    pending.push_back({plots.size(), std::move(p), false});
+    plots.push_back({"inter_event", figure_file("inter-event", attacked), "Triggering and detection", ""});
   }
+  draw_pending(plots, pending);
 
   // Drop charts: by sending node (leader first), by cause, by link, by attack interval.
   const std::string none = packets_recorded ? "no copy was dropped"

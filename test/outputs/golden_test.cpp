@@ -1,9 +1,10 @@
 // Golden traces (STYLE.md item 11): every scenarios/paper/*.yaml is run with its own seed and the
 // SHA-256 of its timeseries.csv, packets.csv and events.csv is compared with
-// test/outputs/golden/paper-hashes.txt. Any change of behaviour shows up here. So do summary.json
-// and report.md of `railcosim run` (a run folder), with what differs between runs or machines
-// set to fixed values first: the wall time, the version, the scenario's path, and the gains'
-// verification (CSDP's margins depend on the BLAS the machine has).
+// test/outputs/golden/paper-hashes.txt. Any change of behaviour shows up here. So do summary.json,
+// report.md and report.html (whose plots are drawn on two threads) of `railcosim run` (a run
+// folder), with what differs between runs or machines set to fixed values first: the wall time,
+// the version, the scenario's path, and the gains' verification (CSDP's margins depend on the
+// BLAS the machine has).
 //
 // REGENERATE after an intended change:
 //   RAILCOSIM_UPDATE_GOLDEN=1 ./build/<dir>/test/test_outputs --gtest_filter='GoldenTraces.*'
@@ -76,6 +77,7 @@ std::vector<std::string> current_hashes() {
     run_scenario(s, options, hooks);
     lines.push_back(stem + " summary.json " + sha256_hex(slurp(dir / "summary.json")));
     lines.push_back(stem + " report.md " + sha256_hex(slurp(dir / "report.md")));
+    lines.push_back(stem + " report.html " + sha256_hex(slurp(dir / "report.html")));  // its plots too
   }
   return lines;
 }
@@ -94,7 +96,7 @@ TEST(GoldenTraces, EveryPaperScenarioReproducesItsStoredOutputHashes) {
   const char* update = std::getenv("RAILCOSIM_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
     std::ofstream out(kGolden, std::ios::trunc);
-    out << "# SHA-256 of the CSV outputs, summary.json and report.md of every scenarios/paper/*.yaml\n"
+    out << "# SHA-256 of the CSV outputs, summary.json, report.md and report.html of every scenarios/paper/*.yaml\n"
            "# (test/outputs/golden_test.cpp).\n"
            "# Regenerate: RAILCOSIM_UPDATE_GOLDEN=1 test_outputs --gtest_filter='GoldenTraces.*'; explain the\n"
            "# behaviour change in the commit message.\n";
