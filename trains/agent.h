@@ -24,6 +24,7 @@
 #include "net/identification_node.h"
 #include "net/message.h"
 #include "trains/agent_decision.h"
+#include "trains/all_finite.h"
 #include "trains/agent_params.h"
 #include "trains/agent_state.h"
 #include "trains/agent_statistics.h"
@@ -104,26 +105,7 @@ class Agent {
   FollowerSummary summary(core::Time run_end) const;
 
  private:
-  // z.allFinite() in fewer instructions than Eigen's loop (which tests z - z == z - z one element
-  // at a time): x * 0 is ±0 for a finite x and NaN for an infinite or NaN one, and a sum of
-  // zeros is a zero, of anything with a NaN a NaN. Two sums, which the compiler packs in one.
-  // IEEE arithmetic is required: -ffast-math, -ffinite-math-only or -fno-signed-zeros would let
-  // the compiler fold x * 0 to 0 (the build sets none; the check below catches the first two).
-#if defined(__FAST_MATH__) || defined(__FINITE_MATH_ONLY__) && __FINITE_MATH_ONLY__
-#error "Agent::all_finite needs IEEE semantics for x * 0 (no -ffast-math / -ffinite-math-only)"
-#endif
-  static bool all_finite(const Eigen::VectorXd& z) {
-    const double* p = z.data();
-    const Eigen::Index n = z.size();
-    double a = 0.0, b = 0.0;
-    Eigen::Index i = 0;
-    for (; i + 1 < n; i += 2) {
-      a += p[i] * 0.0;
-      b += p[i + 1] * 0.0;
-    }
-    if (i < n) a += p[i] * 0.0;
-    return a + b == 0.0;
-  }
+  static bool all_finite(const Eigen::VectorXd& z) { return trains::all_finite(z.data(), static_cast<std::size_t>(z.size())); }
   bool heard_every_source() const;
   // propagate()'s neighbour-estimate part with predict_neighbour_correction.
   void propagate_predicted(core::Time t, bool step);
