@@ -198,20 +198,43 @@ SparseRows SparseRows::of(const Eigen::MatrixXd& a) {
   SparseRows s;
   s.n_rows = static_cast<int>(a.rows());
   // +0 and -0 are skipped: their products are ±0 (see the header).
-  const auto same_pattern = [&a](Eigen::Index i, Eigen::Index k) {
-    for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      if ((a(i, j) == 0.0) != (a(k, j) == 0.0)) return false;
-    }
-    return true;
+  const auto nonzeros = [&a](Eigen::Index i) {
+    Eigen::Index n = 0;
+    for (Eigen::Index j = 0; j < a.cols(); ++j) n += a(i, j) != 0.0;
+    return n;
   };
-  for (Eigen::Index i = 0; i < a.rows();) {
+  const auto in_either = [&a](Eigen::Index i) {
+    Eigen::Index n = 0;
+    for (Eigen::Index j = 0; j < a.cols(); ++j) n += a(i, j) != 0.0 || a(i + 1, j) != 0.0;
+    return n;
+  };
+  // Two adjacent rows go in one block over the columns where either has a non-zero (the other's
+  // zeros are multiplied too: ±0 products, see the header) where that is cheaper, by the
+  // instructions counted (callgrind, x86-64, doubled): a block's call 28, a single row's column
+  // 7, a pair's column 10. The cheapest choice of pairs, by dynamic programming from the last
+  // row: rows of one pattern pair, and so do the paper follower's single-entry rows (its held
+  // states, 5 of its 15 rows: 527 -> 516 M instructions in the paper case's event loop).
+  const Eigen::Index n = a.rows();
+  std::vector<Eigen::Index> cost(static_cast<std::size_t>(n) + 2, 0);
+  std::vector<bool> paired(static_cast<std::size_t>(n) + 1, false);
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    cost[k] = 28 + 7 * nonzeros(i) + cost[k + 1];
+    if (i + 1 < n && 28 + 10 * in_either(i) + cost[k + 2] < cost[k]) {
+      cost[k] = 28 + 10 * in_either(i) + cost[k + 2];
+      paired[k] = true;
+    }
+  }
+  for (Eigen::Index i = 0; i < n;) {
     Block b;
     b.row = static_cast<int>(i);
-    b.rows = i + 1 < a.rows() && same_pattern(i, i + 1) ? 2 : 1;
+    b.rows = paired[static_cast<std::size_t>(i)] ? 2 : 1;
     b.first = static_cast<int>(s.col.size());
     b.value = static_cast<int>(s.val.size());
     for (Eigen::Index j = 0; j < a.cols(); ++j) {
-      if (a(i, j) == 0.0) continue;
+      bool used = false;
+      for (int r = 0; r < b.rows; ++r) used = used || a(i + r, j) != 0.0;
+      if (!used) continue;
       s.col.push_back(static_cast<int>(j));
       for (int r = 0; r < b.rows; ++r) s.val.push_back(a(i + r, j));
     }

@@ -96,7 +96,11 @@ TEST(SparseRows, EveryKernelGivesTheDenseProductsBitsForPairedAndSingleRowsOfEve
   EXPECT_GT(n - 1, SparseRows::kUnrolledColumns);  // the loop kernel is exercised too
 }
 
-TEST(SparseRows, KeepsOnlyTheNonZerosAndPairsRowsOfOnePattern) {
+// Pairs where cheaper (SparseRows::of's cost model: a block 28, a column 7 alone, 10 in a pair):
+// rows 0 and 1 share a pattern; rows 3 and 4 (one entry each, {3} and {0}) pair over both
+// columns, their zeros included; row 2 stays alone (pairing it with 1 or 3 would cost as much
+// or more). The zeros in a pair's union give the same products as skipping them.
+TEST(SparseRows, KeepsOnlyTheNonZerosAndPairsRowsWhereThatIsCheaper) {
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(5, 4);
   a << 1, 0, 2, 0,   //
       3, 0, 4, 0,    // same pattern as row 0: one block of two rows
@@ -105,10 +109,14 @@ TEST(SparseRows, KeepsOnlyTheNonZerosAndPairsRowsOfOnePattern) {
       7, 0, 0, 0;
   const SparseRows s = SparseRows::of(a);
   EXPECT_EQ(s.rows(), 5);
-  EXPECT_EQ(s.val.size(), 7u);
-  ASSERT_EQ(s.blocks.size(), 4u);
+  ASSERT_EQ(s.blocks.size(), 3u);
   EXPECT_EQ(s.blocks[0].rows, 2);
   EXPECT_EQ(s.blocks[0].count, 2);
+  EXPECT_EQ(s.blocks[1].rows, 1);
+  EXPECT_EQ(s.blocks[1].count, 1);
+  EXPECT_EQ(s.blocks[2].rows, 2);
+  EXPECT_EQ(s.blocks[2].count, 2);  // columns 0 and 3
+  EXPECT_EQ(s.val.size(), 9u);
   const double x[4] = {1, 10, 100, 1000};
   double y[5];
   s.times(x, y);
@@ -117,6 +125,28 @@ TEST(SparseRows, KeepsOnlyTheNonZerosAndPairsRowsOfOnePattern) {
   EXPECT_EQ(y[2], 50.0);
   EXPECT_EQ(y[3], 6000.0);
   EXPECT_EQ(y[4], 7.0);
+}
+
+// Adjacent single-entry rows (the held states) pair however far apart their columns are, and
+// the union's zero products keep a -0 result's sign rule: each row is still + 0.0 at the end.
+TEST(SparseRows, PairedSingleEntryRowsGiveTheDenseBitsWithZerosOfBothSigns) {
+  Eigen::MatrixXd a = Eigen::MatrixXd::Zero(4, 6);
+  a(0, 5) = 1.0;
+  a(1, 0) = -1.0;
+  a(2, 2) = 0.5;
+  a(3, 3) = -2.0;
+  const SparseRows s = SparseRows::of(a);
+  ASSERT_EQ(s.blocks.size(), 2u);
+  EXPECT_EQ(s.blocks[0].rows, 2);
+  EXPECT_EQ(s.blocks[1].rows, 2);
+  for (const double v : {0.0, -0.0, 3.0, -1e-300}) {
+    Eigen::VectorXd x = Eigen::VectorXd::Constant(6, v);
+    x(1) = -0.0;
+    const Eigen::VectorXd dense = a * x;
+    double y[4];
+    s.times(x.data(), y);
+    for (int i = 0; i < 4; ++i) EXPECT_EQ(bits(y[i]), bits(dense(i))) << "x = " << v << ", row " << i;
+  }
 }
 
 }  // namespace
