@@ -57,23 +57,23 @@ RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir, bool 
 
 RunStreams::~RunStreams() = default;
 
-void RunStreams::drain() {
-  writer_.wait();  // the previous slice is written: what was handed over is free again
-  if (series_table_) series_table_->hand_over(*series_handed_);
+void RunStreams::drain() { drain_slice(false); }
+
+void RunStreams::drain_slice(bool last) {
   if (events_table_) {
     Fanout sink(events_.get(), keep_series_ ? &series_.events_sink() : nullptr);
     events_table_->drain(sink);
   }
   if (events_) events_->advance(sim_.slice_end());
   // Drained even when packets.csv is not written: the log must not grow with simulated time.
-  packets_next_.clear();
-  bool here = false;  // more rows than the writer is handed: this slice's are written on this thread
+  bool here = false;  // more rows than the writer is handed: the rest of this slice's are written here
   sim_.packet_log().drain_resolved([this, &here](const net::CopyRow& r) {
     if (pcap_) pcap_->add(r);
     if (!packets_file_) return;
     if (!here && packets_next_.size() == scenarios::kMostHandedPacketRows) {
+      writer_.wait();  // its rows come first; then the file is this thread's
       for (const net::CopyRow& held : packets_next_) write_packets_csv_row(packets_file_->stream(), held, sim_.packet_log().links());
-      packets_next_.clear();  // the writer is idle (waited for above): the file is this thread's now
+      packets_next_.clear();
       here = true;
     }
     if (here) return write_packets_csv_row(packets_file_->stream(), r, sim_.packet_log().links());
@@ -89,7 +89,14 @@ void RunStreams::drain() {
     if (const std::optional<core::Time> t = sim_.packet_log().earliest_resolution_held()) bound = std::min(bound, *t);
     pcap_->advance(bound);
   }
+  // Handing over wakes the writer's thread, ~10 us on a virtual machine: only once enough rows
+  // are held (the paper case: every ~15 slices instead of every slice).
+  const std::size_t held = (series_table_ ? series_table_->rows() : 0) + packets_next_.size();
+  if (!last && held < scenarios::kHandOverRows) return;
+  writer_.wait();  // the previous rows are written: what was handed over is free again
+  if (series_table_) series_table_->hand_over(*series_handed_);
   packets_handed_.swap(packets_next_);
+  packets_next_.clear();
   if (packets_file_) {
     // links() spells the names of links added since on this thread (it writes a cache).
     const std::vector<std::string>& links = sim_.packet_log().links();
@@ -109,7 +116,7 @@ void RunStreams::write_handed() {
 }
 
 void RunStreams::finish() {
-  drain();
+  drain_slice(true);
   if (events_) events_->finish();
   writer_.wait();  // the writer is idle from here on: the rest is written on this thread
   sim_.packet_log().drain_all([this](const net::CopyRow& r) { write_packet(r); });

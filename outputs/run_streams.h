@@ -13,11 +13,13 @@
 //
 // IN THE BACKGROUND. timeseries.csv (with the report's plots of it and the series observer) and
 // packets.csv are formatted on a thread of their own (outputs/background_writer.h) while the
-// next slice runs: drain() waits for the previous slice's formatting, hands the series table's
-// rows over to a second table (core::RecordTable::hand_over, no copy) and the slice's packet
-// rows over in a vector, and returns. So up to two slices of those rows are in memory (the
-// estimate counts them: scenarios/run_estimate.h); a slice of more than
-// scenarios::kMostHandedPacketRows copies writes its packets.csv rows on the calling thread. events.csv and packets.pcap, which read the
+// run goes on. Once the series table and the packet rows collected since hold
+// scenarios::kHandOverRows rows (and in finish()), drain() waits for the writer's previous job,
+// hands the series table's rows over to a second table (core::RecordTable::hand_over, no copy)
+// and the packet rows in a vector, and posts the next job. So up to twice that many rows, plus a
+// slice, are in memory (the estimate counts them: scenarios/run_estimate.h); past
+// scenarios::kMostHandedPacketRows copies, the rest of a slice's packets.csv rows are written on
+// the calling thread. events.csv and packets.pcap, which read the
 // simulation as they write, stay on the calling thread. The files are the same byte for byte:
 // each is written by one thread, in the same order. An error of the writer's thread surfaces in
 // the next drain() or in finish().
@@ -64,6 +66,8 @@ class RunStreams {
 
  private:
   void write_packet(const net::CopyRow& row);
+  // drain(); `last`: hand everything over, however few rows.
+  void drain_slice(bool last);
   // The writer's job for the rows handed over.
   void write_handed();
 

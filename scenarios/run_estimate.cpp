@@ -23,9 +23,10 @@ double grid_points(double duration, double period) {
 constexpr double kBaseMemoryBytes = 24.0 * 1024 * 1024;
 // Bytes one row holds in memory until the slice is drained (record tables, packet log).
 constexpr double kTimeseriesRowMemory = 160, kPacketRowMemory = 64, kEventRowMemory = 96;
-// While the next slice runs, the previous one's time-series rows (a second table) and up to
-// kMostHandedPacketRows packet rows (two vectors of copies, the one being filled and the one
-// being written) are formatted on the writer's thread (outputs/run_streams.h, IN THE BACKGROUND).
+// The writer's thread (outputs/run_streams.h, IN THE BACKGROUND): rows are handed to it once
+// kHandOverRows are held, so up to kHandOverRows more time-series rows wait on the run's side, and
+// the batch being formatted (up to kHandOverRows + a slice) on the writer's; packet copies up to
+// kMostHandedPacketRows in each of two vectors.
 constexpr double kHandedPacketRowMemory = 2.0 * sizeof(net::CopyRow);
 
 }  // namespace
@@ -115,11 +116,15 @@ RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_
     share = std::min(share, (static_cast<double>(slice_rows) + all_rows * std::min(h, D) / D) / all_rows);
   }
   const double packet_share = s.network.model == "ideal" ? share : slice_share;
-  const double handed_ts = ts_rows * kTimeseriesRowMemory;  // handed over with or without the file
+  const double hand_over = static_cast<double>(kHandOverRows);
+  // (with or without timeseries.csv: the report's plots and an observer read them there too)
+  const double handed_ts = std::min(ts_rows, share * ts_rows + 2.0 * hand_over) * kTimeseriesRowMemory;
   const double handed_packets =
-      s.outputs.packets ? std::min(packet_share * packet_rows, static_cast<double>(kMostHandedPacketRows)) * kHandedPacketRowMemory
-                        : 0.0;
-  e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + handed_ts + event_rows * kEventRowMemory) +
+      s.outputs.packets
+          ? std::min({packet_rows, packet_share * packet_rows + hand_over, static_cast<double>(kMostHandedPacketRows)}) *
+                kHandedPacketRowMemory
+          : 0.0;
+  e.memory_bytes = kBaseMemoryBytes + share * (ts_rows * kTimeseriesRowMemory + event_rows * kEventRowMemory) + handed_ts +
                    packet_share * packet_rows * kPacketRowMemory + handed_packets;
   // results.mat is written after the simulation is freed: its columns replace the slice's rows.
   e.memory_bytes = std::max(e.memory_bytes, kBaseMemoryBytes + mat_memory);

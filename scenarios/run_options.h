@@ -16,9 +16,12 @@ inline constexpr std::uint64_t kDefaultMaxOutputBytes = std::uint64_t{4} << 30; 
 inline constexpr std::uint64_t kDefaultMaxMemoryBytes = std::uint64_t{8} << 30;  // 8 GiB
 // RunOptions::slice_rows.
 inline constexpr std::uint64_t kDefaultSliceRows = std::uint64_t{1} << 15;
-// The most packet copies of one slice that outputs::RunStreams hands to its writer's thread for
-// packets.csv (held twice: the slice being written and the next one); the copies of a longer
-// slice are written on the run's own thread (outputs/run_streams.h, IN THE BACKGROUND).
+// outputs::RunStreams formats timeseries.csv and packets.csv on a writer thread (outputs/
+// run_streams.h, IN THE BACKGROUND): it hands rows over once the series table and the packet
+// copies held reach kHandOverRows, and holds at most kMostHandedPacketRows copies for it (twice:
+// those being written and the next ones); past them, a slice's copies are written on the run's
+// own thread.
+inline constexpr std::uint64_t kHandOverRows = std::uint64_t{1} << 12;
 inline constexpr std::uint64_t kMostHandedPacketRows = std::uint64_t{1} << 15;
 
 struct RunOptions {

@@ -53,7 +53,7 @@ add_test(NAME cli_run_max_output_size_accepts_a_suffix_and_refuses_a_small_budge
   COMMAND ${SET_CHECK} 2 "over --max-output-size 1.05 MB" ${SET_OUT}/budget $<TARGET_FILE:railcosim> run ${NO_ATTACK}
           --set simulation.duration=60 --max-output-size 1M --out ${SET_OUT}/budget)
 add_test(NAME cli_run_max_memory_refuses_a_small_budget
-  COMMAND ${SET_CHECK} 2 "its memory is estimated at 26.1 MB (over --max-memory 10.5 MB)" ${SET_OUT}/mem
+  COMMAND ${SET_CHECK} 2 "its memory is estimated at 26.9 MB (over --max-memory 10.5 MB)" ${SET_OUT}/mem
           $<TARGET_FILE:railcosim> run ${NO_ATTACK} --set simulation.duration=60 --max-memory 10M --out ${SET_OUT}/mem)
 add_test(NAME cli_validate_prints_the_run_size_estimate
   COMMAND ${SET_CHECK} 0 "timeseries.csv 2404 rows ~457 kB" - $<TARGET_FILE:railcosim> validate ${NO_ATTACK}
