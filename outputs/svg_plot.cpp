@@ -10,6 +10,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "outputs/general_number.h"
 #include "outputs/report_table.h"
 
 namespace railcosim::outputs::svg {
@@ -32,13 +33,13 @@ void append_number(std::string& out, double v, int precision) {
   }
   // std::to_chars with a precision prints exactly what printf's %.*g (and %.*f) print, which is
   // what an ostream with that precision (and std::fixed) prints; without a stream per number it
-  // is some 20 times cheaper, and a report formats some 50 000 of them.
+  // is some 20 times cheaper, and a report formats some 50 000 of them (to_chars_general: the
+  // same bytes, most of them without libstdc++'s Ryu printf).
   char buf[400];  // %.0f of the largest double has 309 digits
   // Large numbers whole (123457, not 1.235e+05): counts of copies reach millions.
   const bool whole = std::abs(v) >= power_of_ten(precision);
   const auto r = whole ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 0)
-                       : std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general,
-                                       precision < 0 ? 6 : precision);
+                       : to_chars_general(buf, buf + sizeof buf, v, precision < 0 ? 6 : precision);
   out.append(buf, r.ptr);
 }
 
