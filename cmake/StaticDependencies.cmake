@@ -15,8 +15,7 @@ option(RAILCOSIM_STATIC_COMMAND "Link the railcosim command with static archives
 
 set(RAILCOSIM_STATIC_MISSING "")
 macro(railcosim_find_archive var name)
-  find_library(${var} NAMES ${name} PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/lapack
-               /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/blas)
+  find_library(${var} NAMES ${name} ${ARGN})
   if(NOT ${var})
     list(APPEND RAILCOSIM_STATIC_MISSING ${name})
   endif()
@@ -35,13 +34,16 @@ if(RAILCOSIM_STATIC_COMMAND AND NOT RAILCOSIM_SANITIZE AND NOT RAILCOSIM_FUZZ)
   railcosim_find_archive(RAILCOSIM_A_YAML_CPP libyaml-cpp.a)
   railcosim_find_archive(RAILCOSIM_A_CRYPTO libcrypto.a)
   railcosim_find_archive(RAILCOSIM_A_SDP libsdp.a)
-  railcosim_find_archive(RAILCOSIM_A_LAPACK liblapack.a)
-  railcosim_find_archive(RAILCOSIM_A_BLAS libblas.a)
+  # The reference LAPACK and BLAS of liblapack-dev and libblas-dev, not the archives the
+  # alternatives system links at /usr/lib/<arch>/lib{blas,lapack}.a: an OpenBLAS alternative
+  # there would change the gains' verification margins from machine to machine (and its OpenMP
+  # flavour needs libgomp).
+  railcosim_find_archive(RAILCOSIM_A_LAPACK liblapack.a PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/lapack NO_DEFAULT_PATH)
+  railcosim_find_archive(RAILCOSIM_A_BLAS libblas.a PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/blas NO_DEFAULT_PATH)
   railcosim_find_compiler_archive(RAILCOSIM_A_GFORTRAN libgfortran.a)
   railcosim_find_compiler_archive(RAILCOSIM_A_QUADMATH libquadmath.a)
-  if(NOT RAILCOSIM_FUZZ)
-    railcosim_find_archive(RAILCOSIM_A_SQLITE libsqlite3.a)
-  endif()
+  railcosim_find_compiler_archive(RAILCOSIM_A_STDCXX libstdc++.a)
+  railcosim_find_archive(RAILCOSIM_A_SQLITE libsqlite3.a)
   if(RAILCOSIM_STATIC_MISSING)
     message(STATUS "railcosim command: linked with shared libraries (no ${RAILCOSIM_STATIC_MISSING}; "
                    "start-up takes ~3 ms more)")
@@ -80,7 +82,10 @@ if(NOT RAILCOSIM_FUZZ)
 endif()
 
 # A program linked with the static archives, libstdc++ and libgcc included (the shared CSDP and
-# yaml-cpp would load libstdc++.so anyway).
+# yaml-cpp would load libstdc++.so anyway). What it still opens with dlopen brings shared copies
+# along: `campaign --mpi`'s librailcosim_mpi.so (libstdc++.so under libmpi_cxx; the strings that
+# cross are allocated and freed through the same malloc, and no exception crosses: MPI errors are
+# fatal) and results.mat's libmatio (libcrypto.so.3 under HDF5 and curl, used by them only).
 function(railcosim_link_statically target)
   if(RAILCOSIM_STATIC_USABLE)
     set_target_properties(${target} PROPERTIES RAILCOSIM_STATIC_DEPENDENCIES ON)

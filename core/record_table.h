@@ -2,7 +2,8 @@
 // Recording hooks. Models append typed rows to tables while the simulation runs; nothing is
 // formatted as text inside the event loop. Writers (CSV, JSON) either read the tables after the
 // run or, for long runs, drain() them into a RowSink between scheduler slices (core/row_sink.h),
-// so that only the rows of one slice are ever held.
+// or hand_over() them to another table drained elsewhere, so that only a bounded number of rows
+// is ever held.
 // A symbol column stores small integer codes with a per-table dictionary, so that names such as
 // "attack" or "train3" cost one integer per row.
 #include <cstdint>

@@ -4,7 +4,7 @@ file(GLOB RAILCOSIM_OUTPUTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(railcosim_outputs STATIC ${RAILCOSIM_OUTPUTS_SOURCES})
 target_include_directories(railcosim_outputs PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(railcosim_outputs PUBLIC railcosim_scenarios nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE Boost::headers railcosim_warnings)
+  Boost::headers PRIVATE railcosim_warnings)  # Boost: outputs/background_writer.h
 # packets.pcap (libpcap) and results.mat (libmatio): Debian's libpcap-dev and libmatio-dev.
 # Both are opened with dlopen when a file is written (outputs/pcap_library.h, matio_library.h),
 # not linked: only their headers here, and the SONAME of each library found, the ABI of that

@@ -4,7 +4,7 @@
 // coordinates and values between 1e-4 and 10^precision (some 50 000 per report, 60 % of the
 // report's instructions through libstdc++'s Ryu printf). The fast path scales |v| by a power of
 // ten, rounds to an integer of `precision` digits and prints it in fixed notation; whenever that
-// could differ from the exact decimal rounding (the scaled value within 1e-7 of a half, a
+// could differ from the exact decimal rounding (the scaled value within 4 ulp of a half, a
 // rounding up to 10^precision, zero, a value outside the range) it hands over to std::to_chars.
 // The bytes are those of std::to_chars (test/outputs/general_number_test.cpp).
 #include <charconv>

@@ -16,13 +16,14 @@
 // run goes on. Once the series table and the packet rows collected since hold
 // scenarios::kHandOverRows rows (and in finish()), drain() waits for the writer's previous job,
 // hands the series table's rows over to a second table (core::RecordTable::hand_over, no copy)
-// and the packet rows in a vector, and posts the next job. So up to twice that many rows, plus a
-// slice, are in memory (the estimate counts them: scenarios/run_estimate.h); past
-// scenarios::kMostHandedPacketRows copies, the rest of a slice's packets.csv rows are written on
-// the calling thread. events.csv and packets.pcap, which read the
+// and the packet rows in a vector, and posts the next job. So besides a slice, up to a slice and
+// 2 kHandOverRows more time-series rows are in memory, and the copies of packets.csv twice (those
+// being written, those collected) up to scenarios::kMostHandedPacketRows each (the estimate counts
+// them: scenarios/run_estimate.h); past that many, the rest of a slice's packets.csv rows are
+// written on the calling thread. events.csv and packets.pcap, which read the
 // simulation as they write, stay on the calling thread. The files are the same byte for byte:
-// each is written by one thread, in the same order. An error of the writer's thread surfaces in
-// the next drain() or in finish().
+// each is written by one thread, in the same order. An error of the writer's thread surfaces at
+// the next hand-over (a drain() up to kHandOverRows rows later) or in finish().
 #include <memory>
 #include <optional>
 #include <string>

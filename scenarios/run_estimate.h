@@ -21,7 +21,9 @@
 //   memory             a base of 24 MiB + per train what the simulation and its record hold
 //                      (kTrainMemoryBytes) and, with a report, its plots (at most 2 cap points
 //                      per train, report_series_cap) + one slice (RunOptions::slice_s) of rows in memory (and
-//                      the previous slice's time-series and packet rows, formatted meanwhile), or
+//                      the rows a writer thread formats meanwhile: up to a slice + 2 kHandOverRows
+//                      time-series rows, min(a slice + kHandOverRows, kMostHandedPacketRows)
+//                      packet copies twice; outputs/run_streams.h), or
 //                      under the row budget (RunOptions::slice_rows) at most slice_rows + one
 //                      sampling period's rows (Simulation::run, SLICES), packet rows with the
 //                      whole slice's share on a network with delays (copies wait for the oldest

@@ -153,7 +153,7 @@ namespace {
 // sums, the very operations of the scalar code.
 typedef double Packet2 __attribute__((vector_size(16)));
 
-// Rows of one pattern, two at a time. N > 0: exactly N columns, the loop unrolled away (the sums
+// Two rows over one set of columns, two at a time. N > 0: exactly N columns, the loop unrolled away (the sums
 // stay in column order: without -ffast-math the compiler cannot reassociate them); N = 0: any.
 template <int N>
 void pair_kernel(const int* c, const double* v, int count, const double* x, double* y) {
@@ -197,7 +197,7 @@ constexpr auto kRowKernels = row_kernels(std::make_integer_sequence<int, SparseR
 SparseRows SparseRows::of(const Eigen::MatrixXd& a) {
   SparseRows s;
   s.n_rows = static_cast<int>(a.rows());
-  // +0 and -0 are skipped: their products are ±0 (see the header).
+  // +0 and -0 are skipped (but in a pair, the other row's): their products are ±0 (see the header).
   const auto nonzeros = [&a](Eigen::Index i) {
     Eigen::Index n = 0;
     for (Eigen::Index j = 0; j < a.cols(); ++j) n += a(i, j) != 0.0;

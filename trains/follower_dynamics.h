@@ -91,7 +91,9 @@ struct FollowerModelSpec {
 
 // A matrix as the non-zeros of each row, for the per-step products: the paper's 15-state step
 // matrix has 77 non-zeros of 225, and its rows come in pairs with the same pattern (the two
-// components of x, d, x̂, η, x̂_j), which times() computes two at a time in one SSE2 packet.
+// components of x, d, x̂, η, x̂_j), which times() computes two at a time in one SSE2 packet;
+// adjacent rows of other patterns share a packet too where that is cheaper (SparseRows::of), the
+// other row's zeros multiplied as well (±0 products, as below).
 // Each row's products are summed left to right from +0, which is exactly what Eigen's dense
 // matrix-vector product computes (a column-major sweep that adds A(i,j) x(j) for j = 0, 1, ...
 // to a zero accumulator, then adds that to a zeroed result): the skipped products are ±0, and
@@ -105,8 +107,9 @@ struct FollowerModelSpec {
 struct SparseRows {
   static constexpr int kUnrolledColumns = 24;
   using Kernel = void (*)(const int* col, const double* val, int count, const double* x, double* y);
-  // Rows [row, row + rows) (rows = 1, or 2 with one pattern): the columns col[first, first +
-  // count), the values val[value, value + rows * count) (two rows interleaved column by column).
+  // Rows [row, row + rows) (rows = 1, or 2 over the columns where either has a non-zero, the
+  // other's zeros stored too): the columns col[first, first + count), the values
+  // val[value, value + rows * count) (two rows interleaved column by column).
   struct Block {
     int row = 0, rows = 1, first = 0, count = 0, value = 0;
     Kernel kernel = nullptr;

@@ -66,8 +66,8 @@ TEST(BackgroundWriter, AJobsErrorSurfacesOnceAndTheJobAfterItIsNotRun) {
   EXPECT_NO_THROW(writer.wait());
 }
 
-// The series observer runs on the writer's thread: its error ends the run (at the next slice)
-// like any other, and the temporary folder is removed.
+// The series observer runs on the writer's thread: its error ends the run (at the next hand-over
+// or in finish()) like any other, and the temporary folder is removed.
 TEST(BackgroundWriter, ARunWhoseWriterFailsThrowsAndLeavesNoFolder) {
   struct FailingObserver : core::RowSink {
     std::size_t rows = 0;

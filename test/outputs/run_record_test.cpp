@@ -463,6 +463,29 @@ TEST(Streaming, FilesStreamedInSmallSlicesAreByteIdenticalToTheInMemoryOnes) {
   expect_streamed_equals_in_memory("paper/attack-continuous.yaml", 0.001);
 }
 
+// One slice with more packet copies than the writer's thread is handed
+// (scenarios::kMostHandedPacketRows): τ_I = 2 µs, h = 1 µs, the whole run one slice without a row
+// budget. The first 2^15 copies are written after the writer's previous job, the rest on the
+// run's thread after them: packets.csv is still the in-memory writer's, byte for byte.
+TEST(Streaming, ASliceWithMoreCopiesThanTheWriterIsHandedKeepsPacketsCsvInOrder) {
+  const Scenario s = load_scenario((kSource / "scenarios/paper/no-attack.yaml").string(),
+                                   {"simulation.duration=0.05", "simulation.sampling_period=1e-6",
+                                    "detector.period=2e-6", "amets.attack_period=1e-6"});
+  Simulation sim(s, s.simulation.seed);
+  sim.run(RunOptions{});
+  std::ostringstream ts, pk;
+  write_timeseries_csv(sim, ts);
+  write_packets_csv(sim, pk);
+  const std::string packets = pk.str();
+  ASSERT_GT(static_cast<std::uint64_t>(std::count(packets.begin(), packets.end(), '\n')), 2 * kMostHandedPacketRows);
+  RunOptions o;
+  o.slice_s = 1.0;
+  o.slice_rows = 0;
+  const RunRecord r = run_into(s, "many-copies", o);
+  EXPECT_TRUE(slurp(fs::path(r.out_dir) / "packets.csv") == packets);
+  EXPECT_TRUE(slurp(fs::path(r.out_dir) / "timeseries.csv") == ts.str());
+}
+
 struct Forget : core::RowSink {
   void row(const core::RecordTable&, std::size_t) override {}
 };
