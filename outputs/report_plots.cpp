@@ -145,8 +145,8 @@ std::size_t numbers_of(const svg::TimePlot& p, bool panels) {
 
 // The time plots' SVG text is most of a report's work (34 M of the paper case's 41 M
 // instructions: some 50 000 numbers formatted), so they are shared out between this thread and
-// a second one, the costliest first, each to the one with less work so far (numbers_of). Each text depends
-// on its own TimePlot only: the report is the same byte for byte.
+// a second one, the costliest first, each to the one with less work so far (numbers_of). Each
+// text depends on its own TimePlot only: the report is the same byte for byte.
 void draw_pending(std::vector<ReportPlot>& plots, const std::vector<PendingPlot>& pending) {
   std::vector<std::size_t> order(pending.size());
   for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
