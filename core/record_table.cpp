@@ -5,6 +5,17 @@
 #include <stdexcept>
 
 namespace railcosim::core {
+namespace {
+
+bool same_columns(const std::vector<Column>& a, const std::vector<Column>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].name != b[i].name || a[i].kind != b[i].kind) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 RecordTable::RecordTable(std::string name, std::vector<Column> columns)
     : name_(std::move(name)), columns_(std::move(columns)) {
@@ -46,11 +57,7 @@ void RecordTable::drain(RowSink& sink) {
 }
 
 void RecordTable::hand_over(RecordTable& to) {
-  bool same = to.columns_.size() == columns_.size();
-  for (std::size_t i = 0; same && i < columns_.size(); ++i) {
-    same = to.columns_[i].name == columns_[i].name && to.columns_[i].kind == columns_[i].kind;
-  }
-  if (!same) throw std::invalid_argument("table '" + name_ + "': hand_over to a table with other columns");
+  if (!same_columns(to.columns_, columns_)) throw std::invalid_argument("table '" + name_ + "': hand_over to a table with other columns");
   if (to.size_ != 0) throw std::logic_error("table '" + name_ + "': hand_over to a table that still holds rows");
   const std::size_t n = rows();
   blocks_.swap(to.blocks_);
@@ -73,11 +80,7 @@ Cell RecordTable::symbol(std::string_view text) {
 
 RecordTable& Recorder::table(const std::string& name, const std::vector<Column>& columns) {
   if (RecordTable* t = find(name)) {
-    bool same = t->columns().size() == columns.size();
-    for (std::size_t i = 0; same && i < columns.size(); ++i) {
-      same = t->columns()[i].name == columns[i].name && t->columns()[i].kind == columns[i].kind;
-    }
-    if (!same) throw std::invalid_argument("table '" + name + "' exists with other columns");
+    if (!same_columns(t->columns(), columns)) throw std::invalid_argument("table '" + name + "' exists with other columns");
     return *t;
   }
   tables_.emplace_back(name, columns);

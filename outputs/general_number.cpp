@@ -52,7 +52,6 @@ std::to_chars_result to_chars_general(char* first, char* last, double v, int pre
   int used = precision;  // trailing zeros after the point are dropped (%g without '#')
   const int integer_digits = x >= 0 ? x + 1 : 0;
   while (used > integer_digits && d[used - 1] == '0') --used;
-  if (used < integer_digits) used = integer_digits;
   char* p = first;
   if (std::signbit(v)) *p++ = '-';
   if (x >= 0) {

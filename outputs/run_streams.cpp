@@ -72,11 +72,11 @@ void RunStreams::drain_slice(bool last) {
     if (!packets_file_) return;
     if (!here && packets_next_.size() == scenarios::kMostHandedPacketRows) {
       writer_.wait();  // its rows come first; then the file is this thread's
-      for (const net::CopyRow& held : packets_next_) write_packets_csv_row(packets_file_->stream(), held, sim_.packet_log().links());
+      for (const net::CopyRow& held : packets_next_) write_packet_row(held);
       packets_next_.clear();
       here = true;
     }
-    if (here) return write_packets_csv_row(packets_file_->stream(), r, sim_.packet_log().links());
+    if (here) return write_packet_row(r);
     net::CopyRow& c = packets_next_.emplace_back();  // without the body: packets.csv does not print it
     static_cast<net::CopyRowCore&>(c) = r;
     c.link = r.link;
@@ -128,7 +128,11 @@ void RunStreams::finish() {
 
 void RunStreams::write_packet(const net::CopyRow& row) {
   if (pcap_) pcap_->add(row);
-  if (packets_file_) write_packets_csv_row(packets_file_->stream(), row, sim_.packet_log().links());
+  if (packets_file_) write_packet_row(row);
+}
+
+void RunStreams::write_packet_row(const net::CopyRow& row) {
+  write_packets_csv_row(packets_file_->stream(), row, sim_.packet_log().links());
 }
 
 }  // namespace railcosim::outputs

@@ -67,6 +67,8 @@ class RunStreams {
 
  private:
   void write_packet(const net::CopyRow& row);
+  // Its packets.csv line, on the calling thread (the writer's job must not be running).
+  void write_packet_row(const net::CopyRow& row);
   // drain(); `last`: hand everything over, however few rows.
   void drain_slice(bool last);
   // The writer's job for the rows handed over.
@@ -83,13 +85,13 @@ class RunStreams {
   core::RowSink* series_observer_ = nullptr;
   core::RecordTable* events_table_ = nullptr;
   std::vector<std::string> files_;
-  // The writer's side: the series rows and packet rows of the slice being formatted, and the
+  // The writer's side: the series rows and packet rows of the batch being formatted, and the
   // log's link names as of its hand-over. The calling thread touches them only between the
   // writer's jobs.
   std::optional<core::RecordTable> series_handed_;
   std::vector<net::CopyRow> packets_handed_;
   std::vector<std::string> links_handed_;
-  std::vector<net::CopyRow> packets_next_;  // the calling thread's: this slice's packet rows
+  std::vector<net::CopyRow> packets_next_;  // the calling thread's: packet rows since the last hand-over
   // Last: destroyed (joined) first, while the files and sinks its jobs use still exist.
   BackgroundWriter writer_;
 };

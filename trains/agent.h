@@ -24,10 +24,10 @@
 #include "net/identification_node.h"
 #include "net/message.h"
 #include "trains/agent_decision.h"
-#include "trains/all_finite.h"
 #include "trains/agent_params.h"
 #include "trains/agent_state.h"
 #include "trains/agent_statistics.h"
+#include "trains/all_finite.h"
 #include "trains/amets.h"
 #include "trains/follower_dynamics.h"
 #include "trains/leader_profile.h"
@@ -105,7 +105,6 @@ class Agent {
   FollowerSummary summary(core::Time run_end) const;
 
  private:
-  static bool all_finite(const Eigen::VectorXd& z) { return trains::all_finite(z.data(), static_cast<std::size_t>(z.size())); }
   bool heard_every_source() const;
   // propagate()'s neighbour-estimate part with predict_neighbour_correction.
   void propagate_predicted(core::Time t, bool step);
@@ -192,7 +191,7 @@ inline bool Agent::observe(const LeaderKinematics& lk, double& ahead, double div
   const Eigen::VectorXd& z = state_.z;
   const double pe = z(0) - lk.position;
   const double ve = z(1) - lk.velocity;
-  if (!all_finite(z) || std::abs(pe) > divergence_limit) return false;
+  if (!all_finite(z.data(), static_cast<std::size_t>(z.size())) || std::abs(pe) > divergence_limit) return false;
   FollowerSummary& s = stats_.summary;
   s.peak_abs_position_error = std::max(s.peak_abs_position_error, std::abs(pe));
   s.peak_abs_velocity_error = std::max(s.peak_abs_velocity_error, std::abs(ve));
