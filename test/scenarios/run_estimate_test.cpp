@@ -93,8 +93,8 @@ TEST(RunEstimate, ALongRunAtTinyRecordPeriodIsRefusedWithTheEstimateAndHowToShri
 TEST(RunEstimate, ATinyIdentificationPeriodIsEstimatedRight) {
   // The issue: τ_I = 2 µs, h = 1 µs for 2 s wrote a 306 MB packets.csv (measured: 306 392 599 bytes,
   // peak RSS 157 MB with 1 s slices; 18.8 MB under the default row budget, RunOptions::slice_rows).
-  // Measured again on 2026-12-24 with the CSV formatting on a writer thread (outputs/run_streams.h):
-  // 116 MB and 18.7 MB (111 MB and 14.3 MB without it, the same day).
+  // Measured again on 2026-12-25 with the CSV formatting on a writer thread (outputs/run_streams.h,
+  // hand-over batching included): 113 MB and 18.7-18.9 MB (111 MB and 14.3 MB without it).
   const Scenario s = load_scenario(kPaper, {"simulation.duration=2", "simulation.sampling_period=1e-6",
                                             "detector.period=2e-6", "amets.attack_period=1e-6"});
   const RunEstimate e = estimate_run(s);
