@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "outputs/csv_line.h"
+#include "scenarios/platoons.h"
 #include "scenarios/simulation.h"
 
 namespace railcosim::outputs {
@@ -87,7 +88,11 @@ EventsCsv::EventsCsv(std::ostream& out, const scenarios::Simulation& sim) : out_
     const core::Time t = core::Time::from_seconds(a.at_s);
     switch (a.kind) {
       case scenarios::TimelineAction::Kind::leader_brake:
-        added_.push_back({t, t, Added::Kind::text, 0, line(t, "0", "leader_brake", num(a.speed_mps), "decel=" + num(a.decel_mps2))});
+        // Every platoon's leader brakes (one platoon: train 0).
+        for (const net::NodeId leader : scenarios::platoon_offsets(sim.scenario())) {
+          added_.push_back({t, t, Added::Kind::text, 0,
+                            line(t, std::to_string(leader), "leader_brake", num(a.speed_mps), "decel=" + num(a.decel_mps2))});
+        }
         break;
       case scenarios::TimelineAction::Kind::gust:
         added_.push_back({t, t, Added::Kind::text, 0,

@@ -15,7 +15,6 @@ Scenario platoon_scenario(const Scenario& s, std::size_t p) {
   out.name = s.name;
   out.description = s.description;
   out.simulation = s.simulation;
-  out.train_mode = s.train_mode;
   out.line = s.line;
   out.lmi = s.lmi;
   out.detector = s.detector;
@@ -25,6 +24,7 @@ Scenario platoon_scenario(const Scenario& s, std::size_t p) {
   out.timeline = s.timeline;
   out.outputs = s.outputs;
   const PlatoonSpec& q = s.platoons.at(p);
+  out.train_mode = q.train_mode;
   out.spacing_m = q.spacing_m;
   out.leader = q.leader;
   out.followers = q.followers;

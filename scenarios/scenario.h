@@ -270,6 +270,7 @@ struct LiveSpec {
 // Unset sections take the scenario's top-level ones. See scenarios/platoons.h.
 struct PlatoonSpec {
   std::string name;
+  std::string train_mode = "ideal";  // its trains.mode
   double spacing_m = 0.0;
   TrainSpec leader;
   std::vector<TrainSpec> followers;

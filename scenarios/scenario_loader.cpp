@@ -622,12 +622,54 @@ void read_set_value(const YamlNode& node, const std::string& path, const Scenari
   a.value_text = number_text(a.value);
 }
 
+// A timeline action's follower: its train id as in the output files (with platoons the global id,
+// offset(p) + i), its platoon and its index i within it.
+struct TimelineTrain {
+  std::uint32_t id = 0;
+  std::size_t platoon = 0;
+  std::uint32_t follower = 0;
+};
+TimelineTrain read_timeline_train(const YamlNode& node, const std::string& path, const Scenario& s) {
+  if (s.platoons.empty()) {
+    const std::uint32_t i = read_train_index(node, path, s);
+    return {i, 0, i};
+  }
+  const auto last = static_cast<std::int64_t>(total_trains(s) - 1);
+  const auto id = static_cast<std::uint32_t>(read_integer(node, path, 1, last));
+  const std::vector<net::NodeId> offsets = platoon_offsets(s);
+  const std::size_t p = static_cast<std::size_t>(std::upper_bound(offsets.begin(), offsets.end(), id) - offsets.begin()) - 1;
+  if (id == offsets[p]) {
+    fail(node.mark, path + " = " + std::to_string(id) + " is the leader of platoon '" + s.platoons[p].name + "'",
+         "expected a follower's train id (with platoons the global id: platoon p's follower i is its leader's id + i)");
+  }
+  return {id, p, id - offsets[p]};
+}
+
+// With platoons, a timeline `set` changes every platoon's AMETS from its own values: the
+// platoons after the first (read_set_value checks the first's) must hold rho_min <= rho_max too.
+void check_set_for_platoons(const YamlNode& node, const Scenario& s, const TimelineAction& a,
+                            std::vector<AmetsParams>& others) {
+  for (std::size_t q = 0; q < others.size(); ++q) {
+    AmetsParams& m = others[q];
+    if (a.parameter == "amets.rho_min") m.rho_min = a.value;
+    if (a.parameter == "amets.rho_max") m.rho_max = a.value;
+    if (a.parameter != "amets.rho_min" && a.parameter != "amets.rho_max") continue;  // no cross-check
+    if (m.rho_min > m.rho_max) {
+      fail(node.mark, "after this set platoon '" + s.platoons[q + 1].name + "' has amets.rho_min (" +
+                          number_text(m.rho_min) + ") above amets.rho_max (" + number_text(m.rho_max) + ")",
+           "expected 0 < rho_min <= rho_max <= 1 at every instant, in every platoon");
+    }
+  }
+}
+
 void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::string>& elements) {
   const auto& items = read_list(node, "timeline");
   std::map<std::string, std::size_t> open_attacks;   // target -> index into s.attacks
   std::map<std::string, std::size_t> open_failures;  // target -> index into s.failures
   double last_at = 0.0;
   AmetsParams current = s.amets;  // in force after the `set` actions read so far
+  std::vector<AmetsParams> other_platoons;  // the same for platoons[1..]
+  for (std::size_t p = 1; p < s.platoons.size(); ++p) other_platoons.push_back(s.platoons[p].amets);
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string path = "timeline[" + std::to_string(i) + "]";
     const YamlNode* action_node = items[i].kind == YamlNode::Kind::map ? items[i].find("action") : nullptr;
@@ -698,20 +740,25 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
       }
     } else if (action == "gust") {
       a.kind = TimelineAction::Kind::gust;
-      a.train = read_train_index(e.require("train", "a follower index 1..N"), path + ".train", s);
+      const TimelineTrain at = read_timeline_train(e.require("train", "a follower's train id"), path + ".train", s);
+      a.train = at.id;
       a.amplitude_n = e.required_number("amplitude", Range::closed(-1e7, 1e7), "N");
       a.duration_s = e.required_number("duration", kPositiveTime, "s");
       Gust g;
-      g.train = a.train;
+      g.train = at.follower;
       g.model = Gust::Model::one_minus_cos;
       g.amplitude_n = a.amplitude_n;
       g.start_s = a.at_s;
       g.end_s = a.at_s + a.duration_s;
-      s.gusts.push_back(g);
+      // With platoons the gust is its platoon's (s.gusts mirrors the first platoon's).
+      if (!s.platoons.empty()) s.platoons[at.platoon].gusts.push_back(g);
+      if (at.platoon == 0) s.gusts.push_back(g);
     } else if (action == "set") {
       a.kind = TimelineAction::Kind::set;
       a.parameter = read_choice(e.require("parameter", "one of: " + join(kSettable)), path + ".parameter", kSettable);
-      read_set_value(e.require("value", "the new value of " + a.parameter), path + ".value", s, a, current);
+      const YamlNode& value = e.require("value", "the new value of " + a.parameter);
+      read_set_value(value, path + ".value", s, a, current);
+      check_set_for_platoons(value, s, a, other_platoons);
     }
     s.timeline.push_back(a);
   }
@@ -937,10 +984,14 @@ void read_platoons(const YamlNode& node, Scenario& s, const Fields& top) {
     if (const YamlNode* n = f.get("gains")) read_gains(*n, q);
     PlatoonSpec spec;
     spec.name = f.string("name", "platoon" + std::to_string(p));
+    if (spec.name.empty()) {
+      fail(f.get("name")->mark, path + ".name is empty", "expected a name (the attack target platoon:<name>), or no name: platoon<p>");
+    }
     if (!names.insert(spec.name).second) {
       fail(f.has("name") ? f.get("name")->mark : items[p].mark, path + ".name '" + spec.name + "' is used twice",
            "expected a name per platoon");
     }
+    spec.train_mode = q.train_mode;
     spec.spacing_m = q.spacing_m;
     spec.leader = q.leader;
     spec.followers = std::move(q.followers);
@@ -955,6 +1006,7 @@ void read_platoons(const YamlNode& node, Scenario& s, const Fields& top) {
   s.platoons = std::move(read);
   s.resolved_yaml = std::move(yaml);
   const PlatoonSpec& first = s.platoons.front();
+  s.train_mode = first.train_mode;
   s.spacing_m = first.spacing_m;
   s.leader = first.leader;
   s.followers = first.followers;

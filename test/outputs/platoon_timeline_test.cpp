@@ -1,0 +1,149 @@
+// The timeline, the train mode and the leader's numbers with several platoons (issue 12, point
+// 1): a timeline gust hit nothing (it went into the first platoon's mirror, which no fleet
+// reads), `platoons[i].trains.mode` was dropped, a `set` was checked against the first
+// platoon's AMETS only, leader_brake was logged for train 0 only, and summary.json's `leader`
+// counted train 0's copies beside every leader's broadcasts.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "outputs/output_writer.h"
+#include "outputs/run_record.h"
+#include "scenarios/platoons.h"
+#include "scenarios/scenario_loader.h"
+#include "scenarios/simulation.h"
+#include "scenarios/validation_error.h"
+
+namespace railcosim::outputs {
+namespace {
+using namespace railcosim::scenarios;
+
+// Platoon a: leader 0, follower 1. Platoon b: leader 2, followers 3 and 4 (star).
+const char* kTwo = R"(name: two
+simulation: {duration: 6, sampling_period: 0.1}
+amets: {attack_period: 0.25}
+detector: {period: 0.5}
+outputs: {record_period: 0.5}
+network: {model: ideal}
+platoons:
+  - name: a
+    trains: {spacing: 2000, leader: {position: 30000, velocity: 80}, followers: [{position: 28000, velocity: 80.5}]}
+  - name: b
+    topology: star
+    amets: {rho_min: 0.01, rho_max: 0.02}
+    trains: {spacing: 2000, leader: {position: 10000, velocity: 80}, followers: [{position: 8000, velocity: 80.5}, {position: 6000, velocity: 79.5}]}
+)";
+
+Scenario two(const std::vector<std::string>& overrides = {}) { return load_scenario_text(kTwo, "two.yaml", overrides); }
+
+std::string error_of(const std::vector<std::string>& overrides) {
+  try {
+    two(overrides);
+  } catch (const ValidationError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// timeseries.csv's lines by train id (column 2).
+std::map<std::string, std::vector<std::string>> series_by_train(const Scenario& s) {
+  Simulation sim(s, s.simulation.seed);
+  sim.run(RunOptions{});
+  std::ostringstream out;
+  write_timeseries_csv(sim, out);
+  std::istringstream in(out.str());
+  std::map<std::string, std::vector<std::string>> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    const auto a = line.find(',');
+    rows[line.substr(a + 1, line.find(',', a + 1) - a - 1)].push_back(line);
+  }
+  return rows;
+}
+
+TEST(PlatoonTimeline, AGustHitsTheFollowerOfItsGlobalTrainIdInItsOwnPlatoon) {
+  const Scenario s = two({"timeline=[{at: 2, action: gust, train: 4, amplitude: 30000, duration: 1}]"});
+  ASSERT_EQ(s.platoons[1].gusts.size(), 1u);
+  EXPECT_EQ(s.platoons[1].gusts[0].train, 2u);  // b's second follower
+  EXPECT_TRUE(s.platoons[0].gusts.empty());
+  EXPECT_EQ(s.timeline[0].train, 4u);  // events.csv's id
+  const auto with = series_by_train(s);
+  const auto without = series_by_train(two());
+  for (const char* untouched : {"0", "1", "2", "3"}) EXPECT_EQ(with.at(untouched), without.at(untouched)) << untouched;
+  // Train 4's velocity after the gust (t = 3 s: row 6) is lower by more than rounding.
+  const auto velocity = [](const std::string& row) {
+    std::istringstream r(row);
+    std::string c;
+    for (int i = 0; i < 4; ++i) std::getline(r, c, ',');
+    return std::stod(c);
+  };
+  EXPECT_LT(velocity(with.at("4")[6]), velocity(without.at("4")[6]) - 1e-3);
+}
+
+TEST(PlatoonTimeline, AGustOnALeaderOrPastTheLastTrainIsRefused) {
+  EXPECT_NE(error_of({"timeline=[{at: 2, action: gust, train: 2, amplitude: 3e4, duration: 1}]"})
+                .find("timeline[0].train = 2 is the leader of platoon 'b'; expected a follower's train id"),
+            std::string::npos);
+  EXPECT_NE(error_of({"timeline=[{at: 2, action: gust, train: 5, amplitude: 3e4, duration: 1}]"})
+                .find("timeline[0].train = 5 is out of range"),
+            std::string::npos);
+}
+
+TEST(PlatoonsLanguageNames, AnEmptyPlatoonNameIsRefused) {
+  EXPECT_NE(error_of({"platoons[1].name="}).find("platoons[1].name is empty"), std::string::npos);
+  EXPECT_NE(error_of({"platoons[1].name=''"}).find("platoons[1].name is empty"), std::string::npos);
+}
+
+TEST(PlatoonTimeline, ASetIsCheckedAgainstEveryPlatoonsAmets) {
+  // a keeps the top-level defaults (rho_max 0.3); b's rho_max is 0.02.
+  EXPECT_EQ(error_of({"timeline=[{at: 1, action: set, parameter: amets.rho_min, value: 0.015}]"}), "");
+  EXPECT_NE(error_of({"timeline=[{at: 1, action: set, parameter: amets.rho_min, value: 0.05}]"})
+                .find("after this set platoon 'b' has amets.rho_min (0.05) above amets.rho_max (0.02)"),
+            std::string::npos);
+}
+
+TEST(PlatoonTimeline, LeaderBrakeIsLoggedForEveryLeader) {
+  const Scenario s = two({"timeline=[{at: 2, action: leader_brake, speed: 70, decel: 1}]"});
+  Simulation sim(s, s.simulation.seed);
+  sim.run(RunOptions{});
+  std::ostringstream out;
+  write_events_csv(sim, out);
+  std::vector<std::string> brakes;
+  std::istringstream in(out.str());
+  for (std::string line; std::getline(in, line);) {
+    if (line.find(",leader_brake,") != std::string::npos) brakes.push_back(line);
+  }
+  EXPECT_EQ(brakes, (std::vector<std::string>{"2,0,leader_brake,70,decel=1", "2,2,leader_brake,70,decel=1"}));
+}
+
+TEST(PlatoonTimeline, EachPlatoonHasItsOwnTrainMode) {
+  const Scenario s = two({"platoons[1].trains.mode=realistic"});
+  EXPECT_EQ(platoon_scenario(s, 0).train_mode, "ideal");
+  EXPECT_EQ(platoon_scenario(s, 1).train_mode, "realistic");
+  const auto realistic = series_by_train(s);
+  const auto ideal = series_by_train(two());
+  for (const char* a : {"0", "1"}) EXPECT_EQ(realistic.at(a), ideal.at(a)) << a;
+  for (const char* b : {"3", "4"}) EXPECT_NE(realistic.at(b), ideal.at(b)) << b;
+}
+
+TEST(PlatoonRecord, TheLeaderNumbersCountEveryPlatoonsLeader) {
+  const Scenario s = two();
+  Simulation sim(s, s.simulation.seed);
+  sim.run(RunOptions{});
+  const RunRecord r = make_run_record(sim, std::nullopt, {});
+  const net::Counts a = sim.packet_log().train(0), b = sim.packet_log().train(2);
+  ASSERT_GT(b.copies, 0u);
+  EXPECT_EQ(r.leader.packets_copies, a.copies + b.copies);
+  EXPECT_EQ(r.leader.packets_delivered, a.delivered + b.delivered);
+  // Every copy of the run is a leader's or a follower's.
+  std::uint64_t copies = r.leader.packets_copies;
+  for (const TrainNumbers& t : r.trains) copies += t.packets_copies;
+  EXPECT_EQ(copies, sim.packet_log().total().copies);
+}
+
+}  // namespace
+}  // namespace railcosim::outputs
