@@ -18,6 +18,7 @@
 #include "outputs/scenario_text.h"
 #include "outputs/version.h"
 #include "scenarios/gain_cache.h"
+#include "scenarios/platoons.h"
 #include "scenarios/simulation.h"
 
 namespace railcosim::outputs {
@@ -325,8 +326,18 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
     t.detector = {f.true_alarms, f.false_alarms, f.missed_detections, f.detection_delays, f.flagged_time};
     r.trains.push_back(std::move(t));
   }
-  const net::Counts lc = log.train(net::kLeader);
-  r.leader = {fs.leader_sent, fs.identification_sent, lc.copies, lc.delivered, drops_of(lc)};
+  // Every platoon's leader (one platoon: train 0), as fs.leader_sent counts their broadcasts.
+  r.leader = {fs.leader_sent, fs.identification_sent, 0, 0, {}};
+  for (const net::NodeId leader : scenarios::platoon_offsets(s)) {
+    const net::Counts lc = log.train(leader);
+    const DropCounts d = drops_of(lc);
+    r.leader.packets_copies += lc.copies;
+    r.leader.packets_delivered += lc.delivered;
+    r.leader.packets_dropped.attack += d.attack;
+    r.leader.packets_dropped.loss += d.loss;
+    r.leader.packets_dropped.queue += d.queue;
+    r.leader.packets_dropped.failure += d.failure;
+  }
   const auto& rows = sim.attack_rows();
   const auto& intervals = sim.intervals();
   for (std::size_t a = 0; a < rows.size(); ++a) {

@@ -7,7 +7,7 @@
 # Node ids are allocated per platoon (platoon p's leader is train 4p); events.csv lists every
 # cell_handover, rbc_session, rbc_handover and radio_gap. h, tau_I and the gains as in
 # realistic-gsmr-compensated.yaml (4.8 kbit/s bearer).
-# MEASURED (seed 1, 600 s, 5.5 s of wall time on a loaded 2-core machine, 0.9 s CPU): completed;
+# MEASURED (seed 1, 600 s; 0.4 s of wall time, 0.2 s CPU, on 2026-12-25): completed;
 # 960 cell handovers (each a 0.3 s radio gap) and 76 RBC handovers, none with a gap (every
 # accepting session was ready at the border); the RBC attack is an interruption cutting off 25
 # followers, 24 detected (1-6 s), train 35 missed; 1 774 false alarms over all trains: 220 on the
@@ -16,7 +16,8 @@
 # gaps (the detector is not told about handovers) cause 664 (nearly all of the first followers');
 # the rest is the relay delay over two and three hops, as on one platoon over GSM-R
 # (realistic-gsmr-compensated: 10 in 200 s on trains 2 and 3; docs/model.md §4.5.1);
-# 5.2 % of 169 678 copies dropped (attack 6 970, loss 1 743: channel and handover gaps, queue 157);
+# 5.2 % of 192 516 copies dropped (attack 7 739, loss 2 133: channel and handover gaps, queue 157;
+# every platoon's leader counted: until 2026-12-25 the drops line left out all leaders but train 0's);
 # final position errors below 0.007 m, peak 6.7 m (train 75), spacing never below 1 996.6 m.
 # Shortened in the test suite (test/outputs/line_test.cpp: 60 s, the attack at 20-40 s).
 name: line-200km-rbc-attack
