@@ -16,6 +16,12 @@ add_test(NAME cli_validate_accepts_repeated_sets
   COMMAND ${SET_CHECK} 0 "ok (3 followers, 5000 s, 1 attack interval(s)" -
           $<TARGET_FILE:railcosim> validate ${ATTACK3} --set simulation.duration=5000 --set attacks[0].end=40
           --set trains.followers[2].velocity=60 --set network.model=gsmr --set network.preset=ideal)
+# With platoons: the followers of every platoon, and a platoon target as one interval per radio
+# (it said "3 followers" and "1 attack interval(s)", the first platoon's and the entries as written).
+set(LINE_200KM ${PROJECT_SOURCE_DIR}/scenarios/what-if/line-200km-rbc-attack.yaml)
+add_test(NAME cli_validate_counts_every_platoon_and_every_expanded_interval
+  COMMAND ${SET_CHECK} 0 "ok (60 followers in 20 platoons, 600 s, 4 attack interval(s), 0 timeline action(s))" -
+          $<TARGET_FILE:railcosim> validate ${LINE_200KM} --set "attacks[0].target=platoon:p2")
 add_test(NAME cli_run_set_changes_the_run
   COMMAND ${SET_CHECK} 0 "${SET_OUT}/short" ${SET_OUT}/short
           $<TARGET_FILE:railcosim> run ${NO_ATTACK} --set simulation.duration=2 --set outputs.record_period=1

@@ -48,6 +48,7 @@
 #include "outputs/run_record.h"
 #include "outputs/run_result_text.h"
 #include "scenarios/parameter_docs.h"
+#include "scenarios/platoons.h"
 #include "scenarios/run_estimate.h"
 #include "scenarios/run_options.h"
 #include "scenarios/scenario_loader.h"
@@ -73,8 +74,15 @@ int do_validate(const std::string& path, const std::vector<std::string>& overrid
   const railcosim::scenarios::RunEstimate estimate = railcosim::scenarios::estimate_run(s);
   std::cout << estimate.to_text();
   railcosim::scenarios::check_run_budget(s, estimate, budget);
-  std::cout << path << ": ok (" << s.followers.size() << " followers, " << s.simulation.duration_s << " s, "
-            << s.attacks.size() << " attack interval(s), " << s.timeline.size() << " timeline action(s))\n";
+  // As the run counts them: the followers of every platoon, and an attack on a platoon or a line
+  // section as one interval per element it denies.
+  const std::size_t platoons = railcosim::scenarios::platoon_count(s);
+  std::size_t attack_intervals = 0;
+  for (const railcosim::scenarios::Interval& i : railcosim::scenarios::make_intervals(s)) attack_intervals += !i.failure;
+  std::cout << path << ": ok (" << railcosim::scenarios::total_trains(s) - platoons << " followers";
+  if (!s.platoons.empty()) std::cout << " in " << platoons << " platoons";
+  std::cout << ", " << s.simulation.duration_s << " s, " << attack_intervals << " attack interval(s), "
+            << s.timeline.size() << " timeline action(s))\n";
   return kOk;
 }
 
