@@ -221,8 +221,19 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   };
   const std::string gains_line = "L = " + vec(g.L) + "ᵀ, K = " + vec(g.K) +
                                  (g.synthesized ? " (synthesized: gains: synthesize)" : " (given in the scenario)") + ".";
-  html << "<p>" << html_escape(gains_line) << "</p>\n";
-  md << gains_line << "\n\n";
+  if (record.platoons.empty()) {
+    html << "<p>" << html_escape(gains_line) << "</p>\n";
+    md << gains_line << "\n\n";
+  } else {
+    // Each platoon's own gains; the check below is the first platoon's.
+    ReportTable platoons{{"platoon", "trains", "L", "K", "gains"}, {}};
+    for (const PlatoonNumbers& p : record.platoons) {
+      platoons.rows.push_back({p.name, std::to_string(p.leader) + "–" + std::to_string(p.leader + p.followers),
+                               vec(p.L) + "ᵀ", vec(p.K), p.synthesized ? "synthesized" : "given"});
+    }
+    table(html, md, platoons, "platoon_gains");
+    note(html, md, "The check below is the first platoon's (" + record.platoons.front().name + ").");
+  }
   if (g.verification) {
     const GainsVerification& v = *g.verification;
     // Synthesised gains carry the synthesis' own check, made under the scalars it certified them for.

@@ -381,6 +381,12 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
     r.gains.data_conditions_hold = sim.synthesis()->verification.data_conditions_hold;
   }
   r.gains.verification = std::move(verification);
+  const std::vector<net::NodeId> offsets = scenarios::platoon_offsets(s);
+  for (std::size_t p = 0; p < s.platoons.size(); ++p) {
+    const trains::ControlGains& pg = sim.fleet(p).config().gains;
+    r.platoons.push_back({s.platoons[p].name, offsets[p], static_cast<std::uint32_t>(s.platoons[p].followers.size()),
+                          {pg.l[0], pg.l[1]}, {pg.k[0], pg.k[1]}, s.platoons[p].gains.synthesize});
+  }
   r.packets = packet_accounting(log);
   r.warnings = warnings_of(r);
   return r;
@@ -525,6 +531,14 @@ void write_summary(const RunRecord& r, JsonSink& out) {
                              {"checks", std::move(checks)}};
   }
   out.value("gains", gains);
+  if (!r.platoons.empty()) {  // only with platoons: the files of other runs keep their bytes
+    Json platoons = Json::array();
+    for (const PlatoonNumbers& p : r.platoons) {
+      platoons.push_back({{"name", p.name}, {"leader", p.leader}, {"followers", p.followers},
+                          {"gains", {{"L", p.L}, {"K", p.K}, {"synthesized", p.synthesized}}}});
+    }
+    out.value("platoons", platoons);
+  }
   Json warnings = Json::array();
   for (const Warning& w : r.warnings) warnings.push_back({{"code", w.code}, {"message", w.message}});
   out.value("warnings", warnings);
@@ -640,6 +654,18 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(*c, "bound_per_s", r.condition31.bound_per_s, "condition31.");
     get(*c, "holds", r.condition31.holds, "condition31.");
   }
+  r.platoons = read_list<PlatoonNumbers>(array_at(j, "platoons"), "platoons", [](const nlohmann::json& p, const std::string& at) {
+    PlatoonNumbers n;
+    get(p, "name", n.name, at);
+    get(p, "leader", n.leader, at);
+    get(p, "followers", n.followers, at);
+    if (const nlohmann::json* g = member(p, "gains")) {
+      get(*g, "L", n.L, at + "gains.");
+      get(*g, "K", n.K, at + "gains.");
+      get(*g, "synthesized", n.synthesized, at + "gains.");
+    }
+    return n;
+  });
   if (const nlohmann::json* g = member(j, "gains")) {
     get(*g, "L", r.gains.L, "gains.");
     get(*g, "K", r.gains.K, "gains.");

@@ -136,6 +136,16 @@ struct GainsUsed {
   std::optional<bool> data_conditions_hold;
 };
 
+// With `platoons`: one platoon's name, train ids and gains (RunRecord::gains and its check are
+// the first platoon's).
+struct PlatoonNumbers {
+  std::string name;
+  std::uint32_t leader = 0;     // its leader's train id; its followers are leader + 1 .. leader + followers
+  std::uint32_t followers = 0;
+  std::vector<double> L, K;     // as in GainsUsed
+  bool synthesized = false;
+};
+
 // One action of the scenario's timeline, as the report lists it.
 struct TimelineEntry {
   double at_s = 0.0;
@@ -165,6 +175,7 @@ struct RunRecord {
   std::optional<PacketAccounting> packets;
   Condition31 condition31;
   GainsUsed gains;
+  std::vector<PlatoonNumbers> platoons;  // empty without `platoons` (and in folders written before it existed)
   std::vector<Warning> warnings;
   // A live co-simulation's statistics (live.json, docs/live.md); null for a run of the DES alone.
   nlohmann::json live;

@@ -145,5 +145,33 @@ TEST(PlatoonRecord, TheLeaderNumbersCountEveryPlatoonsLeader) {
   EXPECT_EQ(copies, sim.packet_log().total().copies);
 }
 
+// summary.json's `gains` is the first platoon's; `platoons[]` gives every platoon's (it showed
+// the first platoon's gains only, `synthesized: false` while another platoon synthesized its own).
+TEST(PlatoonRecord, EachPlatoonsGainsAreRecordedAndReadBack) {
+  const Scenario s = two({"platoons[1].gains={K: [0.05, 0.5], L: [0.4, 0.4]}"});
+  Simulation sim(s, s.simulation.seed);
+  sim.run(RunOptions{});
+  const RunRecord r = make_run_record(sim, std::nullopt, {});
+  ASSERT_EQ(r.platoons.size(), 2u);
+  EXPECT_EQ(r.platoons[0].name, "a");
+  EXPECT_EQ(r.platoons[1].name, "b");
+  EXPECT_EQ(r.platoons[1].leader, 2u);
+  EXPECT_EQ(r.platoons[1].followers, 2u);
+  EXPECT_EQ(r.platoons[1].K, (std::vector<double>{0.05, 0.5}));
+  EXPECT_EQ(r.platoons[1].L, (std::vector<double>{0.4, 0.4}));
+  EXPECT_EQ(r.platoons[0].K, r.gains.K);
+  const RunRecord back = run_record_from_json(nlohmann::json::parse(to_json(r).dump()));
+  ASSERT_EQ(back.platoons.size(), 2u);
+  EXPECT_EQ(back.platoons[1].K, r.platoons[1].K);
+  EXPECT_EQ(back.platoons[1].leader, 2u);
+  EXPECT_FALSE(back.platoons[1].synthesized);
+  // A run without platoons has no such key (its summary.json keeps its bytes).
+  const Scenario one = load_scenario(std::string(RAILCOSIM_SOURCE_DIR) + "/scenarios/paper/no-attack.yaml",
+                                     {"simulation.duration=0.1"});
+  Simulation plain(one, one.simulation.seed);
+  plain.run(RunOptions{});
+  EXPECT_FALSE(to_json(make_run_record(plain, std::nullopt, {})).contains("platoons"));
+}
+
 }  // namespace
 }  // namespace railcosim::outputs
