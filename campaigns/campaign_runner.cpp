@@ -13,6 +13,7 @@
 #include "campaigns/campaign_report.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
+#include "outputs/buffered_file.h"
 
 namespace railcosim::campaigns {
 
@@ -63,6 +64,16 @@ std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& r
   return n;
 }
 
+[[noreturn]] void rethrow_fatal(const std::exception_ptr& fatal, const Progress& progress) {
+  try {
+    std::rethrow_exception(fatal);
+  } catch (const outputs::WriteError& e) {
+    throw outputs::WriteError(std::string(e.what()) + "; the campaign stopped with " + std::to_string(progress.recorded) +
+                              " of " + std::to_string(progress.total) +
+                              " runs recorded (the others are not: the same command resumes it)");
+  }
+}
+
 CampaignOutcome run_campaign(const std::string& campaign_file, const CampaignOptions& options) {
   return run_campaign(load_campaign(campaign_file), options);
 }
@@ -107,12 +118,14 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
     for (const PlannedRun* run : todo) {
       boost::asio::post(pool, [&, run] {
         // Nothing may escape a pool task (it would end the process): a failure of the executor
-        // is the run's, a failure to record is the campaign's.
+        // is the run's, a failure to record or to write a kept file is the campaign's.
         try {
           if (stop) return;
           RunResult result;
           try {
             result = execute_run(context, *run, goldens, gains);
+          } catch (const outputs::WriteError&) {
+            throw;  // the disk's, not the run's: not recorded, so that a resume redoes it
           } catch (const std::exception& e) {  // not the run's own problem (e.g. out of memory)
             result = failed_run(*run, e.what());
           }
@@ -131,7 +144,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
     }
     pool.join();
   }
-  if (fatal) std::rethrow_exception(fatal);
+  if (fatal) rethrow_fatal(fatal, outcome.progress);
   outcome.golden_runs = goldens.computed();
   outcome.syntheses = gains.solved();
   progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();

@@ -77,7 +77,14 @@ std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& r
 // Parses a shard "i/n" (1 <= i <= n). Throws std::invalid_argument with what is expected.
 Shard parse_shard(const std::string& text);
 
-// Loads the campaign (scenarios::ValidationError on a bad file), prepares DIR and runs.
+// After a run that could not write a kept file (outputs::WriteError: disk full, file size limit,
+// I/O error, read-only — the environment's problem, not the run's): rethrows that WriteError with
+// how many runs are recorded; other failures as they are. The run that hit it, and any run still
+// going, are not recorded, so that a resume redoes them. Threads and MPI alike.
+[[noreturn]] void rethrow_fatal(const std::exception_ptr& fatal, const Progress& progress);
+
+// Loads the campaign (scenarios::ValidationError on a bad file), prepares DIR and runs. A kept
+// file that cannot be written stops the campaign (no new run starts) with outputs::WriteError.
 CampaignOutcome run_campaign(const std::string& campaign_file, const CampaignOptions& options);
 CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& options);
 

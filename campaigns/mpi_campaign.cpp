@@ -13,12 +13,15 @@
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
 #include "campaigns/run_result_codec.h"
+#include "outputs/buffered_file.h"
 #include "scenarios/validation_error.h"
 
 namespace railcosim::campaigns {
 namespace {
 
-enum Tag : int { kReady = 1, kResult = 2, kWork = 3, kStop = 4, kCounts = 5 };
+// kWriteError instead of kResult: the run could not write a kept file (outputs::WriteError, the
+// message): the campaign stops and that run is not recorded, as on a thread.
+enum Tag : int { kReady = 1, kResult = 2, kWork = 3, kStop = 4, kCounts = 5, kWriteError = 6 };
 
 // kWork's run index and kCounts' two counts: u64s, little-endian.
 std::string u64s(std::initializer_list<std::uint64_t> values) {
@@ -67,6 +70,9 @@ void worker(MpiTransport& mpi) {
     RunResult result;
     try {
       result = execute_run(context, run, goldens, gains);
+    } catch (const outputs::WriteError& e) {  // the disk's, not the run's: rank 0 stops the campaign
+      mpi.send(0, kWriteError, e.what());
+      continue;
     } catch (const std::exception& e) {  // as on a thread: the run fails, the campaign goes on
       result = failed_run(run, e.what());
     }
@@ -139,6 +145,7 @@ CampaignOutcome run_campaign_mpi(MpiTransport& mpi, const std::string& campaign_
         fatal = std::current_exception();  // stop handing out work; the workers still get their stop
       }
     }
+    if (m.tag == kWriteError && !fatal) fatal = std::make_exception_ptr(outputs::WriteError(m.bytes));
     if (next < todo.size() && !fatal) {
       mpi.send(m.source, kWork, u64s({todo[next++]}));
     } else {
@@ -149,7 +156,7 @@ CampaignOutcome run_campaign_mpi(MpiTransport& mpi, const std::string& campaign_
       --active;
     }
   }
-  if (fatal) std::rethrow_exception(fatal);
+  if (fatal) rethrow_fatal(fatal, progress);
   progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();
   db.reset();
   if (options.write_outputs) write_campaign_outputs(options.out_dir);

@@ -212,6 +212,8 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
     } else {
       record = simulate(scenario, run.seed, comparator, gains);
     }
+  } catch (const outputs::WriteError&) {
+    throw;  // the environment's, not the run's (run_executor.h)
   } catch (const std::exception& e) {
     row.status = RunStatus::failed;
     row.error = error_message(e);

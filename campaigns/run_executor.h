@@ -3,8 +3,10 @@
 // assignments), its golden run (from the cache), the attacked run streamed against the golden
 // trace, the classification and the rows the database records. Never throws for a problem of the
 // run itself: a point that fails validation, a model that refuses it or a run that throws is a
-// RunResult with status failed and the message. Shares nothing mutable with other runs but the
-// two thread-safe caches.
+// RunResult with status failed and the message. A kept file that cannot be written is not the
+// run's problem but the environment's (disk full, file size limit, I/O error): execute_run throws
+// that outputs::WriteError, the temporary run folder already removed. Shares nothing mutable
+// with other runs but the two thread-safe caches.
 #include <string>
 
 #include "campaigns/campaign.h"

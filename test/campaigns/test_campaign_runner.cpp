@@ -1,10 +1,13 @@
 // The campaign runner end to end: determinism across thread counts and shards, failed points,
 // resume, refusals, kill -9 at random moments, shared gain syntheses.
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 #include <thread>
 
@@ -17,6 +20,7 @@
 #include "campaigns/results_db.h"
 #include "campaigns/statistics.h"
 #include "core/random_stream.h"
+#include "outputs/buffered_file.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -224,6 +228,53 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
     EXPECT_FALSE(fs::exists(dir / "kept" / "runs" / run / "packets.csv")) << run;
   }
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
+}
+
+// A kept file that cannot be written (here: the file size limit, EFBIG, as on a full disk) is the
+// environment's problem, not the run's: the campaign stops with the WriteError, records no row of
+// the runs that hit it or were still going, leaves no temporary folder, and a resume redoes them.
+TEST(CampaignRunner, AKeptFileThatCannotBeWrittenStopsTheCampaignAndAResumeRedoesTheRun) {
+  const fs::path dir = fresh_dir("runner-write-error");
+  // 100 s of the paper case: packets.csv is ~1.5 MB a run, the database well under the limit.
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  attacks[0].end: [31, 36]\n"
+                                                          "replicates: 3\nkeep: [packets]\n");
+  const fs::path out = dir / "out";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // as the CLI: EFBIG, not a kill
+    const rlimit limit{512 * 1024, 512 * 1024};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(4);
+    try {
+      run_campaign(file, options_for(out, 2));
+    } catch (const outputs::WriteError& e) {
+      std::ofstream(dir / "message") << e.what();
+      _exit(10);
+    } catch (...) {
+      _exit(3);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  ASSERT_EQ(WEXITSTATUS(status), 10) << "the campaign did not stop with a WriteError";
+  std::ifstream in(dir / "message");
+  const std::string message((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_THAT(message, HasSubstr("packets.csv"));
+  EXPECT_THAT(message, HasSubstr(std::strerror(EFBIG)));
+  EXPECT_THAT(message, HasSubstr("the campaign stopped with 0 of 6 runs recorded"));
+  EXPECT_TRUE(read(out).runs.empty());  // no run recorded as failed for the disk's sake
+  for (const auto& entry : fs::directory_iterator(out / "runs")) {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
+
+  const CampaignOutcome resumed = run_campaign(file, options_for(out, 2));
+  EXPECT_EQ(resumed.ran, 6u);
+  EXPECT_EQ(resumed.progress.failed, 0u);
+  for (const RunRow& r : read(out).runs) EXPECT_EQ(r.status, RunStatus::completed) << r.error;
+  EXPECT_TRUE(fs::exists(out / "runs" / "000006" / "packets.csv"));
 }
 
 TEST(CampaignRunner, AnAttackFreeRunIsItsOwnGoldenRunAndNonEffective) {
