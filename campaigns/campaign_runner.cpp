@@ -14,6 +14,7 @@
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
 #include "outputs/buffered_file.h"
+#include "scenarios/yaml_emitter.h"
 
 namespace railcosim::campaigns {
 
@@ -46,6 +47,14 @@ CampaignIdentity identity_of(const CampaignContext& context) {
                       context.plan.runs.size()};
   for (const auto* keys : {&c.grid, &c.zip}) {
     for (const SweptKey& k : *keys) id.point_columns->push_back(k.path);
+  }
+  for (const PlannedRun& r : context.plan.runs) {
+    for (const Assignment& a : r.assignments) {
+      if (a.value.kind == scenarios::YamlNode::Kind::scalar && scenarios::emit_flow(a.value) != a.text) {
+        id.quoted_values_in_plan = true;
+        return id;
+      }
+    }
   }
   return id;
 }

@@ -239,6 +239,11 @@ CampaignIdentity read_identity(const Connection& db) {
       id.point_columns->push_back(c.get<std::string>());
     }
   }
+  if (const auto it = meta.find("value_text"); it == meta.end()) {
+    id.scalar_text_values = false;  // an older railcosim's folder: flow YAML, quotes included
+  } else if (it->second != "scalar") {
+    throw std::runtime_error(path + ": meta value_text is '" + it->second + "'; this railcosim knows 'scalar'");
+  }
   const std::string& planned = get("planned_runs");
   const auto [end, ec] = std::from_chars(planned.data(), planned.data() + planned.size(), id.planned_runs);
   if (ec != std::errc() || end != planned.data() + planned.size())
@@ -313,6 +318,7 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
       meta.bind_text(1, "planned_runs").bind_u64(2, identity.planned_runs).run();
       meta.bind_text(1, "schema_version").bind_int(2, kSchemaVersion).run();
       put_text("railcosim_version", outputs::railcosim_version());
+      if (identity.scalar_text_values) put_text("value_text", "scalar");
       stored = identity;
     } else {
       stored = read_identity(db);
@@ -327,6 +333,17 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
                                     list_text(stored.columns) + " but " + identity.campaign_file + " now sweeps " +
                                     list_text(identity.columns) + "; use another --out, or delete " +
                                     parent_dir(path) + " to start again");
+      if (!stored.scalar_text_values && identity.scalar_text_values) {
+        if (identity.quoted_values_in_plan)
+          throw CampaignMismatchError(
+              path + " was written by an older railcosim, which stored swept text values with their YAML quotes "
+              "(\"radio:1\"); this one stores the text (radio:1), and a resume would mix the two in one column: "
+              "use another --out, or delete " + parent_dir(path) + " to start again (docs/campaigns.md \"Resume\")");
+        // No value of this campaign is quoted in either form: the rows are the same; say so.
+        db.exec("INSERT INTO meta(key, value) VALUES ('value_text', 'scalar')");
+        stored.scalar_text_values = true;
+      }
+      stored.quoted_values_in_plan = identity.quoted_values_in_plan;
       if (stored.planned_runs != identity.planned_runs) {
         Statement update = db.prepare("UPDATE meta SET value = ? WHERE key = 'planned_runs'");
         update.bind_u64(1, identity.planned_runs).run();
@@ -660,6 +677,10 @@ void merge_databases(const std::string& out_path, const std::vector<std::string>
       identity = id;
       continue;
     }
+    if (id.scalar_text_values != identity.scalar_text_values)
+      throw CampaignMismatchError(input_paths[k] + " and " + input_paths[0] +
+                                  " store swept text values in different forms (one was written by a railcosim "
+                                  "before value_text, with YAML quotes); they cannot be merged");
     if (id.sha256 != identity.sha256 || id.columns != identity.columns)
       throw CampaignMismatchError(input_paths[k] + " holds results of campaign '" + id.name + "' (sha256 " +
                                   short_sha(id.sha256) + ", columns " + list_text(id.columns) + ") but " +

@@ -4,7 +4,8 @@
 // Schema in docs/campaigns.md:
 //   meta(key PRIMARY KEY, value)           campaign sha256, file, name, description, columns and
 //                                          point_columns (JSON),
-//                                          planned_runs, schema_version, railcosim_version
+//                                          planned_runs, schema_version, railcosim_version,
+//                                          value_text (scalar; absent in older folders)
 //   runs(run_id PRIMARY KEY, point, sample, seed, "<key path>"..., status, error, outcome,
 //        severe_reason, golden_id, position_deviation_m, velocity_deviation_mps, wall_time_s)
 //   trains(run_id, train, <every TrainNumbers field>, PRIMARY KEY(run_id, train))
@@ -12,7 +13,7 @@
 //   packets(run_id, sender, kind, cause, link, count)
 //   goldens(golden_id PRIMARY KEY, seed, status, error, min_spacing_m, peak_abs_position_error_m,
 //           wall_time_s)
-// The swept values are columns named by their key path, holding the value's YAML text (numbers
+// The swept values are columns named by their key path, holding the value's text (numbers
 // are stored as SQLite numbers when the text is one, so `WHERE "attacks[0].end" > 32` works).
 // Stored exactly as recorded, with these rules (read_all returns the same rows):
 //   - a swept text is an INTEGER or REAL only if that number prints back as the same text
@@ -46,13 +47,24 @@ struct CampaignIdentity {
   std::vector<std::string> columns;
   std::optional<std::vector<std::string>> point_columns;  // grid and zip key paths (meta point_columns)
   std::uint64_t planned_runs = 0;
+  // meta value_text = scalar: swept text values are stored as the scalar's text, without YAML
+  // quotes (run_plan.h Assignment::text). False for a folder of an older railcosim, which stored
+  // them as flow YAML ("radio:1" with its quotes).
+  bool scalar_text_values = true;
+  // Set by the campaign runner (not stored): some swept value of the campaign is a text whose
+  // old form had quotes, so that resuming a folder without scalar_text_values would mix the two
+  // forms (create_or_open refuses that).
+  bool quoted_values_in_plan = false;
 };
 
 class ResultsDb {
  public:
   // Creates the database with `identity`, or opens an existing one and checks that its sha256
   // and columns are identity's: otherwise CampaignMismatchError naming both files and what to do
-  // ("use another --out, or delete DIR to start again"). Throws std::runtime_error with
+  // ("use another --out, or delete DIR to start again"). A folder of an older railcosim (no
+  // meta value_text) is refused the same way if identity.quoted_values_in_plan (its values have
+  // quotes the new ones would not), else marked value_text = scalar (the two forms are the same
+  // for its values) and resumed. Throws std::runtime_error with
   // SQLite's message (and the path) if the file cannot be opened or is not a campaign database.
   static ResultsDb create_or_open(const std::string& path, const CampaignIdentity& identity);
   // An existing database, read-only (report, merge). Throws std::runtime_error. Works while a
@@ -94,7 +106,7 @@ class ResultsDb {
 void write_runs_csv(const CampaignData& data, const std::string& path);
 
 // `railcosim merge OUT DIR...`: the databases of shard folders into OUT's (created; must not
-// exist). All must have the same sha256 and columns (CampaignMismatchError otherwise). A run or
+// exist). All must have the same sha256, columns and value_text (CampaignMismatchError otherwise). A run or
 // golden present in several inputs is taken once (from the first input holding it); if their
 // deterministic fields (all but wall_time_s, the run's train/attack/packet rows included) differ,
 // throws std::runtime_error naming the run and both files. planned_runs: the largest. Built as

@@ -22,11 +22,17 @@ YamlNode number_node(double v, const scenarios::SourceMark& mark) {
   return node;
 }
 
+// A scalar's own text (the string a run reads: "radio:1" written quoted is radio:1, so that
+// `WHERE "attacks[0].target" = 'radio:1'` finds it); a whole entry or list as its flow YAML.
+std::string value_text(const YamlNode& value) {
+  return value.kind == YamlNode::Kind::scalar ? value.scalar : scenarios::emit_flow(value);
+}
+
 Assignment assignment(const std::string& path, const scenarios::SourceMark& key_mark, YamlNode value) {
   Assignment a;
   a.path = path;
   a.key_mark = key_mark;
-  a.text = scenarios::emit_flow(value);
+  a.text = value_text(value);
   a.value = std::move(value);
   return a;
 }

@@ -31,7 +31,11 @@ namespace railcosim::campaigns {
 struct Assignment {
   std::string path;          // --set key path
   scenarios::YamlNode value; // keeps its campaign-file mark (a drawn number: the sample key's mark)
-  std::string text;          // the value as one line of YAML flow text (database columns)
+  // The database column's text: a scalar's value without YAML quotes ("radio:1" -> radio:1,
+  // 32 -> 32), a map or list as one line of flow YAML ({target: "radio:3", start: 30}).
+  // Folders of railcosim before this stored every value as flow YAML, quotes included
+  // (CampaignIdentity::scalar_text_values).
+  std::string text;
   scenarios::SourceMark key_mark;  // of the key path in the campaign file (errors about the path)
 };
 

@@ -11,6 +11,8 @@
 #include <iostream>
 #include <thread>
 
+#include <sqlite3.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -275,6 +277,66 @@ TEST(CampaignRunner, AKeptFileThatCannotBeWrittenStopsTheCampaignAndAResumeRedoe
   EXPECT_EQ(resumed.progress.failed, 0u);
   for (const RunRow& r : read(out).runs) EXPECT_EQ(r.status, RunStatus::completed) << r.error;
   EXPECT_TRUE(fs::exists(out / "runs" / "000006" / "packets.csv"));
+}
+
+// One statement on the database, as another tool would run it; the first column of the first row.
+std::string sql(const fs::path& db_path, const std::string& statement) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
+  std::string out;
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, statement.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+    ADD_FAILURE() << statement << ": " << sqlite3_errmsg(db);
+  } else if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
+    out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close_v2(db);
+  return out;
+}
+
+TEST(CampaignRunner, SweptTextValuesAreStoredWithoutTheirYamlQuotes) {
+  const fs::path dir = fresh_dir("runner-text-values");
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [35]\n"
+                                                          "  simulation.sampling_period: [0.01]\n"
+                                                          "  amets.threshold: [\"fixed\", adaptive, 'fixed']\n");
+  CampaignOptions o = options_for(dir / "out", 2);
+  run_campaign(file, o);
+  const fs::path db = dir / "out" / "campaign.sqlite";
+  EXPECT_EQ(sql(db, "SELECT group_concat(\"amets.threshold\", ',') FROM (SELECT * FROM runs ORDER BY run_id)"),
+            "fixed,adaptive,fixed");
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM runs WHERE \"amets.threshold\" = 'fixed'"), "2");
+  EXPECT_EQ(sql(db, "SELECT value FROM meta WHERE key = 'value_text'"), "scalar");
+  std::ifstream csv(dir / "out" / "runs.csv");
+  const std::string runs_csv((std::istreambuf_iterator<char>(csv)), {});
+  EXPECT_EQ(runs_csv.find("\"\"fixed\"\""), std::string::npos) << runs_csv.substr(0, 400);
+
+  // A folder of the railcosim before (no value_text): resuming it with a campaign whose values
+  // had quotes would mix the two forms in one column; it is refused and left as it was.
+  sql(db, "DELETE FROM runs WHERE run_id = 3");
+  sql(db, "DELETE FROM meta WHERE key = 'value_text'");
+  try {
+    run_campaign(file, o);
+    FAIL() << "an old folder was resumed with values in the other form";
+  } catch (const CampaignMismatchError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("older railcosim"));
+    EXPECT_THAT(e.what(), HasSubstr("quotes"));
+  }
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM runs"), "2");
+  // Without a quoted value, the two forms are the same: the old folder is resumed and marked.
+  const std::string plain = write_file(dir / "plain.yaml", "base: " + paper("attack-train3.yaml") +
+                                                               "\ngrid:\n  simulation.duration: [35]\n"
+                                                               "  simulation.sampling_period: [0.01]\n"
+                                                               "  amets.threshold: [fixed, adaptive]\n");
+  run_campaign(plain, options_for(dir / "plain", 1));
+  const fs::path plain_db = dir / "plain" / "campaign.sqlite";
+  for (const char* table : {"runs", "trains", "attacks", "packets"}) {
+    sql(plain_db, std::string("DELETE FROM ") + table + " WHERE run_id = 2");
+  }
+  sql(plain_db, "DELETE FROM meta WHERE key = 'value_text'");
+  EXPECT_EQ(run_campaign(plain, options_for(dir / "plain", 1)).ran, 1u);
+  EXPECT_EQ(sql(plain_db, "SELECT value FROM meta WHERE key = 'value_text'"), "scalar");
 }
 
 TEST(CampaignRunner, AnAttackFreeRunIsItsOwnGoldenRunAndNonEffective) {

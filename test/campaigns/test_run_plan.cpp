@@ -54,18 +54,30 @@ const std::string kGridZip =
     "  attacks[0].target: [\"radio:2\", \"radio:3\"]\n"
     "replicates: 2\n";
 
+// The stored text is what the run reads: a quoted scalar's value without its quotes (so that
+// "fixed", 'fixed' and fixed are one value), numbers as written, a whole entry as flow YAML.
+TEST(RunPlan, ATextValueIsTheScalarWithoutItsQuotesAndAnEntryItsFlowYaml) {
+  const RunPlan plan = make_plan(load("grid:\n  amets.threshold: [\"fixed\", adaptive, 'fixed']\n"
+                                      "  attacks[0]: [{target: \"radio:3\", start: 30, duration: 4}]\n"
+                                      "  amets.rho_max: [0.20]\n"));
+  ASSERT_EQ(plan.runs.size(), 3u);
+  EXPECT_EQ(texts(plan.runs[0]), (std::vector<std::string>{"fixed", "{target: \"radio:3\", start: 30, duration: 4}", "0.20"}));
+  EXPECT_EQ(texts(plan.runs[1])[0], "adaptive");
+  EXPECT_EQ(texts(plan.runs[2])[0], "fixed");
+}
+
 TEST(RunPlan, GridTimesZipTimesReplicatesInOrder) {
   const RunPlan plan = make_plan(load(kGridZip));
   EXPECT_EQ(plan.columns, (std::vector<std::string>{"amets.rho_max", "amets.threshold", "attacks[0].start", "attacks[0].target"}));
   EXPECT_EQ(plan.points, 2u * 3u * 2u);
   ASSERT_EQ(plan.runs.size(), 2u * 3u * 2u * 2u);
   // First grid key slowest, zip index fastest among the point's coordinates, seeds within a point.
-  EXPECT_EQ(texts(plan.runs[0]), (std::vector<std::string>{"0.2", "adaptive", "20", "\"radio:2\""}));
+  EXPECT_EQ(texts(plan.runs[0]), (std::vector<std::string>{"0.2", "adaptive", "20", "radio:2"}));
   EXPECT_EQ(texts(plan.runs[1]), texts(plan.runs[0]));
-  EXPECT_EQ(texts(plan.runs[2]), (std::vector<std::string>{"0.2", "adaptive", "25", "\"radio:3\""}));
-  EXPECT_EQ(texts(plan.runs[4]), (std::vector<std::string>{"0.2", "fixed", "20", "\"radio:2\""}));
-  EXPECT_EQ(texts(plan.runs[12]), (std::vector<std::string>{"0.3", "adaptive", "20", "\"radio:2\""}));
-  EXPECT_EQ(texts(plan.runs[23]), (std::vector<std::string>{"0.3", "adaptive", "25", "\"radio:3\""}));
+  EXPECT_EQ(texts(plan.runs[2]), (std::vector<std::string>{"0.2", "adaptive", "25", "radio:3"}));
+  EXPECT_EQ(texts(plan.runs[4]), (std::vector<std::string>{"0.2", "fixed", "20", "radio:2"}));
+  EXPECT_EQ(texts(plan.runs[12]), (std::vector<std::string>{"0.3", "adaptive", "20", "radio:2"}));
+  EXPECT_EQ(texts(plan.runs[23]), (std::vector<std::string>{"0.3", "adaptive", "25", "radio:3"}));
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     EXPECT_EQ(plan.runs[i].run_id, i + 1);
     EXPECT_EQ(plan.runs[i].point, i / 2);
@@ -148,7 +160,7 @@ TEST(RunPlan, ASampleDrawsFromItsOwnNamedStream) {
   core::RandomStream draws(7, "campaign/point=1/sample=3");
   const double start = draws.uniform(20, 70);
   const double gamma = draws.normal(0.1, 0.01);
-  const std::string target = std::vector<std::string>{"\"radio:1\"", "\"radio:2\"", "\"radio:3\""}[draws.uniform_index(3)];
+  const std::string target = std::vector<std::string>{"radio:1", "radio:2", "radio:3"}[draws.uniform_index(3)];
   EXPECT_EQ(texts(run), (std::vector<std::string>{"fixed", shortest(start), shortest(gamma), target}));
   // The text reads back to the very number drawn; a drawn number is marked at its key.
   EXPECT_EQ(std::stod(run.assignments[1].value.scalar), start);
