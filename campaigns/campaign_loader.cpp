@@ -131,8 +131,15 @@ KeepSpec read_keep(const YamlNode& node) {
     return k;
   }
   if (node.kind != YamlNode::Kind::sequence) fail(node.mark, "keep is " + kind_text(node), expected);
+  // `all` may be a list item too ([all], [report, all]), as docs/campaigns.md lists it.
+  std::vector<std::string> words = kKeep;
+  words.emplace_back("all");
   for (std::size_t i = 0; i < node.items.size(); ++i) {
-    const std::string word = scenarios::read_choice(node.items[i], "keep[" + std::to_string(i) + "]", kKeep);
+    const std::string word = scenarios::read_choice(node.items[i], "keep[" + std::to_string(i) + "]", words);
+    if (word == "all") {
+      k.timeseries = k.packets = k.events = k.report = true;
+      continue;
+    }
     (word == "timeseries" ? k.timeseries : word == "packets" ? k.packets : word == "events" ? k.events : k.report) = true;
   }
   return k;

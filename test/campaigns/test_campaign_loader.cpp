@@ -160,6 +160,13 @@ TEST(CampaignLoader, KeepAllKeepsEveryFile) {
   EXPECT_TRUE(k.timeseries && k.packets && k.events && k.report);
 }
 
+TEST(CampaignLoader, KeepAllIsAlsoAListItem) {
+  for (const char* keep : {"keep: [all]\n", "keep: [report, all]\n"}) {
+    const KeepSpec k = load(kBaseLine + keep).keep;
+    EXPECT_TRUE(k.timeseries && k.packets && k.events && k.report) << keep;
+  }
+}
+
 // ---- refusals ---------------------------------------------------------------------------------
 
 TEST(CampaignLoader, AnUnknownTopLevelKeyIsRefusedWithAHint) {
