@@ -30,6 +30,11 @@ CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
     if (!fs::is_directory(path, ec)) {
       throw NotACampaignFolderError(dir + " exists and is not a folder; give --out a new folder or a campaign folder");
     }
+    // A link would make this folder write another's database (under this folder's lock, not its).
+    if (fs::is_symlink(fs::symlink_status(path / kDatabase, ec))) {
+      throw NotACampaignFolderError(dir + " is not a campaign folder: " + (path / kDatabase).string() +
+                                    " is a symbolic link; a campaign folder holds its own database");
+    }
     if (!is_campaign_folder(dir)) {
       for (const auto& entry : fs::directory_iterator(path, ec)) {
         if (entry.path().filename() != kLock) {
@@ -58,5 +63,14 @@ CampaignFolder::~CampaignFolder() {
 }
 
 std::string CampaignFolder::database() const { return (fs::path(dir_) / kDatabase).string(); }
+
+ResultsDb CampaignFolder::open_database(const CampaignIdentity& identity) const {
+  try {
+    return ResultsDb::create_or_open(database(), identity);
+  } catch (const NotACampaignDatabaseError& e) {
+    throw NotACampaignFolderError(dir_ + " is not a campaign folder: " + e.what() +
+                                  "; give --out a new folder, or the folder of this campaign to resume it");
+  }
+}
 
 }  // namespace railcosim::campaigns

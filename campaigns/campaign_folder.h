@@ -1,10 +1,13 @@
 #pragma once
 // The folder of one campaign, held by one process at a time. Opening it creates it if absent and
-// refuses a folder that exists but is not a campaign folder (one with campaign.sqlite, or empty),
+// refuses a folder that exists but is not a campaign folder (one with campaign.sqlite, a file of
+// its own and not a symbolic link, or empty),
 // so that a mistyped --out never writes into someone else's files; then takes an exclusive
 // flock(2) on DIR/.lock for the object's lifetime (the kernel drops it if the process dies, so a
 // kill -9 never leaves a stale lock).
 #include <string>
+
+#include "campaigns/results_db.h"
 
 namespace railcosim::campaigns {
 
@@ -19,6 +22,10 @@ class CampaignFolder {
 
   const std::string& dir() const { return dir_; }
   std::string database() const;  // DIR/campaign.sqlite
+  // ResultsDb::create_or_open of database(); a file that is not a campaign database or is
+  // damaged (NotACampaignDatabaseError) means DIR is not a campaign folder: NotACampaignFolderError
+  // naming the file and why, the file left as it was.
+  ResultsDb open_database(const CampaignIdentity& identity) const;
 
  private:
   std::string dir_;

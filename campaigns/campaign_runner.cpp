@@ -95,7 +95,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
   const std::vector<PlannedRun> runs =
       options.shard ? shard_of(context.plan, options.shard->index, options.shard->count) : context.plan.runs;
 
-  ResultsDb db = ResultsDb::create_or_open(folder.database(), identity_of(context));
+  ResultsDb db = folder.open_database(identity_of(context));
   const std::set<std::uint64_t> recorded = db.recorded_run_ids();
 
   CampaignOutcome outcome;

@@ -103,7 +103,7 @@ CampaignOutcome run_campaign_mpi(MpiTransport& mpi, const std::string& campaign_
     Campaign campaign = load_campaign(campaign_file);
     folder.emplace(options.out_dir);
     context.emplace(make_campaign_context(std::move(campaign), options.out_dir));
-    db.emplace(ResultsDb::create_or_open(folder->database(), identity_of(*context)));
+    db.emplace(folder->open_database(identity_of(*context)));
     const std::set<std::uint64_t> recorded = db->recorded_run_ids();
     std::vector<PlannedRun> mine;  // this invocation's runs (the shard's, or all)
     for (std::size_t i = 0; i < context->plan.runs.size(); ++i) {

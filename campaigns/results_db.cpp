@@ -202,23 +202,42 @@ void configure(const Connection& db, bool read_only) {
   db.exec("PRAGMA synchronous=NORMAL");
 }
 
-// The campaign's identity from meta, or a std::runtime_error saying why this is not a
+[[noreturn]] void not_a_campaign_database(const std::string& path, const std::string& why) {
+  throw NotACampaignDatabaseError(path + ": error: not a campaign database, or a damaged one (" + why + ")");
+}
+
+// Runs `body` on `db`; a failure SQLite blames on the file (not a database, corrupt) becomes a
+// NotACampaignDatabaseError. Other failures (locked, I/O, out of memory) pass unchanged.
+template <class Body>
+auto blaming_the_file(const Connection& db, Body body) -> decltype(body()) {
+  try {
+    return body();
+  } catch (const NotACampaignDatabaseError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    const int code = sqlite3_errcode(db.handle()) & 0xff;
+    if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) not_a_campaign_database(db.path(), sqlite3_errstr(code));
+    throw;
+  }
+}
+
+// The campaign's identity from meta, or a NotACampaignDatabaseError saying why this is not a
 // campaign database this build can read.
 CampaignIdentity read_identity(const Connection& db) {
   const std::string& path = db.path();
   if (!db.query_text("SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'meta'"))
-    throw std::runtime_error(path + " is not a campaign database (it has no meta table)");
+    not_a_campaign_database(path, "it has no meta table");
   std::map<std::string, std::string> meta;
   Statement s = db.prepare("SELECT key, value FROM meta");
   while (s.step()) meta[s.column_text(0)] = s.column_text(1);
   auto get = [&](const char* key) -> const std::string& {
     const auto it = meta.find(key);
-    if (it == meta.end()) throw std::runtime_error(path + " is not a campaign database (meta has no " + key + ")");
+    if (it == meta.end()) not_a_campaign_database(path, std::string("meta has no ") + key);
     return it->second;
   };
   if (get("schema_version") != std::to_string(kSchemaVersion))
-    throw std::runtime_error(path + " has schema version " + get("schema_version") + "; this railcosim reads version " +
-                             std::to_string(kSchemaVersion));
+    not_a_campaign_database(path, "schema version " + get("schema_version") + "; this railcosim reads version " +
+                                      std::to_string(kSchemaVersion));
   CampaignIdentity id;
   id.sha256 = get("sha256");
   id.campaign_file = get("campaign_file");
@@ -301,56 +320,58 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
   sqlite3_busy_timeout(db.handle(), kBusyTimeoutMs);
   CampaignIdentity stored;
   try {
-    // IMMEDIATE: two processes opening one new file cannot both create the schema.
-    db.exec("BEGIN IMMEDIATE");
-    if (!db.query_text("SELECT name FROM sqlite_master")) {
-      db.exec(schema_sql(identity.columns));
-      Statement meta = db.prepare("INSERT INTO meta(key, value) VALUES (?, ?)");
-      auto put_text = [&](const char* key, const std::string& value) {
-        meta.bind_text(1, key).bind_text(2, value).run();
-      };
-      put_text("sha256", identity.sha256);
-      put_text("campaign_file", identity.campaign_file);
-      put_text("name", identity.name);
-      put_text("description", identity.description);
-      put_text("columns", nlohmann::json(identity.columns).dump());
-      if (identity.point_columns) put_text("point_columns", nlohmann::json(*identity.point_columns).dump());
-      meta.bind_text(1, "planned_runs").bind_u64(2, identity.planned_runs).run();
-      meta.bind_text(1, "schema_version").bind_int(2, kSchemaVersion).run();
-      put_text("railcosim_version", outputs::railcosim_version());
-      if (identity.scalar_text_values) put_text("value_text", "scalar");
-      stored = identity;
-    } else {
-      stored = read_identity(db);
-      if (stored.sha256 != identity.sha256)
-        throw CampaignMismatchError(path + " holds results of campaign '" + stored.name + "' (sha256 " +
-                                    short_sha(stored.sha256) + ") but " + identity.campaign_file + " is now " +
-                                    short_sha(identity.sha256) +
-                                    ": the campaign file (or its base scenario) changed; use another --out, or "
-                                    "delete " + parent_dir(path) + " to start again");
-      if (stored.columns != identity.columns)
-        throw CampaignMismatchError(path + " holds results of campaign '" + stored.name + "' swept over " +
-                                    list_text(stored.columns) + " but " + identity.campaign_file + " now sweeps " +
-                                    list_text(identity.columns) + "; use another --out, or delete " +
-                                    parent_dir(path) + " to start again");
-      if (!stored.scalar_text_values && identity.scalar_text_values) {
-        if (identity.quoted_values_in_plan)
-          throw CampaignMismatchError(
-              path + " was written by an older railcosim, which stored swept text values with their YAML quotes "
-              "(\"radio:1\"); this one stores the text (radio:1), and a resume would mix the two in one column: "
-              "use another --out, or delete " + parent_dir(path) + " to start again (docs/campaigns.md \"Resume\")");
-        // No value of this campaign is quoted in either form: the rows are the same; say so.
-        db.exec("INSERT INTO meta(key, value) VALUES ('value_text', 'scalar')");
-        stored.scalar_text_values = true;
+    blaming_the_file(db, [&] {
+      // IMMEDIATE: two processes opening one new file cannot both create the schema.
+      db.exec("BEGIN IMMEDIATE");
+      if (!db.query_text("SELECT name FROM sqlite_master")) {
+        db.exec(schema_sql(identity.columns));
+        Statement meta = db.prepare("INSERT INTO meta(key, value) VALUES (?, ?)");
+        auto put_text = [&](const char* key, const std::string& value) {
+          meta.bind_text(1, key).bind_text(2, value).run();
+        };
+        put_text("sha256", identity.sha256);
+        put_text("campaign_file", identity.campaign_file);
+        put_text("name", identity.name);
+        put_text("description", identity.description);
+        put_text("columns", nlohmann::json(identity.columns).dump());
+        if (identity.point_columns) put_text("point_columns", nlohmann::json(*identity.point_columns).dump());
+        meta.bind_text(1, "planned_runs").bind_u64(2, identity.planned_runs).run();
+        meta.bind_text(1, "schema_version").bind_int(2, kSchemaVersion).run();
+        put_text("railcosim_version", outputs::railcosim_version());
+        if (identity.scalar_text_values) put_text("value_text", "scalar");
+        stored = identity;
+      } else {
+        stored = read_identity(db);
+        if (stored.sha256 != identity.sha256)
+          throw CampaignMismatchError(path + " holds results of campaign '" + stored.name + "' (sha256 " +
+                                      short_sha(stored.sha256) + ") but " + identity.campaign_file + " is now " +
+                                      short_sha(identity.sha256) +
+                                      ": the campaign file (or its base scenario) changed; use another --out, or "
+                                      "delete " + parent_dir(path) + " to start again");
+        if (stored.columns != identity.columns)
+          throw CampaignMismatchError(path + " holds results of campaign '" + stored.name + "' swept over " +
+                                      list_text(stored.columns) + " but " + identity.campaign_file + " now sweeps " +
+                                      list_text(identity.columns) + "; use another --out, or delete " +
+                                      parent_dir(path) + " to start again");
+        if (!stored.scalar_text_values && identity.scalar_text_values) {
+          if (identity.quoted_values_in_plan)
+            throw CampaignMismatchError(
+                path + " was written by an older railcosim, which stored swept text values with their YAML quotes "
+                "(\"radio:1\"); this one stores the text (radio:1), and a resume would mix the two in one column: "
+                "use another --out, or delete " + parent_dir(path) + " to start again (docs/campaigns.md \"Resume\")");
+          // No value of this campaign is quoted in either form: the rows are the same; say so.
+          db.exec("INSERT INTO meta(key, value) VALUES ('value_text', 'scalar')");
+          stored.scalar_text_values = true;
+        }
+        stored.quoted_values_in_plan = identity.quoted_values_in_plan;
+        if (stored.planned_runs != identity.planned_runs) {
+          Statement update = db.prepare("UPDATE meta SET value = ? WHERE key = 'planned_runs'");
+          update.bind_u64(1, identity.planned_runs).run();
+          stored.planned_runs = identity.planned_runs;
+        }
       }
-      stored.quoted_values_in_plan = identity.quoted_values_in_plan;
-      if (stored.planned_runs != identity.planned_runs) {
-        Statement update = db.prepare("UPDATE meta SET value = ? WHERE key = 'planned_runs'");
-        update.bind_u64(1, identity.planned_runs).run();
-        stored.planned_runs = identity.planned_runs;
-      }
-    }
-    db.exec("COMMIT");
+      db.exec("COMMIT");
+    });
   } catch (...) {
     rollback_quietly(db);
     throw;
@@ -366,7 +387,7 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
 ResultsDb ResultsDb::open_read_only(const std::string& path) {
   Connection db(path, SQLITE_OPEN_READONLY);
   configure(db, true);
-  CampaignIdentity identity = read_identity(db);
+  CampaignIdentity identity = blaming_the_file(db, [&] { return read_identity(db); });
   return ResultsDb(std::make_unique<Impl>(std::move(db), std::move(identity), true));
 }
 
@@ -471,6 +492,10 @@ void ResultsDb::record(const RunResult& result) {
 }
 
 CampaignData ResultsDb::read_all() const {
+  return blaming_the_file(impl_->db, [&] { return read_all_rows(); });
+}
+
+CampaignData ResultsDb::read_all_rows() const {
   Impl& m = *impl_;
   std::lock_guard lock(m.mutex);
   const Connection& db = m.db;

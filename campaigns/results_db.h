@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "campaigns/campaign_results.h"
+#include "outputs/csv_reader.h"
 
 namespace railcosim::campaigns {
 
@@ -40,6 +41,16 @@ namespace railcosim::campaigns {
 class CampaignMismatchError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+// The file is not a campaign database, or is damaged: not SQLite (random bytes, a symbolic link
+// to some other file), truncated or corrupt (SQLITE_NOTADB, SQLITE_CORRUPT), no meta table or
+// meta without a key, a schema version this build cannot read. The text is `PATH: error: why`.
+// A DamagedInputError, so `report` and `merge` exit 2 with it; `campaign` refuses such a folder
+// as not a campaign folder (CampaignFolder::open_database, exit 3).
+class NotACampaignDatabaseError : public outputs::DamagedInputError {
+ public:
+  using outputs::DamagedInputError::DamagedInputError;
 };
 
 struct CampaignIdentity {
@@ -64,10 +75,12 @@ class ResultsDb {
   // ("use another --out, or delete DIR to start again"). A folder of an older railcosim (no
   // meta value_text) is refused the same way if identity.quoted_values_in_plan (its values have
   // quotes the new ones would not), else marked value_text = scalar (the two forms are the same
-  // for its values) and resumed. Throws std::runtime_error with
-  // SQLite's message (and the path) if the file cannot be opened or is not a campaign database.
+  // for its values) and resumed. Throws NotACampaignDatabaseError if the file is not a campaign
+  // database or is damaged (left as it was), std::runtime_error with SQLite's message (and the
+  // path) if it cannot be opened.
   static ResultsDb create_or_open(const std::string& path, const CampaignIdentity& identity);
-  // An existing database, read-only (report, merge). Throws std::runtime_error. Works while a
+  // An existing database, read-only (report, merge). Throws NotACampaignDatabaseError, or
+  // std::runtime_error (cannot open). Works while a
   // writer runs and after it exited; SQLite then needs to create DIR/campaign.sqlite-shm, so
   // the folder must be writable by the reader (or the -shm file present).
   static ResultsDb open_read_only(const std::string& path);
@@ -90,12 +103,14 @@ class ResultsDb {
   // cut may lose the last commits, never leaving part of a run.
   void record(const RunResult& result);
 
-  // Everything, ordered (campaign_results.h CampaignData).
+  // Everything, ordered (campaign_results.h CampaignData). NotACampaignDatabaseError if SQLite
+  // finds the file damaged on the way (a truncated file whose meta page survived).
   CampaignData read_all() const;
 
  private:
   struct Impl;
   explicit ResultsDb(std::unique_ptr<Impl> impl);
+  CampaignData read_all_rows() const;  // read_all without the verdict on the file
   std::unique_ptr<Impl> impl_;
 };
 

@@ -71,6 +71,14 @@ mkdir -p "$T/mine" && echo precious >"$T/mine/notes.txt"
 contains "says why" "$T/out" "is not a campaign folder"
 contains "notes kept" "$T/mine/notes.txt" "precious"
 
+# A campaign.sqlite that is not a campaign database, or a damaged one: campaign says the folder is
+# not a campaign folder (exit 3), report that it is damaged (exit 2); both name the file.
+mkdir -p "$T/junk" && head -c 30000 /dev/urandom >"$T/junk/campaign.sqlite"
+"$R" campaign "$T/c.yaml" --out "$T/junk" >"$T/out" 2>&1; expect "a damaged campaign.sqlite: campaign" 3 $?
+contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error: not a campaign database, or a damaged one"
+"$R" report "$T/junk" >"$T/out" 2>&1; expect "a damaged campaign.sqlite: report" 2 $?
+contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error:"
+
 echo "# changed" >>"$T/c.yaml"
 "$R" campaign "$T/c.yaml" --out "$T/j1" >"$T/out" 2>&1; expect "changed campaign refused" 2 $?
 contains "says it changed" "$T/out" "changed"

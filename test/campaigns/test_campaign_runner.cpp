@@ -23,6 +23,7 @@
 #include "campaigns/statistics.h"
 #include "core/random_stream.h"
 #include "outputs/buffered_file.h"
+#include "outputs/csv_reader.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -49,6 +50,22 @@ CampaignOptions options_for(const fs::path& out, unsigned jobs) {
   o.out_dir = out.string();
   o.jobs = jobs;
   return o;
+}
+
+// One statement on the database, as another tool would run it; the first column of the first row.
+std::string sql(const fs::path& db_path, const std::string& statement) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  std::string out;
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, statement.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+    ADD_FAILURE() << statement << ": " << sqlite3_errmsg(db);
+  } else if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
+    out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close_v2(db);
+  return out;
 }
 
 TEST(CampaignRunner, SameRowsAtOneAndTwoThreadsAndAsMergedShards) {
@@ -155,6 +172,58 @@ TEST(CampaignRunner, RefusesAFolderThatIsNotACampaignsAndOneInUse) {
   EXPECT_THROW(run_campaign(file, options_for(dir / "campaign.yaml", 1)), NotACampaignFolderError);
   const CampaignFolder held((dir / "busy").string());
   EXPECT_THROW(run_campaign(file, options_for(dir / "busy", 1)), CampaignBusyError);
+}
+
+// A campaign.sqlite that is not a campaign database or is damaged makes DIR not a campaign
+// folder (exit 3), with the file named, and the file is left as it was; report refuses it as a
+// damaged input (exit 2, outputs::DamagedInputError).
+TEST(CampaignRunner, AFolderWhoseDatabaseIsNotACampaignsOrDamagedIsNotACampaignFolder) {
+  const fs::path dir = fresh_dir("runner-bad-db");
+  const std::string file = small_campaign(dir);
+  CampaignOptions whole = options_for(dir / "good", 1);
+  whole.write_outputs = false;
+  write_file(dir / "one.yaml", "base: " + paper("attack-train3.yaml") +
+                                   "\ngrid:\n  simulation.duration: [35]\n  simulation.sampling_period: [0.01]\n");
+  run_campaign((dir / "one.yaml").string(), whole);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string good = slurp(dir / "good" / "campaign.sqlite");
+  ASSERT_GT(good.size(), 8192u);
+  std::string noise(20000, '\0');
+  core::RandomStream bytes(3, "noise");
+  for (char& c : noise) c = static_cast<char>(bytes.uniform_index(256));
+  write_file(dir / "precious.txt", "precious\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"table-only", ""}, {"random", noise}, {"truncated", good.substr(0, good.size() / 2)}, {"symlink", ""}};
+  for (const auto& [name, content] : cases) {
+    const fs::path folder = dir / name;
+    fs::create_directories(folder);
+    const fs::path db = folder / "campaign.sqlite";
+    if (name == "table-only") {
+      sql(db, "CREATE TABLE t(x)");
+    } else if (name == "symlink") {
+      fs::create_symlink(dir / "precious.txt", db);
+    } else {
+      write_file(db, content);
+    }
+    const std::string before = slurp(db);
+    try {
+      run_campaign(file, options_for(folder, 1));
+      ADD_FAILURE() << name << ": accepted";
+    } catch (const NotACampaignFolderError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(folder.string() + " is not a campaign folder")) << name;
+      EXPECT_THAT(e.what(), HasSubstr(db.string())) << name;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << name << ": " << e.what();
+    }
+    EXPECT_EQ(slurp(db), before) << name;
+    if (name != "symlink" && name != "truncated") {  // a truncated file may still show its meta page
+      EXPECT_THROW(ResultsDb::open_read_only(db.string()), outputs::DamagedInputError) << name;
+    }
+  }
+  EXPECT_EQ(slurp(dir / "precious.txt"), "precious\n");
 }
 
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
@@ -277,22 +346,6 @@ TEST(CampaignRunner, AKeptFileThatCannotBeWrittenStopsTheCampaignAndAResumeRedoe
   EXPECT_EQ(resumed.progress.failed, 0u);
   for (const RunRow& r : read(out).runs) EXPECT_EQ(r.status, RunStatus::completed) << r.error;
   EXPECT_TRUE(fs::exists(out / "runs" / "000006" / "packets.csv"));
-}
-
-// One statement on the database, as another tool would run it; the first column of the first row.
-std::string sql(const fs::path& db_path, const std::string& statement) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr);
-  std::string out;
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_prepare_v2(db, statement.c_str(), -1, &s, nullptr) != SQLITE_OK) {
-    ADD_FAILURE() << statement << ": " << sqlite3_errmsg(db);
-  } else if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
-    out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
-  }
-  sqlite3_finalize(s);
-  sqlite3_close_v2(db);
-  return out;
 }
 
 TEST(CampaignRunner, SweptTextValuesAreStoredWithoutTheirYamlQuotes) {

@@ -420,9 +420,12 @@ TEST_F(ResultsDbTest, AnotherCampaignIsRefusedWithWhatToDo) {
 }
 
 TEST_F(ResultsDbTest, NotACampaignDatabaseIsRefused) {
-  std::ofstream(path("junk.sqlite")) << "this is not a database, just text that is long enough to have a header..";
-  EXPECT_THROW(ResultsDb::create_or_open(path("junk.sqlite"), identity()), std::runtime_error);
-  EXPECT_THROW(ResultsDb::open_read_only(path("junk.sqlite")), std::runtime_error);
+  const std::string junk = "this is not a database, just text that is long enough to have a header..";
+  std::ofstream(path("junk.sqlite")) << junk;
+  EXPECT_THROW(ResultsDb::create_or_open(path("junk.sqlite"), identity()), NotACampaignDatabaseError);
+  EXPECT_THROW(ResultsDb::open_read_only(path("junk.sqlite")), NotACampaignDatabaseError);
+  std::ifstream in(path("junk.sqlite"));
+  EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), junk);  // left as it was
   {
     RawDb raw(path("other.sqlite"), SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
     sqlite3_exec(raw.db, "CREATE TABLE t(x)", nullptr, nullptr, nullptr);
@@ -430,9 +433,11 @@ TEST_F(ResultsDbTest, NotACampaignDatabaseIsRefused) {
   try {
     ResultsDb::create_or_open(path("other.sqlite"), identity());
     FAIL() << "opened";
-  } catch (const std::runtime_error& e) {
-    EXPECT_EQ(std::string(e.what()), path("other.sqlite") + " is not a campaign database (it has no meta table)");
+  } catch (const NotACampaignDatabaseError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path("other.sqlite") + ": error: not a campaign database, or a damaged one (it has no meta table)");
   }
+  EXPECT_THROW(ResultsDb::open_read_only(path("other.sqlite")), NotACampaignDatabaseError);
   EXPECT_THROW(ResultsDb::open_read_only(path("missing.sqlite")), std::runtime_error);
   EXPECT_FALSE(fs::exists(path("missing.sqlite")));
 }

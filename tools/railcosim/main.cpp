@@ -62,9 +62,10 @@ constexpr int kOk = 0, kRunFailed = 1, kInvalid = 2, kOutputExists = 3;
 const char* const kExitCodes =
     "Exit status: 0 success; 1 the run, gain synthesis or report failed, or an output could not be written (disk "
     "full, file size limit, unwritable --out; the previous output folder is kept); 2 invalid scenario, campaign or "
-    "usage, a damaged run folder given to report (FILE:LINE: error), or a campaign folder recorded with another "
-    "campaign file; 3 output folder exists (use --force), is not a folder railcosim run wrote (--force replaces "
-    "only those), is not a campaign folder, or is in use by another railcosim process, or the folder of report "
+    "usage, a damaged run or campaign folder given to report or merge (FILE:LINE: error), or a campaign folder "
+    "recorded with another campaign file; 3 output folder exists (use --force), is not a folder railcosim run wrote "
+    "(--force replaces only those), is not a campaign folder (its campaign.sqlite not a campaign database, damaged "
+    "or a symbolic link included), or is in use by another railcosim process, or the folder of report "
     "--figures holds files --figures did not write.";
 
 int do_validate(const std::string& path, const std::vector<std::string>& overrides,
