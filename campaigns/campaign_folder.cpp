@@ -16,6 +16,17 @@ namespace fs = std::filesystem;
 namespace {
 constexpr const char* kDatabase = "campaign.sqlite";
 constexpr const char* kLock = ".lock";
+
+// An exclusive flock(2) on `lock` (created if absent): the descriptor, to be closed to drop it.
+int lock_folder(const std::string& lock, const std::string& busy_message) {
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open " + lock + ": " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw CampaignBusyError(busy_message);
+  }
+  return fd;
+}
 }  // namespace
 
 bool is_campaign_folder(const std::string& dir) {
@@ -48,14 +59,15 @@ CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
     if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
   }
   const std::string lock = (path / kLock).string();
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw std::runtime_error("cannot open " + lock + ": " + std::strerror(errno));
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    throw CampaignBusyError("another railcosim process is writing " + dir + " (" + lock +
-                            " is locked); wait for it to finish, or use another --out");
-  }
+  lock_fd_ = lock_folder(lock, "another railcosim process is writing " + dir + " (" + lock +
+                                   " is locked); wait for it to finish, or use another --out");
+}
+
+CampaignFolderLock::CampaignFolderLock(const std::string& dir, const std::string& busy_message)
+    : fd_(lock_folder((fs::path(dir) / kLock).string(), busy_message)) {}
+
+CampaignFolderLock::~CampaignFolderLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 CampaignFolder::~CampaignFolder() {

@@ -32,6 +32,22 @@ class CampaignFolder {
   int lock_fd_ = -1;
 };
 
+// The flock(2) of DIR/.lock alone, for the object's lifetime, without CampaignFolder's checks:
+// `railcosim report DIR` rewrites summary.json, runs.csv and report.html, which the campaign
+// writing DIR rewrites too, so it must not run while another process holds the folder.
+class CampaignFolderLock {
+ public:
+  // Throws CampaignBusyError(busy_message) if another process holds the lock, std::runtime_error
+  // if DIR/.lock cannot be opened.
+  CampaignFolderLock(const std::string& dir, const std::string& busy_message);
+  ~CampaignFolderLock();
+  CampaignFolderLock(const CampaignFolderLock&) = delete;
+  CampaignFolderLock& operator=(const CampaignFolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 // True if `dir` holds a campaign database (railcosim report and merge tell campaign folders
 // from run folders by it).
 bool is_campaign_folder(const std::string& dir);

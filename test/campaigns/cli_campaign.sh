@@ -118,6 +118,17 @@ sed 's/  attacks\[0\].end: \[31, 33, 34\]/  attacks[0].end: [25, 26]/' "$T/c.yam
 "$R" campaign "$T/allbad.yaml" --out "$T/allbad" >"$T/out" 2>&1; expect "every run failed" 1 $?
 contains "says so" "$T/out" "every run failed"
 
+# report rewrites the files the campaign writing DIR rewrites: refused while another process holds DIR/.lock.
+if command -v flock >/dev/null; then
+  bash -c 'exec 9>>"$1"; flock 9; exec sleep 30' _ "$T/j1/.lock" & holder=$!  # the lock dies with the sleep
+  until ! flock -n "$T/j1/.lock" true; do sleep 0.05; done
+  cp "$T/j1/summary.json" "$T/summary.before"
+  "$R" report "$T/j1" >"$T/out" 2>&1; expect "report of a campaign folder in use" 3 $?
+  contains "says it is in use" "$T/out" "another railcosim process is writing $T/j1"
+  cmp -s "$T/j1/summary.json" "$T/summary.before" || { echo "FAIL: report rewrote a folder in use"; fail=1; }
+  kill $holder; wait $holder 2>/dev/null
+fi
+
 rm "$T/j1/report.html"
 "$R" report "$T/j1" >"$T/out" 2>&1; expect "report rebuilds a campaign folder" 0 $?
 [[ -s "$T/j1/report.html" ]] || { echo "FAIL: report.html not rebuilt"; fail=1; }

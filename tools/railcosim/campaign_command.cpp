@@ -182,6 +182,10 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
 }
 
 int do_campaign_report(const std::string& dir) {
+  // The campaign writing DIR rewrites these files too: not while it runs (exit 3, as campaign).
+  const std::string lock = (std::filesystem::path(dir) / ".lock").string();
+  const campaigns::CampaignFolderLock held(dir, "another railcosim process is writing " + dir + " (" + lock +
+                                                    " is locked); run report when it has finished");
   campaigns::write_campaign_outputs(dir);
   std::cout << "report:  " << dir << "/report.html (and summary.json, runs.csv)\n";
   return 0;
