@@ -2,7 +2,13 @@
 // exchanging messages through one hub, so that rank 0's hand-out loop, the workers and the
 // start-up verdicts are tested without mpirun (test/campaigns/cli_campaign.sh runs the real
 // module under mpirun). And the loader's refusals (campaigns/mpi_transport.h).
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <condition_variable>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <mutex>
@@ -17,6 +23,7 @@
 #include "campaigns/mpi_campaign.h"
 #include "campaigns/mpi_transport.h"
 #include "campaigns/results_db.h"
+#include "outputs/buffered_file.h"
 #include "scenarios/validation_error.h"
 
 namespace railcosim::campaigns {
@@ -160,6 +167,49 @@ TEST(MpiCampaign, ThreeRanksRecordTheRowsOfOneThread) {
   for (const RankResult& r : again) ASSERT_FALSE(r.error);
   EXPECT_EQ(again[0].outcome.ran, 0u);
   EXPECT_EQ(again[0].outcome.progress.resumed, 6u);
+}
+
+// A worker's kept file that cannot be written (the file size limit, EFBIG) stops the job as on a
+// thread: rank 0 throws the WriteError, the workers end normally, no run is recorded, and a
+// resumed job runs them all.
+TEST(MpiCampaign, AWorkersWriteErrorStopsTheCampaignAndRecordsNothingOfIt) {
+  const fs::path dir = fresh_dir("mpi-write-error");
+  // 100 s of the paper case: packets.csv is ~1.2 MB a run, over the limit below.
+  const std::string file = write_file(dir / "campaign.yaml", "name: mpi\nbase: " + paper("attack-train3.yaml") +
+                                                                 "\ngrid:\n  attacks[0].end: [31, 36]\n"
+                                                                 "replicates: 2\nkeep: [packets]\n");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{512 * 1024, 512 * 1024};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(4);
+    const std::vector<RankResult> job = run_job(3, file, options_for(dir / "mpi"));
+    for (std::size_t r = 1; r < job.size(); ++r) {
+      if (job[r].error) _exit(5);  // a worker must end normally
+    }
+    if (!job[0].error) _exit(0);
+    try {
+      std::rethrow_exception(job[0].error);
+    } catch (const outputs::WriteError& e) {
+      std::ofstream(dir / "message") << e.what();
+      _exit(10);
+    } catch (...) {
+      _exit(3);
+    }
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  ASSERT_EQ(WEXITSTATUS(status), 10) << "the job did not stop with a WriteError on rank 0";
+  EXPECT_THAT(slurp(dir / "message"), HasSubstr(std::strerror(EFBIG)));
+  EXPECT_THAT(slurp(dir / "message"), HasSubstr("the campaign stopped with 0 of 4 runs recorded"));
+  EXPECT_TRUE(read(dir / "mpi").runs.empty());
+
+  const std::vector<RankResult> resumed = run_job(3, file, options_for(dir / "mpi"));
+  for (const RankResult& r : resumed) ASSERT_FALSE(r.error);
+  EXPECT_EQ(resumed[0].outcome.ran, 4u);
+  EXPECT_EQ(resumed[0].outcome.progress.failed, 0u);
 }
 
 TEST(MpiCampaign, OneRankRunsOnThreads) {
