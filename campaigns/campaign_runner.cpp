@@ -1,5 +1,6 @@
 #include "campaigns/campaign_runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -48,13 +49,17 @@ CampaignIdentity identity_of(const CampaignContext& context) {
   for (const auto* keys : {&c.grid, &c.zip}) {
     for (const SweptKey& k : *keys) id.point_columns->push_back(k.path);
   }
-  for (const PlannedRun& r : context.plan.runs) {
-    for (const Assignment& a : r.assignments) {
-      if (a.value.kind == scenarios::YamlNode::Kind::scalar && scenarios::emit_flow(a.value) != a.text) {
-        id.quoted_values_in_plan = true;
-        return id;
-      }
-    }
+  // Over the file's values, not the plan's runs (a drawn number is never quoted): a scalar whose
+  // stored text was, before value_text, its flow YAML with quotes.
+  auto quoted = [](const scenarios::YamlNode& v) {
+    return v.kind == scenarios::YamlNode::Kind::scalar && scenarios::emit_flow(v) != v.scalar;
+  };
+  for (const auto* keys : {&c.grid, &c.zip}) {
+    for (const SweptKey& k : *keys) id.quoted_values_in_plan |= std::any_of(k.values.begin(), k.values.end(), quoted);
+  }
+  for (const SampledKey& k : c.monte_carlo.sample) {
+    const auto& choices = k.distribution.choices;
+    id.quoted_values_in_plan |= std::any_of(choices.begin(), choices.end(), quoted);
   }
   return id;
 }
