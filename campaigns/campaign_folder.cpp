@@ -16,6 +16,17 @@ namespace fs = std::filesystem;
 namespace {
 constexpr const char* kDatabase = "campaign.sqlite";
 constexpr const char* kLock = ".lock";
+
+// An exclusive flock(2) on `lock` (created if absent): the descriptor, to be closed to drop it.
+int lock_folder(const std::string& lock, const std::string& busy_message) {
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot open " + lock + ": " + std::strerror(errno));
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw CampaignBusyError(busy_message);
+  }
+  return fd;
+}
 }  // namespace
 
 bool is_campaign_folder(const std::string& dir) {
@@ -30,6 +41,11 @@ CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
     if (!fs::is_directory(path, ec)) {
       throw NotACampaignFolderError(dir + " exists and is not a folder; give --out a new folder or a campaign folder");
     }
+    // A link would make this folder write another's database (under this folder's lock, not its).
+    if (fs::is_symlink(fs::symlink_status(path / kDatabase, ec))) {
+      throw NotACampaignFolderError(dir + " is not a campaign folder: " + (path / kDatabase).string() +
+                                    " is a symbolic link; a campaign folder holds its own database");
+    }
     if (!is_campaign_folder(dir)) {
       for (const auto& entry : fs::directory_iterator(path, ec)) {
         if (entry.path().filename() != kLock) {
@@ -43,14 +59,15 @@ CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
     if (ec) throw std::runtime_error("cannot create " + dir + ": " + ec.message());
   }
   const std::string lock = (path / kLock).string();
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock_fd_ < 0) throw std::runtime_error("cannot open " + lock + ": " + std::strerror(errno));
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    ::close(lock_fd_);
-    lock_fd_ = -1;
-    throw CampaignBusyError("another railcosim process is writing " + dir + " (" + lock +
-                            " is locked); wait for it to finish, or use another --out");
-  }
+  lock_fd_ = lock_folder(lock, "another railcosim process is writing " + dir + " (" + lock +
+                                   " is locked); wait for it to finish, or use another --out");
+}
+
+CampaignFolderLock::CampaignFolderLock(const std::string& dir, const std::string& busy_message)
+    : fd_(lock_folder((fs::path(dir) / kLock).string(), busy_message)) {}
+
+CampaignFolderLock::~CampaignFolderLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 CampaignFolder::~CampaignFolder() {
@@ -58,5 +75,14 @@ CampaignFolder::~CampaignFolder() {
 }
 
 std::string CampaignFolder::database() const { return (fs::path(dir_) / kDatabase).string(); }
+
+ResultsDb CampaignFolder::open_database(const CampaignIdentity& identity) const {
+  try {
+    return ResultsDb::create_or_open(database(), identity);
+  } catch (const NotACampaignDatabaseError& e) {
+    throw NotACampaignFolderError(dir_ + " is not a campaign folder: " + e.what() +
+                                  "; give --out a new folder, or the folder of this campaign to resume it");
+  }
+}
 
 }  // namespace railcosim::campaigns

@@ -1,5 +1,6 @@
 #include "campaigns/campaign_runner.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <mutex>
@@ -13,6 +14,8 @@
 #include "campaigns/campaign_report.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
+#include "outputs/buffered_file.h"
+#include "scenarios/yaml_emitter.h"
 
 namespace railcosim::campaigns {
 
@@ -46,6 +49,18 @@ CampaignIdentity identity_of(const CampaignContext& context) {
   for (const auto* keys : {&c.grid, &c.zip}) {
     for (const SweptKey& k : *keys) id.point_columns->push_back(k.path);
   }
+  // Over the file's values, not the plan's runs (a drawn number is never quoted): a scalar whose
+  // stored text was, before value_text, its flow YAML with quotes.
+  auto quoted = [](const scenarios::YamlNode& v) {
+    return v.kind == scenarios::YamlNode::Kind::scalar && scenarios::emit_flow(v) != v.scalar;
+  };
+  for (const auto* keys : {&c.grid, &c.zip}) {
+    for (const SweptKey& k : *keys) id.quoted_values_in_plan |= std::any_of(k.values.begin(), k.values.end(), quoted);
+  }
+  for (const SampledKey& k : c.monte_carlo.sample) {
+    const auto& choices = k.distribution.choices;
+    id.quoted_values_in_plan |= std::any_of(choices.begin(), choices.end(), quoted);
+  }
   return id;
 }
 
@@ -63,6 +78,16 @@ std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& r
   return n;
 }
 
+[[noreturn]] void rethrow_fatal(const std::exception_ptr& fatal, const Progress& progress) {
+  try {
+    std::rethrow_exception(fatal);
+  } catch (const outputs::WriteError& e) {
+    throw outputs::WriteError(std::string(e.what()) + "; the campaign stopped with " + std::to_string(progress.recorded) +
+                              " of " + std::to_string(progress.total) +
+                              " runs recorded (the others are not: the same command resumes it)");
+  }
+}
+
 CampaignOutcome run_campaign(const std::string& campaign_file, const CampaignOptions& options) {
   return run_campaign(load_campaign(campaign_file), options);
 }
@@ -75,7 +100,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
   const std::vector<PlannedRun> runs =
       options.shard ? shard_of(context.plan, options.shard->index, options.shard->count) : context.plan.runs;
 
-  ResultsDb db = ResultsDb::create_or_open(folder.database(), identity_of(context));
+  ResultsDb db = folder.open_database(identity_of(context));
   const std::set<std::uint64_t> recorded = db.recorded_run_ids();
 
   CampaignOutcome outcome;
@@ -107,12 +132,14 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
     for (const PlannedRun* run : todo) {
       boost::asio::post(pool, [&, run] {
         // Nothing may escape a pool task (it would end the process): a failure of the executor
-        // is the run's, a failure to record is the campaign's.
+        // is the run's, a failure to record or to write a kept file is the campaign's.
         try {
           if (stop) return;
           RunResult result;
           try {
             result = execute_run(context, *run, goldens, gains);
+          } catch (const outputs::WriteError&) {
+            throw;  // the disk's, not the run's: not recorded, so that a resume redoes it
           } catch (const std::exception& e) {  // not the run's own problem (e.g. out of memory)
             result = failed_run(*run, e.what());
           }
@@ -131,7 +158,7 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
     }
     pool.join();
   }
-  if (fatal) std::rethrow_exception(fatal);
+  if (fatal) rethrow_fatal(fatal, outcome.progress);
   outcome.golden_runs = goldens.computed();
   outcome.syntheses = gains.solved();
   progress.elapsed_s = std::chrono::duration<double>(clock::now() - started).count();

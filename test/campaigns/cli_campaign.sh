@@ -71,6 +71,14 @@ mkdir -p "$T/mine" && echo precious >"$T/mine/notes.txt"
 contains "says why" "$T/out" "is not a campaign folder"
 contains "notes kept" "$T/mine/notes.txt" "precious"
 
+# A campaign.sqlite that is not a campaign database, or a damaged one: campaign says the folder is
+# not a campaign folder (exit 3), report that it is damaged (exit 2); both name the file.
+mkdir -p "$T/junk" && head -c 30000 /dev/urandom >"$T/junk/campaign.sqlite"
+"$R" campaign "$T/c.yaml" --out "$T/junk" >"$T/out" 2>&1; expect "a damaged campaign.sqlite: campaign" 3 $?
+contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error: not a campaign database, or a damaged one"
+"$R" report "$T/junk" >"$T/out" 2>&1; expect "a damaged campaign.sqlite: report" 2 $?
+contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error:"
+
 echo "# changed" >>"$T/c.yaml"
 "$R" campaign "$T/c.yaml" --out "$T/j1" >"$T/out" 2>&1; expect "changed campaign refused" 2 $?
 contains "says it changed" "$T/out" "changed"
@@ -109,6 +117,17 @@ n=$(ls "$T/km/runs" 2>/dev/null | wc -l)
 sed 's/  attacks\[0\].end: \[31, 33, 34\]/  attacks[0].end: [25, 26]/' "$T/c.yaml" >"$T/allbad.yaml"
 "$R" campaign "$T/allbad.yaml" --out "$T/allbad" >"$T/out" 2>&1; expect "every run failed" 1 $?
 contains "says so" "$T/out" "every run failed"
+
+# report rewrites the files the campaign writing DIR rewrites: refused while another process holds DIR/.lock.
+if command -v flock >/dev/null; then
+  bash -c 'exec 9>>"$1"; flock 9; exec sleep 30' _ "$T/j1/.lock" & holder=$!  # the lock dies with the sleep
+  until ! flock -n "$T/j1/.lock" true; do sleep 0.05; done
+  cp "$T/j1/summary.json" "$T/summary.before"
+  "$R" report "$T/j1" >"$T/out" 2>&1; expect "report of a campaign folder in use" 3 $?
+  contains "says it is in use" "$T/out" "another railcosim process is writing $T/j1"
+  cmp -s "$T/j1/summary.json" "$T/summary.before" || { echo "FAIL: report rewrote a folder in use"; fail=1; }
+  kill $holder; wait $holder 2>/dev/null
+fi
 
 rm "$T/j1/report.html"
 "$R" report "$T/j1" >"$T/out" 2>&1; expect "report rebuilds a campaign folder" 0 $?

@@ -1,12 +1,17 @@
 // The campaign runner end to end: determinism across thread counts and shards, failed points,
 // resume, refusals, kill -9 at random moments, shared gain syntheses.
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 #include <thread>
+
+#include <sqlite3.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -17,6 +22,8 @@
 #include "campaigns/results_db.h"
 #include "campaigns/statistics.h"
 #include "core/random_stream.h"
+#include "outputs/buffered_file.h"
+#include "outputs/csv_reader.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -43,6 +50,22 @@ CampaignOptions options_for(const fs::path& out, unsigned jobs) {
   o.out_dir = out.string();
   o.jobs = jobs;
   return o;
+}
+
+// One statement on the database, as another tool would run it; the first column of the first row.
+std::string sql(const fs::path& db_path, const std::string& statement) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(db_path.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  std::string out;
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, statement.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+    ADD_FAILURE() << statement << ": " << sqlite3_errmsg(db);
+  } else if (sqlite3_step(s) == SQLITE_ROW && sqlite3_column_text(s, 0)) {
+    out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  }
+  sqlite3_finalize(s);
+  sqlite3_close_v2(db);
+  return out;
 }
 
 TEST(CampaignRunner, SameRowsAtOneAndTwoThreadsAndAsMergedShards) {
@@ -151,6 +174,58 @@ TEST(CampaignRunner, RefusesAFolderThatIsNotACampaignsAndOneInUse) {
   EXPECT_THROW(run_campaign(file, options_for(dir / "busy", 1)), CampaignBusyError);
 }
 
+// A campaign.sqlite that is not a campaign database or is damaged makes DIR not a campaign
+// folder (exit 3), with the file named, and the file is left as it was; report refuses it as a
+// damaged input (exit 2, outputs::DamagedInputError).
+TEST(CampaignRunner, AFolderWhoseDatabaseIsNotACampaignsOrDamagedIsNotACampaignFolder) {
+  const fs::path dir = fresh_dir("runner-bad-db");
+  const std::string file = small_campaign(dir);
+  CampaignOptions whole = options_for(dir / "good", 1);
+  whole.write_outputs = false;
+  write_file(dir / "one.yaml", "base: " + paper("attack-train3.yaml") +
+                                   "\ngrid:\n  simulation.duration: [35]\n  simulation.sampling_period: [0.01]\n");
+  run_campaign((dir / "one.yaml").string(), whole);
+  auto slurp = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string good = slurp(dir / "good" / "campaign.sqlite");
+  ASSERT_GT(good.size(), 8192u);
+  std::string noise(20000, '\0');
+  core::RandomStream bytes(3, "noise");
+  for (char& c : noise) c = static_cast<char>(bytes.uniform_index(256));
+  write_file(dir / "precious.txt", "precious\n");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"table-only", ""}, {"random", noise}, {"truncated", good.substr(0, good.size() / 2)}, {"symlink", ""}};
+  for (const auto& [name, content] : cases) {
+    const fs::path folder = dir / name;
+    fs::create_directories(folder);
+    const fs::path db = folder / "campaign.sqlite";
+    if (name == "table-only") {
+      sql(db, "CREATE TABLE t(x)");
+    } else if (name == "symlink") {
+      fs::create_symlink(dir / "precious.txt", db);
+    } else {
+      write_file(db, content);
+    }
+    const std::string before = slurp(db);
+    try {
+      run_campaign(file, options_for(folder, 1));
+      ADD_FAILURE() << name << ": accepted";
+    } catch (const NotACampaignFolderError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(folder.string() + " is not a campaign folder")) << name;
+      EXPECT_THAT(e.what(), HasSubstr(db.string())) << name;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << name << ": " << e.what();
+    }
+    EXPECT_EQ(slurp(db), before) << name;
+    if (name != "symlink" && name != "truncated") {  // a truncated file may still show its meta page
+      EXPECT_THROW(ResultsDb::open_read_only(db.string()), outputs::DamagedInputError) << name;
+    }
+  }
+  EXPECT_EQ(slurp(dir / "precious.txt"), "precious\n");
+}
+
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const fs::path dir = fresh_dir("runner-kill");
   // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go.
@@ -224,6 +299,97 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
     EXPECT_FALSE(fs::exists(dir / "kept" / "runs" / run / "packets.csv")) << run;
   }
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
+}
+
+// A kept file that cannot be written (here: the file size limit, EFBIG, as on a full disk) is the
+// environment's problem, not the run's: the campaign stops with the WriteError, records no row of
+// the runs that hit it or were still going, leaves no temporary folder, and a resume redoes them.
+TEST(CampaignRunner, AKeptFileThatCannotBeWrittenStopsTheCampaignAndAResumeRedoesTheRun) {
+  const fs::path dir = fresh_dir("runner-write-error");
+  // 100 s of the paper case: packets.csv is ~1.5 MB a run, the database well under the limit.
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  attacks[0].end: [31, 36]\n"
+                                                          "replicates: 3\nkeep: [packets]\n");
+  const fs::path out = dir / "out";
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // as the CLI: EFBIG, not a kill
+    const rlimit limit{512 * 1024, 512 * 1024};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(4);
+    try {
+      run_campaign(file, options_for(out, 2));
+    } catch (const outputs::WriteError& e) {
+      std::ofstream(dir / "message") << e.what();
+      _exit(10);
+    } catch (...) {
+      _exit(3);
+    }
+    _exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  ASSERT_EQ(WEXITSTATUS(status), 10) << "the campaign did not stop with a WriteError";
+  std::ifstream in(dir / "message");
+  const std::string message((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_THAT(message, HasSubstr("packets.csv"));
+  EXPECT_THAT(message, HasSubstr(std::strerror(EFBIG)));
+  EXPECT_THAT(message, HasSubstr("the campaign stopped with 0 of 6 runs recorded"));
+  EXPECT_TRUE(read(out).runs.empty());  // no run recorded as failed for the disk's sake
+  for (const auto& entry : fs::directory_iterator(out / "runs")) {
+    EXPECT_EQ(entry.path().string().find(".partial"), std::string::npos) << entry.path();
+  }
+
+  const CampaignOutcome resumed = run_campaign(file, options_for(out, 2));
+  EXPECT_EQ(resumed.ran, 6u);
+  EXPECT_EQ(resumed.progress.failed, 0u);
+  for (const RunRow& r : read(out).runs) EXPECT_EQ(r.status, RunStatus::completed) << r.error;
+  EXPECT_TRUE(fs::exists(out / "runs" / "000006" / "packets.csv"));
+}
+
+TEST(CampaignRunner, SweptTextValuesAreStoredWithoutTheirYamlQuotes) {
+  const fs::path dir = fresh_dir("runner-text-values");
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [35]\n"
+                                                          "  simulation.sampling_period: [0.01]\n"
+                                                          "  amets.threshold: [\"fixed\", adaptive, 'fixed']\n");
+  CampaignOptions o = options_for(dir / "out", 2);
+  run_campaign(file, o);
+  const fs::path db = dir / "out" / "campaign.sqlite";
+  EXPECT_EQ(sql(db, "SELECT group_concat(\"amets.threshold\", ',') FROM (SELECT * FROM runs ORDER BY run_id)"),
+            "fixed,adaptive,fixed");
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM runs WHERE \"amets.threshold\" = 'fixed'"), "2");
+  EXPECT_EQ(sql(db, "SELECT value FROM meta WHERE key = 'value_text'"), "scalar");
+  std::ifstream csv(dir / "out" / "runs.csv");
+  const std::string runs_csv((std::istreambuf_iterator<char>(csv)), {});
+  EXPECT_EQ(runs_csv.find("\"\"fixed\"\""), std::string::npos) << runs_csv.substr(0, 400);
+
+  // A folder of the railcosim before (no value_text): resuming it with a campaign whose values
+  // had quotes would mix the two forms in one column; it is refused and left as it was.
+  sql(db, "DELETE FROM runs WHERE run_id = 3");
+  sql(db, "DELETE FROM meta WHERE key = 'value_text'");
+  try {
+    run_campaign(file, o);
+    FAIL() << "an old folder was resumed with values in the other form";
+  } catch (const CampaignMismatchError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("older railcosim"));
+    EXPECT_THAT(e.what(), HasSubstr("quotes"));
+  }
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM runs"), "2");
+  // Without a quoted value, the two forms are the same: the old folder is resumed and marked.
+  const std::string plain = write_file(dir / "plain.yaml", "base: " + paper("attack-train3.yaml") +
+                                                               "\ngrid:\n  simulation.duration: [35]\n"
+                                                               "  simulation.sampling_period: [0.01]\n"
+                                                               "  amets.threshold: [fixed, adaptive]\n");
+  run_campaign(plain, options_for(dir / "plain", 1));
+  const fs::path plain_db = dir / "plain" / "campaign.sqlite";
+  for (const char* table : {"runs", "trains", "attacks", "packets"}) {
+    sql(plain_db, std::string("DELETE FROM ") + table + " WHERE run_id = 2");
+  }
+  sql(plain_db, "DELETE FROM meta WHERE key = 'value_text'");
+  EXPECT_EQ(run_campaign(plain, options_for(dir / "plain", 1)).ran, 1u);
+  EXPECT_EQ(sql(plain_db, "SELECT value FROM meta WHERE key = 'value_text'"), "scalar");
 }
 
 TEST(CampaignRunner, AnAttackFreeRunIsItsOwnGoldenRunAndNonEffective) {
