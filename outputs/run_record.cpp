@@ -90,6 +90,13 @@ const nlohmann::json* member(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it == j.end() ? nullptr : &*it;
 }
+// A member that must be an object when present (null: absent).
+const nlohmann::json* object_member(const nlohmann::json& j, const char* key, const std::string& at = "") {
+  const nlohmann::json* m = member(j, key);
+  if (m == nullptr || m->is_null()) return nullptr;
+  if (!m->is_object()) bad(at + key, "an object");
+  return m;
+}
 void get(const nlohmann::json& j, const char* key, double& v, const std::string& at) {
   const nlohmann::json* m = member(j, key);
   if (m == nullptr) return;
@@ -575,6 +582,11 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   get(j, "duration_s", r.duration_s, "");
   get(j, "sampling_period_s", r.sampling_period_s, "");
   get(j, "record_period_s", r.record_period_s, "");
+  // Durations a run had: positive and finite when given (null reads as NaN).
+  for (const auto& [key, value] : {std::pair{"duration_s", r.duration_s}, std::pair{"sampling_period_s", r.sampling_period_s},
+                                   std::pair{"record_period_s", r.record_period_s}}) {
+    if (member(j, key) != nullptr && !(std::isfinite(value) && value > 0.0)) bad(key, "a positive number of seconds");
+  }
   get(j, "network", r.network, "");
   get(j, "network_summary", r.network_summary, "");
   bool diverged = false;
@@ -613,7 +625,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     }
     return n;
   });
-  if (const nlohmann::json* l = member(j, "leader")) {
+  if (const nlohmann::json* l = object_member(j, "leader")) {
     get(*l, "packets_sent", r.leader.packets_sent, "leader.");
     get(*l, "identification_sent", r.leader.identification_sent, "leader.");
     get(*l, "packets_copies", r.leader.packets_copies, "leader.");
@@ -648,7 +660,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     r.link_drops.push_back(std::move(l));
   }
   if (const nlohmann::json* p = member(j, "packets"); p != nullptr && !p->is_null()) r.packets = read_packets(*p);
-  if (const nlohmann::json* c = member(j, "condition31")) {
+  if (const nlohmann::json* c = object_member(j, "condition31")) {
     get(*c, "max_attempts", r.condition31.max_attempts, "condition31.");
     get(*c, "rate_per_s", r.condition31.rate_per_s, "condition31.");
     get(*c, "bound_per_s", r.condition31.bound_per_s, "condition31.");
@@ -666,7 +678,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     }
     return n;
   });
-  if (const nlohmann::json* g = member(j, "gains")) {
+  if (const nlohmann::json* g = object_member(j, "gains")) {
     get(*g, "L", r.gains.L, "gains.");
     get(*g, "K", r.gains.K, "gains.");
     get(*g, "synthesized", r.gains.synthesized, "gains.");
@@ -692,9 +704,11 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   const nlohmann::json& warnings = array_at(j, "warnings");
   for (std::size_t i = 0; i < warnings.size(); ++i) {
     const std::string at = "warnings[" + std::to_string(i) + "].";
+    const nlohmann::json& item = object_at(warnings, i, "warnings");
     Warning w;
-    get(warnings[i], "code", w.code, at);
-    get(warnings[i], "message", w.message, at);
+    get(item, "code", w.code, at);
+    get(item, "message", w.message, at);
+    if (w.code.empty()) bad(at + "code", "a warning's code");
     r.warnings.push_back(std::move(w));
   }
   get(j, "files", r.files, "");

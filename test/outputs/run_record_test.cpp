@@ -124,6 +124,9 @@ TEST(RunRecord, ATimelineAndAGainsCheckReadBackAreTheSame) {
 
 TEST(RunRecord, AMarginThatIsNotFiniteIsWrittenAsNullAndReadBackAsNaN) {
   RunRecord r;
+  r.duration_s = 10.0;  // as every run has (read back, a zero period is damage)
+  r.sampling_period_s = 0.001;
+  r.record_period_s = 0.1;
   r.gains.verification = GainsVerification{false, true, "REJECTED: ...",
                                            {{"(29) per mode", false, -std::numeric_limits<double>::infinity()},
                                             {"A - BK", true, std::numeric_limits<double>::quiet_NaN()},
@@ -176,6 +179,15 @@ TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
             "summary.json: 'gains.verification.checks' is not an array");
   EXPECT_EQ(error_reading({{"gains", {{"verification", {{"checks", {{{"name", "x"}, {"margin", "big"}}}}}}}}}),
             "summary.json: 'gains.verification.checks[0].margin' is not a number");
+  // These read as their defaults before and the report showed "L = []ᵀ", "- ``: ", "- s simulated".
+  EXPECT_EQ(error_reading({{"gains", "K"}}), "summary.json: 'gains' is not an object");
+  EXPECT_EQ(error_reading({{"leader", {1, 2}}}), "summary.json: 'leader' is not an object");
+  EXPECT_EQ(error_reading({{"condition31", 5}}), "summary.json: 'condition31' is not an object");
+  EXPECT_EQ(error_reading({{"warnings", {1, 2}}}), "summary.json: 'warnings[0]' is not an object");
+  EXPECT_EQ(error_reading({{"warnings", {{{"message", "m"}}}}}), "summary.json: 'warnings[0].code' is not a warning's code");
+  EXPECT_EQ(error_reading({{"duration_s", nullptr}}), "summary.json: 'duration_s' is not a positive number of seconds");
+  EXPECT_EQ(error_reading({{"record_period_s", 0}}), "summary.json: 'record_period_s' is not a positive number of seconds");
+  EXPECT_EQ(error_reading({{"sampling_period_s", -0.1}}), "summary.json: 'sampling_period_s' is not a positive number of seconds");
 }
 
 // The packets section is read into numbers: what the report's tables show must be there with its
