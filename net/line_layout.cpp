@@ -1,6 +1,8 @@
 #include "net/line_layout.h"
 
 #include <algorithm>
+#include <charconv>
+#include <iterator>
 #include <cmath>
 #include <stdexcept>
 
@@ -10,17 +12,27 @@ std::vector<LineLayout::Cell> LineLayout::regular_cells(double length_m, double 
   if (!(length_m > 0.0) || !(spacing_m > 0.0) || !(overlap_m >= 0.0) || !(overlap_m < spacing_m)) {
     throw std::invalid_argument("line: need length > 0, spacing > 0 and 0 <= overlap < spacing");
   }
-  std::vector<Cell> out;
-  const auto n = static_cast<std::size_t>(std::ceil(length_m / spacing_m));
-  for (std::size_t k = 0; k < n; ++k) {
-    const double a = static_cast<double>(k) * spacing_m;
-    out.push_back({a - 0.5 * overlap_m, std::min(length_m, a + spacing_m) + 0.5 * overlap_m});
+  const double count = regular_count(length_m, spacing_m);
+  if (!(count <= static_cast<double>(kMaxCells))) {
+    throw std::invalid_argument("line: length / spacing gives more than " + std::to_string(kMaxCells) + " cells");
   }
+  std::vector<Cell> out;
+  const auto n = static_cast<std::size_t>(count);
+  out.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) out.push_back(regular_cell(k, length_m, spacing_m, overlap_m));
   return out;
+}
+
+double LineLayout::regular_count(double length_m, double spacing_m) { return std::ceil(length_m / spacing_m); }
+
+LineLayout::Cell LineLayout::regular_cell(std::size_t k, double length_m, double spacing_m, double overlap_m) {
+  const double a = static_cast<double>(k) * spacing_m;
+  return {a - 0.5 * overlap_m, std::min(length_m, a + spacing_m) + 0.5 * overlap_m};
 }
 
 void LineLayout::validate() const {
   if (cells.empty()) throw std::invalid_argument("line: no cells");
+  if (cells.size() > kMaxCells) throw std::invalid_argument("line: more than " + std::to_string(kMaxCells) + " cells");
   for (std::size_t c = 0; c < cells.size(); ++c) {
     if (!(cells[c].to_m > cells[c].from_m)) {
       throw std::invalid_argument("line: cell " + std::to_string(c) + " has to <= from");
@@ -42,6 +54,89 @@ void LineLayout::validate() const {
 std::uint32_t LineLayout::rbc_at(double x) const {
   return static_cast<std::uint32_t>(std::upper_bound(rbc_borders_m.begin(), rbc_borders_m.end(), x) -
                                     rbc_borders_m.begin());
+}
+
+LineCoverage LineCoverage::regular(double length_m, double spacing_m, double overlap_m) {
+  LineCoverage out;
+  out.regular_ = true;
+  out.length_m_ = length_m;
+  out.spacing_m_ = spacing_m;
+  out.overlap_m_ = overlap_m;
+  const double count = LineLayout::regular_count(length_m, spacing_m);
+  if (!(count >= 1.0 && count <= static_cast<double>(LineLayout::kMaxCells))) {
+    throw std::invalid_argument("line: need 1 to " + std::to_string(LineLayout::kMaxCells) + " cells");
+  }
+  out.count_ = static_cast<std::size_t>(count);
+  out.ranges_.push_back({LineLayout::regular_cell(0, length_m, spacing_m, overlap_m).from_m,
+                         LineLayout::regular_cell(out.count_ - 1, length_m, spacing_m, overlap_m).to_m});
+  return out;
+}
+
+LineCoverage LineCoverage::explicit_cells(std::vector<LineLayout::Cell> cells) {
+  LineCoverage out;
+  std::sort(cells.begin(), cells.end(), [](const LineLayout::Cell& a, const LineLayout::Cell& b) { return a.from_m < b.from_m; });
+  for (const LineLayout::Cell& c : cells) {
+    // [a, b) and [b, c) leave no gap: merged.
+    if (!out.ranges_.empty() && c.from_m <= out.ranges_.back().to_m) {
+      out.ranges_.back().to_m = std::max(out.ranges_.back().to_m, c.to_m);
+    } else {
+      out.ranges_.push_back(c);
+    }
+  }
+  return out;
+}
+
+bool LineCoverage::regular_meets(double from_m, double to_m) const {
+  // Cell k starts at k spacing - overlap/2: the cells that may reach [from, to) are next to the
+  // one starting at or before max(from, line start), give or take rounding.
+  const double x = std::max(from_m, ranges_.front().from_m);
+  const double k = std::floor((x + 0.5 * overlap_m_) / spacing_m_);
+  const double first = std::clamp(k - 1.0, 0.0, static_cast<double>(count_ - 1));
+  const double last = std::clamp(k + 1.0, 0.0, static_cast<double>(count_ - 1));
+  for (auto c = static_cast<std::size_t>(first); c <= static_cast<std::size_t>(last); ++c) {
+    const LineLayout::Cell cell = LineLayout::regular_cell(c, length_m_, spacing_m_, overlap_m_);
+    if (cell.from_m < to_m && cell.to_m > from_m) return true;
+  }
+  return false;
+}
+
+bool LineCoverage::covers(double x) const {
+  if (regular_) {
+    const double k = std::clamp(std::floor((x + 0.5 * overlap_m_) / spacing_m_), 0.0, static_cast<double>(count_ - 1));
+    for (double c = std::max(0.0, k - 1.0); c <= std::min(static_cast<double>(count_ - 1), k + 1.0); c += 1.0) {
+      const LineLayout::Cell cell = LineLayout::regular_cell(static_cast<std::size_t>(c), length_m_, spacing_m_, overlap_m_);
+      if (cell.from_m <= x && x < cell.to_m) return true;
+    }
+    return false;
+  }
+  const auto it = std::upper_bound(ranges_.begin(), ranges_.end(), x,
+                                   [](double v, const LineLayout::Cell& r) { return v < r.from_m; });
+  return it != ranges_.begin() && x < std::prev(it)->to_m;
+}
+
+bool LineCoverage::meets(double from_m, double to_m) const {
+  if (!(to_m > from_m)) return false;
+  if (regular_) return regular_meets(from_m, to_m);
+  // The first range ending after `from` is the only candidate.
+  const auto it = std::upper_bound(ranges_.begin(), ranges_.end(), from_m,
+                                   [](double v, const LineLayout::Cell& r) { return v < r.to_m; });
+  return it != ranges_.end() && it->from_m < to_m;
+}
+
+std::string LineCoverage::ranges_text() const {
+  auto num = [](double v) {
+    char buf[32];
+    const auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
+    return ec == std::errc() ? std::string(buf, end) : std::string("nan");
+  };
+  std::string out;
+  const std::size_t shown = std::min<std::size_t>(ranges_.size(), 4);
+  for (std::size_t i = 0; i < shown; ++i) {
+    out += (i ? ", [" : "[") + num(ranges_[i].from_m) + ", " + num(ranges_[i].to_m) + ")";
+  }
+  out += " m";
+  if (shown < ranges_.size()) out += " ... (" + std::to_string(ranges_.size()) + " ranges)";
+  return out;
 }
 
 CellIndex::CellIndex(const std::vector<LineLayout::Cell>& cells) : cells_(cells) {
