@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/time.h"
+#include "net/line_layout.h"
 #include "net/topology.h"
 #include "scenarios/network_elements.h"
 #include "scenarios/platoons.h"
@@ -379,6 +380,14 @@ void read_detector(const YamlNode& node, Scenario& s) {
   }
 }
 
+// Where the cells of a network.line layout are (its length or cells read, and within kMaxCells).
+net::LineCoverage line_coverage(const LineLayoutSpec& l) {
+  if (l.cells.empty()) return net::LineCoverage::regular(l.length_m, l.cell_spacing_m, l.cell_overlap_m);
+  std::vector<net::LineLayout::Cell> cells;
+  for (const auto& c : l.cells) cells.push_back({c.at(0), c.at(1)});
+  return net::LineCoverage::explicit_cells(std::move(cells));
+}
+
 // network.line: cells and RBC areas by kilometre posts (net/line_layout.h).
 void read_network_line(const YamlNode& node, Scenario& s) {
   const std::string path = "network.line";
@@ -391,9 +400,14 @@ void read_network_line(const YamlNode& node, Scenario& s) {
   if (!(l.cell_overlap_m < l.cell_spacing_m)) {
     fail(f.get("cell_overlap")->mark, path + ".cell_overlap is not below cell_spacing", "expected 0 <= cell_overlap < cell_spacing (m)");
   }
+  constexpr std::size_t kMaxCells = net::LineLayout::kMaxCells;
   if (const YamlNode* c = f.get("cells")) {
     const auto& items = read_list(*c, path + ".cells");
     if (items.empty()) fail(c->mark, path + ".cells has 0 entries", "expected [from, to] per cell (m)");
+    if (items.size() > kMaxCells) {
+      fail(c->mark, path + ".cells has " + std::to_string(items.size()) + " entries",
+           "expected at most " + std::to_string(kMaxCells) + " cells (net::LineLayout::kMaxCells)");
+    }
     for (std::size_t i = 0; i < items.size(); ++i) {
       const std::string p = path + ".cells[" + std::to_string(i) + "]";
       std::vector<double> ft = read_numbers(items[i], p, 2, Range::any(), "m");
@@ -403,12 +417,33 @@ void read_network_line(const YamlNode& node, Scenario& s) {
     if (f.has("length")) fail(f.get("length")->mark, path + " gives both length and cells", "expected one of length (regular cells) and cells");
   } else {
     l.length_m = f.required_number("length", Range::open_closed(0.0, 1e8), "m");
+    // Counted before anything is built per cell (network_elements() names each one).
+    const double cells = net::LineLayout::regular_count(l.length_m, l.cell_spacing_m);
+    if (!(cells <= static_cast<double>(kMaxCells))) {
+      fail(f.get("length")->mark,
+           path + ".length / cell_spacing gives " + short_text(cells) + " cells (" + short_text(l.length_m) + " m / " +
+               short_text(l.cell_spacing_m) + " m)",
+           "expected at most " + std::to_string(kMaxCells) + " cells: a larger cell_spacing or a shorter length");
+    }
   }
+  // Borders inside the line: one outside it would make an RBC area no cell reaches (or none at all).
+  const net::LineCoverage cover = line_coverage(l);
+  const double start = cover.ranges().front().from_m, end = cover.ranges().back().to_m;
+  const double border_lo = l.cells.empty() ? 0.0 : start, border_hi = l.cells.empty() ? l.length_m : end;
+  const std::string inside = l.cells.empty() ? "(0, length) = (0, " + short_text(border_hi) + ") m"
+                                             : "(" + short_text(border_lo) + ", " + short_text(border_hi) + ") m, from the first cell's start to the last cell's end";
   if (const YamlNode* b = f.get("rbc_borders")) {
-    l.rbc_borders_m = read_numbers(*b, path + ".rbc_borders", read_list(*b, path + ".rbc_borders").size(), Range::any(), "m");
-    for (std::size_t i = 1; i < l.rbc_borders_m.size(); ++i) {
-      if (!(l.rbc_borders_m[i] > l.rbc_borders_m[i - 1])) {
-        fail(b->items[i].mark, path + ".rbc_borders is not ascending", "expected borders in increasing order (m)");
+    const std::string bp = path + ".rbc_borders";
+    const auto& items = read_list(*b, bp);  // [] = no border: one RBC
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string p = bp + "[" + std::to_string(i) + "]";
+      l.rbc_borders_m.push_back(read_number(items[i], p, Range::any(), "m"));
+      if (!(l.rbc_borders_m[i] > border_lo && l.rbc_borders_m[i] < border_hi)) {
+        fail(items[i].mark, p + " = " + short_text(l.rbc_borders_m[i]) + " m is outside the line",
+             "expected a border inside the line, in " + inside);
+      }
+      if (i > 0 && !(l.rbc_borders_m[i] > l.rbc_borders_m[i - 1])) {
+        fail(items[i].mark, bp + " is not ascending", "expected borders in increasing order (m)");
       }
     }
   }
@@ -501,6 +536,35 @@ void read_network(const YamlNode& node, Scenario& s) {
   }
 }
 
+// Every train starts inside a cell of network.line (the run needs a serving cell from t = 0,
+// net/line_handover.h). The error is at the train's position and names its global id.
+void check_line_start_positions(const Fields& top, const Scenario& s) {
+  const LineLayoutSpec& l = s.network.line;
+  if (!l.enabled) return;
+  const net::LineCoverage cover = line_coverage(l);
+  const std::vector<net::NodeId> offsets = platoon_offsets(s);
+  const YamlNode* platoons = top.get("platoons");
+  for (std::size_t p = 0; p < platoon_count(s); ++p) {
+    const std::string prefix = platoons ? "platoons[" + std::to_string(p) + "].trains" : std::string("trains");
+    const YamlNode* trains = platoons ? platoons->items[p].find("trains") : top.get("trains");
+    const TrainSpec& leader = s.platoons.empty() ? s.leader : s.platoons[p].leader;
+    const std::vector<TrainSpec>& followers = s.platoons.empty() ? s.followers : s.platoons[p].followers;
+    for (std::size_t i = 0; i <= followers.size(); ++i) {
+      const double x = i == 0 ? leader.position_m : followers[i - 1].position_m;
+      if (cover.covers(x)) continue;
+      const std::string at = i == 0 ? ".leader" : ".followers[" + std::to_string(i - 1) + "]";
+      const YamlNode* train = trains ? (i == 0 ? trains->find("leader") : &trains->find("followers")->items[i - 1]) : nullptr;
+      const YamlNode* position = train ? train->find("position") : nullptr;
+      const std::uint32_t id = offsets[p] + static_cast<std::uint32_t>(i);
+      fail(position ? position->mark : top.node().mark,
+           prefix + at + ".position " + short_text(x) + " m of train " + std::to_string(id) +
+               (id == 0 ? " (the leader)" : "") + " is covered by no cell of network.line",
+           "expected every train to start inside the cells, " + cover.ranges_text() +
+               (l.cells.empty() ? " (network.line.length, cell_overlap)" : " (network.line.cells)"));
+    }
+  }
+}
+
 // "section:<from>-<to>" (m, from < to): a stretch of a network.line layout.
 bool is_section(const std::string& target, double* from = nullptr, double* to = nullptr) {
   if (target.rfind("section:", 0) != 0) return false;
@@ -512,19 +576,26 @@ bool is_section(const std::string& target, double* from = nullptr, double* to = 
   const auto r1 = std::from_chars(s1, s1 + dash, a);
   const auto r2 = std::from_chars(s1 + dash + 1, s1 + rest.size(), b);
   if (r1.ec != std::errc() || r1.ptr != s1 + dash || r2.ec != std::errc() || r2.ptr != s1 + rest.size() || !(b > a)) return false;
+  if (!std::isfinite(a) || !std::isfinite(b)) return false;  // from_chars reads "inf" and "nan"
   if (from) *from = a;
   if (to) *to = b;
   return true;
 }
 
-std::string read_target(const YamlNode& node, const std::string& path, const std::vector<std::string>& elements) {
+std::string read_target(const YamlNode& node, const std::string& path, const std::vector<std::string>& elements,
+                        const LineLayoutSpec& line) {
   const std::string target = read_string(node, path);
   if (std::find(elements.begin(), elements.end(), target) != elements.end()) return target;
   if (target.rfind("section:", 0) == 0) {
-    const bool line = std::find_if(elements.begin(), elements.end(), [](const std::string& e) { return e.rfind("rbc:", 0) == 0; }) != elements.end();
-    if (!is_section(target) || !line) {
+    double from = 0.0, to = 0.0;
+    if (!is_section(target, &from, &to) || !line.enabled) {
       fail(node.mark, path + " '" + target + "' is no line section of this scenario",
-           "expected section:<from>-<to> with positions in m, from < to, and a network.line layout");
+           "expected section:<from>-<to> with finite positions in m, from < to, and a network.line layout");
+    }
+    const net::LineCoverage cover = line_coverage(line);
+    if (!cover.meets(from, to)) {
+      fail(node.mark, path + " '" + target + "' covers no cell of network.line",
+           "expected a stretch that meets the cells, " + cover.ranges_text());
     }
     return target;
   }
@@ -539,7 +610,7 @@ void read_attacks(const YamlNode& node, Scenario& s, const std::vector<std::stri
     const std::string path = "attacks[" + std::to_string(i) + "]";
     Fields e(items[i], path, {"target", "start", "end", "duration", "loss_probability"});
     AttackSpec a;
-    a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements);
+    a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements, s.network.line);
     a.start_s = e.required_number("start", kTime, "s");
     // The window closes at `end`, or `duration` after `start` (an energy-limited attacker's
     // budget, which a campaign can sample): exactly one of the two.
@@ -659,7 +730,7 @@ void read_timeline(const YamlNode& node, Scenario& s, const std::vector<std::str
                : action == "attack_end" ? TimelineAction::Kind::attack_end
                : action == "link_fail"  ? TimelineAction::Kind::link_fail
                                         : TimelineAction::Kind::link_recover;
-      a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements);
+      a.target = read_target(e.require("target", "a network element such as radio:3"), path + ".target", elements, s.network.line);
       // attack_start/attack_end and link_fail/link_recover open and close a window on a target;
       // the two pairs differ only in the list they fill and in their wording.
       const bool attack = a.kind == TimelineAction::Kind::attack_start || a.kind == TimelineAction::Kind::attack_end;
@@ -998,6 +1069,7 @@ Scenario scenario_from_tree(const YamlNode& root) {
          "amets.attack_period is not below detector.period", "expected attack_period < period (the paper's vartheta < tau_I)");
   }
   if (const YamlNode* n = top.get("network")) read_network(*n, s);
+  check_line_start_positions(top, s);
   const std::vector<std::string> elements = network_elements(s);
   if (const YamlNode* n = top.get("attacks")) read_attacks(*n, s, elements);
   if (const YamlNode* n = top.get("timeline")) read_timeline(*n, s, elements);

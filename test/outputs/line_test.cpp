@@ -11,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "net/line_layout.h"
 #include "outputs/output_writer.h"
+#include "scenarios/network_elements.h"
 #include "scenarios/platoons.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/simulation.h"
@@ -223,6 +225,132 @@ TEST(PlatoonsLanguage, ErrorsNameTheKey) {
             std::string::npos);
   EXPECT_NE(error_of(std::string(kTwo) + "attacks: [{target: 'platoon:zz', start: 1, end: 2}]\n").find("does not exist"),
             std::string::npos);
+}
+
+// network.line checked at validation (docs/scenarios.md "network.line"): what the run needs from
+// the layout is refused by the loader (railcosim validate / run: exit 2, nothing written), not by
+// the run (exit 1).
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+}
+
+std::string error_with(const std::string& yaml, const std::vector<std::string>& overrides) {
+  try {
+    load_scenario_text(yaml, "bad.yaml", overrides);
+  } catch (const ValidationError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// One platoon on explicit cells with a gap [10000, 12000), two RBCs.
+const char* kGap = R"(name: gap
+simulation: {duration: 10, sampling_period: 0.1}
+amets: {attack_period: 0.25}
+detector: {period: 0.5}
+network: {model: gsmr, line: {cells: [[12000, 20000], [0, 10000]], rbc_borders: [11000]}}
+trains:
+  spacing: 1000
+  leader: {position: 14000, velocity: 80}
+  followers:
+    - {position: 13000, velocity: 80}
+    - {position: 12000, velocity: 80}
+)";
+
+TEST(LineValidation, AStartPositionNoCellCoversIsRefusedAtThatTrainWithItsIdAndTheCoveredRange) {
+  EXPECT_NO_THROW(make_network_config(load_scenario_text(kTwo, "two.yaml")));
+  EXPECT_NO_THROW(make_network_config(load_scenario_text(kGap, "gap.yaml")));
+  // Past the line's end: platoon b's second follower is global train 4.
+  EXPECT_EQ(error_of(replaced(kTwo, "position: 6000", "position: 60000")),
+            "bad.yaml:11:125: error: platoons[1].trains.followers[1].position 60000 m of train 4 is covered by no cell "
+            "of network.line; expected every train to start inside the cells, [0, 50000) m (network.line.length, "
+            "cell_overlap)");
+  // Before 0.
+  EXPECT_NE(error_of(replaced(kTwo, "position: 6000", "position: -1")).find("position -1 m of train 4 is covered by no cell"),
+            std::string::npos);
+  // A line too short for platoon a's leader (train 0).
+  EXPECT_EQ(error_of(replaced(kTwo, "length: 50000", "length: 29000")),
+            "bad.yaml:8:48: error: platoons[0].trains.leader.position 30000 m of train 0 (the leader) is covered by no "
+            "cell of network.line; expected every train to start inside the cells, [0, 29000) m (network.line.length, "
+            "cell_overlap)");
+  // In the gap between explicit cells, a single-platoon scenario.
+  EXPECT_EQ(error_of(replaced(kGap, "position: 12000", "position: 11000")),
+            "bad.yaml:11:18: error: trains.followers[1].position 11000 m of train 2 is covered by no cell of "
+            "network.line; expected every train to start inside the cells, [0, 10000), [12000, 20000) m "
+            "(network.line.cells)");
+  // The end of a cell is not in it (cells are [from, to)); an overlap extends the coverage.
+  EXPECT_NE(error_of(replaced(kGap, "position: 12000", "position: 10000")).find("train 2 is covered by no cell"),
+            std::string::npos);
+  EXPECT_NE(error_with(kTwo, {"platoons[1].trains.followers[1].position=50100"}).find("of train 4 is covered by no cell"),
+            std::string::npos);
+  EXPECT_EQ(error_with(kTwo, {"platoons[1].trains.followers[1].position=50100", "network.line.cell_overlap=400"}), "");
+}
+
+TEST(LineValidation, ASectionTargetMustMeetTheCellsHaveFiniteEndsAndALine) {
+  EXPECT_EQ(error_of(std::string(kTwo) + "attacks: [{target: 'section:60000-70000', start: 1, end: 2}]\n"),
+            "bad.yaml:12:20: error: attacks[0].target 'section:60000-70000' covers no cell of network.line; expected a "
+            "stretch that meets the cells, [0, 50000) m");
+  // The gap between explicit cells is no cell; a metre of cell 1 is.
+  EXPECT_NE(error_of(std::string(kGap) + "attacks: [{target: 'section:10000-12000', start: 1, end: 2}]\n")
+                .find("'section:10000-12000' covers no cell of network.line"),
+            std::string::npos);
+  const Scenario ok = load_scenario_text(std::string(kGap) + "attacks: [{target: 'section:9999-12000', start: 1, end: 2}]\n", "ok.yaml");
+  ASSERT_EQ(make_intervals(ok).size(), 1u);
+  EXPECT_EQ(net::to_string(make_intervals(ok)[0].window.target), "cell:1");
+  // Timeline targets too.
+  EXPECT_NE(error_of(std::string(kGap) + "timeline: [{at: 1, action: attack_start, target: 'section:-500-0'}]\n")
+                .find("timeline[0].target 'section:-500-0' covers no cell of network.line"),
+            std::string::npos);
+  // Non-finite numbers are refused, as everywhere in a scenario.
+  for (const char* t : {"section:1e3-inf", "section:nan-5", "section:-inf-5"}) {
+    EXPECT_NE(error_of(std::string(kTwo) + "attacks: [{target: '" + t + "', start: 1, end: 2}]\n").find("is no line section"),
+              std::string::npos)
+        << t;
+  }
+  // gsmr without network.line has RBCs but no line: refused as under model: ideal.
+  std::string no_line = replaced(kGap, "network: {model: gsmr, line: {cells: [[12000, 20000], [0, 10000]], rbc_borders: [11000]}}",
+                                 "network: {model: gsmr}");
+  EXPECT_NO_THROW(load_scenario_text(no_line, "no_line.yaml"));
+  EXPECT_NE(error_of(no_line + "attacks: [{target: 'section:0-100', start: 1, end: 2}]\n")
+                .find("'section:0-100' is no line section of this scenario"),
+            std::string::npos);
+}
+
+TEST(LineValidation, RbcBordersMayBeEmptyForOneRbcAndMustLieInsideTheLine) {
+  const Scenario one = load_scenario_text(replaced(kTwo, "rbc_borders: [25000]", "rbc_borders: []"), "one.yaml");
+  EXPECT_TRUE(one.network.line.rbc_borders_m.empty());
+  EXPECT_EQ(make_network_config(one).rbc_count, 1u);
+  EXPECT_EQ(make_network_config(one).rbc_of, (std::vector<std::uint32_t>{0, 0, 0, 0, 0}));
+  EXPECT_EQ(error_of(replaced(kTwo, "rbc_borders: [25000]", "rbc_borders: [50000, 60000, 70000]")),
+            "bad.yaml:5:61: error: network.line.rbc_borders[0] = 50000 m is outside the line; expected a border inside "
+            "the line, in (0, length) = (0, 50000) m");
+  EXPECT_NE(error_of(replaced(kTwo, "rbc_borders: [25000]", "rbc_borders: [0]")).find("rbc_borders[0] = 0 m is outside the line"),
+            std::string::npos);
+  EXPECT_NE(error_of(replaced(kTwo, "rbc_borders: [25000]", "rbc_borders: [25000, 51000]"))
+                .find("rbc_borders[1] = 51000 m is outside the line"),
+            std::string::npos);
+  // Explicit cells: inside their extent.
+  EXPECT_NE(error_of(replaced(kGap, "rbc_borders: [11000]", "rbc_borders: [25000]"))
+                .find("expected a border inside the line, in (0, 20000) m, from the first cell's start to the last cell's end"),
+            std::string::npos);
+}
+
+TEST(LineValidation, TheCellCountIsBoundedBeforeAnyCellIsBuilt) {
+  const std::vector<std::string> huge = {"network.line.cell_spacing=10", "network.line.length=1e8"};
+  EXPECT_EQ(error_with(kTwo, huge),
+            "--set 'network.line.length=1e8': error: network.line.length / cell_spacing gives 1e+07 cells (1e+08 m / 10 "
+            "m); expected at most 1000000 cells: a larger cell_spacing or a shorter length");
+  // A spacing so small that the count overflows any integer (validate died of std::bad_alloc).
+  EXPECT_NE(error_with(kTwo, {"network.line.cell_spacing=1e-300"}).find("gives 5e+304 cells"), std::string::npos);
+  // At the bound: accepted, its cells named.
+  const Scenario at = load_scenario_text(kTwo, "at.yaml", {"network.line.cell_spacing=0.0625", "network.line.length=62500"});
+  EXPECT_EQ(line_cell_count(at.network.line), 1'000'000u);
+  EXPECT_NE(error_with(kTwo, {"network.line.cell_spacing=0.0625", "network.line.length=62500.0625"}).find("gives 1e+06 cells"),
+            std::string::npos);  // 1 000 001
+  EXPECT_EQ(net::LineLayout::regular_cells(62500.0, 0.0625, 0.0).size(), 1'000'000u);
+  EXPECT_THROW(net::LineLayout::regular_cells(62500.0625, 0.0625, 0.0), std::invalid_argument);
 }
 
 }  // namespace
