@@ -142,6 +142,7 @@ RunEstimate estimate_run(const Scenario& s, double slice_s, std::uint64_t slice_
                             n * held(per_train, report_events_cap(trains)) * kReportEventPointBytes;
   }
   e.memory_bytes += e.fleet_memory_bytes;
+  if (s.network.line.enabled) e.memory_bytes += static_cast<double>(line_cell_count(s.network.line)) * kLineCellMemoryBytes;
   return e;
 }
 
@@ -203,8 +204,9 @@ void check_run_budget(const Scenario& s, const RunEstimate& e, const RunBudget& 
             " (over --max-memory " + format_bytes(static_cast<double>(budget.max_memory_bytes)) + ")";
   }
   what += "; expected a smaller run: a larger outputs.record_period, fewer outputs.files, a shorter "
-          "simulation.duration, a larger simulation.sampling_period or detector.period, or raise the limit "
-          "(--max-output-size, --max-memory)";
+          "simulation.duration, a larger simulation.sampling_period or detector.period, ";
+  if (memory && s.network.line.enabled) what += "fewer network.line cells (a larger cell_spacing), ";
+  what += "or raise the limit (--max-output-size, --max-memory)";
   throw RunTooLargeError(what);
 }
 

@@ -28,7 +28,8 @@
 //                      sampling period's rows (Simulation::run, SLICES), packet rows with the
 //                      whole slice's share on a network with delays (copies wait for the oldest
 //                      in flight); with outputs.mat, the largest CSV's columns and the summary's
-//                      tree while results.mat is written
+//                      tree while results.mat is written; with network.line, + per cell what the
+//                      layout, its cell index and the network hold (kLineCellMemoryBytes)
 //   packets.pcap       one record per packets row; results.mat: the rows of the three CSVs
 // Expected sizes are within a factor 3 of the real files on the shipped scenarios (the timeseries
 // within 1 %, unless the run diverges and stops early); the bounds are never below them
@@ -79,6 +80,14 @@ inline constexpr double kMatTimeseriesRowMemory = 15 * 8, kMatPacketsRowMemory =
 // 10^3..10^4 trains) and the record's numbers (`railcosim run --no-report` of the benchmark's
 // platoons for 1 h: 5.7 KiB per train of peak RSS between 1000 and 2000 trains).
 inline constexpr double kTrainMemoryBytes = 6 * 1024;
+// Bytes per cell of a network.line layout, held for the whole run: the layout and its cell index
+// (net/line_layout.h, built for the network's configuration and again for the handover), the
+// network's per-cell state and links, the packet log's link names, the loader's element names.
+// Measured (peak RSS of `railcosim run --no-report`, 2 s, cells without overlap, 10^4 / 10^5 / 10^6
+// cells): what-if/line-200km-rbc-attack.yaml (80 trains) 15.9 / 49.9 / 405.7 MB, 387 and 405 B per
+// added cell; 5 trains in two platoons, 10 m cells on 10^5 / 10^6 / 10^7 m: 15.9 / 49.6 / 466 MB,
+// 383 and 474 B.
+inline constexpr double kLineCellMemoryBytes = 480;
 // The report's plots (outputs/report_series.h) thin each train's series to between cap and 2 cap
 // points, the cap shared out over the fleet: ~12 000 time-series points per plot in total (at
 // least 64, at most 1500 per train) and ~40 000 inter-event points (at least 64, at most 5000).

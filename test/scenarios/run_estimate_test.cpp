@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <string>
+#include <vector>
 
 #include "scenarios/run_estimate.h"
 #include "scenarios/run_options.h"
@@ -168,6 +169,29 @@ TEST(RunEstimate, EachTrainAddsItsSimulationRecordAndWithAReportItsPlots) {
   // A short run keeps fewer points than the cap: 61 record instants in 600 s, in vectors of 64.
   const RunEstimate short_run = estimate_run(scale_platoons(100, 600));
   EXPECT_DOUBLE_EQ(short_run.fleet_memory_bytes, 1000 * (kTrainMemoryBytes + 64 * 22 * 8.0) + 900 * 128 * 2 * 8.0);
+}
+
+// The cells of a network.line layout are held for the whole run (~400-480 B each measured: 406 MB
+// of peak RSS at 10^6 cells on the shipped line what-if, 466 MB on a 5-train line; 50 MB at
+// 10^5): the estimate counts them, so --max-memory refuses a layout of too many cells.
+TEST(RunEstimate, TheCellsOfALineLayoutCountInTheMemory) {
+  const std::string what_if = std::string(RAILCOSIM_SOURCE_DIR) + "/scenarios/what-if/line-200km-rbc-attack.yaml";
+  const std::vector<std::string> short_run = {"simulation.duration=2", "attacks=[]", "network.line.cell_overlap=0"};
+  auto with_spacing = [&](const char* spacing) {
+    std::vector<std::string> o = short_run;
+    o.push_back(std::string("network.line.cell_spacing=") + spacing);
+    return load_scenario(what_if, o);
+  };
+  const Scenario few = with_spacing("4000"), many = with_spacing("0.2");  // 50 and 10^6 cells
+  const double MB = 1e6;
+  const double growth = estimate_run(many).memory_bytes - estimate_run(few).memory_bytes;
+  EXPECT_GT(growth, 406 * MB - 16 * MB);  // the measured peaks less the 50-cell run's
+  EXPECT_LT(growth, 466 * MB * 1.5);
+  const RunBudget budget{kDefaultMaxOutputBytes, std::uint64_t{256} << 20};
+  EXPECT_EQ(budget_error(few, budget), "(accepted)");
+  const std::string refused = budget_error(many, budget);
+  EXPECT_NE(refused.find("its memory is estimated at 5"), std::string::npos) << refused;
+  EXPECT_NE(refused.find("fewer network.line cells (a larger cell_spacing)"), std::string::npos) << refused;
 }
 
 TEST(RunEstimate, ByteSizesAcceptSuffixes) {
