@@ -52,15 +52,18 @@ std::string network_summary(const scenarios::Scenario& s) {
   if (s.network.model == "ideal") return "ideal: every copy delivered at once, no loss (attacks still deny elements)";
   const net::GsmrConfig c = scenarios::make_network_config(s);
   // The layout as GsmrNetwork completes it: no cells = one cell for all, no rbc_of = all on RBC
-  // 0, no core links = one per RBC.
+  // 0, no core links = one per RBC. A line's RBCs are its areas (rbc_count), not only those the
+  // trains start in: a train is handed over to the others as it runs.
   const std::size_t cells = c.cells.empty() ? 1 : c.cells.size();
-  std::uint32_t last_rbc = 0;
+  std::uint32_t last_rbc = c.rbc_count > 0 ? c.rbc_count - 1 : 0;
   for (std::uint32_t r : c.rbc_of) last_rbc = std::max(last_rbc, r);
   for (const net::CoreLinkConfig& l : c.core_links) last_rbc = std::max(last_rbc, l.rbc);
   const std::size_t rbcs = last_rbc + 1u;
   const std::size_t core_links = c.core_links.empty() ? rbcs : c.core_links.size();
-  std::string out = "gsmr (preset " + s.network.preset + "): " + count(cells, "cell", "cells") + " (" +
-                    s.network.cell_layout + "), " + count(rbcs, "RBC", "RBCs") + ", " +
+  const std::string layout = s.network.line.enabled
+                                 ? "line of " + count(cells, "cell", "cells")
+                                 : count(cells, "cell", "cells") + " (" + s.network.cell_layout + ")";
+  std::string out = "gsmr (preset " + s.network.preset + "): " + layout + ", " + count(rbcs, "RBC", "RBCs") + ", " +
                     count(core_links, "core link", "core links");
   out += "; radio " + rate(c.radio_rate_bps) + " + " + std::to_string(c.framing_overhead_bytes) +
          " B framing, queue " + queue(c.radio_queue_capacity);

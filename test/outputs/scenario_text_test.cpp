@@ -42,6 +42,20 @@ TEST(NetworkSummary, TheScenariosKeysAndLayoutAreThoseTheRunUses) {
             "messages 33 B (state sample), 33 B (estimate), 25 B (identification); loss 0.01 per radio hop");
 }
 
+// A line layout's RBCs are its areas, not those the trains start in (a train is handed over to
+// RBC 1 as it runs, and rbc:1 is a target); the layout is said to be a line.
+TEST(NetworkSummary, ALineLayoutCountsItsRbcAreasAndSaysItIsALine) {
+  scenarios::Scenario s = scenario("what-if/realistic-gsmr.yaml");
+  s.network.line.enabled = true;
+  s.network.line.length_m = 20000;  // 5 cells of 4 km
+  s.network.line.rbc_borders_m = {10000};
+  s.leader.position_m = 9000;  // every train starts in RBC 0's area
+  for (std::size_t i = 0; i < s.followers.size(); ++i) s.followers[i].position_m = 7000.0 - 2000.0 * static_cast<double>(i);
+  EXPECT_EQ(network_summary(s).substr(0, 63), "gsmr (preset realistic): line of 5 cells, 2 RBCs, 2 core links;");
+  s.network.line.rbc_borders_m = {};
+  EXPECT_EQ(network_summary(s).substr(0, 61), "gsmr (preset realistic): line of 5 cells, 1 RBC, 1 core link;");
+}
+
 TEST(TimelineDetail, EachActionIsSaidInWordsWithUnits) {
   TimelineAction brake;
   brake.kind = TimelineAction::Kind::leader_brake;
