@@ -225,11 +225,16 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
     html << "<p>" << html_escape(gains_line) << "</p>\n";
     md << gains_line << "\n\n";
   } else {
-    // Each platoon's own gains; the check below is the first platoon's.
-    ReportTable platoons{{"platoon", "trains", "L", "K", "gains"}, {}};
-    for (const PlatoonNumbers& p : record.platoons) {
-      platoons.rows.push_back({p.name, std::to_string(p.leader) + "–" + std::to_string(p.leader + p.followers),
-                               vec(p.L) + "ᵀ", vec(p.K), p.synthesized ? "synthesized" : "given"});
+    // Each platoon's own gains, consecutive platoons with the same gains in one row (10^3
+    // platoons alike are one row); the check below is the first platoon's.
+    ReportTable platoons{{"platoons", "trains", "L", "K", "gains"}, {}};
+    const auto& ps = record.platoons;
+    for (std::size_t a = 0, b = 0; a < ps.size(); a = b) {
+      for (b = a + 1; b < ps.size() && ps[b].L == ps[a].L && ps[b].K == ps[a].K && ps[b].synthesized == ps[a].synthesized;) ++b;
+      const PlatoonNumbers& last = ps[b - 1];
+      platoons.rows.push_back({b - a == 1 ? ps[a].name : ps[a].name + " … " + last.name + " (" + std::to_string(b - a) + ")",
+                               std::to_string(ps[a].leader) + "–" + std::to_string(last.leader + last.followers),
+                               vec(ps[a].L) + "ᵀ", vec(ps[a].K), ps[a].synthesized ? "synthesized" : "given"});
     }
     table(html, md, platoons, "platoon_gains");
     note(html, md, "The check below is the first platoon's (" + record.platoons.front().name + ").");

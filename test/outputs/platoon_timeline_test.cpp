@@ -5,12 +5,15 @@
 // counted train 0's copies beside every leader's broadcasts.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "outputs/output_writer.h"
+#include "outputs/run.h"
 #include "outputs/run_record.h"
 #include "scenarios/platoons.h"
 #include "scenarios/scenario_loader.h"
@@ -171,6 +174,27 @@ TEST(PlatoonRecord, EachPlatoonsGainsAreRecordedAndReadBack) {
   Simulation plain(one, one.simulation.seed);
   plain.run(RunOptions{});
   EXPECT_FALSE(to_json(make_run_record(plain, std::nullopt, {})).contains("platoons"));
+}
+
+// The report's gains table: consecutive platoons with the same gains in one row.
+std::string report_md(const Scenario& s, const std::string& name) {
+  RunOptions o;
+  o.out_dir = (std::filesystem::path(RAILCOSIM_BINARY_DIR) / "test-platoon-report" / name).string();
+  o.force = true;
+  run_scenario(s, o);
+  std::ifstream in(std::filesystem::path(o.out_dir) / "report.md");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+TEST(PlatoonReport, TheGainsTableHasARowPerRunOfPlatoonsWithTheSameGains) {
+  const std::string same = report_md(two(), "same");
+  EXPECT_NE(same.find("| a … b (2) | 0–4 | [2, 2]ᵀ | [0.25, 1] | given |"), std::string::npos) << same;
+  const std::string other = report_md(two({"platoons[1].gains={K: [0.05, 0.5], L: [0.4, 0.4]}"}), "other");
+  EXPECT_NE(other.find("| a | 0–1 | [2, 2]ᵀ | [0.25, 1] | given |"), std::string::npos) << other;
+  EXPECT_NE(other.find("| b | 2–4 | [0.4, 0.4]ᵀ | [0.05, 0.5] | given |"), std::string::npos) << other;
+  EXPECT_NE(other.find("The check below is the first platoon's (a)."), std::string::npos);
 }
 
 }  // namespace
