@@ -177,7 +177,7 @@ void GsmrNetwork::serve(NodeId node, std::vector<std::uint32_t> cells) {
   cells_of_[node].assign(cells);
   // Reachability depends on the serving elements only through denied ones: without an active
   // denial nothing changes (and a handover must not cost an O(N) search: issue 12 scale).
-  if (!active_denials_.empty()) {
+  if (active_denials_ > 0) {
     reach_dirty_ = true;
     reclassify();  // a train moving into a denied cell is cut off
   }
@@ -186,7 +186,7 @@ void GsmrNetwork::serve(NodeId node, std::vector<std::uint32_t> cells) {
 void GsmrNetwork::set_rbc(NodeId node, std::uint32_t rbc) {
   if (node >= nodes_ || rbc >= rbc_.size()) throw std::invalid_argument("gsmr: set_rbc out of range");
   config_.rbc_of[node] = rbc;
-  if (!active_denials_.empty()) {
+  if (active_denials_ > 0) {
     reach_dirty_ = true;
     reclassify();
   }
@@ -583,7 +583,8 @@ std::size_t GsmrNetwork::schedule_attacks(const std::vector<AttackWindow>& windo
     row.failure = w.failure;  // the packet log counts its drops with cause failure
     row.classification = w.loss_probability < 1.0 ? AttackClass::jamming : AttackClass::maintenance;
     attacks_.push_back(row);
-    judgements_.emplace_back();  // sized at the onset
+    judgements_.emplace_back();  // sized once it cuts someone off
+    cutting_at_.push_back(kNotCutting);
     if (w.loss_probability < 1.0) {
       Element& el = element(w.target);
       if (el.jam == 0) {
@@ -608,9 +609,8 @@ void GsmrNetwork::onset(std::size_t a) {
   if (w.failure) ++el.failed;
   el.attack = attack_log_index_[a];
   reach_dirty_ = true;
-  judgements_[a] = Judgement{std::vector<bool>(nodes_, false),
-                             std::vector<core::Time>(nodes_, core::Time::zero())};
-  active_denials_.push_back(a);
+  active_on_[&el].push_back(a);
+  ++active_denials_;
   reclassify();
 }
 
@@ -621,10 +621,15 @@ void GsmrNetwork::finish(std::size_t a) {
   --el.denied;
   if (w.failure) --el.failed;
   reach_dirty_ = true;
-  for (std::size_t i = 1; i < nodes_; ++i) {
-    if (!is_leader_[i]) close_interval(a, static_cast<NodeId>(i));
+  if (judgements_[a].cutting_count > 0) {
+    for (std::size_t i = 1; i < nodes_; ++i) {
+      if (!is_leader_[i]) close_interval(a, static_cast<NodeId>(i));
+    }
   }
-  active_denials_.erase(std::find(active_denials_.begin(), active_denials_.end(), a));
+  const auto on = active_on_.find(&el);
+  on->second.erase(std::find(on->second.begin(), on->second.end(), a));
+  if (on->second.empty()) active_on_.erase(on);
+  --active_denials_;
   publish(a);
   judgements_[a] = Judgement{};  // nothing cuts any more; free the per-node state
   reclassify();
@@ -633,44 +638,98 @@ void GsmrNetwork::finish(std::size_t a) {
 // Closes window a's cut-off interval of follower i at now (kept if of positive length).
 void GsmrNetwork::close_interval(std::size_t a, NodeId i) {
   Judgement& j = judgements_[a];
-  if (!j.cutting[i]) return;
+  if (j.cutting.empty() || !j.cutting[i]) return;
   j.cutting[i] = false;
   if (j.since[i] < scheduler_.now()) {
     attacks_[a].cut_off_intervals.push_back(AttackRow::CutOff{i, j.since[i], scheduler_.now()});
   }
+  if (--j.cutting_count == 0) {  // leaves cutting_ (swap with the last)
+    const std::size_t at = cutting_at_[a];
+    cutting_at_[cutting_.back()] = at;
+    cutting_[at] = cutting_.back();
+    cutting_.pop_back();
+    cutting_at_[a] = kNotCutting;
+  }
 }
 
-// Re-judges every active denial window at a link-state change (see CLASSIFICATION).
+// Re-judges the active denial windows at a link-state change (see CLASSIFICATION).
+//
+// WHICH WINDOWS. reach() reads an element only if some train uses it now: the radio of each
+// train, the cells covering it, its RBC and that RBC's core links, the relay of each topology
+// edge. Let e be an element none of them is. Then reach() with e removed (or with e's own
+// failure not counted) reads exactly what it reads without: for a window x on e, `with` and
+// `without` both equal the baseline, x cuts nobody off now. So a window on such an element that
+// cuts nobody off already (not in cutting_) keeps its judgement: only the windows on used
+// elements and those in cutting_ are re-judged, which gives the same judgements as re-judging
+// all. (A cell of a line covering no train now is such an element.)
+//
+// SHARED SEARCHES. For a window x on e, `with` removes e and B(t) (every element with a failure
+// window), whether x is a failure or not: e is removed anyway, and x's own failure only adds e.
+// `without` is the baseline for an attack, and B(t) with e's failure windows other than x
+// removed for a failure window x: e stays in iff e has another active failure window, the same
+// for every failure window on e. Both depend on e only: one search each per element.
 void GsmrNetwork::reclassify() {
-  const core::Time now = scheduler_.now();
+  std::vector<const Element*> elements;  // with an active denial window and to be re-judged
+  const auto consider = [&elements](const Element& el) {
+    if (el.denied > 0) elements.push_back(&el);
+  };
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    consider(radio_[n]);
+    for (std::uint32_t c : cells_of_[n].cells()) consider(cell_[c]);
+    const std::uint32_t r = rbc_of(static_cast<NodeId>(n));
+    consider(rbc_[r]);
+    for (std::uint32_t k : core_links_of_[r]) consider(core_[k]);
+  }
+  for (const Element& relay : relay_) consider(relay);
+  for (std::size_t a : cutting_) elements.push_back(&element(windows_[a].target));
+  if (elements.empty()) return;
+  // Each element once. Their order only orders independent judgements (each writes its own row).
+  std::sort(elements.begin(), elements.end());
+  elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
   const auto failed_only = [](const Element& el) { return el.failed > 0; };
   const std::vector<bool> baseline = reach(failed_only);
-  for (std::size_t a : active_denials_) {
-    const AttackWindow& w = windows_[a];
-    const Element* target = &element(w.target);
-    std::vector<bool> without = baseline;
-    if (w.failure) {  // its own failure is not part of its baseline
-      without = reach([target](const Element& el) { return el.failed - (&el == target) > 0; });
-    }
-    const std::vector<bool> with = reach([target, w](const Element& el) {
-      return el.failed - (w.failure && &el == target) > 0 || &el == target;
-    });
-    Judgement& j = judgements_[a];
-    bool changed = false;
-    for (std::size_t i = 1; i < nodes_; ++i) {
-      if (is_leader_[i]) continue;
-      const bool cut = without[i] && !with[i];
-      if (cut == j.cutting[i]) continue;
-      changed = true;
-      if (cut) {
-        j.cutting[i] = true;
-        j.since[i] = now;
-      } else {
-        close_interval(a, static_cast<NodeId>(i));
+  for (const Element* target : elements) {
+    const std::vector<std::size_t>& windows = active_on_.at(target);  // judge() leaves it alone
+    const std::vector<bool> with =
+        reach([target](const Element& el) { return el.failed > 0 || &el == target; });
+    std::optional<std::vector<bool>> without_failure;  // for a failure window on target
+    for (std::size_t a : windows) {
+      if (!windows_[a].failure) {
+        judge(a, baseline, with);
+        continue;
       }
+      if (!without_failure) {
+        without_failure = reach([target](const Element& el) { return el.failed - (&el == target) > 0; });
+      }
+      judge(a, *without_failure, with);
     }
-    if (changed) publish(a);
   }
+}
+void GsmrNetwork::judge(std::size_t a, const std::vector<bool>& without, const std::vector<bool>& with) {
+  const core::Time now = scheduler_.now();
+  Judgement& j = judgements_[a];
+  bool changed = false;
+  for (std::size_t i = 1; i < nodes_; ++i) {
+    if (is_leader_[i]) continue;
+    const bool cut = without[i] && !with[i];
+    if (cut == (!j.cutting.empty() && j.cutting[i])) continue;
+    changed = true;
+    if (cut) {
+      if (j.cutting.empty()) {
+        j.cutting.assign(nodes_, false);
+        j.since.assign(nodes_, core::Time::zero());
+      }
+      j.cutting[i] = true;
+      j.since[i] = now;
+      if (j.cutting_count++ == 0) {
+        cutting_at_[a] = cutting_.size();
+        cutting_.push_back(a);
+      }
+    } else {
+      close_interval(a, static_cast<NodeId>(i));
+    }
+  }
+  if (changed) publish(a);
 }
 
 // Derives cut_off and the classification of window a from its intervals and copies them to the
@@ -678,12 +737,15 @@ void GsmrNetwork::reclassify() {
 void GsmrNetwork::publish(std::size_t a) {
   AttackRow& row = attacks_[a];
   if (windows_[a].loss_probability < 1.0) return;
-  std::vector<bool> any(nodes_, false);
-  for (const AttackRow::CutOff& c : row.cut_off_intervals) any[c.follower] = true;
-  for (std::size_t i = 1; i < nodes_; ++i) any[i] = any[i] || judgements_[a].cutting[i];
   row.cut_off.clear();
-  for (std::size_t i = 1; i < nodes_; ++i) {
-    if (any[i] && !is_leader_[i]) row.cut_off.push_back(static_cast<NodeId>(i));
+  const Judgement& j = judgements_[a];
+  if (!row.cut_off_intervals.empty() || j.cutting_count > 0) {  // else it cuts nobody off
+    std::vector<bool> any(nodes_, false);
+    for (const AttackRow::CutOff& c : row.cut_off_intervals) any[c.follower] = true;
+    for (std::size_t i = 1; i < nodes_ && j.cutting_count > 0; ++i) any[i] = any[i] || j.cutting[i];
+    for (std::size_t i = 1; i < nodes_; ++i) {
+      if (any[i] && !is_leader_[i]) row.cut_off.push_back(static_cast<NodeId>(i));
+    }
   }
   row.classification = row.cut_off.empty() ? AttackClass::maintenance : AttackClass::interruption;
   if (packet_log_ != nullptr && attack_log_index_[a] != kNoAttack) {
@@ -699,6 +761,7 @@ void GsmrNetwork::publish(std::size_t a) {
 // link of their RBC and the relay j -> i are up.
 template <class Down>
 std::vector<bool> GsmrNetwork::reach(const Down& down, std::vector<bool>* node_up) const {
+  ++reach_searches_;
   std::vector<bool> ok(nodes_, false);
   for (std::size_t n = 0; n < nodes_; ++n) {
     if (down(radio_[n])) continue;

@@ -74,8 +74,13 @@
 //
 // COST. Set-up and memory are O(N + E + cells' coverage) (E = topology edges): one relay element
 // per edge j -> i, indexed by the topology's edge index. reaches_leader() and cut_off_followers()
-// read a reachability cache, rebuilt by one O(N + E) search after a link-state change;
-// reclassification costs O(active denial windows * (N + E)) per link-state change.
+// read a reachability cache, rebuilt by one O(N + E) search after a link-state change.
+// Reclassification at a link-state change re-judges only the active denial windows on elements
+// some train uses now (its radio, its cells, its RBC and that RBC's core links, the relays) and
+// those still cutting someone off: a window on any other element (a cell covering no train) cuts
+// nobody off, exactly (see reclassify()). It costs one search for the baseline plus one (two for
+// a failure window) per distinct such element, O(N + E + coverage) to find them, and O(1) per
+// other window: a section attack on a line's C cells costs O(C * (N + E)), not O(C^2 * (N + E)).
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -83,6 +88,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -202,6 +208,8 @@ class GsmrNetwork final : public DeliveryModel {
   std::size_t rbc_count() const { return rbc_.size(); }
   std::size_t cell_count() const { return cell_.size(); }
   std::size_t node_count() const { return nodes_; }
+  // Reachability searches run so far (classification and ground truth): what COST bounds.
+  std::uint64_t reach_searches() const { return reach_searches_; }
 
  private:
   // One per train, cell, core link, RBC and topology edge: 24 B (issue 12, scale), the rare
@@ -216,11 +224,12 @@ class GsmrNetwork final : public DeliveryModel {
     std::int32_t link = kNoLink;      // log link index
     std::uint32_t jam = 0;            // 1 + index into jam_windows_; 0: no jamming window on it
   };
-  // Classification state of one window (see CLASSIFICATION); sized per node while the window is
-  // active, empty before its onset and after its end.
+  // Classification state of one window (see CLASSIFICATION); sized per node once the window cuts
+  // someone off (empty: cuts nobody), freed at its end.
   struct Judgement {
     std::vector<bool> cutting;      // per node: cut off by this window alone right now
     std::vector<core::Time> since;  // start of the current cut-off interval
+    std::size_t cutting_count = 0;  // true entries of `cutting`
   };
   // A node's covering cells: up to two inline (a train sees one or two cells), more on the heap;
   // 24 B where a std::vector and its heap block took 56 (issue 12, scale).
@@ -281,6 +290,8 @@ class GsmrNetwork final : public DeliveryModel {
   std::vector<bool> reach(const Down& down, std::vector<bool>* node_up = nullptr) const;
   const std::vector<bool>& reachable() const;
   void reclassify();
+  // Re-judges window a against the reachability `without` it and `with` its element removed.
+  void judge(std::size_t a, const std::vector<bool>& without, const std::vector<bool>& with);
   void close_interval(std::size_t a, NodeId i);
   void publish(std::size_t a);
 
@@ -314,12 +325,21 @@ class GsmrNetwork final : public DeliveryModel {
   std::vector<AttackRow> attacks_;
   std::vector<std::int32_t> attack_log_index_;
   std::vector<Judgement> judgements_;
-  std::vector<std::size_t> active_denials_;  // windows_ indices of active denial/failure windows
+  std::size_t active_denials_ = 0;  // active denial/failure windows
+  // The active denial/failure windows (windows_ indices) per element; an element leaves the map
+  // when its last one ends.
+  std::unordered_map<const Element*, std::vector<std::size_t>> active_on_;
+  // Windows with a follower cut off right now (some Judgement::cutting is true), in no order;
+  // cutting_at_[a] is a's position in it, kNotCutting if absent.
+  std::vector<std::size_t> cutting_;
+  std::vector<std::size_t> cutting_at_;
+  static constexpr std::size_t kNotCutting = static_cast<std::size_t>(-1);
   std::vector<Flight> flights_;
   std::vector<std::uint32_t> free_flights_;
   mutable std::vector<bool> reach_cache_;
   mutable std::vector<bool> node_up_cache_;  // radio, some cell and some core link up, per node
   mutable bool reach_dirty_ = true;
+  mutable std::uint64_t reach_searches_ = 0;
   std::uint64_t next_id_ = 1;
 };
 

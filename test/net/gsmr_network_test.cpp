@@ -563,4 +563,77 @@ TEST(GsmrNetwork, CellsOfATrainReadBackInOrderForOneTwoAndMoreCells) {
   EXPECT_FALSE(net.reaches_leader(2));
 }
 
+// A section attack on a line of many cells: one window per cell, all at once, and only cell 0
+// covers a train. A window on a cell no train uses cuts nobody off (GsmrNetwork::reclassify), so
+// each link-state change searches for the baseline and the one used cell at most: the searches
+// grow with the windows, not with their square (was: every onset searched once per active
+// window, ~windows^2 / 2 in all).
+TEST(GsmrNetwork, SectionAttackOnCellsNoTrainUsesCostsSearchesLinearInTheWindows) {
+  core::Scheduler s;
+  core::RandomStreams streams(1);
+  constexpr std::size_t kCells = 2000;
+  GsmrConfig c = deterministic();
+  c.cells.assign(kCells, CellConfig{});
+  c.cells[0].covers = {0, 1, 2};
+  GsmrNetwork net(s, streams, Topology::chain(2), c);
+  std::vector<AttackWindow> windows;
+  for (std::uint32_t k = kCells; k-- > 0;) {  // cell 0 last: every other window is active then
+    windows.push_back(AttackWindow{AttackTarget::cell(k), core::whole_seconds(1), core::whole_seconds(2)});
+  }
+  net.schedule_attacks(windows);
+  s.run_until(milliseconds(1500));
+  EXPECT_FALSE(net.reaches_leader(1));
+  EXPECT_FALSE(net.reaches_leader(2));
+  s.run();
+  const std::size_t changes = 2 * kCells;  // an onset and an end per window
+  EXPECT_LE(net.reach_searches(), 2 * changes + 2) << "searches per link-state change must stay O(1)";
+  const auto& a = net.attacks();
+  ASSERT_EQ(a.size(), kCells);
+  using CutOff = AttackRow::CutOff;
+  EXPECT_EQ(a.back().target, "cell:0");
+  EXPECT_EQ(a.back().classification, AttackClass::interruption);
+  EXPECT_EQ(a.back().cut_off, (std::vector<NodeId>{1, 2}));
+  EXPECT_EQ(a.back().cut_off_intervals,
+            (std::vector<CutOff>{{1, core::whole_seconds(1), core::whole_seconds(2)},
+                                 {2, core::whole_seconds(1), core::whole_seconds(2)}}));
+  for (std::size_t k = 0; k + 1 < kCells; ++k) {
+    EXPECT_EQ(a[k].classification, AttackClass::maintenance) << a[k].target;
+    EXPECT_TRUE(a[k].cut_off_intervals.empty()) << a[k].target;
+  }
+}
+
+// The shortcut's edge cases: a window on a cell no train uses starts to cut a train off when the
+// train moves into that cell alone (serve), and stops when it leaves; a window on the same cell
+// with a failure window alongside is judged against the failure's baseline.
+TEST(GsmrNetwork, WindowOnACellNoTrainUsesCutsOffATrainOnceItMovesIntoIt) {
+  core::Scheduler s;
+  core::RandomStreams streams(1);
+  GsmrConfig c = deterministic();
+  c.cells = {CellConfig{{0, 1, 2}}, CellConfig{{2}}, CellConfig{}, CellConfig{}};
+  GsmrNetwork net(s, streams, Topology::chain(2), c);
+  AttackWindow failure{AttackTarget::cell(1), core::whole_seconds(5), core::whole_seconds(9)};
+  failure.failure = true;
+  net.schedule_attacks({
+      AttackWindow{AttackTarget::cell(2), core::whole_seconds(1), core::whole_seconds(10)},
+      AttackWindow{AttackTarget::cell(3), core::whole_seconds(1), core::whole_seconds(10)},
+      failure,
+      AttackWindow{AttackTarget::cell(1), core::whole_seconds(6), core::whole_seconds(7)},
+  });
+  s.schedule_at(core::whole_seconds(2), [&] { net.serve(2, {2}); });     // into denied cell 2 alone
+  s.schedule_at(core::whole_seconds(3), [&] { net.serve(2, {0}); });     // back to cell 0
+  s.schedule_at(core::whole_seconds(4), [&] { net.serve(2, {1, 3}); });  // cell 1, and denied 3
+  s.run();
+  using CutOff = AttackRow::CutOff;
+  const auto& a = net.attacks();
+  EXPECT_EQ(a[0].cut_off_intervals, (std::vector<CutOff>{{2, core::whole_seconds(2), core::whole_seconds(3)}}));
+  EXPECT_EQ(a[0].classification, AttackClass::interruption);
+  // Cell 3 cuts train 2 off while cell 1, its other cell, has failed (5..9 s).
+  EXPECT_EQ(a[1].cut_off_intervals, (std::vector<CutOff>{{2, core::whole_seconds(5), core::whole_seconds(9)}}));
+  // The failure of cell 1 cuts nobody off by itself (cell 3 is attacked, not failed: not in the
+  // baseline), and the attack on cell 1 during the failure neither: the baseline lacks cell 1.
+  EXPECT_TRUE(a[2].cut_off_intervals.empty());
+  EXPECT_EQ(a[3].classification, AttackClass::maintenance);
+  EXPECT_TRUE(a[3].cut_off_intervals.empty());
+}
+
 }  // namespace railcosim::net
