@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 #include "net/line_handover.h"
@@ -319,7 +320,12 @@ net::AttackTarget parse_target(const std::string& name) {
   throw std::invalid_argument("unknown network element '" + name + "'");
 }
 
-std::vector<net::AttackTarget> expand_target(const Scenario& s, const std::string& name) {
+namespace {
+
+// expand_target() with the line's cell index built at most once into `index`, however many
+// section targets are expanded (built per target, S section targets on C cells cost O(S * C)).
+std::vector<net::AttackTarget> expand_target(const Scenario& s, const std::string& name,
+                                             std::optional<net::CellIndex>& index) {
   if (name.rfind("platoon:", 0) == 0) {
     const std::string platoon = name.substr(8);
     const std::vector<net::NodeId> offsets = platoon_offsets(s);
@@ -341,8 +347,9 @@ std::vector<net::AttackTarget> expand_target(const Scenario& s, const std::strin
     }
     const double from = std::stod(rest.substr(0, dash));
     const double to = std::stod(rest.substr(dash + 1));
+    if (!index) index.emplace(make_line_layout(s).cells);
     std::vector<net::AttackTarget> out;
-    for (std::uint32_t c : net::CellIndex(make_line_layout(s).cells).cells_in(from, to)) {
+    for (std::uint32_t c : index->cells_in(from, to)) {
       out.push_back(net::AttackTarget::cell(c));
     }
     if (out.empty()) throw std::invalid_argument("'" + name + "' covers no cell of network.line");
@@ -351,11 +358,19 @@ std::vector<net::AttackTarget> expand_target(const Scenario& s, const std::strin
   return {parse_target(name)};
 }
 
+}  // namespace
+
+std::vector<net::AttackTarget> expand_target(const Scenario& s, const std::string& name) {
+  std::optional<net::CellIndex> index;
+  return expand_target(s, name, index);
+}
+
 std::vector<Interval> make_intervals(const Scenario& s) {
   std::vector<Interval> out;
+  std::optional<net::CellIndex> index;  // the line's, once for every section target
   for (const AttackSpec& a : s.attacks) {
     // A platoon or a line section is several elements: one interval (and attack row) each.
-    for (const net::AttackTarget& t : expand_target(s, a.target)) {
+    for (const net::AttackTarget& t : expand_target(s, a.target, index)) {
       out.push_back({net::AttackWindow{t, seconds(a.start_s), seconds(a.end_s), a.loss_probability}, a.target, false});
     }
   }
@@ -363,7 +378,7 @@ std::vector<Interval> make_intervals(const Scenario& s) {
     if (!(a.end_s > a.start_s)) continue;
     // A link failure is not an attack: it belongs to the baseline against which the network
     // classifies every attack interval (net/gsmr_network.h, CLASSIFICATION).
-    for (const net::AttackTarget& t : expand_target(s, a.target)) {
+    for (const net::AttackTarget& t : expand_target(s, a.target, index)) {
       net::AttackWindow window{t, seconds(a.start_s), seconds(a.end_s), 1.0};
       window.failure = true;
       out.push_back({window, a.target, true});
