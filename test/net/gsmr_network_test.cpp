@@ -3,7 +3,12 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
+#include <map>
+#include <numeric>
+#include <random>
 #include <sstream>
+#include <tuple>
 #include <vector>
 
 #include "core/random_stream.h"
@@ -634,6 +639,228 @@ TEST(GsmrNetwork, WindowOnACellNoTrainUsesCutsOffATrainOnceItMovesIntoIt) {
   EXPECT_TRUE(a[2].cut_off_intervals.empty());
   EXPECT_EQ(a[3].classification, AttackClass::maintenance);
   EXPECT_TRUE(a[3].cut_off_intervals.empty());
+}
+
+// The classification rule (net/gsmr_network.h, CLASSIFICATION) evaluated literally: every active
+// denial window re-judged at every link-state change with its own searches. What GsmrNetwork's
+// shortcuts (only windows on used elements, shared searches) must reproduce exactly.
+class ReferenceJudge {
+ public:
+  using Key = std::tuple<int, std::uint32_t, std::uint32_t>;
+  static Key key(const AttackTarget& t) { return {static_cast<int>(t.kind), t.a, t.b}; }
+
+  ReferenceJudge(const Topology& topology, std::vector<std::vector<std::uint32_t>> cells_of,
+                 std::vector<std::uint32_t> rbc_of, std::vector<std::vector<std::uint32_t>> core_of,
+                 std::vector<AttackWindow> windows)
+      : topology_(topology), cells_of_(std::move(cells_of)), rbc_of_(std::move(rbc_of)),
+        core_of_(std::move(core_of)), windows_(std::move(windows)), rows_(windows_.size()),
+        cutting_(windows_.size(), std::vector<bool>(nodes(), false)),
+        since_(windows_.size(), std::vector<Time>(nodes())) {}
+
+  std::size_t nodes() const { return cells_of_.size(); }
+  void onset(std::size_t a, Time now) {
+    ++denied_[key(windows_[a].target)];
+    if (windows_[a].failure) ++failed_[key(windows_[a].target)];
+    active_.push_back(a);
+    judge_all(now);
+  }
+  void finish(std::size_t a, Time now) {
+    --denied_[key(windows_[a].target)];
+    if (windows_[a].failure) --failed_[key(windows_[a].target)];
+    for (std::size_t i = 1; i < nodes(); ++i) close(a, i, now);
+    active_.erase(std::find(active_.begin(), active_.end(), a));
+    judge_all(now);
+  }
+  void serve(NodeId n, std::vector<std::uint32_t> cells, Time now) {
+    cells_of_[n] = std::move(cells);
+    if (!active_.empty()) judge_all(now);
+  }
+  void set_rbc(NodeId n, std::uint32_t r, Time now) {
+    rbc_of_[n] = r;
+    if (!active_.empty()) judge_all(now);
+  }
+  const std::vector<AttackRow::CutOff>& intervals(std::size_t a) const { return rows_[a]; }
+
+ private:
+  template <class Down>
+  std::vector<bool> reach(const Down& down) const {
+    std::vector<bool> ok(nodes(), false);
+    for (std::size_t n = 0; n < nodes(); ++n) {
+      const std::uint32_t r = rbc_of_[n];
+      const bool cell = std::any_of(cells_of_[n].begin(), cells_of_[n].end(),
+                                    [&](std::uint32_t c) { return !down(key(AttackTarget::cell(c))); });
+      const bool core = std::any_of(core_of_[r].begin(), core_of_[r].end(),
+                                    [&](std::uint32_t k) { return !down(key(AttackTarget::core_link(k))); });
+      ok[n] = !down(key(AttackTarget::radio(static_cast<NodeId>(n)))) && cell && core &&
+              !down(key(AttackTarget::rbc(r)));
+    }
+    std::vector<bool> reached(nodes(), false);
+    std::vector<NodeId> frontier;
+    if (ok[0]) {
+      reached[0] = true;
+      frontier.push_back(0);
+    }
+    while (!frontier.empty()) {
+      const NodeId j = frontier.back();
+      frontier.pop_back();
+      for (NodeId i : topology_.listeners(j)) {
+        if (!reached[i] && ok[i] && !down(key(AttackTarget::relay(j, i)))) {
+          reached[i] = true;
+          frontier.push_back(i);
+        }
+      }
+    }
+    return reached;
+  }
+  int count(const std::map<Key, int>& m, const Key& k) const {
+    const auto it = m.find(k);
+    return it == m.end() ? 0 : it->second;
+  }
+  void judge_all(Time now) {
+    for (std::size_t a : active_) {
+      const Key e = key(windows_[a].target);
+      const bool f = windows_[a].failure;
+      const auto without = reach([&](const Key& k) { return count(failed_, k) - (f && k == e) > 0; });
+      const auto with = reach([&](const Key& k) { return count(failed_, k) - (f && k == e) > 0 || k == e; });
+      for (std::size_t i = 1; i < nodes(); ++i) {
+        const bool cut = without[i] && !with[i];
+        if (cut == cutting_[a][i]) continue;
+        if (cut) {
+          cutting_[a][i] = true;
+          since_[a][i] = now;
+        } else {
+          close(a, i, now);
+        }
+      }
+    }
+  }
+  void close(std::size_t a, std::size_t i, Time now) {
+    if (!cutting_[a][i]) return;
+    cutting_[a][i] = false;
+    if (since_[a][i] < now) rows_[a].push_back({static_cast<NodeId>(i), since_[a][i], now});
+  }
+
+  const Topology& topology_;
+  std::vector<std::vector<std::uint32_t>> cells_of_;
+  std::vector<std::uint32_t> rbc_of_;
+  std::vector<std::vector<std::uint32_t>> core_of_;
+  std::vector<AttackWindow> windows_;
+  std::vector<std::vector<AttackRow::CutOff>> rows_;
+  std::vector<std::vector<bool>> cutting_;
+  std::vector<std::vector<Time>> since_;
+  std::map<Key, int> denied_, failed_;
+  std::vector<std::size_t> active_;
+};
+
+// Random layouts (cells covering one, two or no train; two RBCs, one with a redundant core link),
+// windows on every kind of element (some on the same element, failures among them, a relay that
+// is no edge) and trains moving between cells and RBCs: the judgements, cut-off intervals and
+// classifications equal the literal rule's, seed for seed.
+TEST(GsmrNetwork, ClassificationEqualsTheLiteralRuleOnRandomLayoutsWindowsAndMoves) {
+  constexpr std::size_t kFollowers = 5, kNodes = kFollowers + 1, kCells = 9;
+  std::size_t intervals = 0, interruptions = 0, of_failures = 0;  // what the seeds exercised
+  for (std::uint32_t seed = 1; seed <= 150; ++seed) {
+    std::mt19937 rng(seed);
+    const auto pick = [&rng](std::size_t n) { return static_cast<std::uint32_t>(rng() % n); };
+    const auto random_cells = [&] {
+      std::vector<std::uint32_t> cells{pick(kCells)};
+      if (pick(2) == 0 && cells[0] + 1 < kCells) cells.push_back(cells[0] + 1);
+      return cells;
+    };
+    const Topology topology = Topology::chain(kFollowers);
+    std::vector<std::vector<std::uint32_t>> cells_of(kNodes);
+    GsmrConfig c = deterministic();
+    c.cells.assign(kCells, CellConfig{});
+    for (std::size_t n = 0; n < kNodes; ++n) {
+      cells_of[n] = random_cells();
+      for (std::uint32_t cell : cells_of[n]) c.cells[cell].covers.push_back(static_cast<NodeId>(n));
+    }
+    c.core_links = {CoreLinkConfig{0}, CoreLinkConfig{0}, CoreLinkConfig{1}};
+    c.rbc_count = 2;
+    c.rbc_of.resize(kNodes);
+    for (auto& r : c.rbc_of) r = pick(2);
+    const std::vector<std::uint32_t> rbc_of = c.rbc_of;
+    // Distinct instants (ms) for every change, so no two changes share an instant.
+    std::vector<int> instants(19999);
+    std::iota(instants.begin(), instants.end(), 1);
+    std::shuffle(instants.begin(), instants.end(), rng);
+    std::size_t next = 0;
+    std::vector<AttackWindow> windows;
+    for (int k = 0; k < 40; ++k) {
+      AttackTarget t;
+      switch (pick(6)) {
+        case 0: t = AttackTarget::radio(pick(kNodes)); break;
+        case 1: case 2: t = AttackTarget::cell(pick(4) == 0 ? 0 : pick(kCells)); break;
+        case 3: t = AttackTarget::core_link(pick(3)); break;
+        case 4: t = AttackTarget::rbc(pick(2)); break;
+        default: {
+          const NodeId j = pick(kNodes);
+          const auto listeners = topology.listeners(j);
+          t = listeners.empty() || pick(5) == 0 ? AttackTarget::relay(0, kFollowers)
+                                                : AttackTarget::relay(j, listeners[pick(listeners.size())]);
+        }
+      }
+      int a = instants[next++], b = instants[next++];
+      if (a > b) std::swap(a, b);
+      AttackWindow w{t, milliseconds(a), milliseconds(b)};
+      w.failure = pick(4) == 0;
+      windows.push_back(w);
+    }
+    struct Move {
+      int at;
+      NodeId node;
+      std::vector<std::uint32_t> cells;  // empty: a change of RBC
+      std::uint32_t rbc;
+    };
+    std::vector<Move> moves;
+    for (int k = 0; k < 15; ++k) moves.push_back({instants[next++], pick(kNodes), pick(3) == 0 ? std::vector<std::uint32_t>{} : random_cells(), pick(2)});
+
+    core::Scheduler s;
+    core::RandomStreams streams(seed);
+    GsmrNetwork net(s, streams, topology, c);
+    PacketLog log(kFollowers);
+    net.set_packet_log(&log);
+    net.schedule_attacks(windows);
+    ReferenceJudge ref(topology, cells_of, rbc_of, {{0, 1}, {2}}, windows);
+    struct Change {
+      int at;
+      std::function<void()> apply;
+    };
+    std::vector<Change> changes;
+    for (std::size_t a = 0; a < windows.size(); ++a) {
+      changes.push_back({static_cast<int>(windows[a].start.ns() / 1000000), [&ref, &windows, a] { ref.onset(a, windows[a].start); }});
+      changes.push_back({static_cast<int>(windows[a].end.ns() / 1000000), [&ref, &windows, a] { ref.finish(a, windows[a].end); }});
+    }
+    for (const Move& m : moves) {
+      s.schedule_at(milliseconds(m.at), [&net, m] {
+        if (m.cells.empty()) net.set_rbc(m.node, m.rbc); else net.serve(m.node, m.cells);
+      }, "move", core::Phase::link_state);
+      changes.push_back({m.at, [&ref, m] {
+        if (m.cells.empty()) ref.set_rbc(m.node, m.rbc, milliseconds(m.at)); else ref.serve(m.node, m.cells, milliseconds(m.at));
+      }});
+    }
+    std::sort(changes.begin(), changes.end(), [](const Change& x, const Change& y) { return x.at < y.at; });
+    for (const Change& ch : changes) ch.apply();
+    s.run();
+    for (std::size_t a = 0; a < windows.size(); ++a) {
+      const AttackRow& row = net.attacks()[a];
+      ASSERT_EQ(row.cut_off_intervals, ref.intervals(a)) << "seed " << seed << ", window " << a << " " << row.target;
+      std::vector<NodeId> cut;
+      for (const auto& i : ref.intervals(a)) cut.push_back(i.follower);
+      std::sort(cut.begin(), cut.end());
+      cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+      ASSERT_EQ(row.cut_off, cut) << "seed " << seed << ", window " << a;
+      EXPECT_EQ(row.classification, cut.empty() ? AttackClass::maintenance : AttackClass::interruption);
+      EXPECT_EQ(log.attacks()[a].cut_off_intervals, row.cut_off_intervals);
+      intervals += row.cut_off_intervals.size();
+      interruptions += !cut.empty();
+      of_failures += !cut.empty() && windows[a].failure;
+    }
+  }
+  // The seeds do exercise the rule (8421 intervals, 2069 interruptions, 525 of them failures).
+  EXPECT_GT(intervals, 4000u);
+  EXPECT_GT(interruptions, 1000u);
+  EXPECT_GT(of_failures, 200u);
 }
 
 }  // namespace railcosim::net
