@@ -78,9 +78,11 @@
 // Reclassification at a link-state change re-judges only the active denial windows on elements
 // some train uses now (its radio, its cells, its RBC and that RBC's core links, the relays) and
 // those still cutting someone off: a window on any other element (a cell covering no train) cuts
-// nobody off, exactly (see reclassify()). It costs one search for the baseline plus one (two for
-// a failure window) per distinct such element, O(N + E + coverage) to find them, and O(1) per
-// other window: a section attack on a line's C cells costs O(C * (N + E)), not O(C^2 * (N + E)).
+// nobody off, exactly (see reclassify()). It costs O(N + E + coverage) to find them, one search
+// for the baseline and one (two with a failure window) per distinct element among them, nothing
+// for the other windows: a section attack on a line's C cells (2C onsets and ends, all but a few
+// cells covering no train) costs O(C * (N + E)), where judging every active window at every
+// change cost O(C^2 * (N + E)) (reach_searches() counts the searches).
 #include <cstdint>
 #include <functional>
 #include <map>
