@@ -954,7 +954,9 @@ void check_periods(const Fields& top, const Scenario& s) {
 // phases, each timeline leader_brake cutting the profile at its instant): piecewise-constant
 // accelerations, so the speed is extreme at the phase ends. It must stay in [0, 150] m/s, the
 // range of trains.leader.velocity; the error points at the phase, row or action that leaves it.
-void check_leader_profile(const Fields& top, const Scenario& s) {
+// `lp`: the leader_profile node s.leader_profile was read from (the top level's, or with platoons
+// the platoon's, at `lp_path`); null when there is none (no phases then).
+void check_leader_profile(const Fields& top, const Scenario& s, const YamlNode* lp, const std::string& lp_path) {
   struct Origin {
     SourceMark mark;
     std::string path;
@@ -962,15 +964,13 @@ void check_leader_profile(const Fields& top, const Scenario& s) {
   trains::LeaderProfile profile;
   profile.initial_velocity = s.leader.velocity_mps;
   std::vector<Origin> origin;  // of each phase of `profile`
-  const YamlNode* lp = top.get("leader_profile");
   for (std::size_t i = 0; i < s.leader_profile.phases.size(); ++i) {
     const LeaderPhase& p = s.leader_profile.phases[i];
     profile.phases.push_back({trains::LeaderPhaseKind::cruise, p.duration_s, p.accel_mps2});
     const bool table = lp->find("phases") == nullptr;  // a speed table: phase i ends at row i + 1
     const std::size_t item = table ? i + 1 : i;
     origin.push_back({(table ? lp->find("speed_table") : lp->find("phases"))->items[item].mark,
-                      std::string(table ? "leader_profile.speed_table[" : "leader_profile.phases[") +
-                          std::to_string(item) + "]"});
+                      lp_path + (table ? ".speed_table[" : ".phases[") + std::to_string(item) + "]"});
   }
   const YamlNode* timeline = top.get("timeline");
   for (std::size_t k = 0; k < s.timeline.size(); ++k) {
@@ -1134,9 +1134,13 @@ Scenario scenario_from_tree(const YamlNode& root) {
     check_record_period(s, nullptr, sim.find("sampling_period") ? sim.find("sampling_period")->mark : sim.mark);
   }
   if (s.platoons.empty()) {
-    check_leader_profile(top, s);
+    check_leader_profile(top, s, top.get("leader_profile"), "leader_profile");
   } else {
-    for (std::size_t p = 0; p < s.platoons.size(); ++p) check_leader_profile(top, platoon_scenario(s, p));
+    const YamlNode& items = *top.get("platoons");
+    for (std::size_t p = 0; p < s.platoons.size(); ++p) {
+      check_leader_profile(top, platoon_scenario(s, p), items.items[p].find("leader_profile"),
+                           "platoons[" + std::to_string(p) + "].leader_profile");
+    }
   }
   if (const YamlNode* n = top.get("live")) read_live(*n, s);
   for (std::size_t i = 0; i < s.attacks.size(); ++i) {

@@ -109,6 +109,20 @@ TEST(PlatoonTimeline, ASetIsCheckedAgainstEveryPlatoonsAmets) {
             std::string::npos);
 }
 
+// A platoon's own leader_profile is checked with the timeline against its own node (validate
+// crashed: the check read the top level's leader_profile, which platoons forbid).
+TEST(PlatoonTimeline, APlatoonsLeaderProfileIsCheckedWhereItIsWritten) {
+  const std::string profile =
+      "platoons[0].leader_profile={phases: [{phase: cruise, duration: 3}, {phase: traction, duration: 2, accel: 0.1}]}";
+  EXPECT_EQ(error_of({profile, "timeline=[{at: 4, action: leader_brake, speed: 70, decel: 1}]"}), "");
+  EXPECT_NE(error_of({profile, "timeline=[{at: 4, action: leader_brake, speed: 80.2, decel: 1}]"})
+                .find("at t = 4 s the leader runs at 80.1 m/s"),
+            std::string::npos);
+  EXPECT_NE(error_of({"platoons[1].leader_profile={phases: [{phase: traction, duration: 100, accel: 1}]}"})
+                .find("platoons[1].leader_profile.phases[0] takes the leader's speed to 180 m/s"),
+            std::string::npos);
+}
+
 TEST(PlatoonTimeline, LeaderBrakeIsLoggedForEveryLeader) {
   const Scenario s = two({"timeline=[{at: 2, action: leader_brake, speed: 70, decel: 1}]"});
   Simulation sim(s, s.simulation.seed);
