@@ -419,11 +419,11 @@ void read_network_line(const YamlNode& node, Scenario& s) {
     l.length_m = f.required_number("length", Range::open_closed(0.0, 1e8), "m");
     // Counted before anything is built per cell (network_elements() names each one).
     const double cells = net::LineLayout::regular_count(l.length_m, l.cell_spacing_m);
-    if (!(cells <= static_cast<double>(kMaxCells))) {
+    if (!(cells >= 1.0 && cells <= static_cast<double>(kMaxCells))) {  // 0: a length of 1e-320 m
       fail(f.get("length")->mark,
            path + ".length / cell_spacing gives " + short_text(cells) + " cells (" + short_text(l.length_m) + " m / " +
                short_text(l.cell_spacing_m) + " m)",
-           "expected at most " + std::to_string(kMaxCells) + " cells: a larger cell_spacing or a shorter length");
+           "expected 1 to " + std::to_string(kMaxCells) + " cells: a larger cell_spacing or a shorter length");
     }
   }
   // Borders inside the line: one outside it would make an RBC area no cell reaches (or none at all).

@@ -341,7 +341,12 @@ TEST(LineValidation, TheCellCountIsBoundedBeforeAnyCellIsBuilt) {
   const std::vector<std::string> huge = {"network.line.cell_spacing=10", "network.line.length=1e8"};
   EXPECT_EQ(error_with(kTwo, huge),
             "--set 'network.line.length=1e8': error: network.line.length / cell_spacing gives 1e+07 cells (1e+08 m / 10 "
-            "m); expected at most 1000000 cells: a larger cell_spacing or a shorter length");
+            "m); expected 1 to 1000000 cells: a larger cell_spacing or a shorter length");
+  // A length that rounds to no cell at all (it was `railcosim: failed: line: need 1 to 1000000
+  // cells`, exit 1, no position).
+  EXPECT_NE(error_with(kTwo, {"network.line.length=1e-320", "network.line.cell_spacing=1e6"})
+                .find("--set 'network.line.length=1e-320': error: network.line.length / cell_spacing gives 0 cells"),
+            std::string::npos);
   // A spacing so small that the count overflows any integer (validate died of std::bad_alloc).
   EXPECT_NE(error_with(kTwo, {"network.line.cell_spacing=1e-300"}).find("gives 5e+304 cells"), std::string::npos);
   // At the bound: accepted, its cells named.
