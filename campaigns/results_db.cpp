@@ -261,7 +261,7 @@ CampaignIdentity read_identity(const Connection& db) {
   if (const auto it = meta.find("value_text"); it == meta.end()) {
     id.scalar_text_values = false;  // an older railcosim's folder: flow YAML, quotes included
   } else if (it->second != "scalar") {
-    throw std::runtime_error(path + ": meta value_text is '" + it->second + "'; this railcosim knows 'scalar'");
+    not_a_campaign_database(path, "meta value_text '" + it->second + "'; this railcosim knows 'scalar'");
   }
   const std::string& planned = get("planned_runs");
   const auto [end, ec] = std::from_chars(planned.data(), planned.data() + planned.size(), id.planned_runs);
@@ -702,16 +702,16 @@ void merge_databases(const std::string& out_path, const std::vector<std::string>
       identity = id;
       continue;
     }
-    if (id.scalar_text_values != identity.scalar_text_values)
-      throw CampaignMismatchError(input_paths[k] + " and " + input_paths[0] +
-                                  " store swept text values in different forms (one was written by a railcosim "
-                                  "before value_text, with YAML quotes); they cannot be merged");
     if (id.sha256 != identity.sha256 || id.columns != identity.columns)
       throw CampaignMismatchError(input_paths[k] + " holds results of campaign '" + id.name + "' (sha256 " +
                                   short_sha(id.sha256) + ", columns " + list_text(id.columns) + ") but " +
                                   input_paths[0] + " holds '" + identity.name + "' (sha256 " +
                                   short_sha(identity.sha256) + ", columns " + list_text(identity.columns) +
                                   "): merge only the shards of one campaign");
+    if (id.scalar_text_values != identity.scalar_text_values)
+      throw CampaignMismatchError(input_paths[k] + " and " + input_paths[0] +
+                                  " store swept text values in different forms (one was written by a railcosim "
+                                  "before value_text, with YAML quotes); they cannot be merged");
     identity.planned_runs = std::max(identity.planned_runs, id.planned_runs);
   }
 

@@ -671,7 +671,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
     get(p, "name", n.name, at);
     get(p, "leader", n.leader, at);
     get(p, "followers", n.followers, at);
-    if (const nlohmann::json* g = member(p, "gains")) {
+    if (const nlohmann::json* g = object_member(p, "gains", at)) {
       get(*g, "L", n.L, at + "gains.");
       get(*g, "K", n.K, at + "gains.");
       get(*g, "synthesized", n.synthesized, at + "gains.");

@@ -440,6 +440,14 @@ TEST_F(ResultsDbTest, NotACampaignDatabaseIsRefused) {
   EXPECT_THROW(ResultsDb::open_read_only(path("other.sqlite")), NotACampaignDatabaseError);
   EXPECT_THROW(ResultsDb::open_read_only(path("missing.sqlite")), std::runtime_error);
   EXPECT_FALSE(fs::exists(path("missing.sqlite")));
+  // A value form this railcosim does not know (a newer one's folder) is refused the same way
+  // (it was a plain runtime_error: exit 1 instead of the documented 3 or 2).
+  { ResultsDb::create_or_open(path("newer.sqlite"), identity()); }
+  {
+    RawDb raw(path("newer.sqlite"), SQLITE_OPEN_READWRITE);
+    sqlite3_exec(raw.db, "UPDATE meta SET value = 'json' WHERE key = 'value_text'", nullptr, nullptr, nullptr);
+  }
+  EXPECT_THROW(ResultsDb::open_read_only(path("newer.sqlite")), NotACampaignDatabaseError);
 }
 
 TEST_F(ResultsDbTest, ASweptPathNamedLikeARunsColumnIsRefused) {

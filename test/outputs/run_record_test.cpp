@@ -181,6 +181,7 @@ TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
             "summary.json: 'gains.verification.checks[0].margin' is not a number");
   // These read as their defaults before and the report showed "L = []ᵀ", "- ``: ", "- s simulated".
   EXPECT_EQ(error_reading({{"gains", "K"}}), "summary.json: 'gains' is not an object");
+  EXPECT_EQ(error_reading({{"platoons", {{{"name", "a"}, {"gains", "K"}}}}}), "summary.json: 'platoons[0].gains' is not an object");
   EXPECT_EQ(error_reading({{"leader", {1, 2}}}), "summary.json: 'leader' is not an object");
   EXPECT_EQ(error_reading({{"condition31", 5}}), "summary.json: 'condition31' is not an object");
   EXPECT_EQ(error_reading({{"warnings", {1, 2}}}), "summary.json: 'warnings[0]' is not an object");
