@@ -684,7 +684,7 @@ void GsmrNetwork::reclassify() {
   for (std::size_t a : cutting_) elements.push_back(&element(windows_[a].target));
   if (elements.empty()) return;
   // Each element once. Their order only orders independent judgements (each writes its own row).
-  std::sort(elements.begin(), elements.end());
+  std::sort(elements.begin(), elements.end(), std::less<>());  // a total order over any pointers
   elements.erase(std::unique(elements.begin(), elements.end()), elements.end());
   const auto failed_only = [](const Element& el) { return el.failed > 0; };
   const std::vector<bool> baseline = reach(failed_only);
