@@ -182,14 +182,15 @@ TEST(LineAttacks, ASectionDeniesEveryCellCoveringItAndAPlatoonEveryRadioOfIt) {
   for (const Interval& i : in) EXPECT_TRUE(i.target == "section:60000-70000" || i.target == "platoon:p3");
 }
 
-std::string error_of(const std::string& yaml) {
+std::string error_with(const std::string& yaml, const std::vector<std::string>& overrides) {
   try {
-    load_scenario_text(yaml, "bad.yaml");
+    load_scenario_text(yaml, "bad.yaml", overrides);
   } catch (const ValidationError& e) {
     return e.what();
   }
   return "";
 }
+std::string error_of(const std::string& yaml) { return error_with(yaml, {}); }
 
 const char* kTwo = R"(name: two
 simulation: {duration: 10, sampling_period: 0.1}
@@ -234,15 +235,6 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   const auto at = text.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   return at == std::string::npos ? text : text.replace(at, from.size(), to);
-}
-
-std::string error_with(const std::string& yaml, const std::vector<std::string>& overrides) {
-  try {
-    load_scenario_text(yaml, "bad.yaml", overrides);
-  } catch (const ValidationError& e) {
-    return e.what();
-  }
-  return "";
 }
 
 // One platoon on explicit cells with a gap [10000, 12000), two RBCs.
