@@ -582,10 +582,11 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   get(j, "duration_s", r.duration_s, "");
   get(j, "sampling_period_s", r.sampling_period_s, "");
   get(j, "record_period_s", r.record_period_s, "");
-  // Durations a run had: positive and finite when given (null reads as NaN).
+  // Durations: finite and not negative (null reads as NaN). 0 is what a file without the key
+  // reads as, and what its record writes back: it must read again (the fuzzer's round trip).
   for (const auto& [key, value] : {std::pair{"duration_s", r.duration_s}, std::pair{"sampling_period_s", r.sampling_period_s},
                                    std::pair{"record_period_s", r.record_period_s}}) {
-    if (member(j, key) != nullptr && !(std::isfinite(value) && value > 0.0)) bad(key, "a positive number of seconds");
+    if (!(std::isfinite(value) && value >= 0.0)) bad(key, "a number of seconds >= 0");
   }
   get(j, "network", r.network, "");
   get(j, "network_summary", r.network_summary, "");

@@ -186,9 +186,18 @@ TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
   EXPECT_EQ(error_reading({{"condition31", 5}}), "summary.json: 'condition31' is not an object");
   EXPECT_EQ(error_reading({{"warnings", {1, 2}}}), "summary.json: 'warnings[0]' is not an object");
   EXPECT_EQ(error_reading({{"warnings", {{{"message", "m"}}}}}), "summary.json: 'warnings[0].code' is not a warning's code");
-  EXPECT_EQ(error_reading({{"duration_s", nullptr}}), "summary.json: 'duration_s' is not a positive number of seconds");
-  EXPECT_EQ(error_reading({{"record_period_s", 0}}), "summary.json: 'record_period_s' is not a positive number of seconds");
-  EXPECT_EQ(error_reading({{"sampling_period_s", -0.1}}), "summary.json: 'sampling_period_s' is not a positive number of seconds");
+  EXPECT_EQ(error_reading({{"duration_s", nullptr}}), "summary.json: 'duration_s' is not a number of seconds >= 0");
+  EXPECT_EQ(error_reading({{"record_period_s", -0.1}}), "summary.json: 'record_period_s' is not a number of seconds >= 0");
+  EXPECT_EQ(error_reading({{"sampling_period_s", 1e308 * 10.0}}),
+            "summary.json: 'sampling_period_s' is not a number of seconds >= 0");
+}
+
+// What is accepted reads back from its own summary.json (fuzz_run_folder's invariant: a file
+// without duration_s reads as 0 and writes 0, which a first version of the check above refused).
+TEST(RunRecord, ARecordReadFromAFileWithoutItsPeriodsReadsBackFromItsOwnJson) {
+  const RunRecord r = run_record_from_json(nlohmann::json{{"scenario_name", "old"}, {"diverged", false}});
+  EXPECT_EQ(r.duration_s, 0.0);
+  EXPECT_EQ(to_json(run_record_from_json(nlohmann::json::parse(to_json(r).dump()))).dump(), to_json(r).dump());
 }
 
 // The packets section is read into numbers: what the report's tables show must be there with its
