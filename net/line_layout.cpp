@@ -101,17 +101,8 @@ bool LineCoverage::regular_meets(double from_m, double to_m) const {
 }
 
 bool LineCoverage::covers(double x) const {
-  if (regular_) {
-    const double k = std::clamp(std::floor((x + 0.5 * overlap_m_) / spacing_m_), 0.0, static_cast<double>(count_ - 1));
-    for (double c = std::max(0.0, k - 1.0); c <= std::min(static_cast<double>(count_ - 1), k + 1.0); c += 1.0) {
-      const LineLayout::Cell cell = LineLayout::regular_cell(static_cast<std::size_t>(c), length_m_, spacing_m_, overlap_m_);
-      if (cell.from_m <= x && x < cell.to_m) return true;
-    }
-    return false;
-  }
-  const auto it = std::upper_bound(ranges_.begin(), ranges_.end(), x,
-                                   [](double v, const LineLayout::Cell& r) { return v < r.from_m; });
-  return it != ranges_.begin() && x < std::prev(it)->to_m;
+  // A cell [from, to) holds x iff it meets [x, the next double): from <= x < to.
+  return meets(x, std::nextafter(x, HUGE_VAL));
 }
 
 bool LineCoverage::meets(double from_m, double to_m) const {

@@ -334,17 +334,10 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
     r.trains.push_back(std::move(t));
   }
   // Every platoon's leader (one platoon: train 0), as fs.leader_sent counts their broadcasts.
-  r.leader = {fs.leader_sent, fs.identification_sent, 0, 0, {}};
-  for (const net::NodeId leader : scenarios::platoon_offsets(s)) {
-    const net::Counts lc = log.train(leader);
-    const DropCounts d = drops_of(lc);
-    r.leader.packets_copies += lc.copies;
-    r.leader.packets_delivered += lc.delivered;
-    r.leader.packets_dropped.attack += d.attack;
-    r.leader.packets_dropped.loss += d.loss;
-    r.leader.packets_dropped.queue += d.queue;
-    r.leader.packets_dropped.failure += d.failure;
-  }
+  const std::vector<net::NodeId> leaders = scenarios::platoon_offsets(s);
+  net::Counts lc;
+  for (const net::NodeId leader : leaders) lc += log.train(leader);
+  r.leader = {fs.leader_sent, fs.identification_sent, lc.copies, lc.delivered, drops_of(lc)};
   const auto& rows = sim.attack_rows();
   const auto& intervals = sim.intervals();
   for (std::size_t a = 0; a < rows.size(); ++a) {
@@ -388,10 +381,9 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
     r.gains.data_conditions_hold = sim.synthesis()->verification.data_conditions_hold;
   }
   r.gains.verification = std::move(verification);
-  const std::vector<net::NodeId> offsets = scenarios::platoon_offsets(s);
   for (std::size_t p = 0; p < s.platoons.size(); ++p) {
     const trains::ControlGains& pg = sim.fleet(p).config().gains;
-    r.platoons.push_back({s.platoons[p].name, offsets[p], static_cast<std::uint32_t>(s.platoons[p].followers.size()),
+    r.platoons.push_back({s.platoons[p].name, leaders[p], static_cast<std::uint32_t>(s.platoons[p].followers.size()),
                           {pg.l[0], pg.l[1]}, {pg.k[0], pg.k[1]}, s.platoons[p].gains.synthesize});
   }
   r.packets = packet_accounting(log);

@@ -720,11 +720,11 @@ TimelineTrain read_timeline_train(const YamlNode& node, const std::string& path,
 // platoons after the first (read_set_value checks the first's) must hold rho_min <= rho_max too.
 void check_set_for_platoons(const YamlNode& node, const Scenario& s, const TimelineAction& a,
                             std::vector<AmetsParams>& others) {
+  const bool min = a.parameter == "amets.rho_min";
+  if (!min && a.parameter != "amets.rho_max") return;  // the others have no cross-check
   for (std::size_t q = 0; q < others.size(); ++q) {
     AmetsParams& m = others[q];
-    if (a.parameter == "amets.rho_min") m.rho_min = a.value;
-    if (a.parameter == "amets.rho_max") m.rho_max = a.value;
-    if (a.parameter != "amets.rho_min" && a.parameter != "amets.rho_max") continue;  // no cross-check
+    (min ? m.rho_min : m.rho_max) = a.value;
     if (m.rho_min > m.rho_max) {
       fail(node.mark, "after this set platoon '" + s.platoons[q + 1].name + "' has amets.rho_min (" +
                           number_text(m.rho_min) + ") above amets.rho_max (" + number_text(m.rho_max) + ")",

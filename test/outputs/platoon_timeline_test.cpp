@@ -51,13 +51,18 @@ std::string error_of(const std::vector<std::string>& overrides) {
   return "";
 }
 
-// timeseries.csv's lines by train id (column 2).
-std::map<std::string, std::vector<std::string>> series_by_train(const Scenario& s) {
+// The run's CSV text as `write` (write_timeseries_csv, write_events_csv) gives it.
+std::string csv_of(const Scenario& s, void (*write)(const Simulation&, std::ostream&)) {
   Simulation sim(s, s.simulation.seed);
   sim.run(RunOptions{});
   std::ostringstream out;
-  write_timeseries_csv(sim, out);
-  std::istringstream in(out.str());
+  write(sim, out);
+  return out.str();
+}
+
+// timeseries.csv's lines by train id (column 2).
+std::map<std::string, std::vector<std::string>> series_by_train(const Scenario& s) {
+  std::istringstream in(csv_of(s, write_timeseries_csv));
   std::map<std::string, std::vector<std::string>> rows;
   std::string line;
   std::getline(in, line);  // header
@@ -125,12 +130,8 @@ TEST(PlatoonTimeline, APlatoonsLeaderProfileIsCheckedWhereItIsWritten) {
 
 TEST(PlatoonTimeline, LeaderBrakeIsLoggedForEveryLeader) {
   const Scenario s = two({"timeline=[{at: 2, action: leader_brake, speed: 70, decel: 1}]"});
-  Simulation sim(s, s.simulation.seed);
-  sim.run(RunOptions{});
-  std::ostringstream out;
-  write_events_csv(sim, out);
   std::vector<std::string> brakes;
-  std::istringstream in(out.str());
+  std::istringstream in(csv_of(s, write_events_csv));
   for (std::string line; std::getline(in, line);) {
     if (line.find(",leader_brake,") != std::string::npos) brakes.push_back(line);
   }
