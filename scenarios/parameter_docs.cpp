@@ -1,9 +1,11 @@
 #include "scenarios/parameter_docs.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
 #include <optional>
+#include <string_view>
 
 #include "scenarios/parameter_archives.h"
 #include "scenarios/scenario_parameters.h"
@@ -202,6 +204,75 @@ std::string update_parameter_tables(const std::string& doc) {
     out.replace(begin + open.size(), end - begin - open.size(), parameter_table_markdown(section));
   }
   return out;
+}
+
+std::vector<std::string> parameter_marker_problems(const std::string& doc) {
+  const std::vector<std::string> sections = parameter_sections();
+  const auto declared = [&sections](const std::string& name) {
+    return std::find(sections.begin(), sections.end(), name) != sections.end();
+  };
+  const auto position = [&doc](std::size_t at) {
+    const std::size_t line = 1 + static_cast<std::size_t>(std::count(doc.begin(), doc.begin() + at, '\n'));
+    const std::size_t newline = doc.rfind('\n', at);  // at is a '<', never a newline
+    const std::size_t col = newline == std::string::npos ? at + 1 : at - newline;
+    return std::to_string(line) + ":" + std::to_string(col) + ": ";
+  };
+  std::vector<std::string> problems;
+  std::vector<std::string> seen;
+  std::optional<std::pair<std::string, std::size_t>> open;  // the block being read
+  constexpr std::string_view kOpen = "<!-- params:", kClose = "<!-- /params:";
+  std::size_t markers = 0;
+  for (std::size_t at = doc.find("<!-- "); at != std::string::npos; at = doc.find("<!-- ", at + 1)) {
+    const bool closing = doc.compare(at, kClose.size(), kClose) == 0;
+    if (!closing && doc.compare(at, kOpen.size(), kOpen) != 0) continue;
+    ++markers;
+    const std::size_t name_at = at + (closing ? kClose.size() : kOpen.size());
+    const std::size_t end = doc.find(" -->", name_at);
+    const std::size_t eol = doc.find('\n', name_at);
+    if (end == std::string::npos || (eol != std::string::npos && eol < end)) {
+      problems.push_back(position(at) + "a params marker not closed on its line; expected <!-- " +
+                         std::string(closing ? "/" : "") + "params:SECTION -->");
+      continue;
+    }
+    const std::string name = doc.substr(name_at, end - name_at);
+    if (!declared(name)) {
+      problems.push_back(position(at) + "unknown params section '" + name + "'; expected one of: " +
+                         [&sections] {
+                           std::string list;
+                           for (const std::string& s : sections) list += (list.empty() ? "" : ", ") + s;
+                           return list;
+                         }());
+      continue;
+    }
+    if (!closing) {
+      if (open) problems.push_back(position(open->second) + "<!-- params:" + open->first +
+                                   " --> is not closed before the next block; expected <!-- /params:" +
+                                   open->first + " -->");
+      if (std::find(seen.begin(), seen.end(), name) != seen.end()) {
+        problems.push_back(position(at) + "section '" + name + "' is marked twice; expected one block per section");
+      }
+      seen.push_back(name);
+      if (doc.compare(end + 4, 1, "\n") != 0) {
+        problems.push_back(position(at) + "text after <!-- params:" + name +
+                           " --> on its line; expected the marker alone on its line");
+      }
+      open.emplace(name, at);
+    } else if (!open || open->first != name) {
+      problems.push_back(position(at) + "<!-- /params:" + name + " --> closes no open block; expected <!-- params:" +
+                         name + " --> before it");
+    } else {
+      open.reset();
+    }
+  }
+  if (open) {
+    problems.push_back(position(open->second) + "<!-- params:" + open->first +
+                       " --> is never closed; expected <!-- /params:" + open->first + " -->");
+  }
+  if (markers == 0) {
+    problems.push_back("1:1: no <!-- params:SECTION --> marker; expected at least one block to update "
+                       "(see docs/scenarios.md)");
+  }
+  return problems;
 }
 
 }  // namespace railcosim::scenarios

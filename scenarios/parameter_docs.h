@@ -29,5 +29,9 @@ std::string parameter_table_markdown(const std::string& section);
 std::string parameter_tables_markdown();
 // `doc` with each marked block replaced by the current table (unknown sections are left alone).
 std::string update_parameter_tables(const std::string& doc);
+// What is wrong with the markers of `doc`, one "LINE:COL: what, expected what" per problem: a
+// marker of no declared section, an opening marker without its closing one (or the reverse), a
+// section marked twice, or no marker at all. Empty: update_parameter_tables() does what it says.
+std::vector<std::string> parameter_marker_problems(const std::string& doc);
 
 }  // namespace railcosim::scenarios

@@ -28,6 +28,9 @@ add_test(NAME cli_run_set_changes_the_run
           --no-report --out ${SET_OUT}/short)
 add_test(NAME cli_params_prints_the_declared_tables
   COMMAND ${SET_CHECK} 0 "| `rho_max` | – | `0.3` | (0, 1] |" - $<TARGET_FILE:railcosim> params --markdown)
+add_test(NAME cli_params_update_writes_whole_or_not_at_all_and_refuses_bad_markers
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/cli_params_update_check.sh $<TARGET_FILE:railcosim>
+          ${PROJECT_SOURCE_DIR}/docs/scenarios.md ${PROJECT_BINARY_DIR}/test-cli-params-update)
 # --seed takes a whole number in [0, 2^64 - 1]: -1 wrapped to 2^64 - 1 before (issue 10).
 add_test(NAME cli_run_negative_seed_exits_2_and_writes_nothing
   COMMAND ${SET_CHECK} 2 "--seed: -1 is not a seed; expected a whole number in [0, 18446744073709551615]"

@@ -200,7 +200,7 @@ int do_report(const std::string& dir) {
 }
 
 // `railcosim params`: the declared parameters (scenarios/parameter_docs.h). --update FILE rewrites
-// the marked tables of a Markdown file (docs/scenarios.md) in place.
+// the marked tables of a Markdown file (docs/scenarios.md): written whole and renamed.
 int do_params(const std::string& update_file) {
   if (update_file.empty()) {
     std::cout << railcosim::scenarios::parameter_tables_markdown();
@@ -213,8 +213,22 @@ int do_params(const std::string& update_file) {
   }
   std::ostringstream text;
   text << in.rdbuf();
+  if (in.bad()) {
+    std::cerr << "railcosim: cannot read " << update_file << "\n";
+    return kInvalid;
+  }
+  const std::vector<std::string> problems = railcosim::scenarios::parameter_marker_problems(text.str());
+  for (const std::string& p : problems) std::cerr << update_file << ":" << p << "\n";
+  if (!problems.empty()) return kInvalid;  // nothing written
   const std::string updated = railcosim::scenarios::update_parameter_tables(text.str());
-  if (updated != text.str()) std::ofstream(update_file, std::ios::binary) << updated;
+  if (updated != text.str()) {
+    // Through a symbolic link to its file, written whole and renamed (a failure leaves the
+    // document as it was), with the document's permissions.
+    const std::filesystem::path target = std::filesystem::canonical(update_file);
+    const std::filesystem::perms mode = std::filesystem::status(target).permissions();
+    railcosim::outputs::write_file_atomically(target.string(), updated);
+    std::filesystem::permissions(target, mode);
+  }
   std::cout << update_file << (updated == text.str() ? ": up to date\n" : ": tables updated\n");
   return kOk;
 }
