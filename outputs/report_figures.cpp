@@ -97,9 +97,13 @@ void convert(const std::string& rsvg, const fs::path& svg, const fs::path& out, 
 
 }  // namespace
 
-void check_figures_folder(const std::string& out_text) {
+void check_figures_folder(const std::string& out_text, const std::string& run_dir) {
   const fs::path out = folder_path(out_text);
   std::error_code ec;
+  if (!run_dir.empty() && fs::weakly_canonical(out, ec) == fs::weakly_canonical(folder_path(run_dir), ec)) {
+    throw OutputExistsError("--figures " + out_text + " is the run's own folder (--out " + run_dir +
+                            "); give another folder for the figures, e.g. " + out.string() + "-figures");
+  }
   const fs::file_status st = fs::symlink_status(out, ec);
   if (!fs::exists(st)) return;
   if (!fs::is_directory(st)) {

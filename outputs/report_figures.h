@@ -23,7 +23,9 @@ struct FigureFiles {
 FigureFiles write_figures(const std::string& run_dir, const std::string& out_dir);
 
 // The check write_figures makes of `out_dir` first (OutputExistsError), for a caller that wants
-// to refuse it before a run (`railcosim run --figures`).
-void check_figures_folder(const std::string& out_dir);
+// to refuse it before a run (`railcosim run --figures`). With `run_dir`, also refuses a figures
+// folder that is the run folder itself (the run would write it, and the figures then find it
+// full of files that are not theirs).
+void check_figures_folder(const std::string& out_dir, const std::string& run_dir = {});
 
 }  // namespace railcosim::outputs

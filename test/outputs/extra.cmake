@@ -48,6 +48,9 @@ if(TARGET railcosim)
   # ours is refused before the run (exit 3, no run folder, the folder untouched).
   add_test(NAME cli_run_figures_writes_the_papers_figure_set_in_one_command
     COMMAND sh -c "rm -rf ${_rc_out}/fig-run ${_rc_out}/fig-set ${_rc_out}/fig-mine ${_rc_out}/fig-run2 && $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/fig-run --figures ${_rc_out}/fig-set > /dev/null && for f in fig09-velocity-error fig10-position-error fig11-velocity fig12-position fig13-trigger-interval; do test -s ${_rc_out}/fig-set/$f.svg || exit 1; done && mkdir -p ${_rc_out}/fig-mine && echo mine > ${_rc_out}/fig-mine/notes.txt && { $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --out ${_rc_out}/fig-run2 --figures ${_rc_out}/fig-mine 2> ${_rc_out}-fig-mine.err; test $? -eq 3; } && test ! -e ${_rc_out}/fig-run2 && test \"$(cat ${_rc_out}/fig-mine/notes.txt)\" = mine && grep -q 'did not write figures into' ${_rc_out}-fig-mine.err")
+  # `run --out X --figures X`: refused before the run (it ran, wrote X whole, then exited 3).
+  add_test(NAME cli_run_figures_into_the_run_folder_is_refused_before_the_run
+    COMMAND sh -c "rm -rf ${_rc_out}/fig-same && { $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/no-attack.yaml --set simulation.duration=1 --out ${_rc_out}/fig-same --figures ${_rc_out}/fig-same/ 2> ${_rc_out}-fig-same.err; test $? -eq 3; } && test ! -e ${_rc_out}/fig-same && grep -q \"is the run's own folder (--out ${_rc_out}/fig-same)\" ${_rc_out}-fig-same.err")
   # tools/check-output-identity.sh: a copy of the binary under another path writes the same files
   # (the version, wall time and binary path masked); a run with another seed is told apart (exit
   # 1, the differing files named: on the realistic network the seed changes the data files too).

@@ -143,7 +143,7 @@ int do_run(const std::string& path, const std::vector<std::string>& overrides, r
   using namespace railcosim;
   const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
   scenarios::check_run_budget(s, scenarios::estimate_run(s, options.slice_s, options.slice_rows, options.write_report), budget);  // before anything is written
-  if (!figures_dir.empty()) outputs::check_figures_folder(figures_dir);  // refused before the run, not after
+  if (!figures_dir.empty()) outputs::check_figures_folder(figures_dir, options.out_dir);  // before the run, not after
   // Whether a progress line is open on stderr (an error message must start on a line of its own).
   auto progress_open = std::make_shared<bool>(false);
   if (s.simulation.duration_s >= 10.0) {
