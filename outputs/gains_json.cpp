@@ -100,12 +100,14 @@ Json gains_json(const scenarios::Scenario& s, bool& feasible) {
     feasible = r.feasible;
     if (r.feasible) L = r.L, K = r.K;
   }
-  out["gains"] = {{"L", vector_of(L)}, {"K", vector_of(K)}, {"synthesized", s.gains.synthesize}};
   if (!feasible) {
+    // No gains: the run would fail (exit 1) rather than use the scenario's defaults.
+    out["gains"] = nullptr;
     out["certificate"] = nullptr;
     out["verify"] = nullptr;
     return out;
   }
+  out["gains"] = {{"L", vector_of(L)}, {"K", vector_of(K)}, {"synthesized", s.gains.synthesize}};
   // Synthesized gains: the search's own certificate (it may have lowered ε to find them);
   // certifying them again at the problem's ε would contradict it.
   out["certificate"] = certificate_of(s.gains.synthesize ? r.certificate : synthesis::certify(problem, L, K, options));

@@ -113,6 +113,20 @@ TEST(GainsJson, SynthesizedGainsCarryTheSearchsCertificateNotACertificationAtThe
   EXPECT_EQ(doc["certificate"], doc["synthesis"]["certificate"]);
 }
 
+TEST(GainsJson, AFailedSynthesisReportsNoGains) {
+  // No design within a pole bound of 1e-9 /s: exit 1, and `gains` must not show the scenario's
+  // default gains as if synthesized (it said {"L":[2,2],"K":[0.25,1],"synthesized":true}).
+  const auto [out, status] = run("gains " + kSource +
+                                 "/scenarios/paper/no-attack.yaml --json --set gains=synthesize --set lmi.pole_max=1e-9");
+  ASSERT_EQ(status, 1);
+  const nlohmann::json doc = nlohmann::json::parse(out);
+  EXPECT_FALSE(doc["synthesis"]["feasible"].get<bool>());
+  EXPECT_TRUE(doc["synthesis"]["L"].is_null());
+  EXPECT_TRUE(doc["gains"].is_null()) << doc["gains"].dump();
+  EXPECT_TRUE(doc["certificate"].is_null());
+  EXPECT_TRUE(doc["verify"].is_null());
+}
+
 }  // namespace
 
 #endif  // RAILCOSIM_CLI
