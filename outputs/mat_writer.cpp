@@ -226,7 +226,8 @@ class CsvColumns {
       Column& col = columns_[c];
       names.push_back(mat_field_name(header_[c]));
       if (col.text) {
-        size_t dims[2] = {col.width ? rows_ : 0, col.width};
+        // rows x 0 when every field is empty: a row per record, as the other columns have.
+        size_t dims[2] = {rows_, col.width};
         values.push_back(Var(check(matio().VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT16, 2, dims,
                                                  col.matrix.empty() ? nullptr : col.matrix.data(), MAT_F_DONT_COPY_DATA),
                                    "a char column")));

@@ -461,6 +461,31 @@ TEST(MatExport, EventsAndPacketsAreTheColumnsOfTheirCsvFiles) {
   EXPECT_GT(packets, 100u);
 }
 
+TEST(MatExport, ATextColumnWithEveryFieldEmptyHasARowPerRecord) {
+  // The ideal network names no link: packets.link is empty in every row. It was stored 0x0, so
+  // that packets.link(mask, :) failed in MATLAB where the other columns have a row per copy.
+  const std::string text = "base: " + (kSource / "scenarios/paper/no-attack.yaml").string() +
+                           "\nsimulation: {duration: 2}\noutputs: {mat: true}\n";
+  const fs::path dir = run_once("mat-empty-text", scenarios::load_scenario_text(text, (kWork / "ideal.yaml").string()));
+  CsvReader csv((dir / "packets.csv").string());
+  std::size_t rows = 0;
+  while (csv.next()) {
+    ASSERT_EQ(csv.field(csv.column("link")), "") << "the case needs a link column without text";
+    ++rows;
+  }
+  ASSERT_GT(rows, 10u);
+  mat_t* mat = Mat_Open((dir / "results.mat").c_str(), MAT_ACC_RDONLY);
+  ASSERT_NE(mat, nullptr);
+  const MatVar packets(Mat_VarRead(mat, "packets"));
+  Mat_Close(mat);
+  ASSERT_NE(packets, nullptr);
+  const matvar_t* link = Mat_VarGetStructFieldByName(packets.get(), "link", 0);
+  ASSERT_NE(link, nullptr);
+  EXPECT_EQ(link->class_type, MAT_C_CHAR);
+  EXPECT_EQ(link->dims[0], rows);
+  EXPECT_EQ(link->dims[1], 0u);
+}
+
 TEST(MatExport, AWriteErrorIsAWriteErrorNamingTheFileAndLeavesNothing) {
   const fs::path dir = kWork / "mat-full";
   fs::remove_all(dir);
