@@ -59,8 +59,8 @@ class ReportSeries {
   const std::map<std::int64_t, ThinnedPoints>& inter_event() const { return inter_event_; }
   std::size_t series_cap() const { return series_cap_; }
 
-  // Whether the time plots / the inter-event plot have a source (a run always does; a run folder
-  // only if it has timeseries.csv / events.csv).
+  // Whether the time plots / the inter-event plot have a source: timeseries.csv / events.csv in
+  // the run folder (a run sets them from outputs.files, so that its report is its folder's).
   bool has_timeseries = true;
   bool has_events = true;
 

@@ -32,6 +32,10 @@ RunStreams::RunStreams(scenarios::Simulation& sim, const std::string& dir, bool 
   series_table_ = sim.recorder().find(prefix + "series");
   events_table_ = sim.recorder().find(prefix + "events");
   if (series_table_) series_handed_.emplace(series_table_->name(), series_table_->columns());
+  // The report of the run is the one `railcosim report` makes of its folder: no time plots
+  // without timeseries.csv, no trigger-interval plot without events.csv (docs/outputs.md).
+  series_.has_timeseries = o.timeseries;
+  series_.has_events = o.events;
   auto open = [&](const char* name) {
     files_.emplace_back(name);
     return std::make_unique<BufferedFile>((fs::path(dir) / name).string());

@@ -51,6 +51,10 @@ if(TARGET railcosim)
   # `run --out X --figures X`: refused before the run (it ran, wrote X whole, then exited 3).
   add_test(NAME cli_run_figures_into_the_run_folder_is_refused_before_the_run
     COMMAND sh -c "rm -rf ${_rc_out}/fig-same && { $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/no-attack.yaml --set simulation.duration=1 --out ${_rc_out}/fig-same --figures ${_rc_out}/fig-same/ 2> ${_rc_out}-fig-same.err; test $? -eq 3; } && test ! -e ${_rc_out}/fig-same && grep -q \"is the run's own folder (--out ${_rc_out}/fig-same)\" ${_rc_out}-fig-same.err")
+  # The run's report is the one `report DIR` makes of its folder, with outputs.files leaving out
+  # timeseries.csv (the run's report had the time plots, the folder's did not).
+  add_test(NAME cli_run_report_is_the_report_of_its_folder_without_timeseries
+    COMMAND sh -c "rm -rf ${_rc_out}/no-ts ${_rc_out}/no-ts-copy && $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/paper/attack-train3.yaml --set simulation.duration=40 --set 'outputs.files=[events, packets]' --out ${_rc_out}/no-ts > /dev/null && cp -r ${_rc_out}/no-ts ${_rc_out}/no-ts-copy && $<TARGET_FILE:railcosim> report ${_rc_out}/no-ts-copy > /dev/null && cmp ${_rc_out}/no-ts/report.md ${_rc_out}/no-ts-copy/report.md && cmp ${_rc_out}/no-ts/report.html ${_rc_out}/no-ts-copy/report.html && grep -q 'timeseries.csv was not written' ${_rc_out}/no-ts/report.html")
   # tools/check-output-identity.sh: a copy of the binary under another path writes the same files
   # (the version, wall time and binary path masked); a run with another seed is told apart (exit
   # 1, the differing files named: on the realistic network the seed changes the data files too).
