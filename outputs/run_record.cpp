@@ -82,6 +82,7 @@ namespace {
 
 // --- reading summary.json back --------------------------------------------------------------
 // Each getter: a missing key keeps the default; a value of the wrong type is an error naming it.
+// (The keys every run writes are required first, in run_record_from_json.)
 [[noreturn]] void bad(const std::string& where, const char* what) {
   throw std::runtime_error("summary.json: '" + where + "' is not " + what);
 }
@@ -562,6 +563,12 @@ void write_summary_json(const RunRecord& record, const std::string& path) {
 
 RunRecord run_record_from_json(const nlohmann::json& j) {
   if (!j.is_object()) throw std::runtime_error("summary.json: not a JSON object");
+  // What every run has written since run folders carry their marker (2026-12-15): without one
+  // the report would state the default as a fact ("no attack", "no warning", 0 followers).
+  for (const char* key : {"scenario", "seed", "railcosim_version", "duration_s", "sampling_period_s", "network",
+                          "diverged", "trains", "leader", "attacks", "condition31", "gains", "warnings", "files"}) {
+    if (member(j, key) == nullptr) missing(key);
+  }
   RunRecord r;
   get(j, "scenario", r.provenance.scenario, "");
   get(j, "scenario_name", r.provenance.scenario_name, "");
@@ -589,6 +596,7 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   get(j, "divergence_limit_m", r.divergence_limit_m, "");
   r.trains = read_list<TrainNumbers>(array_at(j, "trains"), "trains", [](const nlohmann::json& t, const std::string& at) {
     TrainNumbers n;
+    if (member(t, "id") == nullptr) missing(at + "id");
     get(t, "id", n.id, at);
     get(t, "samples", n.samples, at);
     get(t, "packets_sent", n.packets_sent, at);

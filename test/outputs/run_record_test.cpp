@@ -143,13 +143,24 @@ TEST(RunRecord, AMarginThatIsNotFiniteIsWrittenAsNullAndReadBackAsNaN) {
   EXPECT_EQ(to_json(back).dump(), j.dump());
 }
 
+// The keys every run has written since run folders carry their marker, with `keys` over them.
+nlohmann::json with_required(const nlohmann::json& keys) {
+  nlohmann::json j = {{"scenario", "s.yaml"}, {"seed", 1},        {"railcosim_version", "v"}, {"duration_s", 1.0},
+                      {"sampling_period_s", 0.1}, {"network", "ideal"}, {"diverged", false}, {"trains", nlohmann::json::array()},
+                      {"leader", nlohmann::json::object()}, {"attacks", nlohmann::json::array()},
+                      {"condition31", nlohmann::json::object()}, {"gains", nlohmann::json::object()},
+                      {"warnings", nlohmann::json::array()}, {"files", nlohmann::json::array()}};
+  for (const auto& [key, value] : keys.items()) j[key] = value;
+  return j;
+}
+
 TEST(RunRecord, AFolderWrittenBeforeTheNewKeysReadsWithTheirDefaults) {
-  const RunRecord r = run_record_from_json(nlohmann::json{{"scenario_name", "old"}, {"gains", {{"L", {2, 2}}}}});
+  const RunRecord r = run_record_from_json(with_required({{"scenario_name", "old"}, {"gains", {{"L", {2, 2}}}}}));
   EXPECT_EQ(r.provenance.scenario_description, "");
   EXPECT_EQ(r.network_summary, "");
   EXPECT_TRUE(r.timeline.empty());
   EXPECT_FALSE(r.gains.verification.has_value());
-  EXPECT_FALSE(run_record_from_json(nlohmann::json{{"gains", {{"verification", nullptr}}}}).gains.verification);
+  EXPECT_FALSE(run_record_from_json(with_required({{"gains", {{"verification", nullptr}}}})).gains.verification);
 }
 
 std::string error_reading(const nlohmann::json& j) {
@@ -161,42 +172,63 @@ std::string error_reading(const nlohmann::json& j) {
   return "(no error)";
 }
 
+// The error reading a complete file with `keys` over it.
+std::string error_reading_over(const nlohmann::json& keys) { return error_reading(with_required(keys)); }
+
 TEST(RunRecord, AWrongTypeInSummaryJsonIsAnErrorNamingTheKey) {
-  EXPECT_EQ(error_reading({{"trains", {{{"id", 1}, {"samples", "many"}}}}}),
+  EXPECT_EQ(error_reading_over({{"trains", {{{"id", 1}, {"samples", "many"}}}}}),
             "summary.json: 'trains[0].samples' is not a non-negative integer");
-  EXPECT_EQ(error_reading({{"scenario_description", 3}}), "summary.json: 'scenario_description' is not a string");
-  EXPECT_EQ(error_reading({{"network_summary", {1}}}), "summary.json: 'network_summary' is not a string");
-  EXPECT_EQ(error_reading({{"timeline", "none"}}), "summary.json: 'timeline' is not an array");
-  EXPECT_EQ(error_reading({{"timeline", {7}}}), "summary.json: 'timeline[0]' is not an object");
-  EXPECT_EQ(error_reading({{"timeline", {{{"t_s", "31"}}}}}), "summary.json: 'timeline[0].t_s' is not a number");
-  EXPECT_EQ(error_reading({{"timeline", {{{"t_s", 31}, {"action", "gust"}, {"detail", false}}}}}),
+  EXPECT_EQ(error_reading_over({{"scenario_description", 3}}), "summary.json: 'scenario_description' is not a string");
+  EXPECT_EQ(error_reading_over({{"network_summary", {1}}}), "summary.json: 'network_summary' is not a string");
+  EXPECT_EQ(error_reading_over({{"timeline", "none"}}), "summary.json: 'timeline' is not an array");
+  EXPECT_EQ(error_reading_over({{"timeline", {7}}}), "summary.json: 'timeline[0]' is not an object");
+  EXPECT_EQ(error_reading_over({{"timeline", {{{"t_s", "31"}}}}}), "summary.json: 'timeline[0].t_s' is not a number");
+  EXPECT_EQ(error_reading_over({{"timeline", {{{"t_s", 31}, {"action", "gust"}, {"detail", false}}}}}),
             "summary.json: 'timeline[0].detail' is not a string");
-  EXPECT_EQ(error_reading({{"gains", {{"verification", "yes"}}}}),
+  EXPECT_EQ(error_reading_over({{"gains", {{"verification", "yes"}}}}),
             "summary.json: 'gains.verification' is not an object or null");
-  EXPECT_EQ(error_reading({{"gains", {{"verification", {{"gains_accepted", 1}}}}}}),
+  EXPECT_EQ(error_reading_over({{"gains", {{"verification", {{"gains_accepted", 1}}}}}}),
             "summary.json: 'gains.verification.gains_accepted' is not true or false");
-  EXPECT_EQ(error_reading({{"gains", {{"verification", {{"checks", {{"name", "x"}}}}}}}}),
+  EXPECT_EQ(error_reading_over({{"gains", {{"verification", {{"checks", {{"name", "x"}}}}}}}}),
             "summary.json: 'gains.verification.checks' is not an array");
-  EXPECT_EQ(error_reading({{"gains", {{"verification", {{"checks", {{{"name", "x"}, {"margin", "big"}}}}}}}}}),
+  EXPECT_EQ(error_reading_over({{"gains", {{"verification", {{"checks", {{{"name", "x"}, {"margin", "big"}}}}}}}}}),
             "summary.json: 'gains.verification.checks[0].margin' is not a number");
   // These read as their defaults before and the report showed "L = []ᵀ", "- ``: ", "- s simulated".
-  EXPECT_EQ(error_reading({{"gains", "K"}}), "summary.json: 'gains' is not an object");
-  EXPECT_EQ(error_reading({{"platoons", {{{"name", "a"}, {"gains", "K"}}}}}), "summary.json: 'platoons[0].gains' is not an object");
-  EXPECT_EQ(error_reading({{"leader", {1, 2}}}), "summary.json: 'leader' is not an object");
-  EXPECT_EQ(error_reading({{"condition31", 5}}), "summary.json: 'condition31' is not an object");
-  EXPECT_EQ(error_reading({{"warnings", {1, 2}}}), "summary.json: 'warnings[0]' is not an object");
-  EXPECT_EQ(error_reading({{"warnings", {{{"message", "m"}}}}}), "summary.json: 'warnings[0].code' is not a warning's code");
-  EXPECT_EQ(error_reading({{"duration_s", nullptr}}), "summary.json: 'duration_s' is not a number of seconds >= 0");
-  EXPECT_EQ(error_reading({{"record_period_s", -0.1}}), "summary.json: 'record_period_s' is not a number of seconds >= 0");
-  EXPECT_EQ(error_reading({{"sampling_period_s", 1e308 * 10.0}}),
+  EXPECT_EQ(error_reading_over({{"gains", "K"}}), "summary.json: 'gains' is not an object");
+  EXPECT_EQ(error_reading_over({{"platoons", {{{"name", "a"}, {"gains", "K"}}}}}), "summary.json: 'platoons[0].gains' is not an object");
+  EXPECT_EQ(error_reading_over({{"leader", {1, 2}}}), "summary.json: 'leader' is not an object");
+  EXPECT_EQ(error_reading_over({{"condition31", 5}}), "summary.json: 'condition31' is not an object");
+  EXPECT_EQ(error_reading_over({{"warnings", {1, 2}}}), "summary.json: 'warnings[0]' is not an object");
+  EXPECT_EQ(error_reading_over({{"warnings", {{{"message", "m"}}}}}), "summary.json: 'warnings[0].code' is not a warning's code");
+  EXPECT_EQ(error_reading_over({{"duration_s", nullptr}}), "summary.json: 'duration_s' is not a number of seconds >= 0");
+  EXPECT_EQ(error_reading_over({{"record_period_s", -0.1}}), "summary.json: 'record_period_s' is not a number of seconds >= 0");
+  EXPECT_EQ(error_reading_over({{"sampling_period_s", 1e308 * 10.0}}),
             "summary.json: 'sampling_period_s' is not a number of seconds >= 0");
 }
 
+// A key every run writes, missing, is damage: the report showed the default as a fact (no
+// attack, no warning, 0 followers) with exit 0. Keys added later (timeline, packets, ...) are not.
+TEST(RunRecord, AKeyEveryRunWritesIsRequired) {
+  EXPECT_EQ(error_reading(with_required({})), "(no error)");
+  for (const char* key : {"scenario", "seed", "railcosim_version", "duration_s", "sampling_period_s", "network",
+                          "diverged", "trains", "leader", "attacks", "condition31", "gains", "warnings", "files"}) {
+    nlohmann::json j = with_required({});
+    j.erase(key);
+    EXPECT_EQ(error_reading(j), std::string("summary.json: '") + key + "' is missing");
+  }
+  EXPECT_EQ(error_reading(with_required({{"trains", {{{"samples", 3}}}}})), "summary.json: 'trains[0].id' is missing");
+  const RunRecord r = run_into(scenario("paper/attack-train3.yaml", 5), "required-keys");
+  nlohmann::json written = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  EXPECT_EQ(error_reading(written), "(no error)");
+  written.erase("warnings");
+  EXPECT_EQ(error_reading(written), "summary.json: 'warnings' is missing");
+}
+
 // What is accepted reads back from its own summary.json (fuzz_run_folder's invariant: a file
-// without duration_s reads as 0 and writes 0, which a first version of the check above refused).
+// without record_period_s reads as 0 and writes 0, which a first version of the check above refused).
 TEST(RunRecord, ARecordReadFromAFileWithoutItsPeriodsReadsBackFromItsOwnJson) {
-  const RunRecord r = run_record_from_json(nlohmann::json{{"scenario_name", "old"}, {"diverged", false}});
-  EXPECT_EQ(r.duration_s, 0.0);
+  const RunRecord r = run_record_from_json(with_required({{"scenario_name", "old"}}));  // no record_period_s
+  EXPECT_EQ(r.record_period_s, 0.0);
   EXPECT_EQ(to_json(run_record_from_json(nlohmann::json::parse(to_json(r).dump()))).dump(), to_json(r).dump());
 }
 
