@@ -24,6 +24,7 @@
 #include "outputs/mat_writer.h"
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
+#include "outputs/run_folder_marker.h"
 #include "outputs/run_streams.h"
 #include "scenarios/simulation.h"
 
@@ -31,7 +32,7 @@ namespace railcosim::outputs {
 namespace {
 namespace fs = std::filesystem;
 
-constexpr const char* kMarker = ".railcosim-run";
+constexpr const char* kMarker = kRunFolderMarker;
 
 // What is at a path, without following a symbolic link. Throws WriteError if it cannot be told.
 fs::file_status status_of(const fs::path& p) {
@@ -48,15 +49,7 @@ bool is_empty_folder(const fs::path& p) {
   return fs::is_empty(p, ec) && !ec;
 }
 
-// A folder railcosim wrote: it holds the marker (a regular file whose text starts so).
-bool has_marker(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_regular_file(fs::symlink_status(dir / kMarker, ec))) return false;
-  std::ifstream in(dir / kMarker, std::ios::binary);
-  std::string first;
-  std::getline(in, first);
-  return first.rfind("railcosim run folder", 0) == 0;
-}
+bool has_marker(const fs::path& dir) { return has_run_folder_marker(dir); }
 
 const char* kind_of(const fs::file_status& s) {
   switch (s.type()) {

@@ -197,5 +197,36 @@ TEST(ReportOfAFolder, ANullNumberInSummaryJsonIsShownAsMissingNotACrash) {
   EXPECT_TRUE(fs::exists(dir / "report.html"));
 }
 
+// report.html and report.md replace files of those names: only in a folder railcosim wrote. A
+// summary.json of the user's ({} or anything else) in a folder without the marker made `report`
+// overwrite the user's report.html (exit 0).
+TEST(ReportOfAFolder, AFolderWithoutTheRunMarkerIsNotWrittenInto) {
+  const fs::path dir = kWork / "not-ours";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  put(dir / "summary.json", slurp(fresh_run("not-ours-source") / "summary.json"));
+  put(dir / "report.html", "MINE");
+  try {
+    write_report(dir.string());
+    FAIL() << "no error";
+  } catch (const OutputExistsError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a folder railcosim run wrote (no .railcosim-run in it)"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(slurp(dir / "report.html"), "MINE");
+  EXPECT_FALSE(fs::exists(dir / "report.md"));
+}
+
+// live.json listed in `files` but not there: "missing", as for the CSVs (it said "not valid JSON
+// ... line 1, column 1").
+TEST(ReportOfAFolder, ALiveJsonListedButAbsentIsMissing) {
+  const fs::path dir = fresh_run("live-json-missing");
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(slurp(dir / "summary.json"));
+  j["files"].push_back("live.json");
+  put(dir / "summary.json", j.dump(2));
+  const std::string e = report_error(dir);
+  EXPECT_EQ(e, (dir / "live.json").string() + ": error: missing (summary.json lists it in `files`)");
+}
+
 }  // namespace
 }  // namespace railcosim::outputs
