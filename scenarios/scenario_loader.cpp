@@ -97,6 +97,16 @@ YamlNode resolve(YamlNode tree, const std::string& file, std::vector<std::string
 }
 
 // ---- sections ---------------------------------------------------------------------------------
+// The readers of the sections a platoons[] entry may hold take `in`, the mapping the section is a
+// key of (the top level, or the entry), and name every key through it: in.path_of("trains") is
+// "trains" at the top level and "platoons[3].trains" in the fourth platoon, so a message says
+// which platoon it is about (the file:line:col alone did not tell 20 platoons apart).
+
+// For a message that names no key: " in platoons[p].<section>" in a platoon, nothing at the top
+// level (whose messages read as they always did).
+std::string in_platoon(const Fields& in, std::string_view section) {
+  return in.path().empty() ? std::string() : " in " + in.path_of(section);
+}
 
 VehicleParams read_vehicle(const YamlNode& node, const std::string& path, VehicleParams v) {
   read_declared(node, path, v);
@@ -114,21 +124,22 @@ TrainSpec read_train(const YamlNode& node, const std::string& path, const std::s
   return t;
 }
 
-void read_trains(const YamlNode& node, Scenario& s) {
+void read_trains(const YamlNode& node, const Fields& in, Scenario& s) {
   KeysArchive keys;
   describe_trains(keys, s);
   keys.keys.insert(keys.keys.end(), {"vehicle", "leader", "followers"});
-  Fields f(node, "trains", keys.keys);
+  Fields f(node, in.path_of("trains"), keys.keys);
   ReadArchive read(f);
   describe_trains(read, s);
   VehicleParams common;
-  if (const YamlNode* v = f.get("vehicle")) common = read_vehicle(*v, "trains.vehicle", common);
-  s.leader = read_train(f.require("leader", "a mapping with position and velocity"), "trains.leader", "leader", common);
+  if (const YamlNode* v = f.get("vehicle")) common = read_vehicle(*v, f.path_of("vehicle"), common);
+  s.leader = read_train(f.require("leader", "a mapping with position and velocity"), f.path_of("leader"), "leader", common);
   const YamlNode& followers = f.require("followers", "a list of followers, each with position and velocity");
-  const auto& items = read_list(followers, "trains.followers");
-  if (items.empty()) fail(followers.mark, "trains.followers has 0 entries", "expected at least one follower");
+  const std::string list = f.path_of("followers");
+  const auto& items = read_list(followers, list);
+  if (items.empty()) fail(followers.mark, list + " has 0 entries", "expected at least one follower");
   for (std::size_t i = 0; i < items.size(); ++i) {
-    s.followers.push_back(read_train(items[i], "trains.followers[" + std::to_string(i) + "]",
+    s.followers.push_back(read_train(items[i], list + "[" + std::to_string(i) + "]",
                                      node_name(static_cast<std::uint32_t>(i + 1)), common));
   }
 }
@@ -172,17 +183,17 @@ void read_line(const YamlNode& node, Scenario& s) {
   }
 }
 
-void read_leader_profile(const YamlNode& node, Scenario& s) {
-  Fields f(node, "leader_profile", {"phases", "speed_table"});
+void read_leader_profile(const YamlNode& node, const Fields& in, Scenario& s) {
+  Fields f(node, in.path_of("leader_profile"), {"phases", "speed_table"});
   if (f.has("phases") && f.has("speed_table")) {
-    fail(f.key_mark("speed_table"), "leader_profile has both phases and speed_table",
+    fail(f.key_mark("speed_table"), f.path() + " has both phases and speed_table",
          "expected exactly one of them");
   }
   if (const YamlNode* phases = f.get("phases")) {
-    const auto& items = read_list(*phases, "leader_profile.phases");
+    const auto& items = read_list(*phases, f.path_of("phases"));
     double v = s.leader.velocity_mps;
     for (std::size_t i = 0; i < items.size(); ++i) {
-      const std::string path = "leader_profile.phases[" + std::to_string(i) + "]";
+      const std::string path = f.path_of("phases") + "[" + std::to_string(i) + "]";
       const YamlNode* kind_node = items[i].kind == YamlNode::Kind::map ? items[i].find("phase") : nullptr;
       const std::string kind =
           kind_node ? read_choice(*kind_node, path + ".phase", {"cruise", "traction", "coast", "braking"}) : "";
@@ -215,14 +226,14 @@ void read_leader_profile(const YamlNode& node, Scenario& s) {
     }
   }
   if (const YamlNode* table = f.get("speed_table")) {
-    const auto& rows = read_list(*table, "leader_profile.speed_table");
+    const auto& rows = read_list(*table, f.path_of("speed_table"));
     double t_prev = 0.0;
     double v_prev = s.leader.velocity_mps;
     for (std::size_t i = 0; i < rows.size(); ++i) {
-      const std::string path = "leader_profile.speed_table[" + std::to_string(i) + "]";
+      const std::string path = f.path_of("speed_table") + "[" + std::to_string(i) + "]";
       const auto tv = read_numbers(rows[i], path, 2, kTime, "[t s, v m/s]");
       if (i == 0 && (tv[0] != 0.0 || std::abs(tv[1] - s.leader.velocity_mps) > 1e-9)) {
-        fail(rows[i].mark, path + " is not [0, trains.leader.velocity]",
+        fail(rows[i].mark, path + " is not [0, " + in.path_of("trains") + ".leader.velocity]",
              "expected the table to start at t = 0 with the leader's initial velocity");
       }
       if (i == 0) continue;
@@ -244,10 +255,10 @@ std::uint32_t read_train_index(const YamlNode& node, const std::string& path, co
   return static_cast<std::uint32_t>(read_integer(node, path, 1, static_cast<std::int64_t>(s.followers.size())));
 }
 
-void read_gusts(const YamlNode& node, Scenario& s) {
-  const auto& items = read_list(node, "gusts");
+void read_gusts(const YamlNode& node, const Fields& in, Scenario& s) {
+  const auto& items = read_list(node, in.path_of("gusts"));
   for (std::size_t i = 0; i < items.size(); ++i) {
-    const std::string path = "gusts[" + std::to_string(i) + "]";
+    const std::string path = in.path_of("gusts") + "[" + std::to_string(i) + "]";
     const YamlNode* model_node = items[i].kind == YamlNode::Kind::map ? items[i].find("model") : nullptr;
     const std::string model = model_node ? read_choice(*model_node, path + ".model", {"harmonic", "one_minus_cos"}) : "harmonic";
     Fields e(items[i], path,
@@ -258,7 +269,8 @@ void read_gusts(const YamlNode& node, Scenario& s) {
     if (model == "harmonic") {
       for (const Gust& other : s.gusts) {
         if (other.model == Gust::Model::harmonic && other.train == g.train) {
-          fail(e.get("train")->mark, "train " + std::to_string(g.train) + " already has a harmonic gust",
+          fail(e.get("train")->mark,
+               "train " + std::to_string(g.train) + " already has a harmonic gust" + in_platoon(in, "gusts"),
                "expected at most one harmonic gust per train (its disturbance observer is built for one frequency)");
         }
       }
@@ -277,23 +289,23 @@ void read_gusts(const YamlNode& node, Scenario& s) {
   }
 }
 
-void read_topology(const YamlNode& node, Scenario& s) {
+void read_topology(const YamlNode& node, const Fields& in, Scenario& s) {
   if (node.kind == YamlNode::Kind::scalar) {
-    const std::string kind = read_choice(node, "topology", {"chain", "star", "all-listen-to-leader"});
+    const std::string kind = read_choice(node, in.path_of("topology"), {"chain", "star", "all-listen-to-leader"});
     s.topology.kind = kind == "chain" ? TopologySpec::Kind::chain : TopologySpec::Kind::star;
     return;
   }
-  Fields f(node, "topology", {"adjacency"});
+  Fields f(node, in.path_of("topology"), {"adjacency"});
   const std::size_t n = s.followers.size();
   const YamlNode& adj = f.require("adjacency", "N rows of N+1 entries 0/1 (column 0 = the leader)");
-  const auto& rows = read_list(adj, "topology.adjacency");
+  const auto& rows = read_list(adj, f.path_of("adjacency"));
   if (rows.size() != n) {
-    fail(adj.mark, "topology.adjacency has " + std::to_string(rows.size()) + " rows",
+    fail(adj.mark, f.path_of("adjacency") + " has " + std::to_string(rows.size()) + " rows",
          "expected one row per follower (" + std::to_string(n) + ")");
   }
   s.topology.kind = TopologySpec::Kind::explicit_adjacency;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string path = "topology.adjacency[" + std::to_string(i) + "]";
+    const std::string path = f.path_of("adjacency") + "[" + std::to_string(i) + "]";
     const auto& cells = read_list(rows[i], path);
     if (cells.size() != n + 1) {
       fail(rows[i].mark, path + " has " + std::to_string(cells.size()) + " entries",
@@ -304,43 +316,50 @@ void read_topology(const YamlNode& node, Scenario& s) {
       row.push_back(static_cast<int>(read_integer(cells[j], path + "[" + std::to_string(j) + "]", 0, 1)));
     }
     if (row[i + 1] != 0) {
-      fail(cells[i + 1].mark, "follower " + std::to_string(i + 1) + " listens to itself", "expected 0 on the diagonal");
+      fail(cells[i + 1].mark, "follower " + std::to_string(i + 1) + " listens to itself" + in_platoon(in, "topology"),
+           "expected 0 on the diagonal");
     }
     s.topology.adjacency.push_back(row);
   }
   const std::string unreachable = net::Topology(s.topology.adjacency).unreachable_followers();
   if (!unreachable.empty()) {
-    fail(adj.mark, "in this topology the leader cannot reach follower(s) " + unreachable,
+    const std::string topology = in.path().empty() ? std::string("this topology") : f.path();
+    fail(adj.mark, "in " + topology + " the leader cannot reach follower(s) " + unreachable,
          "expected every follower to have a path from the leader (a 1 in column 0 or in the column of a reachable follower)");
   }
 }
 
-void read_controller(const YamlNode& node, Scenario& s) {
+void read_controller(const YamlNode& node, const Fields& in, Scenario& s) {
   auto& c = s.controller;
-  const Fields f = read_declared(node, "controller", c, {"C", "D", "E", "F"});
-  if (c.leader_heartbeat_s) require_nanosecond(*f.get("leader_heartbeat"), "controller.leader_heartbeat", *c.leader_heartbeat_s);
+  const Fields f = read_declared(node, in.path_of("controller"), c, {"C", "D", "E", "F"});
+  // Only a key given in this section: one inherited from the top level was checked there.
+  const auto nanoseconds = [&](const char* key, double seconds) {
+    if (const YamlNode* v = f.get(key)) require_nanosecond(*v, f.path_of(key), seconds);
+  };
+  if (c.leader_heartbeat_s) nanoseconds("leader_heartbeat", *c.leader_heartbeat_s);
   // 0 switches these two off; a positive value must be at least 1 ns.
-  if (c.max_sample_age_s && *c.max_sample_age_s > 0) require_nanosecond(*f.get("max_sample_age"), "controller.max_sample_age", *c.max_sample_age_s);
-  if (c.follower_heartbeat_s && *c.follower_heartbeat_s > 0) require_nanosecond(*f.get("follower_heartbeat"), "controller.follower_heartbeat", *c.follower_heartbeat_s);
-  if (const YamlNode* v = f.get("C")) c.c = read_numbers(*v, "controller.C", 2, Range::any());
-  if (const YamlNode* v = f.get("D")) c.d = read_matrix(*v, "controller.D", 2, 2);
-  if (const YamlNode* v = f.get("E")) c.e = read_matrix(*v, "controller.E", 2, 2);
-  if (const YamlNode* v = f.get("F")) c.f = read_numbers(*v, "controller.F", 2, Range::any());
+  if (c.max_sample_age_s && *c.max_sample_age_s > 0) nanoseconds("max_sample_age", *c.max_sample_age_s);
+  if (c.follower_heartbeat_s && *c.follower_heartbeat_s > 0) nanoseconds("follower_heartbeat", *c.follower_heartbeat_s);
+  if (const YamlNode* v = f.get("C")) c.c = read_numbers(*v, f.path_of("C"), 2, Range::any());
+  if (const YamlNode* v = f.get("D")) c.d = read_matrix(*v, f.path_of("D"), 2, 2);
+  if (const YamlNode* v = f.get("E")) c.e = read_matrix(*v, f.path_of("E"), 2, 2);
+  if (const YamlNode* v = f.get("F")) c.f = read_numbers(*v, f.path_of("F"), 2, Range::any());
 }
 
-void read_amets(const YamlNode& node, Scenario& s) {
+void read_amets(const YamlNode& node, const Fields& in, Scenario& s) {
   auto& a = s.amets;
-  const Fields f = read_declared(node, "amets", a);
+  const Fields f = read_declared(node, in.path_of("amets"), a);
   if (const YamlNode* w = f.get("weights")) {
     double sum = 0.0;
     for (double x : a.weights) sum += x;
     if (std::abs(sum - 1.0) > 1e-9) {
-      fail(w->mark, "amets.weights sum to " + std::to_string(sum), "expected positive weights that sum to 1");
+      fail(w->mark, f.path_of("weights") + " sum to " + std::to_string(sum), "expected positive weights that sum to 1");
     }
-    if (a.weights.size() > 16) fail(w->mark, "amets.weights has more than 16 entries", "expected a memory of 1 to 16 samples");
+    if (a.weights.size() > 16) fail(w->mark, f.path_of("weights") + " has more than 16 entries", "expected a memory of 1 to 16 samples");
   }
   if (a.rho_min > a.rho_max) {
-    fail(f.has("rho_min") ? f.get("rho_min")->mark : f.get("rho_max")->mark, "amets.rho_min is above amets.rho_max",
+    fail(f.has("rho_min") ? f.get("rho_min")->mark : f.get("rho_max")->mark,
+         f.path_of("rho_min") + " is above " + f.path_of("rho_max"),
          "expected 0 < rho_min <= rho_max <= 1");
   }
 }
@@ -353,16 +372,16 @@ void read_lmi(const YamlNode& node, Scenario& s) {
   }
 }
 
-void read_gains(const YamlNode& node, Scenario& s) {
+void read_gains(const YamlNode& node, const Fields& in, Scenario& s) {
   if (node.kind == YamlNode::Kind::scalar) {
-    read_choice(node, "gains", {"synthesize"});
+    read_choice(node, in.path_of("gains"), {"synthesize"});
     s.gains.synthesize = true;
     return;
   }
-  Fields f(node, "gains", {"L", "K"});
+  Fields f(node, in.path_of("gains"), {"L", "K"});
   s.gains.synthesize = false;
-  s.gains.l = read_numbers(f.require("L", "the observer gain L, two numbers"), "gains.L", 2, Range::any());
-  s.gains.k = read_numbers(f.require("K", "the controller gain K, two numbers"), "gains.K", 2, Range::any());
+  s.gains.l = read_numbers(f.require("L", "the observer gain L, two numbers"), f.path_of("L"), 2, Range::any());
+  s.gains.k = read_numbers(f.require("K", "the controller gain K, two numbers"), f.path_of("K"), 2, Range::any());
 }
 
 void read_detector(const YamlNode& node, Scenario& s) {
@@ -1046,13 +1065,13 @@ void read_platoons(const YamlNode& node, Scenario& s, const Fields& top) {
     const std::string path = "platoons[" + std::to_string(p) + "]";
     Fields f(items[p], path, {"name", "trains", "topology", "leader_profile", "gusts", "controller", "amets", "gains"});
     Scenario q = s;
-    read_trains(f.require("trains", "a mapping with 'leader' and 'followers'"), q);
-    if (const YamlNode* n = f.get("leader_profile")) read_leader_profile(*n, q);
-    if (const YamlNode* n = f.get("gusts")) read_gusts(*n, q);
-    if (const YamlNode* n = f.get("topology")) read_topology(*n, q);
-    if (const YamlNode* n = f.get("controller")) read_controller(*n, q);
-    if (const YamlNode* n = f.get("amets")) read_amets(*n, q);
-    if (const YamlNode* n = f.get("gains")) read_gains(*n, q);
+    read_trains(f.require("trains", "a mapping with 'leader' and 'followers'"), f, q);
+    if (const YamlNode* n = f.get("leader_profile")) read_leader_profile(*n, f, q);
+    if (const YamlNode* n = f.get("gusts")) read_gusts(*n, f, q);
+    if (const YamlNode* n = f.get("topology")) read_topology(*n, f, q);
+    if (const YamlNode* n = f.get("controller")) read_controller(*n, f, q);
+    if (const YamlNode* n = f.get("amets")) read_amets(*n, f, q);
+    if (const YamlNode* n = f.get("gains")) read_gains(*n, f, q);
     PlatoonSpec spec;
     spec.name = f.string("name", "platoon" + std::to_string(p));
     if (spec.name.empty()) {
@@ -1100,17 +1119,15 @@ Scenario scenario_from_tree(const YamlNode& root) {
   s.description = top.string("description", "");
   read_simulation(top.require("simulation", "a mapping with at least 'duration'"), s);
   const YamlNode* platoons = top.get("platoons");
-  if (!platoons) read_trains(top.require("trains", "a mapping with 'leader' and 'followers' (or platoons)"), s);
+  if (!platoons) read_trains(top.require("trains", "a mapping with 'leader' and 'followers' (or platoons)"), top, s);
   if (const YamlNode* n = top.get("line")) read_line(*n, s);
-  if (const YamlNode* n = top.get("leader_profile")) read_leader_profile(*n, s);
-  if (const YamlNode* n = top.get("gusts")) read_gusts(*n, s);
-  if (const YamlNode* n = top.get("topology")) {
-    read_topology(*n, s);
-  }
-  if (const YamlNode* n = top.get("controller")) read_controller(*n, s);
-  if (const YamlNode* n = top.get("amets")) read_amets(*n, s);
+  if (const YamlNode* n = top.get("leader_profile")) read_leader_profile(*n, top, s);
+  if (const YamlNode* n = top.get("gusts")) read_gusts(*n, top, s);
+  if (const YamlNode* n = top.get("topology")) read_topology(*n, top, s);
+  if (const YamlNode* n = top.get("controller")) read_controller(*n, top, s);
+  if (const YamlNode* n = top.get("amets")) read_amets(*n, top, s);
   if (const YamlNode* n = top.get("lmi")) read_lmi(*n, s);
-  if (const YamlNode* n = top.get("gains")) read_gains(*n, s);
+  if (const YamlNode* n = top.get("gains")) read_gains(*n, top, s);
   s.detector.guard_s = s.simulation.sampling_period_s;
   if (const YamlNode* n = top.get("detector")) read_detector(*n, s);
   if (platoons) read_platoons(*platoons, s, top);
