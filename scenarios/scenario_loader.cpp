@@ -937,22 +937,42 @@ void read_live(const YamlNode& node, Scenario& s) {
   }
 }
 
-// The periods trains::Fleet checks on the nanosecond grid: amets.attack_period (ϑ) >= h and
-// detector.period (τ_I) = k h. A default that does not fit is reported at the key that makes it
-// not fit (simulation.sampling_period) or, failing that, at the mapping that lacks the key.
+// Where platoon p's amets.attack_period (ϑ) is given: its own amets section, else the top
+// level's, which it inherits (without platoons, the top level's); node null: the default.
+struct KeyOrigin {
+  const YamlNode* node = nullptr;
+  std::string path;
+};
+KeyOrigin attack_period_origin(const Fields& top, std::size_t p) {
+  const auto in = [](const YamlNode* amets) { return amets && amets->is_map() ? amets->find("attack_period") : nullptr; };
+  if (const YamlNode* platoons = top.get("platoons")) {
+    if (const YamlNode* theta = in(platoons->items.at(p).find("amets"))) {
+      return {theta, "platoons[" + std::to_string(p) + "].amets.attack_period"};
+    }
+  }
+  return {in(top.get("amets")), "amets.attack_period"};
+}
+
+const AmetsParams& platoon_amets(const Scenario& s, std::size_t p) { return s.platoons.empty() ? s.amets : s.platoons[p].amets; }
+
+// The periods trains::Fleet checks on the nanosecond grid: amets.attack_period (ϑ) >= h, in
+// every platoon, and detector.period (τ_I) = k h. A default that does not fit is reported at the
+// key that makes it not fit (simulation.sampling_period) or, failing that, at the mapping that
+// lacks the key.
 void check_periods(const Fields& top, const Scenario& s) {
   const std::int64_t h = ns_of(s.simulation.sampling_period_s);
   const YamlNode& sim = *top.get("simulation");
   const SourceMark& h_mark = sim.find("sampling_period") ? sim.find("sampling_period")->mark : sim.mark;
   const std::string h_text = "simulation.sampling_period (" + short_text(s.simulation.sampling_period_s) + " s)";
-  const YamlNode* amets = top.get("amets");
-  const YamlNode* theta = amets && amets->is_map() ? amets->find("attack_period") : nullptr;
-  if (ns_of(s.amets.attack_period_s) < h) {
-    if (theta == nullptr) {
-      fail(h_mark, "the default amets.attack_period " + short_text(s.amets.attack_period_s) + " s is shorter than " + h_text,
+  for (std::size_t p = 0; p < platoon_count(s); ++p) {
+    const double attack_period = platoon_amets(s, p).attack_period_s;
+    if (ns_of(attack_period) >= h) continue;
+    const KeyOrigin theta = attack_period_origin(top, p);
+    if (theta.node == nullptr) {
+      fail(h_mark, "the default amets.attack_period " + short_text(attack_period) + " s is shorter than " + h_text,
            "give amets.attack_period (s, >= sampling_period)");
     }
-    fail(theta->mark, "amets.attack_period (" + theta->scalar + " s) is shorter than " + h_text,
+    fail(theta.node->mark, theta.path + " (" + theta.node->scalar + " s) is shorter than " + h_text,
          "expected attack_period >= sampling_period (s)");
   }
   if (!s.detector.enabled) return;
@@ -1132,10 +1152,11 @@ Scenario scenario_from_tree(const YamlNode& root) {
   if (const YamlNode* n = top.get("detector")) read_detector(*n, s);
   if (platoons) read_platoons(*platoons, s, top);
   check_periods(top, s);
-  if (s.detector.enabled && !(s.amets.attack_period_s < s.detector.period_s)) {
-    const YamlNode* at = top.get("amets") && top.get("amets")->find("attack_period") ? top.get("amets")->find("attack_period") : nullptr;
-    fail(at ? at->mark : (top.get("detector") ? top.get("detector")->mark : root.mark),
-         "amets.attack_period is not below detector.period", "expected attack_period < period (the paper's vartheta < tau_I)");
+  for (std::size_t p = 0; s.detector.enabled && p < platoon_count(s); ++p) {
+    if (platoon_amets(s, p).attack_period_s < s.detector.period_s) continue;
+    const KeyOrigin at = attack_period_origin(top, p);
+    fail(at.node ? at.node->mark : (top.get("detector") ? top.get("detector")->mark : root.mark),
+         at.path + " is not below detector.period", "expected attack_period < period (the paper's vartheta < tau_I)");
   }
   if (const YamlNode* n = top.get("network")) read_network(*n, s);
   check_line_start_positions(top, s);

@@ -145,6 +145,41 @@ TEST(PlatoonMessages, APlatoonsControllerInheritsTheTopLevelsHeartbeats) {
   EXPECT_EQ(s.platoons[1].controller.follower_heartbeat_s, 0.5);
 }
 
+// Every platoon's amets.attack_period (ϑ) is checked against simulation.sampling_period and
+// detector.period at the key that gives it: only the first platoon's was, at the top level's key
+// (a bad ϑ in platoons[1] passed validate and failed the run; one in platoons[0] was reported at
+// the top level's amets.attack_period, whose 0.25 s fits).
+TEST(PlatoonMessages, EveryPlatoonsAttackPeriodIsCheckedAtItsOwnKey) {
+  EXPECT_EQ(error_of(kB + "    amets: {attack_period: 0.05}\n"),
+            "bad.yaml:12:28: error: platoons[1].amets.attack_period (0.05 s) is shorter than "
+            "simulation.sampling_period (0.1 s); expected attack_period >= sampling_period (s)");
+  EXPECT_EQ(error_of(kB + "    amets: {attack_period: 0.6}\n"),
+            "bad.yaml:12:28: error: platoons[1].amets.attack_period is not below detector.period; expected "
+            "attack_period < period (the paper's vartheta < tau_I)");
+  std::string first = kHead;
+  first.insert(first.find("    trains:"), "    amets: {attack_period: 0.5}\n");
+  try {
+    load_scenario_text(first + kB, "bad.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "bad.yaml:7:28: error: platoons[0].amets.attack_period is not below detector.period; expected "
+              "attack_period < period (the paper's vartheta < tau_I)");
+  }
+  // A platoon's amets without attack_period inherits the top level's, reported where it is given.
+  const std::string slow = kHead.substr(0, kHead.find("amets:")) + "amets: {attack_period: 0.5}\n" +
+                           kHead.substr(kHead.find("detector:"));
+  try {
+    load_scenario_text(slow + kB + "    amets: {rho_max: 0.2}\n", "bad.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "bad.yaml:2:24: error: amets.attack_period is not below detector.period; expected attack_period < "
+              "period (the paper's vartheta < tau_I)");
+  }
+  EXPECT_EQ(error_of(kB + "    amets: {attack_period: 0.1}\n"), "(no error)");
+}
+
 // The messages the platoon paths are added to, without platoons: as they were.
 TEST(PlatoonMessages, WithoutPlatoonsTheMessagesAreUnchanged) {
   const std::string trains =
