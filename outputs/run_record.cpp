@@ -9,6 +9,7 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -404,18 +405,47 @@ std::vector<Warning> warnings_of(const RunRecord& r) {
                        " attempts under attack (" + short_num(r.condition31.rate_per_s) + " per s) exceed the bound of " +
                        short_num(r.condition31.bound_per_s) + " per s, so Theorem 1 does not guarantee tracking."});
   }
-  // Trains (0 = leader) that lost more than half of their copies to full queues.
-  std::vector<std::pair<std::uint32_t, double>> lossy;
-  auto check = [&](std::uint32_t id, std::uint64_t copies, std::uint64_t queue) {
-    if (copies > 0 && 2 * queue > copies) lossy.emplace_back(id, static_cast<double>(queue) / static_cast<double>(copies));
+  // Trains that lost more than half of their copies to full queues, by train id: each follower,
+  // and each leader on its own copies. `leader` sums every platoon's leader, so with platoons
+  // their copies come from packets.by_sender (the record has no other per-leader numbers); a
+  // record without it (none make_run_record makes) can only judge the leaders together.
+  struct Lossy {
+    std::uint32_t id;
+    std::string name;
+    double share;
   };
-  check(0, r.leader.packets_copies, r.leader.packets_dropped.queue);
-  for (const TrainNumbers& t : r.trains) check(t.id, t.packets_copies, t.packets_dropped.queue);
+  std::vector<Lossy> lossy;
+  auto check = [&](std::uint32_t id, std::string name, std::uint64_t copies, std::uint64_t queue) {
+    if (copies > 0 && 2 * queue > copies) {
+      lossy.push_back({id, std::move(name), static_cast<double>(queue) / static_cast<double>(copies)});
+    }
+  };
+  if (r.platoons.empty()) {
+    check(0, "leader", r.leader.packets_copies, r.leader.packets_dropped.queue);
+  } else if (!r.packets) {
+    check(0, "the leaders together", r.leader.packets_copies, r.leader.packets_dropped.queue);
+  } else {
+    std::map<std::uint32_t, std::pair<std::uint64_t, std::uint64_t>> leaders;  // id -> copies, queue drops
+    for (const PlatoonNumbers& p : r.platoons) leaders[p.leader];
+    for (const SenderCounts& c : r.packets->by_sender) {  // a row per sender and kind
+      const auto it = leaders.find(c.train);
+      if (it == leaders.end()) continue;
+      it->second.first += c.counts.copies;
+      it->second.second += c.counts.dropped.queue;
+    }
+    for (const PlatoonNumbers& p : r.platoons) {
+      const auto& [copies, queue] = leaders.at(p.leader);
+      check(p.leader, "train " + std::to_string(p.leader) + " (leader of platoon '" + p.name + "')", copies, queue);
+    }
+  }
+  for (const TrainNumbers& t : r.trains) check(t.id, "train " + std::to_string(t.id), t.packets_copies, t.packets_dropped.queue);
   if (!lossy.empty()) {
+    // In train id order, as the output files: with platoons the leaders are among the followers.
+    std::stable_sort(lossy.begin(), lossy.end(), [](const Lossy& a, const Lossy& b) { return a.id < b.id; });
     std::string list;
-    for (const auto& [id, share] : lossy) {
+    for (const Lossy& l : lossy) {
       if (!list.empty()) list += ", ";
-      list += (id == 0 ? std::string("leader") : "train " + std::to_string(id)) + " " + short_num(100.0 * share) + " %";
+      list += l.name + " " + short_num(100.0 * l.share) + " %";
     }
     out.push_back({"queue_drops", "More than half of the packet copies were dropped at full queues (" + list +
                                       "): the network is overloaded."});

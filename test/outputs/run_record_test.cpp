@@ -460,6 +460,85 @@ TEST(Warnings, ACleanRunHasNone) {
   EXPECT_TRUE(run_into(scenario("paper/attack-train3.yaml", 20), "clean").warnings.empty());
 }
 
+// Platoon a: leader 0, follower 1; platoon b: leader 2, followers 3 and 4. copies_queue[id]: the
+// copies of train id's messages and how many were dropped at full queues, recorded as
+// make_run_record does: the followers in trains[], every sender in packets.by_sender (split over
+// two kinds; the leaders' own numbers are only there), the leaders summed in `leader`.
+RunRecord two_platoons(const std::vector<std::pair<std::uint64_t, std::uint64_t>>& copies_queue) {
+  RunRecord r;
+  r.platoons = {{"a", 0, 1, {}, {}, false}, {"b", 2, 2, {}, {}, false}};
+  PacketAccounting p;
+  for (std::uint32_t id = 0; id < copies_queue.size(); ++id) {
+    const auto [copies, queue] = copies_queue[id];
+    SenderCounts half{id, "state_sample", {}};
+    half.counts.copies = copies / 2;
+    half.counts.dropped.queue = queue / 2;
+    SenderCounts rest{id, "identification", {}};
+    rest.counts.copies = copies - copies / 2;
+    rest.counts.dropped.queue = queue - queue / 2;
+    p.by_sender.push_back(half);
+    p.by_sender.push_back(rest);
+    if (id == 0 || id == 2) {
+      r.leader.packets_copies += copies;
+      r.leader.packets_dropped.queue += queue;
+    } else {
+      TrainNumbers t;
+      t.id = id;
+      t.packets_copies = copies;
+      t.packets_dropped.queue = queue;
+      r.trains.push_back(t);
+    }
+  }
+  r.packets = p;
+  return r;
+}
+
+std::vector<std::string> messages(const RunRecord& r) {
+  std::vector<std::string> out;
+  for (const Warning& w : warnings_of(r)) out.push_back(w.code + ": " + w.message);
+  return out;
+}
+
+// With platoons each leader is judged on its own copies, under its train id: the leaders were
+// judged summed, as "leader" (train 0), so one overloaded leader among fine ones went unnoticed
+// and an overloaded second leader was reported as the first at the summed share.
+TEST(Warnings, WithPlatoonsEachLeaderIsJudgedOnItsOwnCopies) {
+  // Leader 2 lost 70 % of its copies, leader 0 10 %: 40 % summed.
+  EXPECT_EQ(messages(two_platoons({{100, 10}, {100, 0}, {100, 70}, {100, 0}, {100, 0}})),
+            (std::vector<std::string>{"queue_drops: More than half of the packet copies were dropped at full queues "
+                                      "(train 2 (leader of platoon 'b') 70 %): the network is overloaded."}));
+  // Leader 2 95 %, leader 0 10 % (52.5 % summed), follower 3 60 %: in train id order.
+  EXPECT_EQ(messages(two_platoons({{100, 10}, {100, 0}, {100, 95}, {100, 60}, {100, 0}})),
+            (std::vector<std::string>{"queue_drops: More than half of the packet copies were dropped at full queues "
+                                      "(train 2 (leader of platoon 'b') 95 %, train 3 60 %): the network is "
+                                      "overloaded."}));
+  EXPECT_EQ(messages(two_platoons({{100, 60}, {100, 0}, {100, 10}, {100, 0}, {100, 51}})),
+            (std::vector<std::string>{"queue_drops: More than half of the packet copies were dropped at full queues "
+                                      "(train 0 (leader of platoon 'a') 60 %, train 4 51 %): the network is "
+                                      "overloaded."}));
+  // Exactly half is not more than half.
+  EXPECT_TRUE(messages(two_platoons({{100, 50}, {100, 50}, {100, 50}, {100, 50}, {100, 50}})).empty());
+}
+
+TEST(Warnings, WithoutPlatoonsTheLeaderIsTrainZeroAsBefore) {
+  RunRecord r = two_platoons({{100, 60}, {100, 0}, {100, 0}, {100, 70}, {100, 0}});
+  r.platoons.clear();
+  r.leader.packets_copies = 100;  // train 0 alone
+  r.leader.packets_dropped.queue = 60;
+  EXPECT_EQ(messages(r), (std::vector<std::string>{"queue_drops: More than half of the packet copies were dropped "
+                                                   "at full queues (leader 60 %, train 3 70 %): the network is "
+                                                   "overloaded."}));
+}
+
+// A record without the per-sender numbers (no `packets`) has only the leaders' sum to judge.
+TEST(Warnings, WithoutPerSenderNumbersTheLeadersAreJudgedTogether) {
+  RunRecord r = two_platoons({{100, 10}, {100, 0}, {100, 95}, {100, 0}, {100, 0}});
+  r.packets.reset();
+  EXPECT_EQ(messages(r), (std::vector<std::string>{"queue_drops: More than half of the packet copies were dropped "
+                                                   "at full queues (the leaders together 52.5 %): the network is "
+                                                   "overloaded."}));
+}
+
 // In memory (no slices) and streamed in many small slices: the same bytes.
 void expect_streamed_equals_in_memory(const char* rel, double slice_s) {
   SCOPED_TRACE(rel);
