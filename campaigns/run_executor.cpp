@@ -206,6 +206,7 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
       outputs::RunHooks hooks;
       hooks.series_observer = &comparator;
       hooks.gains = &gains;
+      hooks.campaign_run = true;  // the one writer of DIR/runs/ (railcosim run is refused there)
       record = outputs::run_scenario(kept, options, hooks);
     } else if (scenario.attacks.empty() && golden->record) {
       record = *golden->record;  // no attack: the run is its own golden run

@@ -90,6 +90,32 @@ void check_replaceable(const fs::path& out, bool force, const std::string& note)
                           "; remove it yourself or choose another --out");
 }
 
+// Throws OutputExistsError if `out` is, or is inside, the runs/ folder of a campaign: DIR/runs
+// with DIR/campaign.sqlite (of any kind: a damaged one is still someone's campaign), at the real
+// place (symbolic links resolved, so that no other spelling of the path slips through). That is a
+// kept run's folder or where the campaign will keep one. Nothing is touched.
+void check_not_campaign_run(const fs::path& out) {
+  std::error_code ec;
+  fs::path real = fs::weakly_canonical(fs::absolute(out, ec), ec);
+  if (ec) real = fs::absolute(out, ec).lexically_normal();
+  for (fs::path runs = real; runs.has_relative_path(); runs = runs.parent_path()) {
+    if (runs.filename() != "runs") continue;
+    const fs::path campaign = runs.parent_path();
+    if (!fs::exists(fs::symlink_status(campaign / "campaign.sqlite", ec))) continue;
+    const std::string name = real.filename().string();
+    std::string what = "inside the kept run folders of the campaign in ";
+    if (real.parent_path() == runs && name.find_first_not_of("0123456789") == std::string::npos) {
+      const std::size_t digit = name.find_first_not_of('0');
+      what = "the folder of run " + (digit == std::string::npos ? "0" : name.substr(digit)) + " of the campaign in ";
+    }
+    throw OutputExistsError(out.string() + " is " + what + campaign.string() + " (" +
+                            (campaign / "campaign.sqlite").string() +
+                            " refers to its run folders by their place): railcosim run and live never write a "
+                            "campaign's run folders, with --force or not; copy the folder elsewhere, or choose "
+                            "another --out");
+  }
+}
+
 // Removes a hidden folder of an earlier run (.NAME.partial, or .NAME.old beside a complete NAME):
 // only if railcosim wrote it (the marker) or it is empty.
 void remove_leftover(const fs::path& p) {
@@ -158,7 +184,9 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
   const fs::path tmp = parent / ("." + name + ".partial");
   const fs::path old = parent / ("." + name + ".old");
 
-  // 1. Refusals that touch nothing: an existing out without --force, or one --force must not replace.
+  // 1. Refusals that touch nothing: a campaign's run folder (unless the campaign writes it), an
+  // existing out without --force, or one --force must not replace.
+  if (!hooks.campaign_run) check_not_campaign_run(out);
   check_replaceable(out, options.force, "");
   // 2. Everything that could make the output unwritable shows now, before the simulation: the
   // parent folder, the lock file, the temporary folder and a first file in it.
@@ -191,8 +219,12 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
   try {
     try {
       write_file_atomically((tmp / kMarker).string(),
-                            std::string("railcosim run folder, written by railcosim ") + railcosim_version() +
-                                " (`railcosim run --force` may replace this folder; docs/outputs.md)\n");
+                            hooks.campaign_run
+                                ? std::string("railcosim run folder, kept by a campaign, written by railcosim ") +
+                                      railcosim_version() +
+                                      " (`railcosim run` does not replace a campaign's run folders; docs/campaigns.md)\n"
+                                : std::string("railcosim run folder, written by railcosim ") + railcosim_version() +
+                                      " (`railcosim run --force` may replace this folder; docs/outputs.md)\n");
     } catch (const WriteError& e) {
       unwritable(e.what());
     }

@@ -47,6 +47,10 @@ struct RunHooks {
   // Called after the simulation, before the report and summary.json: may write files into
   // tmp_dir, add their names to record.files and fill record.live.
   std::function<void(const std::string& tmp_dir, RunRecord& record)> before_commit;
+  // Set by a campaign for the runs it keeps (DIR/runs/NNNNNN). A campaign's database refers to
+  // its run folders by their place, so any other --out at or under DIR/runs/ (DIR holding
+  // campaign.sqlite), existing or not, is refused with OutputExistsError, --force or not.
+  bool campaign_run = false;
 };
 
 // Folder layout: timeseries.csv, packets.csv, events.csv (as selected), scenario.yaml (the

@@ -113,6 +113,17 @@ n=$(ls "$T/km/runs" 2>/dev/null | wc -l)
 [[ "$n" == 6 && -s "$T/km/runs/000002/timeseries.csv" ]] && echo "ok: merged folder holds the 6 kept runs" || {
   echo "FAIL: merged folder holds $n kept runs"; fail=1; }
 
+# A kept run folder belongs to its campaign (the database refers to it by place): `railcosim run`
+# never replaces it, --force or not, nor writes a new one into the campaign's runs/.
+cp "$T/k1/runs/000001/timeseries.csv" "$T/kept.before"
+"$R" run "$SRC/scenarios/paper/attack-train3.yaml" --set simulation.duration=35 --out "$T/k1/runs/000001" --force >"$T/out" 2>&1
+expect "run --force on a campaign's kept run folder" 3 $?
+contains "says whose it is" "$T/out" "railcosim: $T/k1/runs/000001 is the folder of run 1 of the campaign in $T/k1"
+cmp -s "$T/k1/runs/000001/timeseries.csv" "$T/kept.before" || { echo "FAIL: run replaced a kept run folder"; fail=1; }
+"$R" run "$SRC/scenarios/paper/attack-train3.yaml" --set simulation.duration=35 --out "$T/k1/runs/000099" >"$T/out" 2>&1
+expect "run into a campaign's runs/" 3 $?
+[[ -e "$T/k1/runs/000099" ]] && { echo "FAIL: run wrote into a campaign's runs/"; fail=1; }
+
 # Every run failing is an exit 1 (some failing is a result, exit 0).
 sed 's/  attacks\[0\].end: \[31, 33, 34\]/  attacks[0].end: [25, 26]/' "$T/c.yaml" >"$T/allbad.yaml"
 "$R" campaign "$T/allbad.yaml" --out "$T/allbad" >"$T/out" 2>&1; expect "every run failed" 1 $?

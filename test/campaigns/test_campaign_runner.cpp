@@ -301,6 +301,29 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
 }
 
+// A kept run folder the database does not record (a run killed after its folder's commit, before
+// its row) is the campaign's own: a resume replaces it, although `railcosim run` may not.
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+TEST(CampaignRunner, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
+  const fs::path dir = fresh_dir("runner-keep-leftover");
+  const std::string file = small_campaign(dir, "keep: [timeseries]\n");
+  run_campaign(file, options_for(dir / "all", 2));
+  CampaignOptions half = options_for(dir / "out", 2);
+  half.shard = Shard{1, 2};  // runs 1, 3, 5, 7
+  run_campaign(file, half);
+  fs::copy(dir / "out/runs/000001", dir / "out/runs/000002", fs::copy_options::recursive);
+  write_file(dir / "out/runs/000002/stale.txt", "of the attempt the database does not know");
+  const CampaignOutcome resumed = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(resumed.ran, 4u);
+  EXPECT_FALSE(fs::exists(dir / "out/runs/000002/stale.txt"));
+  EXPECT_TRUE(file_text(dir / "out/runs/000002/timeseries.csv") == file_text(dir / "all/runs/000002/timeseries.csv"));
+  EXPECT_EQ(deterministic_rows(read(dir / "all")), deterministic_rows(read(dir / "out")));
+}
+
 // A kept file that cannot be written (here: the file size limit, EFBIG, as on a full disk) is the
 // environment's problem, not the run's: the campaign stops with the WriteError, records no row of
 // the runs that hit it or were still going, leaves no temporary folder, and a resume redoes them.

@@ -212,6 +212,24 @@ TEST(MpiCampaign, AWorkersWriteErrorStopsTheCampaignAndRecordsNothingOfIt) {
   EXPECT_EQ(resumed[0].outcome.progress.failed, 0u);
 }
 
+// As on threads: a kept run folder the database does not record is replaced by the worker.
+TEST(MpiCampaign, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
+  const fs::path dir = fresh_dir("mpi-keep-leftover");
+  const std::string file = write_file(dir / "campaign.yaml", slurp(campaign_file(dir)) + "keep: [timeseries]\n");
+  run_campaign(file, options_for(dir / "j1"));
+  CampaignOptions half = options_for(dir / "mpi");
+  half.shard = Shard{1, 2};  // runs 1, 3, 5
+  run_campaign(file, half);
+  fs::copy(dir / "mpi/runs/000001", dir / "mpi/runs/000002", fs::copy_options::recursive);
+  write_file(dir / "mpi/runs/000002/stale.txt", "of the attempt the database does not know");
+  const std::vector<RankResult> job = run_job(3, file, options_for(dir / "mpi"));
+  for (const RankResult& r : job) ASSERT_FALSE(r.error);
+  EXPECT_EQ(job[0].outcome.ran, 3u);
+  EXPECT_FALSE(fs::exists(dir / "mpi/runs/000002/stale.txt"));
+  EXPECT_TRUE(slurp(dir / "mpi/runs/000002/timeseries.csv") == slurp(dir / "j1/runs/000002/timeseries.csv"));
+  EXPECT_EQ(deterministic_rows(read(dir / "j1")), deterministic_rows(read(dir / "mpi")));
+}
+
 TEST(MpiCampaign, OneRankRunsOnThreads) {
   const fs::path dir = fresh_dir("mpi-one-rank");
   const std::string file = campaign_file(dir);

@@ -187,6 +187,50 @@ TEST(RunFolderMarker, ForceRefusesACampaignFolder) {
   EXPECT_TRUE(fs::exists(dir / "study/campaign.sqlite"));
 }
 
+// A campaign's database refers to its kept run folders by place (DIR/runs/NNNNNN): only the
+// campaign writes there. --force or not, existing or not, by any spelling of the path.
+TEST(RunFolderMarker, ACampaignsKeptRunFolderIsNeverReplacedOrCreatedByARun) {
+  const fs::path dir = fresh("campaign-run");
+  fs::create_directories(dir / "study/runs");
+  std::ofstream(dir / "study/campaign.sqlite") << "SQLite format 3";
+  RunHooks campaign;
+  campaign.campaign_run = true;
+  run_scenario(small(), options(dir / "study/runs/000042", 1), campaign);
+  EXPECT_EQ(slurp(dir / "study/runs/000042/.railcosim-run").rfind("railcosim run folder, kept by a campaign", 0), 0u);
+  const std::set<std::string> runs = listing(dir / "study/runs");
+  fs::create_directory_symlink(dir / "study/runs", dir / "link");
+  for (const fs::path& out : {dir / "study/runs/000042", dir / "study/runs/000042/", dir / "link/000042",
+                              dir / "study/runs/../runs/000042"}) {
+    try {
+      run_scenario(small(), options(out, 2));
+      ADD_FAILURE() << "--force replaced the kept run folder " << out;
+    } catch (const OutputExistsError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("is the folder of run 42 of the campaign in " + (dir / "study").string()), std::string::npos) << m;
+      EXPECT_NE(m.find("with --force or not"), std::string::npos) << m;
+    }
+  }
+  EXPECT_EQ(complete_run_seed(dir / "study/runs/000042"), 1u);
+  // A run the campaign has not kept yet, and the runs/ folder itself: not created.
+  for (const fs::path& out : {dir / "study/runs/000043", dir / "study/runs", dir / "study/runs/000042/sub"}) {
+    try {
+      run_scenario(small(), options(out, 2, false));
+      ADD_FAILURE() << "a run wrote " << out;
+    } catch (const OutputExistsError& e) {
+      EXPECT_NE(std::string(e.what()).find("campaign in " + (dir / "study").string()), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(listing(dir / "study/runs"), runs);
+  EXPECT_EQ(listing(dir / "study/runs/000042").count("sub"), 0u);
+  // The campaign itself replaces a folder of its own (an attempt at a run it did not record).
+  run_scenario(small(), options(dir / "study/runs/000042", 3), campaign);
+  EXPECT_EQ(complete_run_seed(dir / "study/runs/000042"), 3u);
+  // A copy elsewhere is an ordinary run folder: --force replaces it.
+  fs::copy(dir / "study/runs/000042", dir / "copy", fs::copy_options::recursive);
+  run_scenario(small(), options(dir / "copy", 4));
+  EXPECT_EQ(complete_run_seed(dir / "copy"), 4u);
+}
+
 TEST(RunFolderMarker, WithoutForceAnExistingFolderIsRefusedAndKept) {
   const fs::path dir = fresh("no-force");
   run_scenario(small(), options(dir / "run", 1));
