@@ -27,6 +27,24 @@ int lock_folder(const std::string& lock, const std::string& busy_message) {
   }
   return fd;
 }
+
+// A shared flock(2) on `lock` (created if absent and possible; flock needs no write access): the
+// descriptor, or -1 when the file neither exists nor can be created.
+int share_folder(const std::string& lock, const std::string& busy_message) {
+  int fd = ::open(lock.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0 && errno == ENOENT) fd = ::open(lock.c_str(), O_RDONLY | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    if (errno == EACCES || errno == EROFS || errno == EPERM) return -1;
+    throw std::runtime_error("cannot open " + lock + ": " + std::strerror(errno));
+  }
+  if (::flock(fd, LOCK_SH | LOCK_NB) != 0) {
+    const int error = errno;
+    ::close(fd);
+    if (error == EWOULDBLOCK) throw CampaignBusyError(busy_message);
+    throw std::runtime_error("cannot lock " + lock + ": " + std::strerror(error));
+  }
+  return fd;
+}
 }  // namespace
 
 bool is_campaign_folder(const std::string& dir) {
@@ -63,8 +81,17 @@ CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
                                    " is locked); wait for it to finish, or use another --out");
 }
 
-CampaignFolderLock::CampaignFolderLock(const std::string& dir, const std::string& busy_message)
-    : fd_(lock_folder((fs::path(dir) / kLock).string(), busy_message)) {}
+bool is_campaign_folder_locked(const std::string& dir) {
+  const int fd = ::open((fs::path(dir) / kLock).c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);  // drops the probe's own lock, if it got one
+  return locked;
+}
+
+CampaignFolderLock::CampaignFolderLock(const std::string& dir, const std::string& busy_message, Mode mode)
+    : fd_(mode == Mode::exclusive ? lock_folder((fs::path(dir) / kLock).string(), busy_message)
+                                  : share_folder((fs::path(dir) / kLock).string(), busy_message)) {}
 
 CampaignFolderLock::~CampaignFolderLock() {
   if (fd_ >= 0) ::close(fd_);

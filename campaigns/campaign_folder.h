@@ -32,14 +32,19 @@ class CampaignFolder {
   int lock_fd_ = -1;
 };
 
-// The flock(2) of DIR/.lock alone, for the object's lifetime, without CampaignFolder's checks:
-// `railcosim report DIR` rewrites summary.json, runs.csv and report.html, which the campaign
-// writing DIR rewrites too, so it must not run while another process holds the folder.
+// The flock(2) of DIR/.lock alone, for the object's lifetime, without CampaignFolder's checks.
+// exclusive: `railcosim report DIR` rewrites summary.json, runs.csv and report.html, which the
+// campaign writing DIR rewrites too, so it must not run while another process holds the folder.
+// shared: `railcosim merge` only reads its input folders, but must not read one a campaign is
+// still writing (its runs would be missing from OUT); several merges may read one folder at once,
+// and a campaign on the folder is refused meanwhile. A folder in which DIR/.lock does not exist and
+// cannot be created (read-only to this user) is then read without a lock.
 class CampaignFolderLock {
  public:
-  // Throws CampaignBusyError(busy_message) if another process holds the lock, std::runtime_error
-  // if DIR/.lock cannot be opened.
-  CampaignFolderLock(const std::string& dir, const std::string& busy_message);
+  enum class Mode { exclusive, shared };
+  // Throws CampaignBusyError(busy_message) if another process holds the lock (exclusively, for a
+  // shared one), std::runtime_error if DIR/.lock cannot be opened (exclusive) or locked.
+  CampaignFolderLock(const std::string& dir, const std::string& busy_message, Mode mode = Mode::exclusive);
   ~CampaignFolderLock();
   CampaignFolderLock(const CampaignFolderLock&) = delete;
   CampaignFolderLock& operator=(const CampaignFolderLock&) = delete;
@@ -51,5 +56,9 @@ class CampaignFolderLock {
 // True if `dir` holds a campaign database (railcosim report and merge tell campaign folders
 // from run folders by it).
 bool is_campaign_folder(const std::string& dir);
+
+// True if another process holds DIR/.lock (a campaign or a report writing DIR, a merge reading
+// it). Creates nothing: false if DIR/.lock does not exist.
+bool is_campaign_folder_locked(const std::string& dir);
 
 }  // namespace railcosim::campaigns

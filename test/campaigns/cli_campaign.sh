@@ -138,6 +138,23 @@ if command -v flock >/dev/null; then
   contains "says it is in use" "$T/out" "another railcosim process is writing $T/j1"
   cmp -s "$T/j1/summary.json" "$T/summary.before" || { echo "FAIL: report rewrote a folder in use"; fail=1; }
   kill $holder; wait $holder 2>/dev/null
+  # merge reads its shards: not one whose campaign still runs (its runs would be missing from OUT),
+  # and not into an OUT that a campaign is writing.
+  bash -c 'exec 9>>"$1"; flock 9; exec sleep 30' _ "$T/s2/.lock" & holder=$!
+  until ! flock -n "$T/s2/.lock" true; do sleep 0.05; done
+  "$R" merge "$T/m3" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge of a shard still running" 3 $?
+  contains "names the shard" "$T/out" "railcosim: another railcosim process is writing $T/s2 ($T/s2/.lock is locked); merge it when it has finished"
+  ls -a "$T" | grep -q 'm3' && { echo "FAIL: a refused merge left $(ls -a "$T" | grep m3)"; fail=1; }
+  "$R" merge "$T/s2" "$T/s1" >"$T/out" 2>&1; expect "merge into a campaign folder in use" 3 $?
+  contains "says OUT is in use" "$T/out" "railcosim: another railcosim process is writing $T/s2 ($T/s2/.lock is locked); merge writes a new folder"
+  kill $holder; wait $holder 2>/dev/null
+  # Readers share: a merge holds its shards' .lock shared (here: another merge), so a second merge
+  # of the same shards goes on, while a campaign cannot start on one meanwhile.
+  bash -c 'exec 9<"$1"; flock -s 9; exec sleep 30' _ "$T/s2/.lock" & holder=$!
+  until ! flock -n "$T/s2/.lock" true; do sleep 0.05; done
+  "$R" merge "$T/m3" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge of a shard another merge reads" 0 $?
+  "$R" campaign "$T/c.yaml" --out "$T/s2" --shard 2/2 >"$T/out" 2>&1; expect "campaign on a shard a reader holds" 3 $?
+  kill $holder; wait $holder 2>/dev/null
 fi
 
 rm "$T/j1/report.html"

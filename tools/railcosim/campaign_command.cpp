@@ -1,5 +1,7 @@
 #include "campaign_command.h"
 
+#include <fcntl.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_loader.h"
@@ -136,12 +139,27 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
   namespace fs = std::filesystem;
   fs::path target = fs::path(out_dir).lexically_normal();
   if (!target.has_filename() && target.has_parent_path()) target = target.parent_path();  // "out/"
-  if (fs::exists(target)) throw campaigns::NotACampaignFolderError(out_dir + " already exists; merge writes a new folder");
+  auto refuse_existing_out = [&] {
+    if (campaigns::is_campaign_folder(target.string()) && campaigns::is_campaign_folder_locked(target.string())) {
+      throw campaigns::CampaignBusyError("another railcosim process is writing " + out_dir + " (" +
+                                         (target / ".lock").string() +
+                                         " is locked); merge writes a new folder: choose another OUT");
+    }
+    throw campaigns::NotACampaignFolderError(out_dir + " already exists; merge writes a new folder");
+  };
+  if (fs::exists(fs::symlink_status(target))) refuse_existing_out();
   std::vector<std::string> databases;
+  // Each input held with a shared lock until OUT is complete: a shard whose campaign still runs
+  // (or whose report is being rewritten) is refused, and no campaign starts on it meanwhile.
+  std::vector<std::unique_ptr<campaigns::CampaignFolderLock>> held;
   for (const std::string& dir : inputs) {
     if (!campaigns::is_campaign_folder(dir)) {
       throw campaigns::NotACampaignFolderError(dir + " is not a campaign folder (no campaign.sqlite)");
     }
+    const std::string lock = (fs::path(dir) / ".lock").string();
+    held.push_back(std::make_unique<campaigns::CampaignFolderLock>(
+        dir, "another railcosim process is writing " + dir + " (" + lock + " is locked); merge it when it has finished",
+        campaigns::CampaignFolderLock::Mode::shared));
     databases.push_back((fs::path(dir) / "campaign.sqlite").string());
   }
   // Built in a fresh folder of our own next to OUT (mkdtemp: never a name someone else uses) and
@@ -170,7 +188,15 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
       }
     }
     campaigns::write_campaign_outputs(tmp.string());
-    fs::rename(tmp, target);
+    // Never over a folder that appeared meanwhile (a campaign started on OUT): rename(2) would
+    // replace an empty one silently.
+    if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) != 0) {
+      const int error = errno;
+      if (error == EEXIST) refuse_existing_out();
+      if (error != EINVAL) throw std::runtime_error("cannot rename " + tmp.string() + " to " + out_dir + ": " + std::strerror(error));
+      if (fs::exists(fs::symlink_status(target))) refuse_existing_out();  // a file system without RENAME_NOREPLACE
+      fs::rename(tmp, target);
+    }
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;
