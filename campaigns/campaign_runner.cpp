@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <mutex>
 #include <set>
+#include <string_view>
 
 #include <boost/asio/post.hpp>
 #include <boost/asio/thread_pool.hpp>
@@ -20,26 +22,26 @@
 namespace railcosim::campaigns {
 
 Shard parse_shard(const std::string& text) {
-  const auto slash = text.find('/');
   const auto bad = [&] {
-    return std::invalid_argument("--shard '" + text + "': expected i/n with integers 1 <= i <= n, e.g. --shard 2/8");
+    return std::invalid_argument("--shard '" + text + "': expected i/n, two whole numbers in decimal digits only (no "
+                                 "sign, space or other character) with 1 <= i <= n <= " + std::to_string(kMaxShards) +
+                                 ", e.g. --shard 2/8");
   };
-  if (slash == std::string::npos) throw bad();
-  Shard s;
-  try {
-    std::size_t used = 0;
-    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
-    const unsigned long i = std::stoul(a, &used);
-    if (used != a.size()) throw bad();
-    const unsigned long n = std::stoul(b, &used);
-    if (used != b.size()) throw bad();
-    if (i < 1 || n < 1 || i > n || n > 1000000) throw bad();
-    s.index = static_cast<std::uint32_t>(i);
-    s.count = static_cast<std::uint32_t>(n);
-  } catch (const std::logic_error&) {
-    throw bad();
-  }
-  return s;
+  // Digits only, as a whole: from_chars alone would take a leading '-' (and stoul spaces and '+').
+  // Leading zeros are decimal (08 is 8): job scripts pad numbers, and nothing here reads octal.
+  const auto number = [&](std::string_view digits) {
+    if (digits.empty() || digits.find_first_not_of("0123456789") != std::string_view::npos) throw bad();
+    std::uint64_t value = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    if (ec != std::errc() || end != digits.data() + digits.size()) throw bad();  // too large
+    return value;
+  };
+  const std::string_view whole(text);
+  const auto slash = whole.find('/');
+  if (slash == std::string_view::npos) throw bad();
+  const std::uint64_t i = number(whole.substr(0, slash)), n = number(whole.substr(slash + 1));
+  if (i < 1 || i > n || n > kMaxShards) throw bad();
+  return Shard{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n)};
 }
 
 CampaignIdentity identity_of(const CampaignContext& context) {

@@ -74,7 +74,12 @@ void count_recorded(Progress& progress, bool failed, std::uint64_t ran, double e
 // Of `runs`, how many the database holds as failed (a resumed shard counts only its own).
 std::uint64_t count_failed(const ResultsDb& db, const std::vector<PlannedRun>& runs);
 
-// Parses a shard "i/n" (1 <= i <= n). Throws std::invalid_argument with what is expected.
+// At most this many shards (a campaign has at most 10^6 runs).
+inline constexpr std::uint64_t kMaxShards = 1000000;
+
+// Parses a shard "i/n": exactly two whole numbers of ASCII decimal digits around one '/', nothing
+// else (no sign, space, second '/'), 1 <= i <= n <= kMaxShards; leading zeros are decimal ("08/10"
+// is 8 of 10). Throws std::invalid_argument naming the text and what is expected.
 Shard parse_shard(const std::string& text);
 
 // After a run that could not write a kept file (outputs::WriteError: disk full, file size limit,

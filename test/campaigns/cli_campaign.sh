@@ -87,6 +87,11 @@ sed -i '$d' "$T/c.yaml"
 "$R" campaign "$T/c.yaml" --out "$T/s1" --shard 1/2 >/dev/null 2>&1; expect "shard 1/2" 0 $?
 "$R" campaign "$T/c.yaml" --out "$T/s2" --shard 2/2 >/dev/null 2>&1; expect "shard 2/2" 0 $?
 "$R" campaign "$T/c.yaml" --out "$T/s3" --shard 3/2 >"$T/out" 2>&1; expect "bad shard" 2 $?
+for shard in "1/ 2" "+1/2" "1/2/3" "0/2"; do
+  "$R" campaign "$T/c.yaml" --out "$T/s3" --shard "$shard" >"$T/out" 2>&1; expect "malformed shard '$shard'" 2 $?
+  contains "says what a shard is" "$T/out" "railcosim: --shard '$shard': expected i/n, two whole numbers in decimal digits only"
+done
+[[ -e "$T/s3" ]] && { echo "FAIL: a refused shard wrote $T/s3"; fail=1; }
 "$R" merge "$T/m" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge" 0 $?
 contains "merge counts" "$T/out" "6 of 6 runs"
 cmp -s "$T/j1/summary.json" "$T/m/summary.json" || { echo "FAIL: merged summary.json differs"; fail=1; }

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <iostream>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include <sqlite3.h>
 
@@ -299,6 +301,30 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
     EXPECT_FALSE(fs::exists(dir / "kept" / "runs" / run / "packets.csv")) << run;
   }
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
+}
+
+TEST(ParseShard, TakesExactlyTwoDecimalNumbersAroundASlashWithOneAtMostN) {
+  for (const auto& [text, index, count] : std::vector<std::tuple<std::string, std::uint32_t, std::uint32_t>>{
+           {"1/2", 1, 2}, {"2/2", 2, 2}, {"1/1", 1, 1}, {"7/1000000", 7, 1000000}, {"08/10", 8, 10}, {"002/0003", 2, 3}}) {
+    const Shard s = parse_shard(text);
+    EXPECT_EQ(s.index, index) << text;
+    EXPECT_EQ(s.count, count) << text;
+  }
+}
+
+TEST(ParseShard, RefusesEveryOtherFormSayingWhatIsExpected) {
+  for (const std::string text : {"1/ 2", " 1/2", "1/2 ", "1 /2", "1/2\n", "1/2/3", "1//2", "0/2", "3/2", "0/0", "1/0",
+                                 "+1/2", "1/+2", "-1/2", "1/-2", "-0/2", "1/", "/2", "/", "", "1", "a/b", "1.0/2",
+                                 "1e0/2", "0x1/2", "1/1000001", "18446744073709551617/18446744073709551618",
+                                 "1/18446744073709551616", "\xef\xbc\x91/2"}) {
+    try {
+      const Shard s = parse_shard(text);
+      ADD_FAILURE() << "'" << text << "' accepted as " << s.index << "/" << s.count;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--shard '" + text + "': expected i/n, two whole numbers in decimal digits only"));
+      EXPECT_THAT(e.what(), HasSubstr("1 <= i <= n <= 1000000"));
+    }
+  }
 }
 
 // A kept run folder the database does not record (a run killed after its folder's commit, before
