@@ -71,6 +71,20 @@ CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
                                         "); give --out a new folder, or the folder of this campaign to resume it");
         }
       }
+    } else if (fs::file_size(path / kDatabase, ec) == 0 && !ec) {
+      // SQLite takes an empty file for a new database. A campaign killed as it started (between
+      // creating the file and committing its schema) leaves only that, .lock and perhaps SQLite's
+      // -journal: then it starts again. Anything else beside it says the folder is someone else's
+      // (a file of theirs named campaign.sqlite), whose files the campaign would write over.
+      for (const auto& entry : fs::directory_iterator(path, ec)) {
+        const std::string name = entry.path().filename().string();
+        if (name != kLock && name != kDatabase && name != std::string(kDatabase) + "-journal") {
+          throw NotACampaignFolderError(dir + " is not a campaign folder: " + (path / kDatabase).string() +
+                                        " is empty (0 bytes) and " + dir + " holds " + name +
+                                        " too, which a campaign killed as it started never leaves; give --out a new "
+                                        "folder");
+        }
+      }
     }
   } else {
     fs::create_directories(path, ec);

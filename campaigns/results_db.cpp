@@ -225,6 +225,9 @@ auto blaming_the_file(const Connection& db, Body body) -> decltype(body()) {
 // campaign database this build can read.
 CampaignIdentity read_identity(const Connection& db) {
   const std::string& path = db.path();
+  if (!db.query_text("SELECT name FROM sqlite_master"))
+    not_a_campaign_database(path, "it is empty: no table at all; a campaign killed as it started leaves such a file, "
+                                  "and the same railcosim campaign command starts it again");
   if (!db.query_text("SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'meta'"))
     not_a_campaign_database(path, "it has no meta table");
   std::map<std::string, std::string> meta;

@@ -79,6 +79,19 @@ contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error: not a campai
 "$R" report "$T/junk" >"$T/out" 2>&1; expect "a damaged campaign.sqlite: report" 2 $?
 contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error:"
 
+# An empty campaign.sqlite: a campaign killed as it started if nothing else is there (started
+# again), someone's file in someone's folder otherwise (refused, exit 3, nothing touched).
+mkdir -p "$T/empty0" && : >"$T/empty0/campaign.sqlite" && echo precious >"$T/empty0/notes.txt"
+"$R" campaign "$T/c.yaml" --out "$T/empty0" >"$T/out" 2>&1; expect "an empty campaign.sqlite beside a user's file" 3 $?
+contains "says why" "$T/out" "railcosim: $T/empty0 is not a campaign folder: $T/empty0/campaign.sqlite is empty (0 bytes) and $T/empty0 holds notes.txt too"
+[[ "$(ls -A "$T/empty0" | tr '\n' ' ')" == "campaign.sqlite notes.txt " && ! -s "$T/empty0/campaign.sqlite" ]] || {
+  echo "FAIL: the refused folder changed: $(ls -A "$T/empty0")"; fail=1; }
+"$R" report "$T/empty0" >"$T/out" 2>&1; expect "report of an empty campaign.sqlite" 2 $?
+contains "report says it is empty" "$T/out" "$T/empty0/campaign.sqlite: error: not a campaign database, or a damaged one (it is empty"
+mkdir -p "$T/empty1" && : >"$T/empty1/campaign.sqlite" && : >"$T/empty1/.lock"
+"$R" campaign "$T/c.yaml" --out "$T/empty1" >"$T/out" 2>&1; expect "an empty campaign.sqlite as a killed start leaves it" 0 $?
+contains "starts the campaign" "$T/out" "6 of 6 runs recorded (6 now, 0 before)"
+
 echo "# changed" >>"$T/c.yaml"
 "$R" campaign "$T/c.yaml" --out "$T/j1" >"$T/out" 2>&1; expect "changed campaign refused" 2 $?
 contains "says it changed" "$T/out" "changed"

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <thread>
 #include <tuple>
 #include <vector>
@@ -68,6 +69,11 @@ std::string sql(const fs::path& db_path, const std::string& statement) {
   sqlite3_finalize(s);
   sqlite3_close_v2(db);
   return out;
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST(CampaignRunner, SameRowsAtOneAndTwoThreadsAndAsMergedShards) {
@@ -228,6 +234,56 @@ TEST(CampaignRunner, AFolderWhoseDatabaseIsNotACampaignsOrDamagedIsNotACampaignF
   EXPECT_EQ(slurp(dir / "precious.txt"), "precious\n");
 }
 
+// A campaign.sqlite of 0 bytes is what a campaign killed as it started leaves (with .lock, and
+// perhaps SQLite's -journal): the same command then starts the campaign.
+TEST(CampaignRunner, AnEmptyDatabaseLeftByACampaignKilledAsItStartedIsStartedAgain) {
+  const fs::path dir = fresh_dir("runner-empty-db-ours");
+  const std::string file = small_campaign(dir);
+  fs::create_directories(dir / "out");
+  for (const char* name : {"campaign.sqlite", ".lock", "campaign.sqlite-journal"}) write_file(dir / "out" / name, "");
+  const CampaignOutcome o = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(o.ran, 8u);
+  EXPECT_EQ(read(dir / "out").runs.size(), 8u);
+}
+
+// Beside anything else, an empty campaign.sqlite is someone's file in someone's folder (whose
+// summary.json, report.html and runs/ the campaign would write over): refused, nothing touched.
+TEST(CampaignRunner, AnEmptyDatabaseBesideOtherFilesIsRefusedAndTheFolderLeftAsItWas) {
+  const fs::path dir = fresh_dir("runner-empty-db-theirs");
+  const std::string file = small_campaign(dir);
+  fs::create_directories(dir / "theirs");
+  write_file(dir / "theirs" / "campaign.sqlite", "");
+  write_file(dir / "theirs" / "summary.json", "{\"mine\": true}\n");
+  for (bool mpi_rank_0 : {false, true}) {
+    try {
+      if (mpi_rank_0) {
+        // The MPI root opens the folder the same way (CampaignFolder): one rank is enough here.
+        CampaignFolder folder((dir / "theirs").string());
+      } else {
+        run_campaign(file, options_for(dir / "theirs", 1));
+      }
+      ADD_FAILURE() << "an empty campaign.sqlite beside other files was taken for a new campaign";
+    } catch (const NotACampaignFolderError& e) {
+      EXPECT_THAT(e.what(), HasSubstr((dir / "theirs").string() + " is not a campaign folder: " +
+                                      (dir / "theirs" / "campaign.sqlite").string() + " is empty (0 bytes) and " +
+                                      (dir / "theirs").string() + " holds summary.json too"));
+      EXPECT_THAT(e.what(), HasSubstr("give --out a new folder"));
+    }
+  }
+  EXPECT_EQ(fs::file_size(dir / "theirs" / "campaign.sqlite"), 0u);
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir / "theirs")) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"campaign.sqlite", "summary.json"}));
+  EXPECT_EQ(file_text(dir / "theirs" / "summary.json"), "{\"mine\": true}\n");
+  // report (and merge) read it as a damaged input, saying what such a file is.
+  try {
+    ResultsDb::open_read_only((dir / "theirs" / "campaign.sqlite").string());
+    ADD_FAILURE() << "an empty file read as a campaign database";
+  } catch (const NotACampaignDatabaseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("it is empty: no table at all; a campaign killed as it started leaves such a file"));
+  }
+}
+
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const fs::path dir = fresh_dir("runner-kill");
   // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go.
@@ -329,11 +385,6 @@ TEST(ParseShard, RefusesEveryOtherFormSayingWhatIsExpected) {
 
 // A kept run folder the database does not record (a run killed after its folder's commit, before
 // its row) is the campaign's own: a resume replaces it, although `railcosim run` may not.
-std::string file_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 TEST(CampaignRunner, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
   const fs::path dir = fresh_dir("runner-keep-leftover");
   const std::string file = small_campaign(dir, "keep: [timeseries]\n");
