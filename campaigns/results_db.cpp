@@ -7,7 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <ostream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "campaigns/sqlite_statement.h"
+#include "outputs/buffered_file.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -652,10 +653,11 @@ void write_runs_csv(const CampaignData& data, const std::string& path) {
   });
   const auto train_fields = train_field_names();
 
-  const std::string tmp = path + ".tmp";
+  // As every kept file: PATH.tmp, each write checked (WriteError naming the file and why), renamed
+  // when complete; a failure removes PATH.tmp and leaves an earlier PATH as it was.
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    outputs::BufferedFile file(path);
+    std::ostream& out = file.stream();
     std::vector<std::string> header = run_columns(data.columns);
     header.push_back("train");
     header.insert(header.end(), train_fields.begin(), train_fields.end());
@@ -686,10 +688,8 @@ void write_runs_csv(const CampaignData& data, const std::string& path) {
       }
       if (!any) out << head << std::string(1 + train_fields.size(), ',') << '\n';
     }
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    file.commit();
   }
-  std::filesystem::rename(tmp, path);
 }
 
 void merge_databases(const std::string& out_path, const std::vector<std::string>& input_paths) {

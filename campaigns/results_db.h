@@ -115,7 +115,9 @@ class ResultsDb {
 };
 
 // DIR/runs.csv: runs ⨝ trains, one line per (run, train) (a failed run: one line, train empty),
-// ordered by run_id then train, RFC 4180; written under a temporary name and renamed.
+// ordered by run_id then train, RFC 4180; written under a temporary name and renamed. A write that
+// fails (disk full, file size limit, I/O error, read-only) throws outputs::WriteError naming the
+// file and the reason, leaves no temporary and an earlier runs.csv as it was.
 // Header: the runs columns, then train and the trains columns. Numbers in shortest round-trip
 // form, NaN empty, outcome empty when unset; LF line ends (as the run folder's CSV files).
 void write_runs_csv(const CampaignData& data, const std::string& path);

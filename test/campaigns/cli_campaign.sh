@@ -175,6 +175,17 @@ if command -v flock >/dev/null; then
   kill $holder; wait $holder 2>/dev/null
 fi
 
+# runs.csv is written like every kept file: a write that fails is the write error's message and
+# exit 1 (here its temporary name is taken by a folder), at the end of a campaign as in report;
+# the runs.csv before stays.
+cp "$T/j1/runs.csv" "$T/runs.before" && mkdir "$T/j1/runs.csv.tmp"
+"$R" report "$T/j1" >"$T/out" 2>&1; expect "report: runs.csv cannot be written" 1 $?
+contains "names runs.csv and why" "$T/out" "railcosim: cannot create $T/j1/runs.csv.tmp: Is a directory"
+"$R" campaign "$T/c.yaml" --out "$T/j1" >"$T/out" 2>&1; expect "campaign: runs.csv cannot be written" 1 $?
+contains "names runs.csv and why" "$T/out" "railcosim: cannot create $T/j1/runs.csv.tmp: Is a directory"
+cmp -s "$T/j1/runs.csv" "$T/runs.before" || { echo "FAIL: runs.csv changed"; fail=1; }
+rmdir "$T/j1/runs.csv.tmp"
+
 rm "$T/j1/report.html"
 "$R" report "$T/j1" >"$T/out" 2>&1; expect "report rebuilds a campaign folder" 0 $?
 [[ -s "$T/j1/report.html" ]] || { echo "FAIL: report.html not rebuilt"; fail=1; }

@@ -4,11 +4,14 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +20,8 @@
 #include <random>
 #include <sstream>
 #include <thread>
+
+#include "outputs/buffered_file.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -781,6 +786,47 @@ TEST_F(ResultsDbTest, RunsCsvJoinsRunsAndTrains) {
       "2,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,0,0,0,[],0\n"
       "2,3,1,18446744073709551615,0.2,,failed,\"bad\nvalue\",,,,,,0.5,,,,,,,,,,,,,,,,,,,,,,,,,\n";
   EXPECT_EQ(csv, expected_csv);
+}
+
+// runs.csv is a kept file like the others: a write that fails (here the file size limit, EFBIG,
+// as on a full disk) is an outputs::WriteError naming the file and why; nothing half-written is
+// left and the runs.csv before stays. In a fork()ed child, so that the limit stays there.
+TEST_F(ResultsDbTest, RunsCsvThatCannotBeWrittenIsAWriteErrorAndLeavesTheOldFile) {
+  CampaignData data;
+  data.columns = {"attacks[0].end"};
+  for (std::uint64_t id = 1; id <= 200; ++id) {
+    RunRow r{id, 0, 0, id, {"32"}, RunStatus::failed, std::string(100, 'x'), std::nullopt, "", "", kNaN, kNaN, 0.5};
+    data.runs.push_back(r);
+  }
+  std::ofstream(path("runs.csv"), std::ios::binary) << "the runs.csv before\n";
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);  // as the CLI: EFBIG, not a kill
+    const rlimit limit{4096, 4096};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(4);
+    try {
+      write_runs_csv(data, path("runs.csv"));
+    } catch (const outputs::WriteError& e) {
+      std::ofstream(path("message")) << e.what();
+      ::_exit(10);
+    } catch (const std::exception& e) {
+      std::ofstream(path("message")) << e.what();
+      ::_exit(3);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  std::ifstream in(path("message"));
+  const std::string message((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_EQ(WEXITSTATUS(status), 10) << "not a WriteError: " << message;
+  EXPECT_EQ(message, "cannot write " + path("runs.csv.tmp") + ": " + std::strerror(EFBIG));
+  EXPECT_FALSE(fs::exists(path("runs.csv.tmp")));
+  std::ifstream old(path("runs.csv"), std::ios::binary);
+  EXPECT_EQ(std::string((std::istreambuf_iterator<char>(old)), {}), "the runs.csv before\n");
 }
 
 }  // namespace
