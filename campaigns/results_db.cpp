@@ -7,7 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <ostream>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -15,6 +15,7 @@
 #include <type_traits>
 
 #include "campaigns/sqlite_statement.h"
+#include "outputs/buffered_file.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -225,6 +226,9 @@ auto blaming_the_file(const Connection& db, Body body) -> decltype(body()) {
 // campaign database this build can read.
 CampaignIdentity read_identity(const Connection& db) {
   const std::string& path = db.path();
+  if (!db.query_text("SELECT name FROM sqlite_master"))
+    not_a_campaign_database(path, "it is empty: no table at all; a campaign killed as it started leaves such a file, "
+                                  "and the same railcosim campaign command starts it again");
   if (!db.query_text("SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'meta'"))
     not_a_campaign_database(path, "it has no meta table");
   std::map<std::string, std::string> meta;
@@ -649,10 +653,11 @@ void write_runs_csv(const CampaignData& data, const std::string& path) {
   });
   const auto train_fields = train_field_names();
 
-  const std::string tmp = path + ".tmp";
+  // As every kept file: PATH.tmp, each write checked (WriteError naming the file and why), renamed
+  // when complete; a failure removes PATH.tmp and leaves an earlier PATH as it was.
   {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    outputs::BufferedFile file(path);
+    std::ostream& out = file.stream();
     std::vector<std::string> header = run_columns(data.columns);
     header.push_back("train");
     header.insert(header.end(), train_fields.begin(), train_fields.end());
@@ -683,10 +688,8 @@ void write_runs_csv(const CampaignData& data, const std::string& path) {
       }
       if (!any) out << head << std::string(1 + train_fields.size(), ',') << '\n';
     }
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    file.commit();
   }
-  std::filesystem::rename(tmp, path);
 }
 
 void merge_databases(const std::string& out_path, const std::vector<std::string>& input_paths) {

@@ -79,6 +79,19 @@ contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error: not a campai
 "$R" report "$T/junk" >"$T/out" 2>&1; expect "a damaged campaign.sqlite: report" 2 $?
 contains "names the file" "$T/out" "$T/junk/campaign.sqlite: error:"
 
+# An empty campaign.sqlite: a campaign killed as it started if nothing else is there (started
+# again), someone's file in someone's folder otherwise (refused, exit 3, nothing touched).
+mkdir -p "$T/empty0" && : >"$T/empty0/campaign.sqlite" && echo precious >"$T/empty0/notes.txt"
+"$R" campaign "$T/c.yaml" --out "$T/empty0" >"$T/out" 2>&1; expect "an empty campaign.sqlite beside a user's file" 3 $?
+contains "says why" "$T/out" "railcosim: $T/empty0 is not a campaign folder: $T/empty0/campaign.sqlite is empty (0 bytes) and $T/empty0 holds notes.txt too"
+[[ "$(ls -A "$T/empty0" | tr '\n' ' ')" == "campaign.sqlite notes.txt " && ! -s "$T/empty0/campaign.sqlite" ]] || {
+  echo "FAIL: the refused folder changed: $(ls -A "$T/empty0")"; fail=1; }
+"$R" report "$T/empty0" >"$T/out" 2>&1; expect "report of an empty campaign.sqlite" 2 $?
+contains "report says it is empty" "$T/out" "$T/empty0/campaign.sqlite: error: not a campaign database, or a damaged one (it is empty"
+mkdir -p "$T/empty1" && : >"$T/empty1/campaign.sqlite" && : >"$T/empty1/.lock"
+"$R" campaign "$T/c.yaml" --out "$T/empty1" >"$T/out" 2>&1; expect "an empty campaign.sqlite as a killed start leaves it" 0 $?
+contains "starts the campaign" "$T/out" "6 of 6 runs recorded (6 now, 0 before)"
+
 echo "# changed" >>"$T/c.yaml"
 "$R" campaign "$T/c.yaml" --out "$T/j1" >"$T/out" 2>&1; expect "changed campaign refused" 2 $?
 contains "says it changed" "$T/out" "changed"
@@ -87,6 +100,11 @@ sed -i '$d' "$T/c.yaml"
 "$R" campaign "$T/c.yaml" --out "$T/s1" --shard 1/2 >/dev/null 2>&1; expect "shard 1/2" 0 $?
 "$R" campaign "$T/c.yaml" --out "$T/s2" --shard 2/2 >/dev/null 2>&1; expect "shard 2/2" 0 $?
 "$R" campaign "$T/c.yaml" --out "$T/s3" --shard 3/2 >"$T/out" 2>&1; expect "bad shard" 2 $?
+for shard in "1/ 2" "+1/2" "1/2/3" "0/2"; do
+  "$R" campaign "$T/c.yaml" --out "$T/s3" --shard "$shard" >"$T/out" 2>&1; expect "malformed shard '$shard'" 2 $?
+  contains "says what a shard is" "$T/out" "railcosim: --shard '$shard': expected i/n, two whole numbers in decimal digits only"
+done
+[[ -e "$T/s3" ]] && { echo "FAIL: a refused shard wrote $T/s3"; fail=1; }
 "$R" merge "$T/m" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge" 0 $?
 contains "merge counts" "$T/out" "6 of 6 runs"
 cmp -s "$T/j1/summary.json" "$T/m/summary.json" || { echo "FAIL: merged summary.json differs"; fail=1; }
@@ -113,6 +131,17 @@ n=$(ls "$T/km/runs" 2>/dev/null | wc -l)
 [[ "$n" == 6 && -s "$T/km/runs/000002/timeseries.csv" ]] && echo "ok: merged folder holds the 6 kept runs" || {
   echo "FAIL: merged folder holds $n kept runs"; fail=1; }
 
+# A kept run folder belongs to its campaign (the database refers to it by place): `railcosim run`
+# never replaces it, --force or not, nor writes a new one into the campaign's runs/.
+cp "$T/k1/runs/000001/timeseries.csv" "$T/kept.before"
+"$R" run "$SRC/scenarios/paper/attack-train3.yaml" --set simulation.duration=35 --out "$T/k1/runs/000001" --force >"$T/out" 2>&1
+expect "run --force on a campaign's kept run folder" 3 $?
+contains "says whose it is" "$T/out" "railcosim: $T/k1/runs/000001 is the folder of run 1 of the campaign in $T/k1"
+cmp -s "$T/k1/runs/000001/timeseries.csv" "$T/kept.before" || { echo "FAIL: run replaced a kept run folder"; fail=1; }
+"$R" run "$SRC/scenarios/paper/attack-train3.yaml" --set simulation.duration=35 --out "$T/k1/runs/000099" >"$T/out" 2>&1
+expect "run into a campaign's runs/" 3 $?
+[[ -e "$T/k1/runs/000099" ]] && { echo "FAIL: run wrote into a campaign's runs/"; fail=1; }
+
 # Every run failing is an exit 1 (some failing is a result, exit 0).
 sed 's/  attacks\[0\].end: \[31, 33, 34\]/  attacks[0].end: [25, 26]/' "$T/c.yaml" >"$T/allbad.yaml"
 "$R" campaign "$T/allbad.yaml" --out "$T/allbad" >"$T/out" 2>&1; expect "every run failed" 1 $?
@@ -127,7 +156,35 @@ if command -v flock >/dev/null; then
   contains "says it is in use" "$T/out" "another railcosim process is writing $T/j1"
   cmp -s "$T/j1/summary.json" "$T/summary.before" || { echo "FAIL: report rewrote a folder in use"; fail=1; }
   kill $holder; wait $holder 2>/dev/null
+  # merge reads its shards: not one whose campaign still runs (its runs would be missing from OUT),
+  # and not into an OUT that a campaign is writing.
+  bash -c 'exec 9>>"$1"; flock 9; exec sleep 30' _ "$T/s2/.lock" & holder=$!
+  until ! flock -n "$T/s2/.lock" true; do sleep 0.05; done
+  "$R" merge "$T/m3" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge of a shard still running" 3 $?
+  contains "names the shard" "$T/out" "railcosim: another railcosim process is writing $T/s2 ($T/s2/.lock is locked); merge it when it has finished"
+  ls -a "$T" | grep -q 'm3' && { echo "FAIL: a refused merge left $(ls -a "$T" | grep m3)"; fail=1; }
+  "$R" merge "$T/s2" "$T/s1" >"$T/out" 2>&1; expect "merge into a campaign folder in use" 3 $?
+  contains "says OUT is in use" "$T/out" "railcosim: another railcosim process is writing $T/s2 ($T/s2/.lock is locked); merge writes a new folder"
+  kill $holder; wait $holder 2>/dev/null
+  # Readers share: a merge holds its shards' .lock shared (here: another merge), so a second merge
+  # of the same shards goes on, while a campaign cannot start on one meanwhile.
+  bash -c 'exec 9<"$1"; flock -s 9; exec sleep 30' _ "$T/s2/.lock" & holder=$!
+  until ! flock -n "$T/s2/.lock" true; do sleep 0.05; done
+  "$R" merge "$T/m3" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge of a shard another merge reads" 0 $?
+  "$R" campaign "$T/c.yaml" --out "$T/s2" --shard 2/2 >"$T/out" 2>&1; expect "campaign on a shard a reader holds" 3 $?
+  kill $holder; wait $holder 2>/dev/null
 fi
+
+# runs.csv is written like every kept file: a write that fails is the write error's message and
+# exit 1 (here its temporary name is taken by a folder), at the end of a campaign as in report;
+# the runs.csv before stays.
+cp "$T/j1/runs.csv" "$T/runs.before" && mkdir "$T/j1/runs.csv.tmp"
+"$R" report "$T/j1" >"$T/out" 2>&1; expect "report: runs.csv cannot be written" 1 $?
+contains "names runs.csv and why" "$T/out" "railcosim: cannot create $T/j1/runs.csv.tmp: Is a directory"
+"$R" campaign "$T/c.yaml" --out "$T/j1" >"$T/out" 2>&1; expect "campaign: runs.csv cannot be written" 1 $?
+contains "names runs.csv and why" "$T/out" "railcosim: cannot create $T/j1/runs.csv.tmp: Is a directory"
+cmp -s "$T/j1/runs.csv" "$T/runs.before" || { echo "FAIL: runs.csv changed"; fail=1; }
+rmdir "$T/j1/runs.csv.tmp"
 
 rm "$T/j1/report.html"
 "$R" report "$T/j1" >"$T/out" 2>&1; expect "report rebuilds a campaign folder" 0 $?

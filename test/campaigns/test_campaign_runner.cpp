@@ -9,7 +9,10 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include <sqlite3.h>
 
@@ -66,6 +69,11 @@ std::string sql(const fs::path& db_path, const std::string& statement) {
   sqlite3_finalize(s);
   sqlite3_close_v2(db);
   return out;
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST(CampaignRunner, SameRowsAtOneAndTwoThreadsAndAsMergedShards) {
@@ -226,6 +234,56 @@ TEST(CampaignRunner, AFolderWhoseDatabaseIsNotACampaignsOrDamagedIsNotACampaignF
   EXPECT_EQ(slurp(dir / "precious.txt"), "precious\n");
 }
 
+// A campaign.sqlite of 0 bytes is what a campaign killed as it started leaves (with .lock, and
+// perhaps SQLite's -journal): the same command then starts the campaign.
+TEST(CampaignRunner, AnEmptyDatabaseLeftByACampaignKilledAsItStartedIsStartedAgain) {
+  const fs::path dir = fresh_dir("runner-empty-db-ours");
+  const std::string file = small_campaign(dir);
+  fs::create_directories(dir / "out");
+  for (const char* name : {"campaign.sqlite", ".lock", "campaign.sqlite-journal"}) write_file(dir / "out" / name, "");
+  const CampaignOutcome o = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(o.ran, 8u);
+  EXPECT_EQ(read(dir / "out").runs.size(), 8u);
+}
+
+// Beside anything else, an empty campaign.sqlite is someone's file in someone's folder (whose
+// summary.json, report.html and runs/ the campaign would write over): refused, nothing touched.
+TEST(CampaignRunner, AnEmptyDatabaseBesideOtherFilesIsRefusedAndTheFolderLeftAsItWas) {
+  const fs::path dir = fresh_dir("runner-empty-db-theirs");
+  const std::string file = small_campaign(dir);
+  fs::create_directories(dir / "theirs");
+  write_file(dir / "theirs" / "campaign.sqlite", "");
+  write_file(dir / "theirs" / "summary.json", "{\"mine\": true}\n");
+  for (bool mpi_rank_0 : {false, true}) {
+    try {
+      if (mpi_rank_0) {
+        // The MPI root opens the folder the same way (CampaignFolder): one rank is enough here.
+        CampaignFolder folder((dir / "theirs").string());
+      } else {
+        run_campaign(file, options_for(dir / "theirs", 1));
+      }
+      ADD_FAILURE() << "an empty campaign.sqlite beside other files was taken for a new campaign";
+    } catch (const NotACampaignFolderError& e) {
+      EXPECT_THAT(e.what(), HasSubstr((dir / "theirs").string() + " is not a campaign folder: " +
+                                      (dir / "theirs" / "campaign.sqlite").string() + " is empty (0 bytes) and " +
+                                      (dir / "theirs").string() + " holds summary.json too"));
+      EXPECT_THAT(e.what(), HasSubstr("give --out a new folder"));
+    }
+  }
+  EXPECT_EQ(fs::file_size(dir / "theirs" / "campaign.sqlite"), 0u);
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir / "theirs")) names.insert(e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"campaign.sqlite", "summary.json"}));
+  EXPECT_EQ(file_text(dir / "theirs" / "summary.json"), "{\"mine\": true}\n");
+  // report (and merge) read it as a damaged input, saying what such a file is.
+  try {
+    ResultsDb::open_read_only((dir / "theirs" / "campaign.sqlite").string());
+    ADD_FAILURE() << "an empty file read as a campaign database";
+  } catch (const NotACampaignDatabaseError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("it is empty: no table at all; a campaign killed as it started leaves such a file"));
+  }
+}
+
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const fs::path dir = fresh_dir("runner-kill");
   // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go.
@@ -299,6 +357,48 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
     EXPECT_FALSE(fs::exists(dir / "kept" / "runs" / run / "packets.csv")) << run;
   }
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
+}
+
+TEST(ParseShard, TakesExactlyTwoDecimalNumbersAroundASlashWithOneAtMostN) {
+  for (const auto& [text, index, count] : std::vector<std::tuple<std::string, std::uint32_t, std::uint32_t>>{
+           {"1/2", 1, 2}, {"2/2", 2, 2}, {"1/1", 1, 1}, {"7/1000000", 7, 1000000}, {"08/10", 8, 10}, {"002/0003", 2, 3}}) {
+    const Shard s = parse_shard(text);
+    EXPECT_EQ(s.index, index) << text;
+    EXPECT_EQ(s.count, count) << text;
+  }
+}
+
+TEST(ParseShard, RefusesEveryOtherFormSayingWhatIsExpected) {
+  for (const std::string text : {"1/ 2", " 1/2", "1/2 ", "1 /2", "1/2\n", "1/2/3", "1//2", "0/2", "3/2", "0/0", "1/0",
+                                 "+1/2", "1/+2", "-1/2", "1/-2", "-0/2", "1/", "/2", "/", "", "1", "a/b", "1.0/2",
+                                 "1e0/2", "0x1/2", "1/1000001", "18446744073709551617/18446744073709551618",
+                                 "1/18446744073709551616", "\xef\xbc\x91/2"}) {
+    try {
+      const Shard s = parse_shard(text);
+      ADD_FAILURE() << "'" << text << "' accepted as " << s.index << "/" << s.count;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--shard '" + text + "': expected i/n, two whole numbers in decimal digits only"));
+      EXPECT_THAT(e.what(), HasSubstr("1 <= i <= n <= 1000000"));
+    }
+  }
+}
+
+// A kept run folder the database does not record (a run killed after its folder's commit, before
+// its row) is the campaign's own: a resume replaces it, although `railcosim run` may not.
+TEST(CampaignRunner, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
+  const fs::path dir = fresh_dir("runner-keep-leftover");
+  const std::string file = small_campaign(dir, "keep: [timeseries]\n");
+  run_campaign(file, options_for(dir / "all", 2));
+  CampaignOptions half = options_for(dir / "out", 2);
+  half.shard = Shard{1, 2};  // runs 1, 3, 5, 7
+  run_campaign(file, half);
+  fs::copy(dir / "out/runs/000001", dir / "out/runs/000002", fs::copy_options::recursive);
+  write_file(dir / "out/runs/000002/stale.txt", "of the attempt the database does not know");
+  const CampaignOutcome resumed = run_campaign(file, options_for(dir / "out", 2));
+  EXPECT_EQ(resumed.ran, 4u);
+  EXPECT_FALSE(fs::exists(dir / "out/runs/000002/stale.txt"));
+  EXPECT_TRUE(file_text(dir / "out/runs/000002/timeseries.csv") == file_text(dir / "all/runs/000002/timeseries.csv"));
+  EXPECT_EQ(deterministic_rows(read(dir / "all")), deterministic_rows(read(dir / "out")));
 }
 
 // A kept file that cannot be written (here: the file size limit, EFBIG, as on a full disk) is the
