@@ -73,10 +73,6 @@ std::vector<EndpointId> all_endpoints(const scenarios::Scenario& s, const std::o
 
 LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options, const LiveOptions& live) {
   if (!(live.speed > 0.0) || live.speed > 1e9) throw std::invalid_argument("--speed must be in (0, 1e9]");
-  if (live.duration_s) {
-    if (!(*live.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
-    scenario.simulation.duration_s = *live.duration_s;
-  }
   if (!scenario.platoons.empty() || scenario.network.line.enabled) {
     // The endpoints relay by a fixed topology and RBC map; several platoons and RBC handovers by
     // position would need both to change during the run.
@@ -85,15 +81,16 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
                                                            : std::to_string(scenario.platoons.size()) + " platoons"));
   }
   const scenarios::LiveSpec& spec = scenario.live;
-  nlohmann::json notes = nlohmann::json::array();
+  nlohmann::json notes = live.notes;
   if (live.external) {
     if (*live.external < 1 || *live.external > scenario.followers.size()) {
       throw std::invalid_argument("--external " + std::to_string(*live.external) + ": no such follower (1.." +
                                   std::to_string(scenario.followers.size()) + ")");
     }
+    // Set before validation (load_live_scenario), not here: scenario.yaml must be what ran.
     if (scenario.controller.hold != "sampled") {
-      scenario.controller.hold = "sampled";
-      notes.push_back("controller.hold set to sampled: an external controller answers at sampling instants");
+      throw std::invalid_argument("an external controller answers at sampling instants: it needs controller.hold: "
+                                  "sampled (load_live_scenario sets it)");
     }
   }
   // Keys: a given file (checked), or fresh ones written into the run folder.

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "outputs/run.h"
 #include "scenarios/run_options.h"
@@ -25,12 +26,12 @@ namespace railcosim::live {
 
 struct LiveOptions {
   double speed = 1.0;                    // simulated seconds per wall second
-  std::optional<double> duration_s;      // replaces simulation.duration
   std::string keys_path;                 // empty: generate DIR/live.keys
   std::optional<std::uint32_t> external; // follower whose controller is an external process
   // Told the path of endpoints.json once the sockets are bound: DIR/endpoints.json, or, when DIR
   // exists and is being replaced (--force), the temporary folder's until the commit.
   std::function<void(const std::string& path)> on_endpoints;
+  std::vector<std::string> notes;        // for live.json `notes` (LiveScenario::notes)
 };
 
 struct LiveResult {
@@ -39,7 +40,8 @@ struct LiveResult {
 };
 
 // Throws what run_scenario throws, KeyFileError for a bad key file, std::invalid_argument for bad
-// options (speed, the external train), std::runtime_error if a socket cannot be bound or the
+// options (speed, the external train, an external controller without controller.hold: sampled),
+// std::runtime_error if a socket cannot be bound or the
 // external controller did not register within live.external_wait.
 LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options, const LiveOptions& live);
 

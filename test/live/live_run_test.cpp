@@ -14,6 +14,7 @@
 
 #include "live/datagram.h"
 #include "live/live_run.h"
+#include "live/live_scenario.h"
 #include "outputs/run.h"
 #include "scenarios/scenario_loader.h"
 #include "temp_dir.h"
@@ -33,9 +34,9 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-scenarios::Scenario paper(const std::vector<std::string>& overrides = {}) {
-  return scenarios::load_scenario((kSource / "scenarios/paper/no-attack.yaml").string(), overrides);
-}
+const std::string kPaper = (kSource / "scenarios/paper/no-attack.yaml").string();
+
+scenarios::Scenario paper(const std::vector<std::string>& overrides = {}) { return scenarios::load_scenario(kPaper, overrides); }
 
 outputs::RunRecord des(scenarios::Scenario s, const fs::path& out, double duration_s) {
   s.simulation.duration_s = duration_s;
@@ -45,16 +46,22 @@ outputs::RunRecord des(scenarios::Scenario s, const fs::path& out, double durati
   return outputs::run_scenario(s, o);
 }
 
-LiveResult live_run(scenarios::Scenario s, const fs::path& out, double duration_s, std::optional<std::uint32_t> external = {}) {
+// As `railcosim live FILE --set OVERRIDES --duration D [--external N]`.
+LiveResult live_run(const std::string& file, const std::vector<std::string>& overrides, const fs::path& out,
+                    double duration_s, std::optional<std::uint32_t> external = {}) {
+  LiveScenario s = load_live_scenario(file, overrides, duration_s, external);
   scenarios::RunOptions o;
   o.out_dir = out.string();
   o.write_report = false;
   LiveOptions l;
   l.speed = 1.0;
-  l.duration_s = duration_s;
   l.external = external;
-  return run_live(std::move(s), o, l);
+  l.notes = s.notes;
+  return run_live(std::move(s.scenario), o, l);
 }
+
+// The run folder's scenario.yaml, read back.
+scenarios::Scenario resolved(const fs::path& out) { return scenarios::load_scenario((out / "scenario.yaml").string()); }
 
 const nlohmann::json& endpoint(const nlohmann::json& live, const std::string& name) {
   for (const auto& e : live["endpoints"]) {
@@ -96,7 +103,7 @@ constexpr double kByteIdenticalSeconds = 20.0;
 TEST(LiveRun, ThePaperExampleAtSpeedOneGivesTheDesOutputsByteForByte) {
   const TempDir d("railcosim-live-");
   const outputs::RunRecord reference = des(paper(), d / "des", kByteIdenticalSeconds);
-  const LiveResult r = live_run(paper(), d / "live", kByteIdenticalSeconds);
+  const LiveResult r = live_run(kPaper, {}, d / "live", kByteIdenticalSeconds);
   const nlohmann::json& j = r.live;
   expect_undisturbed(j);
   EXPECT_EQ(j["content_mismatches"].get<std::uint64_t>(), 0u);
@@ -112,6 +119,9 @@ TEST(LiveRun, ThePaperExampleAtSpeedOneGivesTheDesOutputsByteForByte) {
   const auto& rbc = endpoint(j, "rbc:0");
   EXPECT_EQ(rbc["sent"].get<std::uint64_t>(), delivered);
   expect_same_csv(d / "des", d / "live");
+  // scenario.yaml is the scenario that ran: the duration of the live option, not the file's.
+  EXPECT_EQ(resolved(d / "live").simulation.duration_s, kByteIdenticalSeconds);
+  EXPECT_EQ(j["duration_s"].get<double>(), kByteIdenticalSeconds);
   // endpoints.json names every node with the port it had.
   const nlohmann::json ep = nlohmann::json::parse(slurp(d / "live" / "endpoints.json"));
   ASSERT_EQ(ep["endpoints"].size(), 5u);  // leader, 3 followers, rbc:0
@@ -129,12 +139,11 @@ TEST(LiveRun, ThePaperExampleAtSpeedOneGivesTheDesOutputsByteForByte) {
 
 TEST(LiveRun, OverRealisticGsmrWithTwoRbcsTheModelStillDecidesEveryDeliveryAndDrop) {
   const TempDir d("railcosim-live-");
-  auto scenario = [] {
-    return scenarios::load_scenario((kSource / "scenarios/what-if/realistic-gsmr-compensated.yaml").string(),
-                                    {"network.rbc_of=[0, 0, 1, 1]", "network.loss=0.05"});
-  };
-  des(scenario(), d / "des", 6.0);
-  const LiveResult r = live_run(scenario(), d / "live", 6.0);
+  const std::string file = (kSource / "scenarios/what-if/realistic-gsmr-compensated.yaml").string();
+  // Without its attack at 30-34 s, which a 6 s run cannot hold.
+  const std::vector<std::string> overrides{"network.rbc_of=[0, 0, 1, 1]", "network.loss=0.05", "attacks=[]"};
+  des(scenarios::load_scenario(file, overrides), d / "des", 6.0);
+  const LiveResult r = live_run(file, overrides, d / "live", 6.0);
   const nlohmann::json& j = r.live;
   expect_undisturbed(j);
   expect_same_csv(d / "des", d / "live");
@@ -160,7 +169,7 @@ TEST(LiveRun, AJunkFloodIsRefusedInFullAndTouchesNoOtherEndpoint) {
   const std::string flood = "live.floods=[{target: train:2, kind: junk, rate: " + std::to_string(rate) +
                             ", start: 1, duration: 5}]";
   des(paper(), d / "des", 7.0);
-  const LiveResult r = live_run(paper({flood}), d / "live", 7.0);
+  const LiveResult r = live_run(kPaper, {flood}, d / "live", 7.0);
   const nlohmann::json& j = r.live;
   ASSERT_EQ(j["floods"].size(), 1u);
   const auto& f = j["floods"][0];
@@ -188,7 +197,7 @@ TEST(LiveRun, AJunkFloodIsRefusedInFullAndTouchesNoOtherEndpoint) {
 TEST(LiveRun, EveryReplayOfACapturedValidDatagramIsRefused) {
   const TempDir d("railcosim-live-");
   const std::string flood = "live.floods=[{target: train:3, kind: replay, rate: 5000, start: 2, duration: 2}]";
-  const LiveResult r = live_run(paper({flood}), d / "live", 5.0);
+  const LiveResult r = live_run(kPaper, {flood}, d / "live", 5.0);
   const nlohmann::json& j = r.live;
   const auto& f = j["floods"][0];
   const std::uint64_t sent = f["sent"].get<std::uint64_t>();
@@ -214,7 +223,7 @@ TEST(LiveRun, ThePythonExternalControllerGivesTheInternalControllersTrajectory) 
   const std::string client = "python3 " + (kSource / "tools/examples/external_controller.py").string() + " " +
                              (d / "live").string() + " --train 2 --idle 3 > " + (d / "client.txt").string() + " 2>&1";
   auto done = std::async(std::launch::async, [&client] { return std::system(client.c_str()); });
-  const LiveResult r = live_run(paper(), d / "live", seconds, 2);
+  const LiveResult r = live_run(kPaper, {}, d / "live", seconds, 2);
   EXPECT_EQ(done.get(), 0) << slurp(d / "client.txt");
   const nlohmann::json& x = r.live["external"];
   const std::uint64_t instants = static_cast<std::uint64_t>(seconds / 0.001) + 1;
@@ -224,6 +233,11 @@ TEST(LiveRun, ThePythonExternalControllerGivesTheInternalControllersTrajectory) 
             std::string::npos)
       << slurp(d / "client.txt");
   expect_same_csv(d / "des", d / "live");
+  // scenario.yaml says how it ran (sampled hold, the live duration), and live.json why.
+  EXPECT_EQ(resolved(d / "live").controller.hold, "sampled");
+  EXPECT_EQ(resolved(d / "live").simulation.duration_s, seconds);
+  ASSERT_EQ(r.live["notes"].size(), 1u);
+  EXPECT_NE(r.live["notes"][0].get<std::string>().find("controller.hold set to sampled"), std::string::npos);
   // The held controller differs from the continuous one (so the comparison above means something).
   des(paper(), d / "continuous", seconds);
   EXPECT_FALSE(slurp(d / "continuous" / "timeseries.csv") == slurp(d / "des" / "timeseries.csv"));
@@ -237,7 +251,7 @@ TEST(LiveRun, AMissedDeadlineHoldsTheInternalLawsValueAndIsCounted) {
                              (d / "live").string() + " --train 3 --idle 2 --skip-every 10 > " +
                              (d / "client.txt").string() + " 2>&1";
   auto done = std::async(std::launch::async, [&client] { return std::system(client.c_str()); });
-  const LiveResult r = live_run(paper({"live.control_deadline=0.005"}), d / "live", seconds, 3);
+  const LiveResult r = live_run(kPaper, {"live.control_deadline=0.005"}, d / "live", seconds, 3);
   EXPECT_EQ(done.get(), 0) << slurp(d / "client.txt");
   const std::uint64_t instants = static_cast<std::uint64_t>(seconds / 0.001) + 1;
   const std::uint64_t skipped = instants / 10;
@@ -259,7 +273,7 @@ TEST(LiveRun, ValidDatagramsResentToAnotherEndpointAreRefused) {
       "live.floods=[{target: train:2, kind: replay, captured_at: train:3, rate: 2000, start: 2, duration: 1},"
       " {target: rbc:0, kind: replay, captured_at: train:3, rate: 2000, start: 2, duration: 1}]";
   des(paper(), d / "des", 4.0);
-  const LiveResult r = live_run(paper({floods}), d / "live", 4.0);
+  const LiveResult r = live_run(kPaper, {floods}, d / "live", 4.0);
   const nlohmann::json& j = r.live;
   ASSERT_EQ(j["floods"].size(), 2u);
   const std::uint64_t to_train2 = j["floods"][0]["sent"].get<std::uint64_t>();
@@ -278,13 +292,28 @@ TEST(LiveRun, ValidDatagramsResentToAnotherEndpointAreRefused) {
 TEST(LiveRun, WithoutTheExternalControllerTheRunStopsAndLeavesNothing) {
   const TempDir d("railcosim-live-");
   try {
-    live_run(paper({"live.external_wait=0.3"}), d / "live", 1.0, 2);
+    live_run(kPaper, {"live.external_wait=0.3"}, d / "live", 1.0, 2);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("no external controller registered for train 2"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(d / "live"));
   EXPECT_FALSE(fs::exists(d / ".live.partial"));
+}
+
+TEST(LiveRun, AnExternalControllerWithAContinuousHoldIsRefusedBeforeAnythingIsWritten) {
+  const TempDir d("railcosim-live-");
+  scenarios::RunOptions o;
+  o.out_dir = (d / "live").string();
+  LiveOptions l;
+  l.external = 2;
+  try {
+    run_live(paper({"simulation.duration=1"}), o, l);  // not through load_live_scenario
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("it needs controller.hold: sampled"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(d / "live"));
 }
 
 TEST(LiveRun, AKeyFileOthersCanReadIsRefusedBeforeAnythingIsWritten) {

@@ -4,13 +4,16 @@
 #include <iostream>
 
 #include "live/live_run.h"
+#include "live/live_scenario.h"
 #include "outputs/run_result_text.h"
-#include "scenarios/scenario_loader.h"
 
 namespace railcosim::cli {
 
 int do_live(const LiveArgs& args, int argc, char** argv) {
-  scenarios::Scenario s = scenarios::load_scenario(args.scenario, args.overrides);
+  // --duration and the hold of --external are applied like --set, before validation.
+  live::LiveScenario ls = live::load_live_scenario(args.scenario, args.overrides, args.duration_s,
+                                                   args.external ? std::optional<std::uint32_t>(*args.external) : std::nullopt);
+  scenarios::Scenario& s = ls.scenario;
   scenarios::RunOptions options;
   options.out_dir = args.out_dir;
   options.force = args.force;
@@ -18,7 +21,7 @@ int do_live(const LiveArgs& args, int argc, char** argv) {
   options.command_line.assign(argv, argv + argc);
   live::LiveOptions lo;
   lo.speed = args.speed;
-  lo.duration_s = args.duration_s;
+  lo.notes = ls.notes;
   lo.keys_path = args.keys;
   if (args.external) lo.external = *args.external;
   if (args.external && (*args.external < 1 || *args.external > s.followers.size())) {
@@ -27,7 +30,7 @@ int do_live(const LiveArgs& args, int argc, char** argv) {
     return 2;
   }
   std::fprintf(stderr, "railcosim: live run of %s at speed %g (%g s simulated)\n", args.scenario.c_str(), args.speed,
-               args.duration_s.value_or(s.simulation.duration_s));
+               s.simulation.duration_s);
   lo.on_endpoints = [](const std::string& path) { std::fprintf(stderr, "railcosim: endpoints: %s\n", path.c_str()); };
   const live::LiveResult r = [&] {
     try {

@@ -1,0 +1,58 @@
+#include "live/live_scenario.h"
+
+#include <charconv>
+
+#include "scenarios/overrides.h"
+#include "scenarios/scenario_loader.h"
+#include "scenarios/validation_error.h"
+
+namespace railcosim::live {
+namespace {
+
+// The shortest text that reads back as the same double (std::to_chars): --duration 2 is "2".
+std::string shortest(double v) {
+  char text[32];
+  const auto [end, ec] = std::to_chars(text, text + sizeof text, v);
+  return std::string(text, ec == std::errc() ? end : text);
+}
+
+struct Assignment {
+  std::string set;     // key.path=value, as --set takes it
+  std::string option;  // the option that asked for it, as messages name it
+};
+
+scenarios::Scenario load(const std::string& path, std::vector<std::string> overrides,
+                         const std::vector<Assignment>& options) {
+  for (const Assignment& a : options) overrides.push_back(a.set);
+  try {
+    return scenarios::load_scenario(path, overrides);
+  } catch (const scenarios::ValidationError& e) {
+    // The loader marks a message about an assignment with the assignment ("--set '...'"); one of
+    // ours is the option's.
+    for (const Assignment& a : options) {
+      if (e.where().file == scenarios::override_mark(a.set).file) {
+        throw scenarios::ValidationError(scenarios::SourceMark{a.option, 0, 0}, e.problem(), e.expected());
+      }
+    }
+    throw;
+  }
+}
+
+}  // namespace
+
+LiveScenario load_live_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                                std::optional<double> duration_s, std::optional<std::uint32_t> external) {
+  std::vector<Assignment> options;
+  if (duration_s) options.push_back({"simulation.duration=" + shortest(*duration_s), "--duration " + shortest(*duration_s)});
+  LiveScenario out{load(path, overrides, options), {}};
+  if (external && out.scenario.controller.hold != "sampled") {
+    // Read again with the hold set (rather than changed after validation), so that it is checked
+    // and in scenario.yaml.
+    options.push_back({"controller.hold=sampled", "--external " + std::to_string(*external)});
+    out.scenario = load(path, overrides, options);
+    out.notes.push_back("controller.hold set to sampled: an external controller answers at sampling instants");
+  }
+  return out;
+}
+
+}  // namespace railcosim::live
