@@ -3,6 +3,7 @@
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/udp.hpp>
+#include <boost/asio/signal_set.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -15,6 +16,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "live/interrupted.h"
 #include "net/message_codec.h"
 
 namespace railcosim::live {
@@ -154,12 +156,19 @@ struct Endpoints::Impl {
       endpoints.push_back(std::move(e));
     }
     for (auto& e : endpoints) receive(*e);
+    for (int signal : config.stop_signals) signals.add(signal);
+    if (!config.stop_signals.empty()) {
+      signals.async_wait([this](const boost::system::error_code& ec, int signal) {
+        if (!ec) caught = signal;
+      });
+    }
   }
 
   // Runs the handlers of every datagram that has arrived, without blocking.
   void poll() {
     io.poll();
     io.restart();
+    if (caught != 0) throw Interrupted(caught);
   }
 
   // Polls until `done` holds or `deadline` passes; blocks in between, waking when a datagram comes.
@@ -304,6 +313,8 @@ struct Endpoints::Impl {
 
   EndpointsConfig config;
   asio::io_context io;
+  asio::signal_set signals{io};  // config.stop_signals
+  int caught = 0;                // the stop signal that came (0: none)
   std::vector<std::unique_ptr<Endpoint>> endpoints;
   std::unordered_map<EndpointId, Endpoint*> by_id;
   mutable std::mutex capture_mutex;

@@ -18,6 +18,11 @@
 // trains and RBCs. Anything else is `unknown_sender`.
 //
 // THREADS. Everything runs on the caller's thread, except a replay flood reading captured().
+//
+// SIGNALS. The signals of config.stop_signals are caught while the endpoints exist (Asio's
+// signal_set on their io_context: the handler only wakes the io_context, whichever thread the
+// kernel picked). Every poll and wait then throws Interrupted (interrupted.h), so a wait for a
+// datagram, a control reply or the external controller ends at once, not at its deadline.
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -47,6 +52,7 @@ struct EndpointsConfig {
   std::set<EndpointId> capture;       // endpoints that keep their first accepted datagrams
   std::size_t capture_limit = 4096;   // (for replay floods)
   int receive_buffer_bytes = 8 << 20; // SO_RCVBUFFORCE, else SO_RCVBUF (capped by rmem_max)
+  std::vector<int> stop_signals;      // caught while the endpoints exist (SIGNALS above)
 };
 
 class Endpoints {
@@ -62,7 +68,8 @@ class Endpoints {
   std::vector<std::pair<EndpointId, std::uint16_t>> ports() const;
   std::uint16_t port(EndpointId id) const;
 
-  // Handles every datagram that has arrived, without blocking.
+  // Handles every datagram that has arrived, without blocking. This and every wait below throw
+  // Interrupted once a stop signal has come.
   void poll();
   // Handles datagrams until `deadline` (blocking in between).
   void wait_until(WallClock::time_point deadline);

@@ -3,6 +3,7 @@
 #include <openssl/rand.h>
 #include <unistd.h>
 
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -63,6 +64,24 @@ nlohmann::json endpoint_json(EndpointId id, std::uint16_t port, const EndpointSt
   return j;
 }
 
+// A stop signal during an event comes nested in the scheduler's EventError: the run was stopped,
+// it did not fail. Throws that Interrupted; returns for anything else.
+void rethrow_interruption(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception& e) {
+    try {
+      std::rethrow_if_nested(e);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (...) {
+    }
+  } catch (...) {
+  }
+}
+
 std::vector<EndpointId> all_endpoints(const scenarios::Scenario& s, const std::optional<std::uint32_t>& external) {
   std::vector<EndpointId> ids = node_endpoints(s.followers.size(), s.network.rbc_of);
   if (external) ids.push_back(external_endpoint(*external));
@@ -112,6 +131,7 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
   ec.topology = fleet_config.topology;
   ec.rbc_of = scenarios::make_network_config(scenario).rbc_of;
   if (live.external) ec.external.insert(*live.external);
+  ec.stop_signals = live.stop_signals;
   std::vector<EndpointId> flood_targets, flood_sources;
   for (const scenarios::FloodSpec& f : spec.floods) {
     const std::optional<EndpointId> target = parse_endpoint_name(f.target);
@@ -306,9 +326,10 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
     if (live.external) record.files.emplace_back(external_key_file);
     record.live = result;
   };
+  LiveResult r;
   try {
-    LiveResult r{outputs::run_scenario(scenario, options, hooks), result};
-    return r;
+    r.record = outputs::run_scenario(scenario, options, hooks);
+    r.live = result;
   } catch (...) {
     for (auto& fl : floods) {
       fl->stop();
@@ -316,8 +337,17 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
     }
     std::error_code e;
     if (created_out) fs::remove_all(out_dir, e);  // only what this run created
+    rethrow_interruption(std::current_exception());
     throw;
   }
+  // Committed. A signal that came while the outputs were written did not stop that (nothing polls
+  // then): the caller hears of it.
+  try {
+    endpoints.poll();
+  } catch (const Interrupted& i) {
+    r.signal_after_end = i.signal();
+  }
+  return r;
 }
 
 }  // namespace railcosim::live

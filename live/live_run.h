@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "live/interrupted.h"
 #include "outputs/run.h"
 #include "scenarios/run_options.h"
 #include "scenarios/scenario.h"
@@ -32,14 +33,20 @@ struct LiveOptions {
   // exists and is being replaced (--force), the temporary folder's until the commit.
   std::function<void(const std::string& path)> on_endpoints;
   std::vector<std::string> notes;        // for live.json `notes` (LiveScenario::notes)
+  // Caught while the run goes (SIGINT, SIGTERM for the command; empty: none). One that comes
+  // before the simulation's end stops the run: it is undone and run_live throws Interrupted.
+  std::vector<int> stop_signals;
 };
 
 struct LiveResult {
   outputs::RunRecord record;
   nlohmann::json live;  // what live.json holds
+  // A stop signal that came after the simulation's end, while the outputs were written: the run
+  // is complete and committed; the caller should still stop (0: none came).
+  int signal_after_end = 0;
 };
 
-// Throws what run_scenario throws, KeyFileError for a bad key file, std::invalid_argument for bad
+// Throws what run_scenario throws, Interrupted (interrupted.h) for a stop signal, KeyFileError for a bad key file, std::invalid_argument for bad
 // options (speed, the external train, an external controller without controller.hold: sampled),
 // std::runtime_error if a socket cannot be bound or the
 // external controller did not register within live.external_wait.

@@ -1,15 +1,21 @@
 // `railcosim live` as a user runs it (tools/railcosim/live_command.cpp): its options are checked
-// like the scenario file, and the output folder is whole or absent.
+// like the scenario file, and the output folder is whole or absent, even when a signal stops the
+// run (the signal is sent to the process itself: a shell's background job would ignore SIGINT).
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "scenarios/scenario_loader.h"
@@ -54,12 +60,87 @@ struct Cli {
     ::waitpid(pid, &status, 0);
     return *this;
   }
+  // Waits at most `limit` for the process to end; kills it (SIGKILL) if it has not. Whether it ended.
+  bool wait_for(std::chrono::milliseconds limit) {
+    const auto until = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < until) {
+      if (::waitpid(pid, &status, WNOHANG) == pid) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    return false;
+  }
+  bool signalled(int signal) const { return WIFSIGNALED(status) && WTERMSIG(status) == signal; }
   bool exited(int code) const { return WIFEXITED(status) && WEXITSTATUS(status) == code; }
   std::string how() const {
     return (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
                               : "signal " + std::to_string(WTERMSIG(status))) + "; stderr: " + slurp(err);
   }
 };
+
+// Whether `file` appeared within `limit`.
+bool appears(const fs::path& file, std::chrono::milliseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  while (!fs::exists(file)) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
+// The names in `dir` that start with `prefix` (the folder, its .partial, its .lock).
+std::vector<std::string> entries(const fs::path& dir, const std::string& prefix) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind(prefix, 0) == 0) out.push_back(name);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(LiveCli, CtrlCDuringTheRunLeavesNoFolderAndEndsBySigint) {
+  const TempDir d("railcosim-live-cli-");
+  const fs::path out = d / "run";
+  Cli c(d, {"live", kPaper, "--out", out.string(), "--duration", "60", "--no-report"});
+  // endpoints.json is in the new folder once the sockets are bound; then the simulation runs.
+  ASSERT_TRUE(appears(out / "endpoints.json", std::chrono::seconds(20))) << c.how();
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(::kill(c.pid, SIGINT), 0);
+  // At once, not after the 60 s.
+  ASSERT_TRUE(c.wait_for(std::chrono::seconds(10))) << "still running 10 s after SIGINT";
+  EXPECT_TRUE(c.signalled(SIGINT)) << c.how();
+  EXPECT_NE(slurp(c.err).find("railcosim: interrupted by SIGINT: the run stopped; nothing written, " + out.string() +
+                              " not created"),
+            std::string::npos)
+      << c.how();
+  // No half-written folder, no temporary one: only the lock file every run leaves beside it.
+  EXPECT_EQ(entries(d, ".run"), std::vector<std::string>{".run.lock"});
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(LiveCli, SigtermWhileWaitingForTheExternalControllerKeepsTheFolderItWasToReplace) {
+  const TempDir d("railcosim-live-cli-");
+  const fs::path out = d / "run";
+  Cli first(d, {"live", kPaper, "--out", out.string(), "--speed", "10", "--duration", "0.2", "--no-report"});
+  ASSERT_TRUE(first.wait().exited(0)) << first.how();
+  const std::string summary = slurp(out / "summary.json");
+  // --force: the old folder stays until the commit; endpoints.json is in .run.partial meanwhile.
+  // The external controller never comes: the run would wait live.external_wait (30 s).
+  Cli c(d, {"live", kPaper, "--out", out.string(), "--force", "--external", "2", "--no-report"});
+  ASSERT_TRUE(appears(d / ".run.partial" / "endpoints.json", std::chrono::seconds(20))) << c.how();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(::kill(c.pid, SIGTERM), 0);
+  ASSERT_TRUE(c.wait_for(std::chrono::seconds(10))) << "still waiting 10 s after SIGTERM";
+  EXPECT_TRUE(c.signalled(SIGTERM)) << c.how();
+  EXPECT_NE(slurp(c.err).find("interrupted by SIGTERM: the run stopped; nothing written, " + out.string() + " is unchanged"),
+            std::string::npos)
+      << c.how();
+  EXPECT_EQ(entries(d, ".run"), std::vector<std::string>{".run.lock"});
+  EXPECT_EQ(slurp(out / "summary.json"), summary);
+  EXPECT_FALSE(fs::exists(out / "external-2.key"));
+}
 
 TEST(LiveCli, DurationIsCheckedLikeSetSimulationDurationBeforeAnythingIsWritten) {
   const TempDir d("railcosim-live-cli-");

@@ -3,7 +3,9 @@
 // a junk flood and a replay flood are refused to the last datagram without touching the other
 // endpoints; the Python external controller gives the internal controller's trajectory.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <future>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "live/datagram.h"
 #include "live/live_run.h"
@@ -299,6 +302,48 @@ TEST(LiveRun, WithoutTheExternalControllerTheRunStopsAndLeavesNothing) {
   }
   EXPECT_FALSE(fs::exists(d / "live"));
   EXPECT_FALSE(fs::exists(d / ".live.partial"));
+}
+
+TEST(LiveRun, AStopSignalDuringAnEventUndoesTheRunAndIsThrownAsInterrupted) {
+  const TempDir d("railcosim-live-");
+  // The client answers nothing: the run waits in train 2's control request, inside an event (30 s
+  // deadline), when the signal comes.
+  const std::string client = "python3 " + (kSource / "tools/examples/external_controller.py").string() + " " +
+                             (d / "live").string() + " --train 2 --idle 3 --skip-every 1 > " +
+                             (d / "client.txt").string() + " 2>&1";
+  auto done = std::async(std::launch::async, [&client] { return std::system(client.c_str()); });
+  LiveScenario s = load_live_scenario(kPaper, {"live.control_deadline=30"}, 5.0, 2u);
+  scenarios::RunOptions o;
+  o.out_dir = (d / "live").string();
+  o.write_report = false;
+  LiveOptions l;
+  l.external = 2;
+  l.stop_signals = {SIGUSR1};
+  std::thread signaller;
+  l.on_endpoints = [&signaller](const std::string&) {
+    signaller = std::thread([] {
+      std::this_thread::sleep_for(std::chrono::seconds(1));
+      ::kill(::getpid(), SIGUSR1);
+    });
+  };
+  const auto started = std::chrono::steady_clock::now();
+  int signal = 0;
+  std::string other;
+  try {
+    run_live(std::move(s.scenario), o, l);
+  } catch (const Interrupted& e) {
+    signal = e.signal();
+  } catch (const std::exception& e) {
+    other = e.what();  // (a stop inside an event comes nested in the scheduler's EventError)
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (signaller.joinable()) signaller.join();
+  done.get();
+  EXPECT_EQ(signal, SIGUSR1) << other;
+  EXPECT_LT(seconds, 10.0);  // the wait ended at the signal, not at its deadline
+  EXPECT_FALSE(fs::exists(d / "live"));
+  EXPECT_FALSE(fs::exists(d / ".live.partial"));
+  EXPECT_NE(slurp(d / "client.txt").find("0 requests answered, 1 skipped"), std::string::npos) << slurp(d / "client.txt");
 }
 
 TEST(LiveRun, AnExternalControllerWithAContinuousHoldIsRefusedBeforeAnythingIsWritten) {

@@ -1,13 +1,44 @@
 #include "live_command.h"
 
+#include <signal.h>
+
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <iostream>
+#include <vector>
 
 #include "live/live_run.h"
 #include "live/live_scenario.h"
 #include "outputs/run_result_text.h"
 
 namespace railcosim::cli {
+namespace {
+
+// The stop signals: SIGINT and SIGTERM, unless the process was started with one ignored (a
+// background job of a non-interactive shell, nohup): that stays ignored.
+std::vector<int> stop_signals() {
+  std::vector<int> out;
+  for (int signal : {SIGINT, SIGTERM}) {
+    struct sigaction now {};
+    if (::sigaction(signal, nullptr, &now) == 0 && now.sa_handler == SIG_IGN) continue;
+    out.push_back(signal);
+  }
+  return out;
+}
+
+// Ends the process by `signal`, as an interrupted program should (its shell sees 128 + signal and
+// stops a loop or script).
+[[noreturn]] void end_by(int signal) {
+  std::cout.flush();
+  std::fflush(nullptr);
+  std::signal(signal, SIG_DFL);
+  std::raise(signal);
+  std::_Exit(128 + signal);  // if it did not end the process (blocked)
+}
+
+}  // namespace
 
 int do_live(const LiveArgs& args, int argc, char** argv) {
   // --duration and the hold of --external are applied like --set, before validation.
@@ -32,12 +63,17 @@ int do_live(const LiveArgs& args, int argc, char** argv) {
   std::fprintf(stderr, "railcosim: live run of %s at speed %g (%g s simulated)\n", args.scenario.c_str(), args.speed,
                s.simulation.duration_s);
   lo.on_endpoints = [](const std::string& path) { std::fprintf(stderr, "railcosim: endpoints: %s\n", path.c_str()); };
+  lo.stop_signals = stop_signals();
   const live::LiveResult r = [&] {
     try {
       return live::run_live(std::move(s), options, lo);
     } catch (const std::invalid_argument& e) {
       // A key file without a key for some endpoint, a bad option: the input, not the run (exit 2).
       throw UsageError(e.what());
+    } catch (const live::Interrupted& e) {
+      std::cerr << "railcosim: " << e.what() << ": the run stopped; nothing written, " << args.out_dir
+                << (std::filesystem::exists(args.out_dir) ? " is unchanged" : " not created") << "\n";
+      end_by(e.signal());
     }
   }();
   for (const outputs::Warning& w : r.record.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
@@ -64,6 +100,12 @@ int do_live(const LiveArgs& args, int argc, char** argv) {
   std::cout << "results: " << r.record.out_dir << "/ (";
   for (std::size_t i = 0; i < r.record.files.size(); ++i) std::cout << (i ? ", " : "") << r.record.files[i];
   std::cout << ")\n";
+  if (r.signal_after_end != 0) {
+    std::cerr << "railcosim: " << live::signal_name(r.signal_after_end)
+              << " came after the end of the run, while its outputs were written: " << r.record.out_dir
+              << " is complete\n";
+    end_by(r.signal_after_end);
+  }
   return 0;
 }
 
