@@ -3,6 +3,7 @@
 #include <openssl/rand.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -82,6 +83,16 @@ void rethrow_interruption(const std::exception_ptr& error) {
   }
 }
 
+// Whether `file` is somewhere in folder `dir` (a symbolic link at the end of `file` not followed:
+// the link is what goes with the folder).
+bool inside(const fs::path& file, const fs::path& dir) {
+  std::error_code e;
+  const fs::path f = fs::weakly_canonical(file.parent_path(), e) / file.filename();
+  const fs::path d = fs::weakly_canonical(dir, e);
+  const auto [in_d, in_f] = std::mismatch(d.begin(), d.end(), f.begin(), f.end());
+  return in_d == d.end() && in_f != f.end();
+}
+
 std::vector<EndpointId> all_endpoints(const scenarios::Scenario& s, const std::optional<std::uint32_t>& external) {
   std::vector<EndpointId> ids = node_endpoints(s.followers.size(), s.network.rbc_of);
   if (external) ids.push_back(external_endpoint(*external));
@@ -115,6 +126,9 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
   // Keys: a given file (checked), or fresh ones written into the run folder.
   const bool generated = live.keys_path.empty();
   KeyRing keys = generated ? KeyRing::generate(all_endpoints(scenario, live.external)) : KeyRing::load(live.keys_path);
+  // Whether the run folder holds the key file, DIR/live.keys: generated keys, and a given file
+  // inside the folder --force replaces (it would go with the old folder: its keys are copied).
+  bool keys_in_folder = generated;
 
   EndpointsConfig ec;
   ec.keys = keys;
@@ -203,7 +217,7 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
     j["pid"] = static_cast<long>(::getpid());
     j["session"] = std::to_string(session);  // a string: JSON numbers lose u64 precision in many readers
     j["speed"] = live.speed;
-    j["keys"] = generated ? (folder / "live.keys").string() : fs::absolute(live.keys_path).string();
+    j["keys"] = keys_in_folder ? (folder / "live.keys").string() : fs::absolute(live.keys_path).string();
     j["external"] = live.external ? nlohmann::json(*live.external) : nlohmann::json(nullptr);
     j["external_key"] = live.external ? nlohmann::json((folder / external_key_file).string()) : nlohmann::json(nullptr);
     nlohmann::json list = nlohmann::json::array();
@@ -227,12 +241,13 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
                                      "railcosim run folder, being written by railcosim live (docs/live.md)\n");
     }
     folder = exists ? fs::absolute(tmp) : out_dir;
+    if (exists && !generated && inside(fs::absolute(live.keys_path), out_dir)) keys_in_folder = true;
     std::vector<fs::path> places{fs::path(tmp)};
     if (!exists) places.push_back(out_dir);
     for (const fs::path& place : places) {
       try {
         // Both places are folders this run has just created: save() never replaces a file.
-        if (generated) keys.save((place / "live.keys").string());
+        if (keys_in_folder) keys.save((place / "live.keys").string());
         if (live.external) {
           // The controller's process gets the key of its link only.
           KeyRing own;
@@ -322,7 +337,7 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
     outputs::write_file_atomically((fs::path(tmp) / "live.json").string(), result.dump(2) + "\n");
     record.files.emplace_back("endpoints.json");
     record.files.emplace_back("live.json");
-    if (generated) record.files.emplace_back("live.keys");
+    if (keys_in_folder) record.files.emplace_back("live.keys");
     if (live.external) record.files.emplace_back(external_key_file);
     record.live = result;
   };

@@ -9,7 +9,8 @@
 //                   soon as the sockets are bound (before the simulation starts), so that a
 //                   client can find them (LiveOptions::on_endpoints says where);
 //   live.json       the statistics: per endpoint, pacing, floods, the external controller;
-//   live.keys       the generated key file (mode 0600), unless a key file was given;
+//   live.keys       the generated key file (mode 0600), unless a key file was given (one inside
+//                   the folder --force replaces is copied here: it would go with the old folder);
 //   external-N.key  with --external N: the key of that link only, for the controller's process.
 #include <cstdint>
 #include <functional>

@@ -18,6 +18,9 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "live/key_ring.h"
 #include "scenarios/scenario_loader.h"
 #include "temp_dir.h"
 
@@ -140,6 +143,36 @@ TEST(LiveCli, SigtermWhileWaitingForTheExternalControllerKeepsTheFolderItWasToRe
   EXPECT_EQ(entries(d, ".run"), std::vector<std::string>{".run.lock"});
   EXPECT_EQ(slurp(out / "summary.json"), summary);
   EXPECT_FALSE(fs::exists(out / "external-2.key"));
+}
+
+TEST(LiveCli, AKeyFileInTheFolderForceReplacesIsCopiedIntoTheNewFolder) {
+  const TempDir d("railcosim-live-cli-");
+  const fs::path out = d / "run";
+  const std::vector<std::string> quick{"--speed", "10", "--duration", "0.2", "--no-report"};
+  std::vector<std::string> args{"live", kPaper, "--out", out.string()};
+  args.insert(args.end(), quick.begin(), quick.end());
+  ASSERT_TRUE(Cli(d, args).wait().exited(0));
+  const KeyRing before = KeyRing::load((out / "live.keys").string());
+  // The same keys again, replacing the folder that holds them.
+  args.insert(args.end(), {"--force", "--keys", (out / "live.keys").string()});
+  Cli again(d, args);
+  ASSERT_TRUE(again.wait().exited(0)) << again.how();
+  const nlohmann::json endpoints = nlohmann::json::parse(slurp(out / "endpoints.json"));
+  EXPECT_EQ(endpoints["keys"].get<std::string>(), (fs::absolute(out) / "live.keys").string());
+  ASSERT_TRUE(fs::exists(out / "live.keys"));
+  EXPECT_EQ((fs::status(out / "live.keys").permissions() & fs::perms::all), fs::perms::owner_read | fs::perms::owner_write);
+  const KeyRing after = KeyRing::load((out / "live.keys").string());
+  ASSERT_EQ(after.endpoints(), before.endpoints());
+  for (EndpointId id : before.endpoints()) EXPECT_EQ(to_hex(*after.find(id)), to_hex(*before.find(id))) << endpoint_name(id);
+  EXPECT_NE(slurp(out / "summary.json").find("\"live.keys\""), std::string::npos);
+  // A key file elsewhere stays where it is, named as given.
+  const fs::path elsewhere = d / "my.keys";
+  fs::copy_file(out / "live.keys", elsewhere);
+  args.back() = elsewhere.string();
+  Cli given(d, args);
+  ASSERT_TRUE(given.wait().exited(0)) << given.how();
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "endpoints.json"))["keys"].get<std::string>(), elsewhere.string());
+  EXPECT_FALSE(fs::exists(out / "live.keys"));
 }
 
 TEST(LiveCli, DurationIsCheckedLikeSetSimulationDurationBeforeAnythingIsWritten) {
