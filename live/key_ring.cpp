@@ -27,6 +27,29 @@ int hex_digit(char c) {
                      "\n  expected: " + expected);
 }
 
+// A name from the file as a message may quote it: printable ASCII as it is, any other byte (and
+// the backslash) escaped as \xNN (\\), at most 32 bytes of it, then "..." and the length. A file
+// of random bytes must not put raw bytes (or a megabyte) on the terminal.
+std::string quoted(const std::string& name) {
+  constexpr std::size_t kMost = 32;
+  static const char* digits = "0123456789abcdef";
+  std::string out = "'";
+  for (std::size_t i = 0; i < name.size() && i < kMost; ++i) {
+    const auto b = static_cast<unsigned char>(name[i]);
+    if (b == '\\') {
+      out += "\\\\";
+    } else if (b >= 0x20 && b < 0x7f) {
+      out += static_cast<char>(b);
+    } else {
+      out += "\\x";
+      out += digits[b >> 4];
+      out += digits[b & 15];
+    }
+  }
+  if (name.size() > kMost) return out + "...' (" + std::to_string(name.size()) + " bytes)";
+  return out + "'";
+}
+
 }  // namespace
 
 std::string to_hex(const Key& key) {
@@ -65,7 +88,7 @@ KeyRing KeyRing::load(const std::string& path) {
     std::string name, hex, extra;
     words >> name >> hex;
     const std::optional<EndpointId> id = parse_endpoint_name(name);
-    if (!id) fail(path, number, first + 1, "unknown endpoint name '" + name + "'", "leader, train:N, rbc:N or external:N");
+    if (!id) fail(path, number, first + 1, "unknown endpoint name " + quoted(name), "leader, train:N, rbc:N or external:N");
     const std::size_t hex_column = text.find(hex, first + name.size()) + 1;
     if (hex.size() != 64) {
       fail(path, number, hex.empty() ? text.size() + 1 : hex_column,

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -72,6 +73,24 @@ TEST(KeyRing, SyntaxErrorsNameLineAndColumn) {
   check("rbc:0 " + kHex + "\nrbc:0 " + kHex + "\n", "k:2:1:", "a second key for rbc:0");
   check("\n# nothing\n", "k: error", "has no key");
   check("train:0 " + kHex + "\n", "k:1:1:", "unknown endpoint name 'train:0'");  // the leader is `leader`
+}
+
+TEST(KeyRing, AFileOfRandomBytesIsNamedInPrintableTextOfBoundedLength) {
+  const TempDir d("railcosim-keys-");
+  // Bytes no text editor wrote: controls, DEL, the high half, and a long run without blanks.
+  std::string junk;
+  for (int i = 0; i < 400; ++i) junk += static_cast<char>((i * 37 + 11) % 256);
+  std::erase_if(junk, [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; });  // one word, one line
+  junk.insert(0, "\x9f\x01\\");
+  const std::string m = message_of(write(d / "k", junk + "\n", 0600));
+  const std::string path = (d / "k").string();
+  ASSERT_EQ(m.rfind(path + ":1:1: error: unknown endpoint name '\\x9f\\x01\\\\", 0), 0u) << m;
+  EXPECT_NE(m.find("...' (" + std::to_string(junk.size()) + " bytes)"), std::string::npos) << m;
+  for (char c : m) EXPECT_TRUE(c == '\n' || (c >= 0x20 && c < 0x7f)) << static_cast<int>(static_cast<unsigned char>(c));
+  EXPECT_LT(m.size(), path.size() + 300) << m;
+  // A short printable name is quoted as it is.
+  EXPECT_NE(message_of(write(d / "k", "lorry " + kHex + "\n", 0600)).find("unknown endpoint name 'lorry'\n"),
+            std::string::npos);
 }
 
 TEST(EndpointId, NamesAndIdsRoundTrip) {
