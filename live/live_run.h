@@ -47,10 +47,10 @@ struct LiveResult {
   int signal_after_end = 0;
 };
 
-// Throws what run_scenario throws, Interrupted (interrupted.h) for a stop signal, KeyFileError for a bad key file, std::invalid_argument for bad
-// options (speed, the external train, an external controller without controller.hold: sampled),
-// std::runtime_error if a socket cannot be bound or the
-// external controller did not register within live.external_wait.
+// Throws what run_scenario throws, Interrupted (interrupted.h) for a stop signal, KeyFileError for
+// a bad key file, std::invalid_argument for bad options (speed, the external train, an external
+// controller without controller.hold: sampled), std::runtime_error if a socket cannot be bound or
+// the external controller did not register within live.external_wait.
 LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options, const LiveOptions& live);
 
 }  // namespace railcosim::live

@@ -43,7 +43,10 @@ scenarios::Scenario load(const std::string& path, std::vector<std::string> overr
 LiveScenario load_live_scenario(const std::string& path, const std::vector<std::string>& overrides,
                                 std::optional<double> duration_s, std::optional<std::uint32_t> external) {
   std::vector<Assignment> options;
-  if (duration_s) options.push_back({"simulation.duration=" + shortest(*duration_s), "--duration " + shortest(*duration_s)});
+  if (duration_s) {
+    const std::string d = shortest(*duration_s);
+    options.push_back({"simulation.duration=" + d, "--duration " + d});
+  }
   LiveScenario out{load(path, overrides, options), {}};
   if (external && out.scenario.controller.hold != "sampled") {
     // Read again with the hold set (rather than changed after validation), so that it is checked

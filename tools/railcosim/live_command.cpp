@@ -42,8 +42,8 @@ std::vector<int> stop_signals() {
 
 int do_live(const LiveArgs& args, int argc, char** argv) {
   // --duration and the hold of --external are applied like --set, before validation.
-  live::LiveScenario ls = live::load_live_scenario(args.scenario, args.overrides, args.duration_s,
-                                                   args.external ? std::optional<std::uint32_t>(*args.external) : std::nullopt);
+  const std::optional<std::uint32_t> external = args.external ? std::optional<std::uint32_t>(*args.external) : std::nullopt;
+  live::LiveScenario ls = live::load_live_scenario(args.scenario, args.overrides, args.duration_s, external);
   scenarios::Scenario& s = ls.scenario;
   scenarios::RunOptions options;
   options.out_dir = args.out_dir;

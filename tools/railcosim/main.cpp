@@ -333,7 +333,8 @@ int main(int argc, char** argv) {
       "X > 0");
   live->add_option("--speed", live_args.speed, "simulated seconds per wall-clock second (default 1: real time)")
       ->check(positive);
-  live->add_option("--duration", live_args.duration_s, "simulated seconds to run (default: simulation.duration)")
+  live->add_option("--duration", live_args.duration_s,
+                   "simulated seconds to run: --set simulation.duration=T, checked like it (default: the scenario's)")
       ->check(positive);
   live->add_option("--keys", live_args.keys, "key file (NAME HEX per line, mode 0600; default: generate DIR/live.keys)");
   live->add_option("--external", live_args.external,
