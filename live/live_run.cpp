@@ -3,6 +3,8 @@
 #include <openssl/rand.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -63,6 +65,34 @@ nlohmann::json endpoint_json(EndpointId id, std::uint16_t port, const EndpointSt
   return j;
 }
 
+// A stop signal during an event comes nested in the scheduler's EventError: the run was stopped,
+// it did not fail. Throws that Interrupted; returns for anything else.
+void rethrow_interruption(const std::exception_ptr& error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const std::exception& e) {
+    try {
+      std::rethrow_if_nested(e);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (...) {
+    }
+  } catch (...) {
+  }
+}
+
+// Whether `file` is somewhere in folder `dir` (a symbolic link at the end of `file` not followed:
+// the link is what goes with the folder).
+bool inside(const fs::path& file, const fs::path& dir) {
+  std::error_code e;
+  const fs::path f = fs::weakly_canonical(file.parent_path(), e) / file.filename();
+  const fs::path d = fs::weakly_canonical(dir, e);
+  const auto [in_d, in_f] = std::mismatch(d.begin(), d.end(), f.begin(), f.end());
+  return in_d == d.end() && in_f != f.end();
+}
+
 std::vector<EndpointId> all_endpoints(const scenarios::Scenario& s, const std::optional<std::uint32_t>& external) {
   std::vector<EndpointId> ids = node_endpoints(s.followers.size(), s.network.rbc_of);
   if (external) ids.push_back(external_endpoint(*external));
@@ -73,10 +103,6 @@ std::vector<EndpointId> all_endpoints(const scenarios::Scenario& s, const std::o
 
 LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options, const LiveOptions& live) {
   if (!(live.speed > 0.0) || live.speed > 1e9) throw std::invalid_argument("--speed must be in (0, 1e9]");
-  if (live.duration_s) {
-    if (!(*live.duration_s > 0.0)) throw std::invalid_argument("--duration must be > 0 s");
-    scenario.simulation.duration_s = *live.duration_s;
-  }
   if (!scenario.platoons.empty() || scenario.network.line.enabled) {
     // The endpoints relay by a fixed topology and RBC map; several platoons and RBC handovers by
     // position would need both to change during the run.
@@ -85,20 +111,24 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
                                                            : std::to_string(scenario.platoons.size()) + " platoons"));
   }
   const scenarios::LiveSpec& spec = scenario.live;
-  nlohmann::json notes = nlohmann::json::array();
+  nlohmann::json notes = live.notes;
   if (live.external) {
     if (*live.external < 1 || *live.external > scenario.followers.size()) {
       throw std::invalid_argument("--external " + std::to_string(*live.external) + ": no such follower (1.." +
                                   std::to_string(scenario.followers.size()) + ")");
     }
+    // Set before validation (load_live_scenario), not here: scenario.yaml must be what ran.
     if (scenario.controller.hold != "sampled") {
-      scenario.controller.hold = "sampled";
-      notes.push_back("controller.hold set to sampled: an external controller answers at sampling instants");
+      throw std::invalid_argument("an external controller answers at sampling instants: it needs controller.hold: "
+                                  "sampled (load_live_scenario sets it)");
     }
   }
   // Keys: a given file (checked), or fresh ones written into the run folder.
   const bool generated = live.keys_path.empty();
   KeyRing keys = generated ? KeyRing::generate(all_endpoints(scenario, live.external)) : KeyRing::load(live.keys_path);
+  // Whether the run folder holds the key file, DIR/live.keys: generated keys, and a given file
+  // inside the folder --force replaces (it would go with the old folder: its keys are copied).
+  bool keys_in_folder = generated;
 
   EndpointsConfig ec;
   ec.keys = keys;
@@ -115,6 +145,7 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
   ec.topology = fleet_config.topology;
   ec.rbc_of = scenarios::make_network_config(scenario).rbc_of;
   if (live.external) ec.external.insert(*live.external);
+  ec.stop_signals = live.stop_signals;
   std::vector<EndpointId> flood_targets, flood_sources;
   for (const scenarios::FloodSpec& f : spec.floods) {
     const std::optional<EndpointId> target = parse_endpoint_name(f.target);
@@ -186,7 +217,7 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
     j["pid"] = static_cast<long>(::getpid());
     j["session"] = std::to_string(session);  // a string: JSON numbers lose u64 precision in many readers
     j["speed"] = live.speed;
-    j["keys"] = generated ? (folder / "live.keys").string() : fs::absolute(live.keys_path).string();
+    j["keys"] = keys_in_folder ? (folder / "live.keys").string() : fs::absolute(live.keys_path).string();
     j["external"] = live.external ? nlohmann::json(*live.external) : nlohmann::json(nullptr);
     j["external_key"] = live.external ? nlohmann::json((folder / external_key_file).string()) : nlohmann::json(nullptr);
     nlohmann::json list = nlohmann::json::array();
@@ -210,12 +241,13 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
                                      "railcosim run folder, being written by railcosim live (docs/live.md)\n");
     }
     folder = exists ? fs::absolute(tmp) : out_dir;
+    if (exists && !generated && inside(fs::absolute(live.keys_path), out_dir)) keys_in_folder = true;
     std::vector<fs::path> places{fs::path(tmp)};
     if (!exists) places.push_back(out_dir);
     for (const fs::path& place : places) {
       try {
         // Both places are folders this run has just created: save() never replaces a file.
-        if (generated) keys.save((place / "live.keys").string());
+        if (keys_in_folder) keys.save((place / "live.keys").string());
         if (live.external) {
           // The controller's process gets the key of its link only.
           KeyRing own;
@@ -305,13 +337,14 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
     outputs::write_file_atomically((fs::path(tmp) / "live.json").string(), result.dump(2) + "\n");
     record.files.emplace_back("endpoints.json");
     record.files.emplace_back("live.json");
-    if (generated) record.files.emplace_back("live.keys");
+    if (keys_in_folder) record.files.emplace_back("live.keys");
     if (live.external) record.files.emplace_back(external_key_file);
     record.live = result;
   };
+  LiveResult r;
   try {
-    LiveResult r{outputs::run_scenario(scenario, options, hooks), result};
-    return r;
+    r.record = outputs::run_scenario(scenario, options, hooks);
+    r.live = result;
   } catch (...) {
     for (auto& fl : floods) {
       fl->stop();
@@ -319,8 +352,17 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
     }
     std::error_code e;
     if (created_out) fs::remove_all(out_dir, e);  // only what this run created
+    rethrow_interruption(std::current_exception());
     throw;
   }
+  // Committed. A signal that came while the outputs were written did not stop that (nothing polls
+  // then): the caller hears of it.
+  try {
+    endpoints.poll();
+  } catch (const Interrupted& i) {
+    r.signal_after_end = i.signal();
+  }
+  return r;
 }
 
 }  // namespace railcosim::live
