@@ -20,9 +20,9 @@
 #include "outputs/output_writer.h"
 #include "outputs/packet_accounting.h"
 #include "outputs/report_plots.h"
+#include "outputs/report_table.h"
 #include "outputs/run.h"
 #include "outputs/run_folder_marker.h"
-#include "outputs/report_table.h"
 #include "outputs/svg_plot.h"
 
 namespace railcosim::outputs {
@@ -486,12 +486,11 @@ RunFolder read_run_folder(const std::string& dir_text) {
 
 void write_report(const std::string& dir_text) {
   // report.html and report.md would replace files of the same names: only in a folder that is ours.
-  if (!has_run_folder_marker(dir_text)) {
-    std::error_code ec;
-    const bool folder = fs::is_directory(fs::symlink_status(dir_text, ec));
-    throw OutputExistsError(dir_text + (folder ? " is not a folder railcosim run wrote (no " + std::string(kRunFolderMarker) +
-                                                     " in it); report writes report.html and report.md only into a run folder"
-                                               : ": not a run folder (no such folder, or not a folder)"));
+  // (No folder at all is read_run_folder's error: summary.json missing, exit 2.)
+  std::error_code ec;
+  if (fs::is_directory(dir_text, ec) && !has_run_folder_marker(dir_text)) {  // a link: its folder
+    throw OutputExistsError(dir_text + " is not a folder railcosim run wrote (no " + std::string(kRunFolderMarker) +
+                            " in it); report writes report.html and report.md only into a run folder");
   }
   const RunFolder folder = read_run_folder(dir_text);
   write_report(folder.record, folder.series, dir_text, folder.packets_recorded);

@@ -215,6 +215,12 @@ TEST(ReportOfAFolder, AFolderWithoutTheRunMarkerIsNotWrittenInto) {
   }
   EXPECT_EQ(slurp(dir / "report.html"), "MINE");
   EXPECT_FALSE(fs::exists(dir / "report.md"));
+  // Through a symbolic link to it, the same.
+  const fs::path link = kWork / "not-ours-link";
+  fs::remove(link);
+  fs::create_directory_symlink(dir, link);
+  EXPECT_THROW(write_report(link.string()), OutputExistsError);
+  EXPECT_EQ(slurp(dir / "report.html"), "MINE");
 }
 
 // live.json listed in `files` but not there: "missing", as for the CSVs (it said "not valid JSON

@@ -193,8 +193,8 @@ int do_figures(const std::string& dir, const std::string& out_dir) {
 
 int do_report(const std::string& dir) {
   if (railcosim::campaigns::is_campaign_folder(dir)) return railcosim::cli::do_campaign_report(dir);
+  railcosim::outputs::write_report(dir);  // first: a folder that is not a run folder is refused as such
   const railcosim::outputs::RunRecord r = railcosim::outputs::read_run_record(dir);
-  railcosim::outputs::write_report(dir);
   for (const auto& w : r.warnings) std::cerr << "railcosim: warning: " << w.code << ": " << w.message << "\n";
   std::cout << "report:  " << dir << "/report.html (and report.md)\n";
   return kOk;
