@@ -310,6 +310,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
   r.outcome = fs.diverged ? Outcome::diverged : Outcome::completed;
   r.diverged_at_s = fs.diverged ? fs.diverged_at : 0.0;
   r.divergence_limit_m = sim.fleet_config().effective_divergence_limit();
+  r.detector_enabled = s.detector.enabled;
   for (const trains::FollowerSummary& f : fs.followers) {
     const net::Counts c = log.train(f.train);
     TrainNumbers t;

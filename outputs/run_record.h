@@ -177,6 +177,9 @@ struct RunRecord {
   GainsUsed gains;
   std::vector<PlatoonNumbers> platoons;  // empty without `platoons` (and in folders written before it existed)
   std::vector<Warning> warnings;
+  // detector.enabled of the scenario, for the console's detection line. Not in summary.json (a
+  // record read back has true): what the report shows of detection comes from the numbers.
+  bool detector_enabled = true;
   // A live co-simulation's statistics (live.json, docs/live.md); null for a run of the DES alone.
   nlohmann::json live;
   // Filled by run_scenario: the committed folder and the files in it (names relative to it).

@@ -153,6 +153,16 @@ std::string detection_line(const RunRecord& r) {
   }
   const std::uint64_t cut_offs = delays.size() + missed;
   std::string out = "detection: ";
+  if (!r.detector_enabled) {
+    // The detector's numbers are all 0 then: the attacks say who was cut off.
+    std::vector<std::uint32_t> cut;
+    for (const AttackNumbers& a : r.attacks) cut.insert(cut.end(), a.cut_off.begin(), a.cut_off.end());
+    std::sort(cut.begin(), cut.end());
+    cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+    out += "off (detector.enabled: false)";
+    if (!cut.empty()) out += "; the attacks cut off " + trains_text(cut);
+    return out + "\n";
+  }
   if (cut_offs == 0) {
     out += "no train was cut off";
   } else {

@@ -91,6 +91,20 @@ TEST(RunResultText, ARunWithoutACutOffSaysSoAndCountsTheFalseAlarmsWithTheirTrai
   EXPECT_EQ(line(run_result_text(r), 4), "detection: no train was cut off; 3 false alarms (trains 1, 3)");
 }
 
+// With the detector off its numbers are all 0: the line said "no train was cut off" of a run
+// whose attack cut train 3 off (summary.json: cut_off [3]).
+TEST(RunResultText, WithTheDetectorOffTheLineSaysSoAndNamesWhomTheAttacksCutOff) {
+  RunRecord r = attack_on_train3();
+  r.trains[2].detector = {};
+  r.detector_enabled = false;
+  AttackNumbers a;
+  a.cut_off = {3};
+  r.attacks = {a, a};
+  EXPECT_EQ(line(run_result_text(r), 4), "detection: off (detector.enabled: false); the attacks cut off train 3");
+  r.attacks.clear();
+  EXPECT_EQ(line(run_result_text(r), 4), "detection: off (detector.enabled: false)");
+}
+
 TEST(RunResultText, CutOffsThatNoTrainDetectedAreAllMissedWithTheirTrains) {
   RunRecord r = attack_on_train3();
   r.trains[2].detector = {};
