@@ -207,7 +207,14 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
       hooks.series_observer = &comparator;
       hooks.gains = &gains;
       hooks.campaign_run = true;  // the one writer of DIR/runs/ (railcosim run is refused there)
-      record = outputs::run_scenario(kept, options, hooks);
+      try {
+        record = outputs::run_scenario(kept, options, hooks);
+      } catch (const outputs::OutputExistsError& e) {
+        // Something of the user's is where the run's folder goes (a file added to the folder of a
+        // run the database did not record, ...): not the run's failure but the folder's, as a
+        // full disk. The campaign stops, the run unrecorded, so that the same command redoes it.
+        throw outputs::WriteError(std::string("cannot write the kept run folder: ") + e.what());
+      }
     } else if (scenario.attacks.empty() && golden->record) {
       record = *golden->record;  // no attack: the run is its own golden run
     } else {

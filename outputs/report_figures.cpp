@@ -13,12 +13,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
 #include "outputs/report_plots.h"
 #include "outputs/run.h"
+#include "outputs/run_folder_marker.h"
 #include "outputs/svg_plot.h"
 
 extern char** environ;
@@ -28,8 +28,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kMarker = ".railcosim-figures";
-constexpr const char* kMarkerText = "railcosim figures folder";
+constexpr const char* kMarker = kFiguresFolderMarker;
+constexpr const char* kMarkerText = kFiguresFolderMarkerText;
 
 // OUT as a folder path: absolute, without "." or a trailing "/" (its name is what gets renamed).
 fs::path folder_path(const std::string& text) {
@@ -42,16 +42,7 @@ fs::path folder_path(const std::string& text) {
 // folder, would be deleted with it, so such a folder is not ours to replace).
 bool ours_or_empty(const fs::path& dir) {
   std::error_code ec;
-  if (fs::is_empty(dir, ec) && !ec) return true;
-  std::ifstream in(dir / kMarker);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind(kMarkerText, 0) != 0) return false;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string ext = e.path().extension().string();
-    if (e.path().filename() == kMarker) continue;
-    if (!e.is_regular_file(ec) || e.is_symlink(ec) || (ext != ".svg" && ext != ".pdf" && ext != ".png")) return false;
-  }
-  return !ec;
+  return (fs::is_empty(dir, ec) && !ec) || is_figures_folder(dir);
 }
 
 // rsvg-convert (librsvg, Debian's librsvg2-bin) on PATH: SVG → PDF / PNG without a browser.

@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include "outputs/mat_writer.h"
 #include "outputs/output_writer.h"
@@ -62,9 +63,9 @@ const char* kind_of(const fs::file_status& s) {
   }
 }
 
-// Throws OutputExistsError unless `out` is absent, or (with force) a folder railcosim run wrote or
-// an empty folder. Nothing is touched.
-void check_replaceable(const fs::path& out, bool force, const std::string& note) {
+// Throws OutputExistsError unless `out` is absent, or (with force) an empty folder or one railcosim
+// run wrote holding nothing but railcosim's own entries (foreign_entries). Nothing is touched.
+void check_replaceable(const fs::path& out, bool force, const std::string& note, bool campaign_run) {
   const fs::file_status s = status_of(out);
   if (!fs::exists(s)) return;
   if (!force) throw OutputExistsError(note + "output folder " + out.string() + " already exists; use --force to replace it");
@@ -78,9 +79,21 @@ void check_replaceable(const fs::path& out, bool force, const std::string& note)
   if (fs::exists(fs::symlink_status(out / "campaign.sqlite", ec))) {
     throw OutputExistsError(out.string() + " is a campaign folder (it holds campaign.sqlite), not a run folder" + only);
   }
-  if (has_marker(out) || is_empty_folder(out)) return;
-  throw OutputExistsError(out.string() + " exists and is not a run folder (no " + kMarker + " in it)" + only +
-                          "; remove it yourself or choose another --out");
+  if (is_empty_folder(out)) return;
+  if (!has_marker(out)) {
+    throw OutputExistsError(out.string() + " exists and is not a run folder (no " + kMarker + " in it)" + only +
+                            "; remove it yourself or choose another --out");
+  }
+  // The folder is replaced as a whole: what the user added to it would go with it.
+  const std::vector<std::string> foreign = foreign_entries(out, ec);
+  if (ec) throw WriteError("cannot read the output folder " + out.string() + ": " + ec.message());
+  if (!foreign.empty()) {
+    throw OutputExistsError(out.string() + " holds " + few_of(foreign) + ", which railcosim does not write; " +
+                            (campaign_run ? "the campaign replaces the folder of a run it has not recorded as a whole "
+                                            "and would delete them: move them out of " + out.string()
+                                          : "--force replaces a run folder as a whole and would delete them: move "
+                                            "them out of " + out.string() + ", or choose another --out"));
+  }
 }
 
 // Throws OutputExistsError if `out` is, or is inside, the runs/ folder of a campaign: DIR/runs
@@ -110,7 +123,7 @@ void check_not_campaign_run(const fs::path& out) {
 }
 
 // Removes a hidden folder of an earlier run (.NAME.partial, or .NAME.old beside a complete NAME):
-// only if railcosim wrote it (the marker) or it is empty.
+// only if it is empty, or railcosim wrote it (the marker) and it holds nothing but railcosim's.
 void remove_leftover(const fs::path& p) {
   const fs::file_status s = status_of(p);
   if (!fs::exists(s)) return;
@@ -118,6 +131,12 @@ void remove_leftover(const fs::path& p) {
     throw OutputExistsError(p.string() + " is in the way and was not written by railcosim run; remove it yourself");
   }
   std::error_code ec;
+  const std::vector<std::string> foreign = foreign_entries(p, ec);
+  if (ec) throw WriteError("cannot read the leftover " + p.string() + ": " + ec.message());
+  if (!foreign.empty()) {
+    throw OutputExistsError(p.string() + " is in the way and holds " + few_of(foreign) +
+                            ", which railcosim does not write; move them out, or remove it yourself");
+  }
   fs::remove_all(p, ec);
   if (ec) throw WriteError("cannot remove the leftover " + p.string() + ": " + ec.message());
 }
@@ -180,7 +199,7 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
   // 1. Refusals that touch nothing: a campaign's run folder (unless the campaign writes it), an
   // existing out without --force, or one --force must not replace.
   if (!hooks.campaign_run) check_not_campaign_run(out);
-  check_replaceable(out, options.force, "");
+  check_replaceable(out, options.force, "", hooks.campaign_run);
   // 2. Everything that could make the output unwritable shows now, before the simulation: the
   // parent folder, the lock file, the temporary folder and a first file in it.
   auto unwritable = [&](const std::string& why) {
@@ -200,7 +219,7 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
     note = "restored " + out.string() + " from " + old.string() + " (a run was killed while replacing it); ";
     std::fprintf(stderr, "railcosim: %s\n", note.substr(0, note.size() - 2).c_str());
   }
-  check_replaceable(out, options.force, note);
+  check_replaceable(out, options.force, note, hooks.campaign_run);
   remove_leftover(old);  // beside a complete out: the garbage of a finished commit
   remove_leftover(tmp);  // a run killed before its commit
   {

@@ -17,7 +17,9 @@
 
 namespace railcosim::outputs {
 
-// out_dir exists and RunOptions::force is not set. Thrown before anything runs.
+// out_dir exists and RunOptions::force is not set, or it is not a folder --force may replace (not
+// a run folder, or one holding entries railcosim does not write: outputs/run_folder_marker.h).
+// Thrown before anything runs.
 class OutputExistsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;

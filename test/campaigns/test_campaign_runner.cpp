@@ -393,12 +393,41 @@ TEST(CampaignRunner, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
   half.shard = Shard{1, 2};  // runs 1, 3, 5, 7
   run_campaign(file, half);
   fs::copy(dir / "out/runs/000001", dir / "out/runs/000002", fs::copy_options::recursive);
-  write_file(dir / "out/runs/000002/stale.txt", "of the attempt the database does not know");
+  // A file railcosim writes that this campaign does not keep: replaced, not merged into.
+  write_file(dir / "out/runs/000002/packets.csv", "of the attempt the database does not know");
   const CampaignOutcome resumed = run_campaign(file, options_for(dir / "out", 2));
   EXPECT_EQ(resumed.ran, 4u);
-  EXPECT_FALSE(fs::exists(dir / "out/runs/000002/stale.txt"));
+  EXPECT_FALSE(fs::exists(dir / "out/runs/000002/packets.csv"));
   EXPECT_TRUE(file_text(dir / "out/runs/000002/timeseries.csv") == file_text(dir / "all/runs/000002/timeseries.csv"));
   EXPECT_EQ(deterministic_rows(read(dir / "all")), deterministic_rows(read(dir / "out")));
+}
+
+// The campaign's own folder holds a file of the user's (added to a run's folder the database did
+// not record): the resume never deletes it. As a kept file that cannot be written, it is not the
+// run's failure: the campaign stops naming it, that run gets no row, and once the file is moved
+// out the same command runs it.
+TEST(CampaignRunner, AResumeNeverDeletesAFileOfTheUsersInAKeptRunFolder) {
+  const fs::path dir = fresh_dir("runner-keep-foreign");
+  const std::string file = small_campaign(dir, "keep: [timeseries]\n");
+  CampaignOptions half = options_for(dir / "out", 1);
+  half.shard = Shard{1, 2};  // runs 1, 3, 5, 7
+  run_campaign(file, half);
+  fs::copy(dir / "out/runs/000001", dir / "out/runs/000002", fs::copy_options::recursive);
+  write_file(dir / "out/runs/000002/notes.txt", "mine");
+  try {
+    run_campaign(file, options_for(dir / "out", 1));
+    ADD_FAILURE() << "the resume went through";
+  } catch (const outputs::WriteError& e) {
+    EXPECT_THAT(e.what(), HasSubstr((dir / "out/runs/000002").string() + " holds notes.txt, which railcosim does not write"));
+    EXPECT_THAT(e.what(), HasSubstr("move them out of " + (dir / "out/runs/000002").string()));
+    EXPECT_THAT(e.what(), HasSubstr("the campaign stopped with"));
+  }
+  EXPECT_EQ(file_text(dir / "out/runs/000002/notes.txt"), "mine");
+  for (const RunRow& r : read(dir / "out").runs) EXPECT_NE(r.run_id, 2u) << "run 2 recorded";
+  fs::rename(dir / "out/runs/000002/notes.txt", dir / "notes.txt");
+  const CampaignOutcome resumed = run_campaign(file, options_for(dir / "out", 1));
+  EXPECT_EQ(resumed.progress.recorded, 8u);
+  EXPECT_EQ(resumed.progress.failed, 0u);
 }
 
 // A kept file that cannot be written (here: the file size limit, EFBIG, as on a full disk) is the

@@ -212,7 +212,8 @@ TEST(MpiCampaign, AWorkersWriteErrorStopsTheCampaignAndRecordsNothingOfIt) {
   EXPECT_EQ(resumed[0].outcome.progress.failed, 0u);
 }
 
-// As on threads: a kept run folder the database does not record is replaced by the worker.
+// As on threads: a kept run folder the database does not record is replaced by the worker, but
+// not while a file of the user's is in it: the job stops as on a write error, the file kept.
 TEST(MpiCampaign, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
   const fs::path dir = fresh_dir("mpi-keep-leftover");
   const std::string file = write_file(dir / "campaign.yaml", slurp(campaign_file(dir)) + "keep: [timeseries]\n");
@@ -221,11 +222,26 @@ TEST(MpiCampaign, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
   half.shard = Shard{1, 2};  // runs 1, 3, 5
   run_campaign(file, half);
   fs::copy(dir / "mpi/runs/000001", dir / "mpi/runs/000002", fs::copy_options::recursive);
-  write_file(dir / "mpi/runs/000002/stale.txt", "of the attempt the database does not know");
+  // A file railcosim writes that this campaign does not keep: replaced, not merged into.
+  write_file(dir / "mpi/runs/000002/packets.csv", "of the attempt the database does not know");
+  write_file(dir / "mpi/runs/000002/notes.txt", "mine");
+  const std::vector<RankResult> stopped = run_job(3, file, options_for(dir / "mpi"));
+  for (std::size_t r = 1; r < stopped.size(); ++r) EXPECT_FALSE(stopped[r].error) << "rank " << r;
+  ASSERT_TRUE(stopped[0].error);
+  try {
+    std::rethrow_exception(stopped[0].error);
+  } catch (const outputs::WriteError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("runs/000002 holds notes.txt, which railcosim does not write"));
+  } catch (...) {
+    ADD_FAILURE() << "rank 0 did not stop with a WriteError";
+  }
+  EXPECT_EQ(slurp(dir / "mpi/runs/000002/notes.txt"), "mine");
+  fs::remove(dir / "mpi/runs/000002/notes.txt");
   const std::vector<RankResult> job = run_job(3, file, options_for(dir / "mpi"));
   for (const RankResult& r : job) ASSERT_FALSE(r.error);
-  EXPECT_EQ(job[0].outcome.ran, 3u);
-  EXPECT_FALSE(fs::exists(dir / "mpi/runs/000002/stale.txt"));
+  EXPECT_EQ(job[0].outcome.progress.recorded, 6u);
+  EXPECT_EQ(job[0].outcome.progress.failed, 0u);
+  EXPECT_FALSE(fs::exists(dir / "mpi/runs/000002/packets.csv"));
   EXPECT_TRUE(slurp(dir / "mpi/runs/000002/timeseries.csv") == slurp(dir / "j1/runs/000002/timeseries.csv"));
   EXPECT_EQ(deterministic_rows(read(dir / "j1")), deterministic_rows(read(dir / "mpi")));
 }

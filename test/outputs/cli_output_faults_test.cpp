@@ -155,6 +155,24 @@ TEST(CliOutputFaults, ForceOnAnythingButARunFolderExits3AndTouchesNothing) {
   EXPECT_EQ(entries, 3u);  // no lock, no temporary folder
 }
 
+// The audit's case: files and a folder the user added to a run folder; --force must not delete them.
+TEST(CliOutputFaults, ForceOnARunFolderHoldingTheUsersFilesExits3AndTouchesNothing) {
+  const fs::path dir = fresh("force-foreign");
+  const fs::path out = dir / "q1";
+  ASSERT_TRUE(cli({"run", kScenario, "--out", out.string(), "--seed", "1"}, dir).exited(0));
+  put(out / "mynotes.txt", "mine\n");
+  fs::create_directory(out / "analysis");
+  put(out / "analysis/nb.ipynb", "x\n");
+  const Cli r = cli({"run", kScenario, "--out", out.string(), "--force", "--seed", "2"}, dir);
+  EXPECT_TRUE(r.exited(3)) << r.how();
+  EXPECT_EQ(r.err, "railcosim: " + out.string() +
+                       " holds analysis/, mynotes.txt, which railcosim does not write; --force replaces a run folder as "
+                       "a whole and would delete them: move them out of " + out.string() + ", or choose another --out\n");
+  EXPECT_EQ(slurp(out / "mynotes.txt"), "mine\n");
+  EXPECT_EQ(slurp(out / "analysis/nb.ipynb"), "x\n");
+  EXPECT_EQ(seed_of(out), 1u);
+}
+
 TEST(CliOutputFaults, ASecondConcurrentRunIntoTheSameOutExits3AtOnce) {
   const fs::path dir = fresh("lock");
   const fs::path out = dir / "run";

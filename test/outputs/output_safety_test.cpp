@@ -33,6 +33,7 @@
 #include "outputs/buffered_file.h"
 #include "outputs/output_writer.h"
 #include "outputs/report.h"
+#include "outputs/report_figures.h"
 #include "outputs/run.h"
 #include "scenarios/scenario_loader.h"
 
@@ -231,6 +232,108 @@ TEST(RunFolderMarker, ACampaignsKeptRunFolderIsNeverReplacedOrCreatedByARun) {
   EXPECT_EQ(complete_run_seed(dir / "copy"), 4u);
 }
 
+// --force replaces a run folder as a whole: a file or folder the user added to it would go with it.
+// It is refused (exit 3 in the CLI), naming what is in the way, and nothing is touched.
+TEST(RunFolderMarker, ForceRefusesARunFolderHoldingWhatRailcosimDoesNotWrite) {
+  const fs::path dir = fresh("foreign-entries");
+  const fs::path out = dir / "q1";
+  run_scenario(small(), options(out, 1));
+  std::ofstream(out / "mynotes.txt") << "mine\n";
+  fs::create_directory(out / "analysis");
+  std::ofstream(out / "analysis/nb.ipynb") << "x\n";
+  const std::set<std::string> before = listing(out);
+  try {
+    run_scenario(small(), options(out, 2));
+    ADD_FAILURE() << "--force replaced a run folder holding the user's files";
+  } catch (const OutputExistsError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(out.string() + " holds analysis/, mynotes.txt, which railcosim does not write"), std::string::npos)
+        << m;
+    EXPECT_NE(m.find("move them out of " + out.string() + ", or choose another --out"), std::string::npos) << m;
+  }
+  EXPECT_EQ(listing(out), before);
+  EXPECT_EQ(complete_run_seed(out), 1u);
+  EXPECT_EQ(slurp(out / "mynotes.txt"), "mine\n");
+  EXPECT_EQ(slurp(out / "analysis/nb.ipynb"), "x\n");
+  EXPECT_EQ(listing(dir), (std::set<std::string>{"q1", ".q1.lock"}));  // no temporary folder made
+  // An empty folder of the user's is the user's too; once it is moved out, --force replaces.
+  fs::remove(out / "mynotes.txt");
+  fs::remove(out / "analysis/nb.ipynb");
+  EXPECT_THROW(run_scenario(small(), options(out, 2)), OutputExistsError);
+  fs::remove(out / "analysis");
+  run_scenario(small(), options(out, 2));
+  EXPECT_EQ(complete_run_seed(out), 2u);
+}
+
+// One of railcosim's names is not enough: railcosim writes regular files only, so a folder or a
+// symbolic link under such a name is the user's.
+TEST(RunFolderMarker, ForceRefusesAFolderOrALinkUnderTheNameOfAnOutputFile) {
+  const fs::path dir = fresh("foreign-kinds");
+  const fs::path out = dir / "run";
+  RunOptions o = options(out, 1);
+  o.write_report = false;
+  run_scenario(small(), o);
+  fs::remove(out / "timeseries.csv");
+  fs::create_directory(out / "timeseries.csv");
+  std::ofstream(out / "timeseries.csv/mine.txt") << "mine\n";
+  fs::create_symlink("summary.json", out / "report.md");
+  try {
+    run_scenario(small(), options(out, 2));
+    ADD_FAILURE() << "--force replaced it";
+  } catch (const OutputExistsError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("holds report.md, timeseries.csv/, which railcosim does not write"), std::string::npos) << m;
+  }
+  EXPECT_EQ(slurp(out / "timeseries.csv/mine.txt"), "mine\n");
+  EXPECT_TRUE(fs::is_symlink(out / "report.md"));
+}
+
+TEST(RunFolderMarker, TheRefusalNamesAFewOfTheEntriesInTheWayAndCountsTheRest) {
+  const fs::path dir = fresh("foreign-many");
+  const fs::path out = dir / "run";
+  run_scenario(small(), options(out, 1));
+  for (const char* name : {"e.txt", "a.txt", "d.txt", "c.txt", "b.txt", "notes.tmp"}) std::ofstream(out / name) << name;
+  try {
+    run_scenario(small(), options(out, 2));
+    ADD_FAILURE() << "--force replaced it";
+  } catch (const OutputExistsError& e) {
+    EXPECT_NE(std::string(e.what()).find(" holds a.txt, b.txt, c.txt and 3 more, which railcosim does not write"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(complete_run_seed(out), 1u);
+}
+
+// Everything railcosim may leave in a run folder is replaced: every output file (pcap, mat,
+// scenario.yaml, the report), what a killed `report DIR` leaves (report.html.tmp) and a figures
+// folder written into it (`report DIR --figures DIR/fig`, `run --out DIR --figures DIR/fig`).
+TEST(RunFolderMarker, ForceReplacesARunFolderHoldingOnlyWhatRailcosimWrites) {
+  const fs::path dir = fresh("ours-only");
+  const fs::path out = dir / "run";
+  Scenario s = small();
+  s.outputs.pcap = true;
+  s.outputs.mat = true;
+  run_scenario(s, options(out, 1));
+  for (const char* f : {"timeseries.csv", "packets.csv", "events.csv", "packets.pcap", "results.mat", "scenario.yaml",
+                        "summary.json", "report.html", "report.md"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  }
+  std::ofstream(out / "report.html.tmp") << "<html>cut";
+  write_figures(out.string(), (out / "fig").string());
+  ASSERT_TRUE(fs::exists(out / "fig/.railcosim-figures"));
+  run_scenario(small(), options(out, 2));
+  EXPECT_EQ(complete_run_seed(out), 2u);
+  EXPECT_FALSE(fs::exists(out / "fig"));
+  EXPECT_FALSE(fs::exists(out / "report.html.tmp"));
+  EXPECT_FALSE(fs::exists(out / "packets.pcap"));
+  // A figures folder with a file of the user's beside the figures is no longer ours.
+  write_figures(out.string(), (out / "fig").string());
+  std::ofstream(out / "fig/caption.txt") << "mine\n";
+  EXPECT_THROW(run_scenario(small(), options(out, 3)), OutputExistsError);
+  EXPECT_EQ(slurp(out / "fig/caption.txt"), "mine\n");
+  EXPECT_EQ(complete_run_seed(out), 2u);
+}
+
 TEST(RunFolderMarker, WithoutForceAnExistingFolderIsRefusedAndKept) {
   const fs::path dir = fresh("no-force");
   run_scenario(small(), options(dir / "run", 1));
@@ -345,6 +448,28 @@ TEST(RunFolderCommit, AHiddenFolderThatRailcosimDidNotWriteIsNeverDeleted) {
   EXPECT_THROW(run_scenario(small(), options(dir / "run", 1)), OutputExistsError);
   EXPECT_EQ(slurp(dir / ".run.partial/mine.txt"), "not railcosim's\n");
   EXPECT_FALSE(fs::exists(dir / "run"));
+}
+
+// A hidden leftover with the marker is a run folder too: a file of the user's in it is never deleted.
+TEST(RunFolderCommit, AHiddenLeftoverWithTheMarkerAndAFileOfTheUsersIsNeverDeleted) {
+  for (const char* hidden : {".run.partial", ".run.old"}) {
+    SCOPED_TRACE(hidden);
+    const fs::path dir = fresh("foreign-leftover");
+    run_scenario(small(), options(dir / "run", 1));
+    fs::copy(dir / "run", dir / hidden, fs::copy_options::recursive);
+    std::ofstream(dir / hidden / "mine.txt") << "not railcosim's\n";
+    try {
+      run_scenario(small(), options(dir / "run", 2));
+      ADD_FAILURE() << "the run went through";
+    } catch (const OutputExistsError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find((dir / hidden).string() + " is in the way and holds mine.txt, which railcosim does not write"),
+                std::string::npos)
+          << m;
+    }
+    EXPECT_EQ(slurp(dir / hidden / "mine.txt"), "not railcosim's\n");
+    EXPECT_EQ(complete_run_seed(dir / "run"), 1u);
+  }
 }
 
 // ------------------------------------------------------------------ write errors

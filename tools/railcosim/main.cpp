@@ -8,9 +8,9 @@
 //   2  invalid input or usage: a scenario error (file:line:col: error: ...), a bad option, a
 //      damaged run folder given to `report` (FILE:LINE: error: ...)
 //   3  the output folder exists (use --force), is not a folder railcosim wrote (--force replaces
-//      only those), is a campaign's run folder (under DIR/runs/ of a campaign), is not a campaign
-//      folder, or is in use by another railcosim process; the folder of `report --figures` holds
-//      files --figures did not write
+//      only those), holds files or folders railcosim does not write, is a campaign's run folder
+//      (under DIR/runs/ of a campaign), is not a campaign folder, or is in use by another
+//      railcosim process; the folder of `report --figures` holds files --figures did not write
 #include <memory>
 #include <CLI/CLI.hpp>
 
@@ -66,7 +66,7 @@ const char* const kExitCodes =
     "full, file size limit, unwritable --out; the previous output folder is kept); 2 invalid scenario, campaign or "
     "usage, a damaged run or campaign folder given to report or merge (FILE:LINE: error), or a campaign folder "
     "recorded with another campaign file; 3 output folder exists (use --force), is not a folder railcosim run wrote "
-    "(--force replaces only those), is a campaign's run folder (under its runs/), is not a campaign folder (its campaign.sqlite not a campaign database, damaged "
+    "(--force replaces only those) or holds files railcosim does not write, is a campaign's run folder (under its runs/), is not a campaign folder (its campaign.sqlite not a campaign database, damaged "
     "or a symbolic link included), or is in use by another railcosim process, or the folder of report "
     "--figures holds files --figures did not write.";
 
