@@ -197,7 +197,11 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
   outputs::RunRecord record;
   try {
     if (keep.any()) {
-      const scenarios::Scenario kept = with_kept_outputs(scenario, keep);
+      scenarios::Scenario kept = with_kept_outputs(scenario, keep);
+      // summary.json scenario_sha256: the run has no file chain of its own (the base with the
+      // run's assignments), so the hash is of the resolved scenario, the folder's scenario.yaml.
+      // A function of the tree alone: the same at any thread count and on any rank.
+      kept.sha256 = scenarios::sha256_hex(kept.resolved_yaml);
       scenarios::RunOptions options;
       options.out_dir = kept_run_dir(context.out_dir, run.run_id);
       options.force = true;  // a folder left by an interrupted attempt at this very run

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <thread>
 #include <tuple>
@@ -23,10 +24,12 @@
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/results_db.h"
+#include "campaigns/run_executor.h"
 #include "campaigns/statistics.h"
 #include "core/random_stream.h"
 #include "outputs/buffered_file.h"
 #include "outputs/csv_reader.h"
+#include "scenarios/sha256.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -357,6 +360,32 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
     EXPECT_FALSE(fs::exists(dir / "kept" / "runs" / run / "packets.csv")) << run;
   }
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
+}
+
+// A kept run has no scenario file of its own (the base with the run's assignments): its
+// summary.json scenario_sha256 is that of its scenario.yaml, the resolved scenario. The same for
+// the replicates of a point (they differ in the seed only, which summary.json gives apart),
+// different between points, and the same at any thread count.
+TEST(CampaignRunner, AKeptRunsScenarioSha256IsThatOfItsResolvedScenario) {
+  const fs::path dir = fresh_dir("runner-keep-sha256");
+  const std::string file = small_campaign(dir, "keep: [timeseries]\n");
+  run_campaign(file, options_for(dir / "j2", 2));
+  run_campaign(file, options_for(dir / "j1", 1));
+  std::map<std::uint64_t, std::set<std::string>> by_point;
+  std::set<std::string> all;
+  for (const RunRow& r : read(dir / "j2").runs) {
+    const fs::path run = fs::path(kept_run_dir((dir / "j2").string(), r.run_id));
+    const nlohmann::json j = nlohmann::json::parse(file_text(run / "summary.json"));
+    const std::string sha = j.at("scenario_sha256").get<std::string>();
+    EXPECT_EQ(sha, scenarios::sha256_hex(file_text(run / "scenario.yaml"))) << run;
+    const fs::path same = fs::path(kept_run_dir((dir / "j1").string(), r.run_id));
+    EXPECT_EQ(nlohmann::json::parse(file_text(same / "summary.json")).at("scenario_sha256"), sha) << same;
+    by_point[r.point].insert(sha);
+    all.insert(sha);
+  }
+  ASSERT_EQ(by_point.size(), 4u);
+  for (const auto& [point, shas] : by_point) EXPECT_EQ(shas.size(), 1u) << "point " << point;
+  EXPECT_EQ(all.size(), 4u);
 }
 
 TEST(ParseShard, TakesExactlyTwoDecimalNumbersAroundASlashWithOneAtMostN) {

@@ -242,6 +242,16 @@ TEST(MpiCampaign, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
   EXPECT_EQ(job[0].outcome.progress.recorded, 6u);
   EXPECT_EQ(job[0].outcome.progress.failed, 0u);
   EXPECT_FALSE(fs::exists(dir / "mpi/runs/000002/packets.csv"));
+  // summary.json scenario_sha256 (the resolved scenario's) as on threads, for the workers' runs too.
+  for (const char* run : {"000001", "000002", "000006"}) {
+    const auto sha = [&](const char* folder) {
+      const std::string text = slurp(dir / folder / "runs" / run / "summary.json");
+      const std::size_t at = text.find("\"scenario_sha256\": \"");
+      return at == std::string::npos ? std::string() : text.substr(at + 20, 64);
+    };
+    EXPECT_EQ(sha("mpi").size(), 64u) << run;
+    EXPECT_EQ(sha("mpi"), sha("j1")) << run;
+  }
   EXPECT_TRUE(slurp(dir / "mpi/runs/000002/timeseries.csv") == slurp(dir / "j1/runs/000002/timeseries.csv"));
   EXPECT_EQ(deterministic_rows(read(dir / "j1")), deterministic_rows(read(dir / "mpi")));
 }
