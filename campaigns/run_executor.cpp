@@ -197,7 +197,11 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
   outputs::RunRecord record;
   try {
     if (keep.any()) {
-      const scenarios::Scenario kept = with_kept_outputs(scenario, keep);
+      scenarios::Scenario kept = with_kept_outputs(scenario, keep);
+      // summary.json scenario_sha256: the run has no file chain of its own (the base with the
+      // run's assignments), so the hash is of the resolved scenario, the folder's scenario.yaml.
+      // A function of the tree alone: the same at any thread count and on any rank.
+      kept.sha256 = scenarios::sha256_hex(kept.resolved_yaml);
       scenarios::RunOptions options;
       options.out_dir = kept_run_dir(context.out_dir, run.run_id);
       options.force = true;  // a folder left by an interrupted attempt at this very run
@@ -207,7 +211,14 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
       hooks.series_observer = &comparator;
       hooks.gains = &gains;
       hooks.campaign_run = true;  // the one writer of DIR/runs/ (railcosim run is refused there)
-      record = outputs::run_scenario(kept, options, hooks);
+      try {
+        record = outputs::run_scenario(kept, options, hooks);
+      } catch (const outputs::OutputExistsError& e) {
+        // Something of the user's is where the run's folder goes (a file added to the folder of a
+        // run the database did not record, ...): not the run's failure but the folder's, as a
+        // full disk. The campaign stops, the run unrecorded, so that the same command redoes it.
+        throw outputs::WriteError(std::string("cannot write the kept run folder: ") + e.what());
+      }
     } else if (scenario.attacks.empty() && golden->record) {
       record = *golden->record;  // no attack: the run is its own golden run
     } else {

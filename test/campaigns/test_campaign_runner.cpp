@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <set>
 #include <thread>
 #include <tuple>
@@ -23,10 +24,12 @@
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/results_db.h"
+#include "campaigns/run_executor.h"
 #include "campaigns/statistics.h"
 #include "core/random_stream.h"
 #include "outputs/buffered_file.h"
 #include "outputs/csv_reader.h"
+#include "scenarios/sha256.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -359,6 +362,32 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
 }
 
+// A kept run has no scenario file of its own (the base with the run's assignments): its
+// summary.json scenario_sha256 is that of its scenario.yaml, the resolved scenario. The same for
+// the replicates of a point (they differ in the seed only, which summary.json gives apart),
+// different between points, and the same at any thread count.
+TEST(CampaignRunner, AKeptRunsScenarioSha256IsThatOfItsResolvedScenario) {
+  const fs::path dir = fresh_dir("runner-keep-sha256");
+  const std::string file = small_campaign(dir, "keep: [timeseries]\n");
+  run_campaign(file, options_for(dir / "j2", 2));
+  run_campaign(file, options_for(dir / "j1", 1));
+  std::map<std::uint64_t, std::set<std::string>> by_point;
+  std::set<std::string> all;
+  for (const RunRow& r : read(dir / "j2").runs) {
+    const fs::path run = fs::path(kept_run_dir((dir / "j2").string(), r.run_id));
+    const nlohmann::json j = nlohmann::json::parse(file_text(run / "summary.json"));
+    const std::string sha = j.at("scenario_sha256").get<std::string>();
+    EXPECT_EQ(sha, scenarios::sha256_hex(file_text(run / "scenario.yaml"))) << run;
+    const fs::path same = fs::path(kept_run_dir((dir / "j1").string(), r.run_id));
+    EXPECT_EQ(nlohmann::json::parse(file_text(same / "summary.json")).at("scenario_sha256"), sha) << same;
+    by_point[r.point].insert(sha);
+    all.insert(sha);
+  }
+  ASSERT_EQ(by_point.size(), 4u);
+  for (const auto& [point, shas] : by_point) EXPECT_EQ(shas.size(), 1u) << "point " << point;
+  EXPECT_EQ(all.size(), 4u);
+}
+
 TEST(ParseShard, TakesExactlyTwoDecimalNumbersAroundASlashWithOneAtMostN) {
   for (const auto& [text, index, count] : std::vector<std::tuple<std::string, std::uint32_t, std::uint32_t>>{
            {"1/2", 1, 2}, {"2/2", 2, 2}, {"1/1", 1, 1}, {"7/1000000", 7, 1000000}, {"08/10", 8, 10}, {"002/0003", 2, 3}}) {
@@ -393,12 +422,41 @@ TEST(CampaignRunner, AResumeReplacesAKeptRunFolderItHadNotRecorded) {
   half.shard = Shard{1, 2};  // runs 1, 3, 5, 7
   run_campaign(file, half);
   fs::copy(dir / "out/runs/000001", dir / "out/runs/000002", fs::copy_options::recursive);
-  write_file(dir / "out/runs/000002/stale.txt", "of the attempt the database does not know");
+  // A file railcosim writes that this campaign does not keep: replaced, not merged into.
+  write_file(dir / "out/runs/000002/packets.csv", "of the attempt the database does not know");
   const CampaignOutcome resumed = run_campaign(file, options_for(dir / "out", 2));
   EXPECT_EQ(resumed.ran, 4u);
-  EXPECT_FALSE(fs::exists(dir / "out/runs/000002/stale.txt"));
+  EXPECT_FALSE(fs::exists(dir / "out/runs/000002/packets.csv"));
   EXPECT_TRUE(file_text(dir / "out/runs/000002/timeseries.csv") == file_text(dir / "all/runs/000002/timeseries.csv"));
   EXPECT_EQ(deterministic_rows(read(dir / "all")), deterministic_rows(read(dir / "out")));
+}
+
+// The campaign's own folder holds a file of the user's (added to a run's folder the database did
+// not record): the resume never deletes it. As a kept file that cannot be written, it is not the
+// run's failure: the campaign stops naming it, that run gets no row, and once the file is moved
+// out the same command runs it.
+TEST(CampaignRunner, AResumeNeverDeletesAFileOfTheUsersInAKeptRunFolder) {
+  const fs::path dir = fresh_dir("runner-keep-foreign");
+  const std::string file = small_campaign(dir, "keep: [timeseries]\n");
+  CampaignOptions half = options_for(dir / "out", 1);
+  half.shard = Shard{1, 2};  // runs 1, 3, 5, 7
+  run_campaign(file, half);
+  fs::copy(dir / "out/runs/000001", dir / "out/runs/000002", fs::copy_options::recursive);
+  write_file(dir / "out/runs/000002/notes.txt", "mine");
+  try {
+    run_campaign(file, options_for(dir / "out", 1));
+    ADD_FAILURE() << "the resume went through";
+  } catch (const outputs::WriteError& e) {
+    EXPECT_THAT(e.what(), HasSubstr((dir / "out/runs/000002").string() + " holds notes.txt, which railcosim does not write"));
+    EXPECT_THAT(e.what(), HasSubstr("move them out of " + (dir / "out/runs/000002").string()));
+    EXPECT_THAT(e.what(), HasSubstr("the campaign stopped with"));
+  }
+  EXPECT_EQ(file_text(dir / "out/runs/000002/notes.txt"), "mine");
+  for (const RunRow& r : read(dir / "out").runs) EXPECT_NE(r.run_id, 2u) << "run 2 recorded";
+  fs::rename(dir / "out/runs/000002/notes.txt", dir / "notes.txt");
+  const CampaignOutcome resumed = run_campaign(file, options_for(dir / "out", 1));
+  EXPECT_EQ(resumed.progress.recorded, 8u);
+  EXPECT_EQ(resumed.progress.failed, 0u);
 }
 
 // A kept file that cannot be written (here: the file size limit, EFBIG, as on a full disk) is the
