@@ -472,7 +472,9 @@ FollowerSummary Agent::summary(core::Time run_end) const {
         s.detection_delays.push_back(0.0);
       } else if (found) {
         s.detection_delays.push_back((first_set - c.start).seconds());
-      } else {
+      } else if (!(c.open && c.start >= run_end)) {
+        // A cut-off that begins at the run's last instant has no time in the run to be detected:
+        // neither detected nor missed (it made campaigns call such a run severe).
         ++s.missed_detections;
       }
     }

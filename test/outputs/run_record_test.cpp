@@ -224,6 +224,27 @@ TEST(RunRecord, AKeyEveryRunWritesIsRequired) {
   EXPECT_EQ(error_reading(written), "summary.json: 'warnings' is missing");
 }
 
+// An attack that starts at the run's last instant cuts train 3 off for no time of the run: no
+// detection can be owed. It was counted as a missed detection (campaigns: severe). One that
+// starts a sampling period earlier and is not detected by then is still missed.
+TEST(RunRecord, ACutOffStartingAtTheLastInstantIsNeitherDetectedNorMissed) {
+  const auto run_with_attack_at = [](double start, const std::string& name) {
+    const std::string text = "base: " + (kSource / "scenarios/paper/attack-train3.yaml").string() +
+                             "\nsimulation: {duration: 10}\nattacks:\n  - {target: \"radio:3\", start: " +
+                             std::to_string(start) + ", end: 20}\n";
+    RunOptions o;
+    o.write_report = false;
+    return run_into(load_scenario_text(text, (kWork / (name + ".yaml")).string()), name, o);
+  };
+  const RunRecord at_end = run_with_attack_at(10.0, "attack-at-end");
+  ASSERT_EQ(at_end.attacks.size(), 1u);
+  EXPECT_EQ(at_end.attacks[0].cut_off, std::vector<std::uint32_t>{3});
+  EXPECT_EQ(at_end.trains[2].detector.missed_detections, 0u);
+  EXPECT_TRUE(at_end.trains[2].detector.detection_delays_s.empty());
+  const RunRecord before_end = run_with_attack_at(9.999, "attack-before-end");
+  EXPECT_EQ(before_end.trains[2].detector.missed_detections, 1u);
+}
+
 // What is accepted reads back from its own summary.json (fuzz_run_folder's invariant: a file
 // without record_period_s reads as 0 and writes 0, which a first version of the check above refused).
 TEST(RunRecord, ARecordReadFromAFileWithoutItsPeriodsReadsBackFromItsOwnJson) {
