@@ -22,7 +22,8 @@
 //       amets.gamma: {normal: [0.1, 0.01]}
 //   outcome: {negligible_position: 1.0, negligible_velocity: 0.1, safety_distance: 2000}
 //   keep: [timeseries, packets, events, report]   # or: all; per-run folders; default: none
-// A key path is in at most one of grid, zip and monte_carlo.sample. The base is read once: a
+// A key path is in at most one of grid, zip and monte_carlo.sample; simulation.seed is in none
+// (a run's seed is one of seeds, the loader refuses it). The base is read once: a
 // campaign's SHA-256 covers it and its base: chain.
 #include <cstdint>
 #include <optional>

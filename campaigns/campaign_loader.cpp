@@ -215,6 +215,37 @@ void check_key_paths(const Campaign& c) {
   }
 }
 
+// A run's seed is the campaign's (seeds / replicates, the runs column seed): the executor gives
+// it to the simulation and to the golden run, so a swept simulation.seed would be read into the
+// scenario and ignored. One source of truth: it is refused, at the key or at the seed inside a
+// swept simulation section.
+void check_no_swept_seed(const Campaign& c) {
+  const std::string why = " cannot be swept: a campaign gives each run its seed itself (the runs column seed, from "
+                          "seeds or replicates), and the scenario's simulation.seed would be ignored";
+  const std::string expected = "expected the seeds as seeds: [1, 2, 3] (or replicates: 3 for seeds 1..3) in place of it";
+  for (const Column& col : columns(c)) {
+    if (col.path == "simulation.seed") fail(col.mark, col.section + "." + col.path + why, expected);
+  }
+  // A whole section swept (simulation: [{duration: 60, seed: 2}]): the seed inside it.
+  auto check_section = [&](const std::string& name, const std::string& path, const std::vector<YamlNode>& values) {
+    if (path != "simulation") return;
+    for (const YamlNode& v : values) {
+      if (v.kind != YamlNode::Kind::map) continue;  // not a section: that run's own failure
+      for (std::size_t k = 0; k < v.keys.size(); ++k) {
+        if (v.keys[k] == "seed") {
+          fail(v.key_marks[k], "seed in a value of " + name + why,
+               "expected the section without seed, and the seeds as seeds: [1, 2, 3] (or replicates: 3 for seeds 1..3)");
+        }
+      }
+    }
+  };
+  for (const SweptKey& k : c.grid) check_section("grid." + k.path, k.path, k.values);
+  for (const SweptKey& k : c.zip) check_section("zip." + k.path, k.path, k.values);
+  for (const SampledKey& k : c.monte_carlo.sample) {
+    check_section("monte_carlo.sample." + k.path + ".choice", k.path, k.distribution.choices);
+  }
+}
+
 void check_zip_lengths(const Campaign& c) {
   for (std::size_t k = 1; k < c.zip.size(); ++k) {
     if (c.zip[k].values.size() != c.zip[0].values.size()) {
@@ -299,6 +330,7 @@ Campaign load_campaign_text(const std::string& text, const std::string& file) {
   if (const YamlNode* k = top.get("keep")) c.keep = read_keep(*k);
   check_zip_lengths(c);
   check_key_paths(c);
+  check_no_swept_seed(c);
 
   c.base = resolve_base(base, file);
   // The base is read once: its own errors point into it (a campaign on a bad base is refused).

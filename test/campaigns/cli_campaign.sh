@@ -56,6 +56,14 @@ printf 'base: %s\ngrid:\n  amets.rho_maxx: [0.2]\n' "$SRC/scenarios/paper/attack
 contains "bad key path: file:line:col" "$T/out" "bad.yaml:3:"
 [[ -e "$T/bad" ]] && { echo "FAIL: a refused campaign wrote $T/bad"; fail=1; }
 
+# A swept simulation.seed was read and ignored (every run on the campaign's seed): refused at the key.
+printf 'base: %s\ngrid:\n  simulation.seed: [1, 2, 3]\n' "$SRC/scenarios/paper/attack-train3.yaml" >"$T/seed.yaml"
+"$R" campaign "$T/seed.yaml" --out "$T/seed" >"$T/out" 2>&1; expect "swept simulation.seed" 2 $?
+contains "swept simulation.seed: at the key, pointing to seeds" "$T/out" \
+  "seed.yaml:3:3: error: grid.simulation.seed cannot be swept: a campaign gives each run its seed itself"
+contains "swept simulation.seed: names seeds and replicates" "$T/out" "expected the seeds as seeds: [1, 2, 3] (or replicates: 3"
+[[ -e "$T/seed" ]] && { echo "FAIL: a refused campaign wrote $T/seed"; fail=1; }
+
 "$R" campaign "$T/c.yaml" --out "$T/j1" -j 1 >"$T/out" 2>&1; expect "campaign -j 1" 0 $?
 contains "result line" "$T/out" "6 of 6 runs recorded"
 for f in campaign.sqlite runs.csv summary.json report.html; do

@@ -360,6 +360,35 @@ TEST(CampaignLoader, AKeyThatWouldReplaceAnEarlierOneIsRefused) {
             "(order: grid, zip, monte_carlo.sample, each in file order)");
 }
 
+// A run's seed is the campaign's (runs.seed, from seeds / replicates): a swept simulation.seed
+// was read into the scenario and ignored, every run using the same seed.
+TEST(CampaignLoader, SweepingTheSimulationSeedIsRefusedPointingToSeeds) {
+  const std::string why = " cannot be swept: a campaign gives each run its seed itself (the runs column seed, from "
+                          "seeds or replicates), and the scenario's simulation.seed would be ignored; ";
+  EXPECT_EQ(error_of(kBaseLine + "grid:\n  amets.gamma: [0.1]\n  simulation.seed: [1, 2, 3]\n"),
+            "c.yaml:4:3: error: grid.simulation.seed" + why +
+                "expected the seeds as seeds: [1, 2, 3] (or replicates: 3 for seeds 1..3) in place of it");
+  EXPECT_EQ(error_of(kBaseLine + "zip:\n  simulation.seed: [1, 2]\n  amets.gamma: [0.1, 0.2]\n"),
+            "c.yaml:3:3: error: zip.simulation.seed" + why +
+                "expected the seeds as seeds: [1, 2, 3] (or replicates: 3 for seeds 1..3) in place of it");
+  EXPECT_EQ(error_of(kBaseLine + "monte_carlo:\n  runs: 2\n  sample:\n    simulation.seed: {choice: [4, 5]}\n"),
+            "c.yaml:5:5: error: monte_carlo.sample.simulation.seed" + why +
+                "expected the seeds as seeds: [1, 2, 3] (or replicates: 3 for seeds 1..3) in place of it");
+}
+
+TEST(CampaignLoader, ASweptSimulationSectionThatSetsTheSeedIsRefusedAtTheSeed) {
+  const std::string why = " cannot be swept: a campaign gives each run its seed itself (the runs column seed, from "
+                          "seeds or replicates), and the scenario's simulation.seed would be ignored; "
+                          "expected the section without seed, and the seeds as seeds: [1, 2, 3] (or replicates: 3 for "
+                          "seeds 1..3)";
+  EXPECT_EQ(error_of(kBaseLine + "grid:\n  simulation: [{duration: 60}, {duration: 60, seed: 2}]\n"),
+            "c.yaml:3:47: error: seed in a value of grid.simulation" + why);
+  EXPECT_EQ(error_of(kBaseLine + "monte_carlo:\n  runs: 2\n  sample:\n    simulation: {choice: [{seed: 2}]}\n"),
+            "c.yaml:5:28: error: seed in a value of monte_carlo.sample.simulation.choice" + why);
+  // Without a seed a swept section is fine, and so is the seed of something else.
+  EXPECT_NO_THROW(load(kBaseLine + "grid:\n  simulation: [{duration: 60}]\n"));
+}
+
 TEST(CampaignLoader, AnUnknownKeepWordIsRefused) {
   EXPECT_EQ(error_of(kBaseLine + "keep: [timeseries, report, packet]\n"),
             "c.yaml:2:28: error: keep[2] = 'packet' is not known; did you mean 'packets'?");
