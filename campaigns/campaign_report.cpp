@@ -141,8 +141,9 @@ std::string section_campaign(const CampaignData& data, const CampaignStats& stat
     bool numeric = true;
     for (const RunRow& r : data.runs) {
       if (c >= r.values.size()) continue;
-      if (seen.insert(r.values[c]).second) distinct.push_back(r.values[c]);
-      const std::optional<double> v = as_number(r.values[c]);
+      const std::string& value = r.values[c].text;
+      if (seen.insert(value).second) distinct.push_back(value);
+      const std::optional<double> v = as_number(value);
       numeric = numeric && v.has_value();
       if (v) lo = std::min(lo, *v), hi = std::max(hi, *v);
     }

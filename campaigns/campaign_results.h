@@ -26,11 +26,25 @@ const char* to_string(OutcomeClass outcome);
 inline constexpr OutcomeClass kOutcomeClasses[] = {OutcomeClass::non_effective, OutcomeClass::negligible,
                                                    OutcomeClass::benign, OutcomeClass::severe};
 
+// A swept value as a run read it, and as the database stores it (docs/campaigns.md, runs): a
+// plain scalar that the scenario reads as a number (scenarios::scalar_number: 34, 34.0, 3.5e1)
+// is a number, an INTEGER when written as a whole number in int64 (34, 007), else a REAL (34.0,
+// 1e2: the double the run read); anything else is a text: a quoted or word scalar its text
+// without quotes ("34" is the text 34, "radio:1" is radio:1), a whole entry or list its flow YAML.
+struct SweptValue {
+  enum class Kind { text, integer, real };
+  Kind kind = Kind::text;
+  // integer: std::to_string of the number; real: shortest_decimal of it (-0 stays -0);
+  // text: as above. The one form every value is written and compared in.
+  std::string text;
+  friend bool operator==(const SweptValue&, const SweptValue&) = default;
+};
+
 struct RunRow {
   std::uint64_t run_id = 0;
   std::uint32_t point = 0, sample = 0;
   std::uint64_t seed = 0;
-  std::vector<std::string> values;  // one per RunPlan::columns entry: the value as YAML flow text
+  std::vector<SweptValue> values;   // one per RunPlan::columns entry
   RunStatus status = RunStatus::failed;
   std::string error;                // failed: the message; diverged: "diverged at 45.3 s"
   std::optional<OutcomeClass> outcome;  // unset when failed (or its golden run failed)

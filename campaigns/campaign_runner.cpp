@@ -44,6 +44,47 @@ Shard parse_shard(const std::string& text) {
   return Shard{static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(n)};
 }
 
+namespace {
+
+std::string described(const SweptValue& v) {
+  return v.kind == SweptValue::Kind::text ? "the text '" + v.text + "'" : "the number " + v.text;
+}
+
+// The first value of the plan that a folder of value_text = scalar stored otherwise than this
+// railcosim does (34.0 was the text 34.0, "34" the number 34), described; empty when none. A
+// folder without value_text stored the same for every value but quoted ones (refused apart).
+std::string typed_difference(const CampaignContext& context) {
+  const Campaign& c = context.campaign;
+  auto differs = [](const std::string& path, const scenarios::YamlNode& v) -> std::string {
+    const SweptValue before = stored_before_typed(text_before_typed_values(v));
+    const SweptValue now = swept_value(v);
+    if (before == now) return "";
+    return path + " = " + scenarios::emit_flow(v) + ": before " + described(before) + ", now " + described(now);
+  };
+  for (const auto* keys : {&c.grid, &c.zip}) {
+    for (const SweptKey& k : *keys)
+      for (const scenarios::YamlNode& v : k.values)
+        if (std::string d = differs(k.path, v); !d.empty()) return d;
+  }
+  const std::size_t first_sampled = c.grid.size() + c.zip.size();
+  for (std::size_t s = 0; s < c.monte_carlo.sample.size(); ++s) {
+    const SampledKey& k = c.monte_carlo.sample[s];
+    if (k.distribution.kind == Distribution::Kind::choice) {
+      for (const scenarios::YamlNode& v : k.distribution.choices)
+        if (std::string d = differs(k.path, v); !d.empty()) return d;
+      continue;
+    }
+    // Drawn numbers, from the plan: one run per (point, sample), the seeds being the innermost.
+    // (Only a draw of exactly -0 was stored otherwise: the text -0, now the number 0.)
+    const std::vector<PlannedRun>& runs = context.plan.runs;
+    for (std::size_t r = 0; r < runs.size(); r += c.seeds.size())
+      if (std::string d = differs(k.path, runs[r].assignments[first_sampled + s].value); !d.empty()) return d;
+  }
+  return "";
+}
+
+}  // namespace
+
 CampaignIdentity identity_of(const CampaignContext& context) {
   const Campaign& c = context.campaign;
   CampaignIdentity id{c.file, c.sha256, c.name, c.description, context.plan.columns, std::vector<std::string>{},
@@ -63,6 +104,7 @@ CampaignIdentity identity_of(const CampaignContext& context) {
     const auto& choices = k.distribution.choices;
     id.quoted_values_in_plan |= std::any_of(choices.begin(), choices.end(), quoted);
   }
+  id.typed_difference = typed_difference(context);
   return id;
 }
 

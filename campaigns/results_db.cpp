@@ -135,31 +135,47 @@ std::string schema_sql(const std::vector<std::string>& swept) {
          "min_spacing_m REAL, peak_abs_position_error_m REAL, wall_time_s REAL);\n";
 }
 
-// A swept value: an SQLite number when its text is one that reads back as the same text (so
-// SQL comparisons work and read_all returns what was recorded), else the text itself.
-void bind_swept(Statement& s, int index, const std::string& text) {
-  const char* first = text.data();
-  const char* last = first + text.size();
-  std::int64_t i = 0;
-  if (auto [end, ec] = std::from_chars(first, last, i); ec == std::errc() && end == last && std::to_string(i) == text) {
-    s.bind_int(index, i);
-    return;
+// A swept value as its kind says (campaign_results.h SweptValue): the text of a number is its
+// canonical form, so it reads back exactly.
+void bind_swept(Statement& s, int index, const SweptValue& v, const std::string& run_name) {
+  const char* first = v.text.data();
+  const char* last = first + v.text.size();
+  switch (v.kind) {
+    case SweptValue::Kind::integer: {
+      std::int64_t i = 0;
+      const auto [end, ec] = std::from_chars(first, last, i);
+      if (ec != std::errc() || end != last || std::to_string(i) != v.text)
+        throw std::logic_error(run_name + ": swept integer '" + v.text + "' is not in its canonical form");
+      s.bind_int(index, i);
+      return;
+    }
+    case SweptValue::Kind::real: {
+      double d = 0.0;
+      const auto [end, ec] = std::from_chars(first, last, d);
+      if (ec != std::errc() || end != last || !std::isfinite(d) || shortest(d) != v.text)
+        throw std::logic_error(run_name + ": swept real '" + v.text + "' is not in its shortest form");
+      s.bind_real(index, d);
+      return;
+    }
+    case SweptValue::Kind::text: s.bind_text(index, v.text); return;
   }
-  double d = 0.0;
-  if (auto [end, ec] = std::from_chars(first, last, d); ec == std::errc() && end == last && std::isfinite(d) &&
-                                                          !(d == 0.0 && std::signbit(d)) && shortest(d) == text) {
-    s.bind_real(index, d);
-    return;
-  }
-  s.bind_text(index, text);
 }
 
-std::string column_swept(const Statement& s, int column) {
+SweptValue column_swept(const Statement& s, int column) {
   switch (s.column_type(column)) {
-    case SQLITE_INTEGER: return std::to_string(s.column_int(column));
-    case SQLITE_FLOAT: return shortest(s.column_real(column));
-    default: return s.column_text(column);
+    case SQLITE_INTEGER: return {SweptValue::Kind::integer, std::to_string(s.column_int(column))};
+    case SQLITE_FLOAT: return {SweptValue::Kind::real, shortest(s.column_real(column))};
+    default: return {SweptValue::Kind::text, s.column_text(column)};
   }
+}
+
+const char* form_name(ValueForm form) {
+  switch (form) {
+    case ValueForm::flow_yaml: return "";  // no meta value_text
+    case ValueForm::scalar_text: return "scalar";
+    case ValueForm::typed: return "typed";
+  }
+  return "";
 }
 
 RunStatus parse_status(const std::string& text, const std::string& path) {
@@ -263,9 +279,13 @@ CampaignIdentity read_identity(const Connection& db) {
     }
   }
   if (const auto it = meta.find("value_text"); it == meta.end()) {
-    id.scalar_text_values = false;  // an older railcosim's folder: flow YAML, quotes included
-  } else if (it->second != "scalar") {
-    not_a_campaign_database(path, "meta value_text '" + it->second + "'; this railcosim knows 'scalar'");
+    id.value_form = ValueForm::flow_yaml;  // an older railcosim's folder: flow YAML, quotes included
+  } else if (it->second == form_name(ValueForm::scalar_text)) {
+    id.value_form = ValueForm::scalar_text;
+  } else if (it->second == form_name(ValueForm::typed)) {
+    id.value_form = ValueForm::typed;
+  } else {
+    not_a_campaign_database(path, "meta value_text '" + it->second + "'; this railcosim knows 'scalar' and 'typed'");
   }
   const std::string& planned = get("planned_runs");
   const auto [end, ec] = std::from_chars(planned.data(), planned.data() + planned.size(), id.planned_runs);
@@ -342,7 +362,7 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
         meta.bind_text(1, "planned_runs").bind_u64(2, identity.planned_runs).run();
         meta.bind_text(1, "schema_version").bind_int(2, kSchemaVersion).run();
         put_text("railcosim_version", outputs::railcosim_version());
-        if (identity.scalar_text_values) put_text("value_text", "scalar");
+        if (identity.value_form != ValueForm::flow_yaml) put_text("value_text", form_name(identity.value_form));
         stored = identity;
       } else {
         stored = read_identity(db);
@@ -357,17 +377,24 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
                                       list_text(stored.columns) + " but " + identity.campaign_file + " now sweeps " +
                                       list_text(identity.columns) + "; use another --out, or delete " +
                                       parent_dir(path) + " to start again");
-        if (!stored.scalar_text_values && identity.scalar_text_values) {
-          if (identity.quoted_values_in_plan)
+        if (stored.value_form != ValueForm::typed && identity.value_form == ValueForm::typed) {
+          if (stored.value_form == ValueForm::flow_yaml && identity.quoted_values_in_plan)
             throw CampaignMismatchError(
                 path + " was written by an older railcosim, which stored swept text values with their YAML quotes "
                 "(\"radio:1\"); this one stores the text (radio:1), and a resume would mix the two in one column: "
                 "use another --out, or delete " + parent_dir(path) + " to start again (docs/campaigns.md \"Resume\")");
-          // No value of this campaign is quoted in either form: the rows are the same; say so.
-          db.exec("INSERT INTO meta(key, value) VALUES ('value_text', 'scalar')");
-          stored.scalar_text_values = true;
+          if (!identity.typed_difference.empty())
+            throw CampaignMismatchError(
+                path + " was written by an older railcosim, which stored a swept number as a text unless it was "
+                "written in its shortest form (34.0, 3.5e1) and a quoted number (\"34\") as a number; this one "
+                "stores what the run read, and a resume would mix the two in one column (" + identity.typed_difference +
+                "): use another --out, or delete " + parent_dir(path) + " to start again (docs/campaigns.md \"Resume\")");
+          // Every value of this campaign is stored the same in both forms: the rows are the same; say so.
+          db.exec("INSERT OR REPLACE INTO meta(key, value) VALUES ('value_text', 'typed')");
+          stored.value_form = ValueForm::typed;
         }
         stored.quoted_values_in_plan = identity.quoted_values_in_plan;
+        stored.typed_difference = identity.typed_difference;
         if (stored.planned_runs != identity.planned_runs) {
           Statement update = db.prepare("UPDATE meta SET value = ? WHERE key = 'planned_runs'");
           update.bind_u64(1, identity.planned_runs).run();
@@ -452,7 +479,7 @@ void ResultsDb::record(const RunResult& result) {
     Statement& r = w.run;
     r.bind_u64(1, run.run_id).bind_int(2, run.point).bind_int(3, run.sample).bind_u64(4, run.seed);
     int i = 5;
-    for (const auto& v : run.values) bind_swept(r, i++, v);
+    for (const auto& v : run.values) bind_swept(r, i++, v, run_name);
     r.bind_text(i, to_string(run.status)).bind_text(i + 1, run.error);
     if (run.outcome) r.bind_text(i + 2, to_string(*run.outcome));
     else r.bind_null(i + 2);
@@ -642,6 +669,19 @@ std::string read_only_uri(const std::string& path) {
 
 }  // namespace
 
+SweptValue stored_before_typed(const std::string& text) {
+  const char* first = text.data();
+  const char* last = first + text.size();
+  std::int64_t i = 0;
+  if (auto [end, ec] = std::from_chars(first, last, i); ec == std::errc() && end == last && std::to_string(i) == text)
+    return {SweptValue::Kind::integer, text};
+  double d = 0.0;
+  if (auto [end, ec] = std::from_chars(first, last, d); ec == std::errc() && end == last && std::isfinite(d) &&
+                                                          !(d == 0.0 && std::signbit(d)) && shortest(d) == text)
+    return {SweptValue::Kind::real, text};
+  return {SweptValue::Kind::text, text};
+}
+
 void write_runs_csv(const CampaignData& data, const std::string& path) {
   std::vector<const RunRow*> runs;
   for (const auto& r : data.runs) runs.push_back(&r);
@@ -668,7 +708,7 @@ void write_runs_csv(const CampaignData& data, const std::string& path) {
     for (const RunRow* r : runs) {
       std::string head = std::to_string(r->run_id) + ',' + std::to_string(r->point) + ',' +
                          std::to_string(r->sample) + ',' + std::to_string(r->seed);
-      for (const auto& v : r->values) head += ',' + csv_field(v);
+      for (const auto& v : r->values) head += ',' + csv_field(v.text);
       head += ',' + std::string(to_string(r->status)) + ',' + csv_field(r->error) + ',' +
               (r->outcome ? to_string(*r->outcome) : "") + ',' + csv_field(r->severe_reason) + ',' +
               csv_field(r->golden_id) + ',' + csv_real(r->position_deviation_m) + ',' +
@@ -711,10 +751,11 @@ void merge_databases(const std::string& out_path, const std::vector<std::string>
                                   input_paths[0] + " holds '" + identity.name + "' (sha256 " +
                                   short_sha(identity.sha256) + ", columns " + list_text(identity.columns) +
                                   "): merge only the shards of one campaign");
-    if (id.scalar_text_values != identity.scalar_text_values)
+    if (id.value_form != identity.value_form)
       throw CampaignMismatchError(input_paths[k] + " and " + input_paths[0] +
-                                  " store swept text values in different forms (one was written by a railcosim "
-                                  "before value_text, with YAML quotes); they cannot be merged");
+                                  " store swept values in different forms (meta value_text; one was written by an "
+                                  "older railcosim): they cannot be merged; resume the older one with this "
+                                  "railcosim first, which brings it to this form or says why it cannot");
     identity.planned_runs = std::max(identity.planned_runs, id.planned_runs);
   }
 

@@ -5,7 +5,7 @@
 //   meta(key PRIMARY KEY, value)           campaign sha256, file, name, description, columns and
 //                                          point_columns (JSON),
 //                                          planned_runs, schema_version, railcosim_version,
-//                                          value_text (scalar; absent in older folders)
+//                                          value_text (typed; scalar or absent in older folders)
 //   runs(run_id PRIMARY KEY, point, sample, seed, "<key path>"..., status, error, outcome,
 //        severe_reason, golden_id, position_deviation_m, velocity_deviation_mps, wall_time_s)
 //   trains(run_id, train, <every TrainNumbers field>, PRIMARY KEY(run_id, train))
@@ -13,11 +13,12 @@
 //   packets(run_id, sender, kind, cause, link, count)
 //   goldens(golden_id PRIMARY KEY, seed, status, error, min_spacing_m, peak_abs_position_error_m,
 //           wall_time_s)
-// The swept values are columns named by their key path, holding the value's text (numbers
-// are stored as SQLite numbers when the text is one, so `WHERE "attacks[0].end" > 32` works).
+// The swept values are columns named by their key path, holding the value a run read
+// (campaign_results.h SweptValue): a number as an INTEGER or REAL (34, 34.0, 3.5e1, 1e2: so
+// `WHERE "attacks[0].end" > 32` works), a text as TEXT ("34" quoted, radio:1, a flow entry).
 // Stored exactly as recorded, with these rules (read_all returns the same rows):
-//   - a swept text is an INTEGER or REAL only if that number prints back as the same text
-//     ("32", "0.2"), else it stays TEXT ("1.50", "1e3", "-0");
+//   - a swept value's SQLite type is its kind; the storage class read back gives the kind, and
+//     the number's canonical text (std::to_string, shortest_decimal) its text;
 //   - NaN and ±inf are NULL and read back as NaN (summary.json writes them as null); in REAL
 //     columns SQLite keeps no sign of zero (-0.0 reads back as 0.0);
 //   - seeds and counts above INT64_MAX are their decimal text (columns without declared type);
@@ -53,31 +54,42 @@ class NotACampaignDatabaseError : public outputs::DamagedInputError {
   using outputs::DamagedInputError::DamagedInputError;
 };
 
+// How a folder stores swept values (meta value_text). Older railcosim versions wrote the first
+// two; this one writes typed and resumes an older folder only where the forms agree.
+enum class ValueForm {
+  flow_yaml,    // no value_text: every value as flow YAML, quotes included ("radio:1" with them)
+  scalar_text,  // value_text = scalar: a scalar's text without quotes; a number only when the text
+                // is the number's shortest form (stored_before_typed), so 34.0 was TEXT, "34" INTEGER
+  typed,        // value_text = typed: SweptValue, the number or text the run read
+};
+
 struct CampaignIdentity {
   std::string campaign_file, sha256, name, description;
   std::vector<std::string> columns;
   std::optional<std::vector<std::string>> point_columns;  // grid and zip key paths (meta point_columns)
   std::uint64_t planned_runs = 0;
-  // meta value_text = scalar: swept text values are stored as the scalar's text, without YAML
-  // quotes (run_plan.h Assignment::text). False for a folder of an older railcosim, which stored
-  // them as flow YAML ("radio:1" with its quotes).
-  bool scalar_text_values = true;
+  ValueForm value_form = ValueForm::typed;
   // Set by the campaign runner (not stored): some swept value of the campaign is a text whose
-  // old form had quotes, so that resuming a folder without scalar_text_values would mix the two
-  // forms (create_or_open refuses that).
+  // old form had quotes, so that resuming a flow_yaml folder would mix the two forms
+  // (create_or_open refuses that).
   bool quoted_values_in_plan = false;
+  // Set by the campaign runner (not stored): a value of the plan that the older forms stored
+  // otherwise than typed ("attacks[0].end = 34.0: before the text 34.0, now the number 34"),
+  // empty when none; create_or_open refuses to resume an older folder when it is not empty.
+  std::string typed_difference = {};
 };
 
 class ResultsDb {
  public:
   // Creates the database with `identity`, or opens an existing one and checks that its sha256
   // and columns are identity's: otherwise CampaignMismatchError naming both files and what to do
-  // ("use another --out, or delete DIR to start again"). A folder of an older railcosim (no
-  // meta value_text) is refused the same way if identity.quoted_values_in_plan (its values have
-  // quotes the new ones would not), else marked value_text = scalar (the two forms are the same
-  // for its values) and resumed. Throws NotACampaignDatabaseError if the file is not a campaign
-  // database or is damaged (left as it was), std::runtime_error with SQLite's message (and the
-  // path) if it cannot be opened.
+  // ("use another --out, or delete DIR to start again"). A folder of an older railcosim (value
+  // form flow_yaml or scalar_text) is refused the same way if identity.quoted_values_in_plan and
+  // it is flow_yaml (its values have quotes the new ones would not), or if
+  // identity.typed_difference is set (a value the older form stored as another SQLite type or
+  // text), else marked value_text = typed (the forms are the same for its values) and resumed.
+  // Throws NotACampaignDatabaseError if the file is not a campaign database or is damaged (left
+  // as it was), std::runtime_error with SQLite's message (and the path) if it cannot be opened.
   static ResultsDb create_or_open(const std::string& path, const CampaignIdentity& identity);
   // An existing database, read-only (report, merge). Throws NotACampaignDatabaseError, or
   // std::runtime_error (cannot open). Works while a
@@ -114,6 +126,11 @@ class ResultsDb {
   std::unique_ptr<Impl> impl_;
 };
 
+// How railcosim before value_text = typed stored the text of a swept value (its form's text,
+// e.g. run_plan.h text_before_typed_values): an INTEGER or REAL only if that number prints back
+// as the same text ("32", "0.2"), else TEXT ("34.0", "1e3", "-0").
+SweptValue stored_before_typed(const std::string& text);
+
 // DIR/runs.csv: runs ⨝ trains, one line per (run, train) (a failed run: one line, train empty),
 // ordered by run_id then train, RFC 4180; written under a temporary name and renamed. A write that
 // fails (disk full, file size limit, I/O error, read-only) throws outputs::WriteError naming the
@@ -123,8 +140,8 @@ class ResultsDb {
 void write_runs_csv(const CampaignData& data, const std::string& path);
 
 // `railcosim merge OUT DIR...`: the databases of shard folders into OUT's (created; must not
-// exist). All must have the same sha256, columns and value_text (CampaignMismatchError otherwise). A run or
-// golden present in several inputs is taken once (from the first input holding it); if their
+// exist). All must have the same sha256, columns and value form (CampaignMismatchError
+// otherwise). A run or golden present in several inputs is taken once (from the first holding it); if their
 // deterministic fields (all but wall_time_s, the run's train/attack/packet rows included) differ,
 // throws std::runtime_error naming the run and both files. planned_runs: the largest. Built as
 // OUT.tmp and renamed, so OUT is complete or absent; OUT has a rollback journal until the next

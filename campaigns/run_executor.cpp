@@ -149,7 +149,7 @@ RunResult failed_run(const PlannedRun& run, std::string error) {
   result.run.point = run.point;
   result.run.sample = run.sample;
   result.run.seed = run.seed;
-  for (const Assignment& a : run.assignments) result.run.values.push_back(a.text);
+  for (const Assignment& a : run.assignments) result.run.values.push_back(a.stored);
   result.run.status = RunStatus::failed;
   result.run.error = std::move(error);
   return result;
@@ -164,7 +164,7 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
   row.point = run.point;
   row.sample = run.sample;
   row.seed = run.seed;
-  for (const Assignment& a : run.assignments) row.values.push_back(a.text);
+  for (const Assignment& a : run.assignments) row.values.push_back(a.stored);
   auto done = [&]() -> RunResult {
     row.wall_time_s = seconds_since(started);
     return std::move(result);

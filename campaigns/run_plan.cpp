@@ -1,11 +1,14 @@
 #include "campaigns/run_plan.h"
 
+#include <charconv>
+#include <optional>
 #include <stdexcept>
 
 #include "campaigns/campaign_results.h"
 #include "core/random_stream.h"
 #include "scenarios/overrides.h"
 #include "scenarios/yaml_emitter.h"
+#include "scenarios/yaml_reader.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -22,17 +25,11 @@ YamlNode number_node(double v, const scenarios::SourceMark& mark) {
   return node;
 }
 
-// A scalar's own text (the string a run reads: "radio:1" written quoted is radio:1, so that
-// `WHERE "attacks[0].target" = 'radio:1'` finds it); a whole entry or list as its flow YAML.
-std::string value_text(const YamlNode& value) {
-  return value.kind == YamlNode::Kind::scalar ? value.scalar : scenarios::emit_flow(value);
-}
-
 Assignment assignment(const std::string& path, const scenarios::SourceMark& key_mark, YamlNode value) {
   Assignment a;
   a.path = path;
   a.key_mark = key_mark;
-  a.text = value_text(value);
+  a.stored = swept_value(value);
   a.value = std::move(value);
   return a;
 }
@@ -40,6 +37,22 @@ Assignment assignment(const std::string& path, const scenarios::SourceMark& key_
 std::uint64_t zip_length(const Campaign& c) { return c.zip.empty() ? 1 : c.zip.front().values.size(); }
 
 }  // namespace
+
+SweptValue swept_value(const YamlNode& value) {
+  if (value.kind != YamlNode::Kind::scalar) return {SweptValue::Kind::text, scenarios::emit_flow(value)};
+  const std::optional<double> number = scenarios::scalar_number(value);
+  if (!number) return {SweptValue::Kind::text, value.scalar};
+  const std::string& s = value.scalar;
+  std::int64_t whole = 0;
+  // A whole number in int64 is what read_integer reads too (a key such as a flood's seed).
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), whole);
+  if (ec == std::errc() && end == s.data() + s.size()) return {SweptValue::Kind::integer, std::to_string(whole)};
+  return {SweptValue::Kind::real, shortest_decimal(*number)};
+}
+
+std::string text_before_typed_values(const YamlNode& value) {
+  return value.kind == YamlNode::Kind::scalar ? value.scalar : scenarios::emit_flow(value);
+}
 
 std::vector<std::string> columns_of(const Campaign& c) {
   std::vector<std::string> out;

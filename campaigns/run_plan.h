@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "campaigns/campaign.h"
+#include "campaigns/campaign_results.h"
 #include "scenarios/yaml_tree.h"
 
 namespace railcosim::campaigns {
@@ -31,11 +32,8 @@ namespace railcosim::campaigns {
 struct Assignment {
   std::string path;          // --set key path
   scenarios::YamlNode value; // keeps its campaign-file mark (a drawn number: the sample key's mark)
-  // The database column's text: a scalar's value without YAML quotes ("radio:1" -> radio:1,
-  // 32 -> 32), a map or list as one line of flow YAML ({target: "radio:3", start: 30}).
-  // Folders of railcosim before this stored every value as flow YAML, quotes included
-  // (CampaignIdentity::scalar_text_values).
-  std::string text;
+  // The database column's value (swept_value): a number as the run reads it, else a text.
+  SweptValue stored;
   scenarios::SourceMark key_mark;  // of the key path in the campaign file (errors about the path)
 };
 
@@ -55,6 +53,16 @@ struct RunPlan {
 };
 
 RunPlan make_plan(const Campaign& campaign);
+
+// What the database stores of a swept value (campaign_results.h SweptValue): a plain scalar that
+// the scenario reads as a number (scenarios::scalar_number) is an integer (whole number text in
+// int64) or a real, a quoted or word scalar its text without quotes, a map or list its one line
+// of flow YAML ({target: "radio:3", start: 30}).
+SweptValue swept_value(const scenarios::YamlNode& value);
+// The text railcosim stored with meta value_text = scalar, for resuming such folders
+// (results_db.h ValueForm): a scalar's text without quotes, a map or list as flow YAML; it was
+// an INTEGER or REAL only when it was the number's shortest form (stored_before_typed).
+std::string text_before_typed_values(const scenarios::YamlNode& value);
 
 // Pieces of make_plan, for the loader's checks and for running one run without the whole plan.
 std::vector<std::string> columns_of(const Campaign& campaign);  // RunPlan::columns

@@ -104,7 +104,7 @@ template <class IO>
 void result(IO& io, RunResult& r) {
   RunRow& run = r.run;
   field(io, run.run_id), field(io, run.point), field(io, run.sample), field(io, run.seed);
-  list(io, run.values, [&](std::string& s) { field(io, s); });
+  list(io, run.values, [&](SweptValue& v) { field(io, v.kind), field(io, v.text); });
   field(io, run.status), field(io, run.error);
   bool has_outcome = run.outcome.has_value();
   field(io, has_outcome);

@@ -78,7 +78,7 @@ RunMetrics run_metrics(const RunRow& run, const std::vector<const TrainRow*>& tr
 }
 
 std::string value_of(const RunRow& run, std::size_t column) {
-  return column < run.values.size() ? run.values[column] : std::string();
+  return column < run.values.size() ? run.values[column].text : std::string();
 }
 
 nlohmann::ordered_json number(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }

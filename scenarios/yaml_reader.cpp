@@ -92,26 +92,47 @@ std::string join(const std::vector<std::string>& words, std::string_view separat
   return out;
 }
 
-double read_number(const YamlNode& node, const std::string& path, Range range, std::string_view unit) {
-  const std::string expected = "expected " + with_unit(range_text(range), unit);
-  scalar_or_fail(node, path, expected);
+namespace {
+
+enum class NumberText { number, not_a_number, not_finite };
+
+// The number grammar of read_number, in one place (scalar_number shares it).
+NumberText parse_number_text(const YamlNode& node, double& value) {
   const std::string& s = node.scalar;
   if (is_yaml_special_float(s) || s == "nan" || s == "NaN" || s == "inf" || s == "-inf" ||
       s == "infinity") {
-    fail(node.mark, path + " = " + s + " is not a finite number", expected);
+    return NumberText::not_finite;
   }
-  double value = 0.0;
   const char* begin = s.data();
   const char* end = s.data() + s.size();
   auto [ptr, ec] = std::from_chars(begin, end, value);
   if (s.empty() || node.quoted || ptr != end ||
       (ec != std::errc() && ec != std::errc::result_out_of_range)) {
-    fail(node.mark, path + " = '" + s + "' is not a number", expected);
+    return NumberText::not_a_number;
   }
-  if (ec == std::errc::result_out_of_range || !std::isfinite(value)) {
-    fail(node.mark, path + " = " + s + " is not a finite number", expected);
+  if (ec == std::errc::result_out_of_range || !std::isfinite(value)) return NumberText::not_finite;
+  return NumberText::number;
+}
+
+}  // namespace
+
+double read_number(const YamlNode& node, const std::string& path, Range range, std::string_view unit) {
+  const std::string expected = "expected " + with_unit(range_text(range), unit);
+  scalar_or_fail(node, path, expected);
+  const std::string& s = node.scalar;
+  double value = 0.0;
+  switch (parse_number_text(node, value)) {
+    case NumberText::not_finite: fail(node.mark, path + " = " + s + " is not a finite number", expected);
+    case NumberText::not_a_number: fail(node.mark, path + " = '" + s + "' is not a number", expected);
+    case NumberText::number: break;
   }
   if (!range.contains(value)) fail(node.mark, path + " = " + s + " is out of range", expected);
+  return value;
+}
+
+std::optional<double> scalar_number(const YamlNode& node) {
+  double value = 0.0;
+  if (node.kind != YamlNode::Kind::scalar || parse_number_text(node, value) != NumberText::number) return std::nullopt;
   return value;
 }
 

@@ -6,12 +6,23 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "campaigns/campaign_results.h"
 #include "campaigns/run_result_codec.h"
+
+namespace railcosim::campaigns {
+
+// How GoogleTest prints a swept value in a failure (found by argument-dependent lookup).
+inline void PrintTo(const SweptValue& v, std::ostream* os) {
+  static const char* const kKinds[] = {"text", "integer", "real"};
+  *os << kKinds[static_cast<int>(v.kind)] << " '" << v.text << "'";
+}
+
+}  // namespace railcosim::campaigns
 
 namespace railcosim::campaigns::campaign_testing {
 

@@ -122,6 +122,19 @@ same_rows "merged shards: the same rows in every table as -j 1" "$T/j1" "$T/m"
 "$R" campaign "$T/c.yaml" --out "$T/j2" -j 2 >/dev/null 2>&1; expect "campaign -j 2" 0 $?
 same_rows "-j 2: the same rows in every table as -j 1" "$T/j1" "$T/j2"
 
+# A swept number is an SQL number however it is written (34.0, 3.5e1, 36E0, 1e2), a quoted one a
+# text: WHERE compares numbers (docs/campaigns.md, runs).
+if command -v sqlite3 >/dev/null; then
+  printf 'base: %s\ngrid:\n  simulation.sampling_period: [0.01]\n  attacks[0].end: [34.0, 3.5e1, 36E0, 37.5, 1e2, "34"]\n' \
+    "$SRC/scenarios/paper/attack-train3.yaml" >"$T/ends.yaml"
+  "$R" campaign "$T/ends.yaml" --out "$T/ends" -j 2 >"$T/out" 2>&1; expect "numbers written in any form (one quoted run fails)" 0 $?
+  n=$(sqlite3 "$T/ends/campaign.sqlite" "SELECT count(*) FROM runs WHERE \"attacks[0].end\" > 36 AND typeof(\"attacks[0].end\") <> 'text'")
+  [[ "$n" == 2 ]] && echo "ok: WHERE > 36 finds 37.5 and 1e2" || { echo "FAIL: WHERE > 36 finds $n numbers"; fail=1; }
+  types=$(sqlite3 "$T/ends/campaign.sqlite" "SELECT group_concat(typeof(\"attacks[0].end\"), ',') FROM (SELECT * FROM runs ORDER BY run_id)")
+  [[ "$types" == "real,real,real,real,real,text" ]] && echo "ok: numbers are REAL, the quoted \"34\" TEXT" || {
+    echo "FAIL: stored types $types"; fail=1; }
+fi
+
 if command -v chromium >/dev/null; then
   bash "$SRC/tools/check-campaign-report.sh" "$T/j1/report.html" 5 >"$T/out" 2>&1; expect "the campaign's report in headless Chromium" 0 $?
   [[ $fail == 0 ]] || cat "$T/out"

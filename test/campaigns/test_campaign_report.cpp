@@ -45,8 +45,8 @@ CampaignData synthetic(int keys = 2, double drop_scale = 1.0) {
         r.run_id = ++id;
         r.point = point;
         r.seed = seed;
-        r.values = {ends[e]};
-        if (keys == 2) r.values.push_back(targets[t]);
+        r.values = {{SweptValue::Kind::integer, ends[e]}};
+        if (keys == 2) r.values.push_back({SweptValue::Kind::text, targets[t]});
         r.status = RunStatus::completed;
         const double peak = 0.5 + 1.5 * static_cast<double>(e) + 0.7 * static_cast<double>(t) + 0.1 * static_cast<double>(seed);
         r.outcome = peak < 1 ? OutcomeClass::non_effective : peak < 2 ? OutcomeClass::negligible
@@ -182,7 +182,7 @@ TEST(CampaignReport, OmitsTheClassMapWithOnePointKeyAndSaysWhy) {
 
 TEST(CampaignReport, SaysSoWhenNoSweptKeyIsNumeric) {
   CampaignData d = synthetic();
-  for (RunRow& r : d.runs) r.values[0] = "end" + r.values[0];
+  for (RunRow& r : d.runs) r.values[0] = {SweptValue::Kind::text, "end" + r.values[0].text};
   const std::string html = report(d);
   EXPECT_NE(html.find("id=\"no-metric-plots\""), std::string::npos);
   EXPECT_EQ(count(html, "id=\"metric-"), 0u);
@@ -200,7 +200,9 @@ TEST(CampaignReport, ShowsDropsByCauseAndMeanDropsPerLink) {
 TEST(CampaignReport, DescribesASampledKeyByItsSpread) {
   CampaignData d = synthetic(1);
   d.columns.push_back("amets.gamma");
-  for (RunRow& r : d.runs) r.values.push_back(std::to_string(0.05 + 0.01 * static_cast<double>(r.run_id % 7)));
+  for (RunRow& r : d.runs) {
+    r.values.push_back({SweptValue::Kind::real, shortest_decimal(0.05 + 0.01 * static_cast<double>(r.run_id % 7))});
+  }
   const CampaignStats stats = compute_statistics(d);
   ASSERT_EQ(stats.point_columns, std::vector<std::string>{"attacks[0].end"});
   const std::string html = campaign_report_html(d, stats);

@@ -100,7 +100,9 @@ TEST(CampaignRunner, SameRowsAtOneAndTwoThreadsAndAsMergedShards) {
   }
   // Runs 1-2 are (end 31, adaptive) seeds 1-2, runs 5-6 (end 36, adaptive): the longer attack
   // strays further from its golden run than the shorter one.
-  EXPECT_EQ(j1.runs[4].values, (std::vector<std::string>{"40", "0.01", "36", "adaptive"}));
+  using K = SweptValue::Kind;
+  EXPECT_EQ(j1.runs[4].values,
+            (std::vector<SweptValue>{{K::integer, "40"}, {K::real, "0.01"}, {K::integer, "36"}, {K::text, "adaptive"}}));
   EXPECT_GT(j1.runs[4].position_deviation_m, j1.runs[0].position_deviation_m);
   EXPECT_EQ(deterministic_rows(j1), deterministic_rows(read(dir / "j2")));
   EXPECT_EQ(deterministic_rows(j1),
@@ -460,7 +462,7 @@ TEST(CampaignRunner, SweptTextValuesAreStoredWithoutTheirYamlQuotes) {
   EXPECT_EQ(sql(db, "SELECT group_concat(\"amets.threshold\", ',') FROM (SELECT * FROM runs ORDER BY run_id)"),
             "fixed,adaptive,fixed");
   EXPECT_EQ(sql(db, "SELECT count(*) FROM runs WHERE \"amets.threshold\" = 'fixed'"), "2");
-  EXPECT_EQ(sql(db, "SELECT value FROM meta WHERE key = 'value_text'"), "scalar");
+  EXPECT_EQ(sql(db, "SELECT value FROM meta WHERE key = 'value_text'"), "typed");
   std::ifstream csv(dir / "out" / "runs.csv");
   const std::string runs_csv((std::istreambuf_iterator<char>(csv)), {});
   EXPECT_EQ(runs_csv.find("\"\"fixed\"\""), std::string::npos) << runs_csv.substr(0, 400);
@@ -489,7 +491,127 @@ TEST(CampaignRunner, SweptTextValuesAreStoredWithoutTheirYamlQuotes) {
   }
   sql(plain_db, "DELETE FROM meta WHERE key = 'value_text'");
   EXPECT_EQ(run_campaign(plain, options_for(dir / "plain", 1)).ran, 1u);
-  EXPECT_EQ(sql(plain_db, "SELECT value FROM meta WHERE key = 'value_text'"), "scalar");
+  EXPECT_EQ(sql(plain_db, "SELECT value FROM meta WHERE key = 'value_text'"), "typed");
+}
+
+// A swept number is stored as the number the run read, however it is written; a quoted one is
+// a text (the run reads it as one, and fails with "is not a number"). docs/campaigns.md, runs.
+TEST(CampaignRunner, SweptNumbersAreSqlNumbersHoweverTheyAreWrittenAndQuotedOnesTexts) {
+  const fs::path dir = fresh_dir("runner-typed-values");
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
+                                                          "\ngrid:\n  simulation.sampling_period: [0.01]\n"
+                                                          "  attacks[0].end: [34.0, 3.5e1, 36E0, 37.5, 1e2]\n");
+  run_campaign(file, options_for(dir / "out", 2));
+  const fs::path db = dir / "out" / "campaign.sqlite";
+  const std::string column = "\"attacks[0].end\"";
+  EXPECT_EQ(sql(db, "SELECT group_concat(typeof(" + column + "), ',') FROM (SELECT * FROM runs ORDER BY run_id)"),
+            "real,real,real,real,real");
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM runs WHERE " + column + " > 36"), "2");  // 37.5 and 1e2, not 36E0
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM runs WHERE " + column + " = 35"), "1");
+  EXPECT_EQ(sql(db, "SELECT group_concat(" + column + ", ',') FROM (SELECT * FROM runs ORDER BY run_id)"),
+            "34.0,35.0,36.0,37.5,100.0");
+  EXPECT_EQ(sql(db, "SELECT count(*) FROM runs WHERE status <> 'completed'"), "0");
+  // The texts the rows read back, runs.csv and summary.json use: the number's shortest form.
+  const CampaignData data = read(dir / "out");
+  ASSERT_EQ(data.runs.size(), 5u);
+  EXPECT_EQ(data.runs[1].values[1], (SweptValue{SweptValue::Kind::real, "35"}));
+  EXPECT_THAT(file_text(dir / "out" / "summary.json"), HasSubstr("\"attacks[0].end\": \"100\""));
+
+  const std::string quoted = write_file(dir / "quoted.yaml", "base: " + paper("attack-train3.yaml") +
+                                                                 "\ngrid:\n  simulation.sampling_period: [0.01]\n"
+                                                                 "  attacks[0].end: [\"34\", 34, '35']\n");
+  run_campaign(quoted, options_for(dir / "quoted", 1));
+  const fs::path qdb = dir / "quoted" / "campaign.sqlite";
+  EXPECT_EQ(sql(qdb, "SELECT group_concat(typeof(" + column + ") || ':' || status, ',') FROM (SELECT * FROM runs ORDER BY run_id)"),
+            "text:failed,integer:completed,text:failed");
+  EXPECT_THAT(sql(qdb, "SELECT error FROM runs WHERE run_id = 1"), HasSubstr("attacks[0].end = '34' is not a number"));
+  EXPECT_EQ(sql(qdb, "SELECT count(*) FROM runs WHERE " + column + " = 34"), "1");
+  EXPECT_EQ(sql(qdb, "SELECT count(*) FROM runs WHERE " + column + " = '34'"), "1");
+}
+
+// Folders of the railcosim before value_text = typed stored a number as TEXT unless its text was
+// the shortest form (34.0 was '34.0') and a quoted number as a number ("34" was 34). Resuming one
+// would mix the two forms in one column: refused, naming a value, the folder left as it was;
+// with no such value the forms agree: resumed, marked typed, rows as a fresh campaign's.
+TEST(CampaignRunner, AnOlderFolderIsResumedOnlyWhereItStoredEveryValueAsThisOneDoes) {
+  const fs::path dir = fresh_dir("runner-typed-resume");
+  const std::string head = "base: " + paper("attack-train3.yaml") + "\ngrid:\n  simulation.duration: [36]\n"
+                           "  simulation.sampling_period: [0.01]\n";
+  // An older folder as that railcosim wrote it: the rows of this one, the swept column and the
+  // meta key in the older form (the other columns are the same in both).
+  auto make_older = [&](const std::string& name, const std::string& grid, const std::string& older_column,
+                        const char* value_text) {
+    const std::string file = write_file(dir / (name + ".yaml"), head + grid);
+    run_campaign(file, options_for(dir / name, 2));
+    const fs::path db = dir / name / "campaign.sqlite";
+    sql(db, "UPDATE runs SET \"attacks[0].end\" = " + older_column);
+    if (value_text) sql(db, std::string("UPDATE meta SET value = '") + value_text + "' WHERE key = 'value_text'");
+    else sql(db, "DELETE FROM meta WHERE key = 'value_text'");
+    for (const char* table : {"runs", "trains", "attacks", "packets"}) {
+      sql(db, std::string("DELETE FROM ") + table + " WHERE run_id = 2");
+    }
+    return file;
+  };
+  auto refused = [&](const std::string& file, const std::string& name, const std::string& difference) {
+    const fs::path db = dir / name / "campaign.sqlite";
+    const std::string before = sql(db, "SELECT group_concat(run_id || typeof(\"attacks[0].end\") || \"attacks[0].end\") FROM runs");
+    try {
+      run_campaign(file, options_for(dir / name, 1));
+      ADD_FAILURE() << name << ": an older folder was resumed with values stored otherwise";
+    } catch (const CampaignMismatchError& e) {
+      EXPECT_THAT(e.what(), HasSubstr(db.string() + " was written by an older railcosim, which stored a swept number "
+                                      "as a text unless it was written in its shortest form (34.0, 3.5e1) and a quoted "
+                                      "number (\"34\") as a number; this one stores what the run read, and a resume "
+                                      "would mix the two in one column (" + difference + "): use another --out"));
+    }
+    EXPECT_EQ(sql(db, "SELECT group_concat(run_id || typeof(\"attacks[0].end\") || \"attacks[0].end\") FROM runs"), before);
+    EXPECT_EQ(sql(db, "SELECT count(*) FROM runs"), "1") << name;
+  };
+  // 34.0 was the text '34.0'.
+  refused(make_older("written", "  attacks[0].end: [34.0, 35]\n",
+                     "CASE run_id WHEN 1 THEN '34.0' ELSE 35 END", "scalar"),
+          "written", "attacks[0].end = 34.0: before the text '34.0', now the number 34");
+  // "34" was the number 34 (the run failed: it reads a text).
+  refused(make_older("quoted", "  attacks[0].end: [\"34\", 35]\n", "CASE run_id WHEN 1 THEN 34 ELSE 35 END", "scalar"),
+          "quoted", "attacks[0].end = \"34\": before the number 34, now the text '34'");
+  // Before value_text too (where no value is quoted).
+  refused(make_older("oldest", "  attacks[0].end: [35, 1e2]\n", "CASE run_id WHEN 1 THEN 35 ELSE '1e2' END", nullptr),
+          "oldest", "attacks[0].end = 1e2: before the text '1e2', now the number 100");
+
+  // Every value in its shortest form, unquoted: both forms store the same; resumed and marked.
+  const std::string same = make_older("same", "  attacks[0].end: [34, 35.5]\n  amets.threshold: [adaptive]\n",
+                                      "CASE run_id WHEN 1 THEN 34 ELSE 35.5 END", "scalar");
+  EXPECT_EQ(run_campaign(same, options_for(dir / "same", 1)).ran, 1u);
+  const fs::path same_db = dir / "same" / "campaign.sqlite";
+  EXPECT_EQ(sql(same_db, "SELECT value FROM meta WHERE key = 'value_text'"), "typed");
+  run_campaign(same, options_for(dir / "fresh", 2));
+  EXPECT_EQ(deterministic_rows(read(dir / "same")), deterministic_rows(read(dir / "fresh")));
+  // ... and merged with a folder of this railcosim (the forms are then equal).
+  merge_databases((dir / "merged.sqlite").string(), {same_db.string(), (dir / "fresh" / "campaign.sqlite").string()});
+  const std::string oldest_same = make_older("oldest-same", "  attacks[0].end: [34, 35.5]\n",
+                                             "CASE run_id WHEN 1 THEN 34 ELSE 35.5 END", nullptr);
+  EXPECT_EQ(run_campaign(oldest_same, options_for(dir / "oldest-same", 2)).ran, 1u);
+  EXPECT_EQ(sql(dir / "oldest-same" / "campaign.sqlite", "SELECT value FROM meta WHERE key = 'value_text'"), "typed");
+}
+
+// Shards of one campaign whose folders store values in different forms are not merged.
+TEST(CampaignRunner, MergeRefusesShardsWhoseValuesAreStoredInDifferentForms) {
+  const fs::path dir = fresh_dir("runner-typed-merge");
+  const std::string file = small_campaign(dir);
+  CampaignOptions s1 = options_for(dir / "s1", 1), s2 = options_for(dir / "s2", 1);
+  s1.shard = Shard{1, 2};
+  s2.shard = Shard{2, 2};
+  run_campaign(file, s1);
+  run_campaign(file, s2);
+  sql(dir / "s2" / "campaign.sqlite", "UPDATE meta SET value = 'scalar' WHERE key = 'value_text'");
+  try {
+    merge_databases((dir / "merged.sqlite").string(),
+                    {(dir / "s1" / "campaign.sqlite").string(), (dir / "s2" / "campaign.sqlite").string()});
+    FAIL() << "merged";
+  } catch (const CampaignMismatchError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("store swept values in different forms"));
+  }
+  EXPECT_FALSE(fs::exists(dir / "merged.sqlite"));
 }
 
 TEST(CampaignRunner, AnAttackFreeRunIsItsOwnGoldenRunAndNonEffective) {

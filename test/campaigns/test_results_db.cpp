@@ -67,6 +67,17 @@ class Generator {
         "[1, 2]", "{a: 1}", "true", "null", std::string("nul\0inside", 10), "  spaced  ", "0x10", "2.5e-07"};
     return pool[pick(pool.size())];
   }
+  // A swept value of each kind: texts that look like numbers stay texts.
+  SweptValue swept() {
+    switch (pick(3)) {
+      case 0: return {SweptValue::Kind::integer, std::to_string(static_cast<std::int64_t>(u64()))};
+      case 1: {
+        const double v = real();
+        return std::isfinite(v) ? SweptValue{SweptValue::Kind::real, shortest_decimal(v)} : SweptValue{SweptValue::Kind::text, "nan"};
+      }
+      default: return {SweptValue::Kind::text, text()};
+    }
+  }
   double real() {
     static const std::vector<double> pool = {kNaN, kInf, -kInf, 0.0, 1.5, -2.25, 1e-310, 1e300, 0.1 + 0.2, 1e20};
     return pick(3) == 0 ? std::uniform_real_distribution<double>(-1e6, 1e6)(rng_) : pool[pick(pool.size())];
@@ -84,7 +95,7 @@ class Generator {
     run.point = static_cast<std::uint32_t>(pick(1000));
     run.sample = static_cast<std::uint32_t>(pick(5));
     run.seed = u64();
-    for (std::size_t c = 0; c < columns; ++c) run.values.push_back(text());
+    for (std::size_t c = 0; c < columns; ++c) run.values.push_back(swept());
     run.status = static_cast<RunStatus>(pick(3));
     run.error = text();
     if (pick(4) != 0) run.outcome = kOutcomeClasses[pick(4)];
@@ -239,7 +250,7 @@ std::string dump(const CampaignData& d) {
   o << d.planned_runs << "\n";
   for (const auto& r : d.runs) {
     o << "run " << r.run_id << '|' << r.point << '|' << r.sample << '|' << r.seed << '|';
-    for (const auto& v : r.values) text(v);
+    for (const auto& v : r.values) o << static_cast<int>(v.kind), text(v.text);
     o << to_string(r.status) << '|' << (r.outcome ? to_string(*r.outcome) : "-") << '|';
     text(r.error), text(r.severe_reason), text(r.golden_id);
     real(r.position_deviation_m), real(r.velocity_deviation_mps), real(r.wall_time_s);
@@ -373,10 +384,15 @@ TEST_F(ResultsDbTest, WalJournalAndSchema) {
   EXPECT_EQ(raw.number("SELECT count(*) FROM pragma_table_info('trains')"), 26);
 }
 
-TEST_F(ResultsDbTest, SweptNumbersAreSqlNumbersAndReadBackAsTheirText) {
+// The SQL type is the value's kind (what the run read, run_plan.h swept_value), not a guess
+// from the text: a number written 34.0 is the REAL 34, a quoted "34" the TEXT 34.
+TEST_F(ResultsDbTest, SweptValuesAreStoredAsTheirKindAndReadBackExactly) {
   auto id = identity();
   id.columns = {"attacks[0].end"};
-  const std::vector<std::string> values = {"32", "40.5", "1.50", "7", "abc", "-0", "1e+20", "0.1"};
+  using K = SweptValue::Kind;
+  const std::vector<SweptValue> values = {{K::integer, "32"}, {K::real, "40.5"}, {K::text, "1.50"}, {K::integer, "7"},
+                                          {K::text, "abc"},   {K::real, "-0"},   {K::real, "1e+20"}, {K::real, "0.1"},
+                                          {K::real, "34"},    {K::text, "34"},   {K::integer, "-9223372036854775808"}};
   {
     auto db = ResultsDb::create_or_open(path(), id);
     for (std::size_t k = 0; k < values.size(); ++k) {
@@ -387,14 +403,32 @@ TEST_F(ResultsDbTest, SweptNumbersAreSqlNumbersAndReadBackAsTheirText) {
     }
     const auto data = db.read_all();
     ASSERT_EQ(data.runs.size(), values.size());
-    for (std::size_t k = 0; k < values.size(); ++k) EXPECT_EQ(data.runs[k].values[0], values[k]);
+    for (std::size_t k = 0; k < values.size(); ++k) EXPECT_EQ(data.runs[k].values[0], values[k]) << k;
   }
   RawDb raw(path());
   EXPECT_EQ(raw.text("SELECT group_concat(typeof(\"attacks[0].end\"), ',') FROM (SELECT * FROM runs ORDER BY run_id)"),
-            "integer,real,text,integer,text,text,real,real");
-  // 32, 40.5, 1e+20 (and not the text "1.50" or "abc")
+            "integer,real,text,integer,text,real,real,real,real,text,integer");
+  EXPECT_EQ(raw.text("SELECT value FROM meta WHERE key = 'value_text'"), "typed");
+  // 32, 40.5, 1e+20, 34 (and not the texts "1.50", "abc", "34": SQLite orders every text above every number)
   EXPECT_EQ(raw.number("SELECT count(*) FROM runs WHERE \"attacks[0].end\" > 31 AND typeof(\"attacks[0].end\") <> 'text'"),
-            3);
+            4);
+  EXPECT_EQ(raw.number("SELECT count(*) FROM runs WHERE \"attacks[0].end\" = 34"), 1);
+  EXPECT_EQ(raw.number("SELECT count(*) FROM runs WHERE \"attacks[0].end\" = '34'"), 1);
+}
+
+TEST_F(ResultsDbTest, ANumberNotInItsCanonicalFormIsNotRecorded) {
+  auto id = identity();
+  id.columns = {"attacks[0].end"};
+  auto db = ResultsDb::create_or_open(path(), id);
+  using K = SweptValue::Kind;
+  for (const SweptValue& v : {SweptValue{K::integer, "007"}, SweptValue{K::integer, "34.0"}, SweptValue{K::real, "34.0"},
+                              SweptValue{K::real, "nan"}, SweptValue{K::real, "0.10"}}) {
+    RunResult r;
+    r.run.run_id = 1;
+    r.run.values = {v};
+    EXPECT_THROW(db.record(r), std::logic_error) << v.text;
+  }
+  EXPECT_TRUE(db.recorded_run_ids().empty());
 }
 
 TEST_F(ResultsDbTest, AnotherCampaignIsRefusedWithWhatToDo) {
@@ -657,13 +691,15 @@ TEST_F(ResultsDbTest, MergeRefusesAnotherCampaign) {
 
 TEST_F(ResultsDbTest, MergeRefusesARunWithTwoDifferentResults) {
   Generator gen(8);
-  const RunResult r = gen.result(3, 3);
-  for (int variant = 0; variant < 3; ++variant) {
+  RunResult r = gen.result(3, 3);
+  r.run.values[0] = {SweptValue::Kind::integer, "34"};
+  for (int variant = 0; variant < 4; ++variant) {
     SCOPED_TRACE("variant " + std::to_string(variant));
     RunResult changed = r;
-    if (variant == 0) changed.run.values[1] += "x";                       // a runs field
+    if (variant == 0) changed.run.values[1] = {SweptValue::Kind::text, r.run.values[1].text + "x"};  // a runs field
     if (variant == 1) changed.trains.push_back(TrainRow{3, {}});           // a train row more
     if (variant == 2) changed.packets.push_back(PacketRow{3, 2, "k", "loss", "", 1});  // a packet row more
+    if (variant == 3) changed.run.values[0] = {SweptValue::Kind::text, "34"};  // the same text, not a number
     const std::string a = path("a" + std::to_string(variant) + ".sqlite");
     const std::string b = path("b" + std::to_string(variant) + ".sqlite");
     ResultsDb::create_or_open(a, identity()).record(r);
@@ -746,7 +782,7 @@ TEST_F(ResultsDbTest, RunsCsvJoinsRunsAndTrains) {
   auto id = identity();
   id.columns = {"attacks[0].end", "note"};
   RunResult one;
-  one.run = RunRow{1, 2, 0, 7, {"32", "a,\"b\""}, RunStatus::completed, "", OutcomeClass::severe, "spacing,diverged",
+  one.run = RunRow{1, 2, 0, 7, {{SweptValue::Kind::integer, "32"}, {SweptValue::Kind::text, "a,\"b\""}}, RunStatus::completed, "", OutcomeClass::severe, "spacing,diverged",
                    "g1", 1.5, kNaN, 0.25};
   TrainRow t1{1, {}};
   auto& n = t1.numbers;
@@ -762,7 +798,7 @@ TEST_F(ResultsDbTest, RunsCsvJoinsRunsAndTrains) {
   t2.numbers.min_spacing_m = kNaN;
   one.trains = {t2, t1};
   RunResult two;
-  two.run = RunRow{2, 3, 1, ~0ULL, {"0.2", ""}, RunStatus::failed, "bad\nvalue", std::nullopt, "", "", kNaN, kNaN, 0.5};
+  two.run = RunRow{2, 3, 1, ~0ULL, {{SweptValue::Kind::real, "0.2"}, {SweptValue::Kind::text, ""}}, RunStatus::failed, "bad\nvalue", std::nullopt, "", "", kNaN, kNaN, 0.5};
   {
     auto db = ResultsDb::create_or_open(path(), id);
     db.record(two);
@@ -795,7 +831,7 @@ TEST_F(ResultsDbTest, RunsCsvThatCannotBeWrittenIsAWriteErrorAndLeavesTheOldFile
   CampaignData data;
   data.columns = {"attacks[0].end"};
   for (std::uint64_t id = 1; id <= 200; ++id) {
-    RunRow r{id, 0, 0, id, {"32"}, RunStatus::failed, std::string(100, 'x'), std::nullopt, "", "", kNaN, kNaN, 0.5};
+    RunRow r{id, 0, 0, id, {{SweptValue::Kind::integer, "32"}}, RunStatus::failed, std::string(100, 'x'), std::nullopt, "", "", kNaN, kNaN, 0.5};
     data.runs.push_back(r);
   }
   std::ofstream(path("runs.csv"), std::ios::binary) << "the runs.csv before\n";

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign_test_support.h"
 #include "campaigns/campaign_loader.h"
 #include "campaigns/run_plan.h"
 #include "core/random_stream.h"
@@ -26,7 +27,7 @@ Campaign load(const std::string& text) { return load_campaign_text(kBaseLine + t
 
 std::vector<std::string> texts(const PlannedRun& run) {
   std::vector<std::string> out;
-  for (const Assignment& a : run.assignments) out.push_back(a.text);
+  for (const Assignment& a : run.assignments) out.push_back(a.stored.text);
   return out;
 }
 
@@ -55,15 +56,36 @@ const std::string kGridZip =
     "replicates: 2\n";
 
 // The stored text is what the run reads: a quoted scalar's value without its quotes (so that
-// "fixed", 'fixed' and fixed are one value), numbers as written, a whole entry as flow YAML.
+// "fixed", 'fixed' and fixed are one value), a number in its canonical form, a whole entry as
+// flow YAML.
 TEST(RunPlan, ATextValueIsTheScalarWithoutItsQuotesAndAnEntryItsFlowYaml) {
   const RunPlan plan = make_plan(load("grid:\n  amets.threshold: [\"fixed\", adaptive, 'fixed']\n"
                                       "  attacks[0]: [{target: \"radio:3\", start: 30, duration: 4}]\n"
                                       "  amets.rho_max: [0.20]\n"));
   ASSERT_EQ(plan.runs.size(), 3u);
-  EXPECT_EQ(texts(plan.runs[0]), (std::vector<std::string>{"fixed", "{target: \"radio:3\", start: 30, duration: 4}", "0.20"}));
+  EXPECT_EQ(texts(plan.runs[0]), (std::vector<std::string>{"fixed", "{target: \"radio:3\", start: 30, duration: 4}", "0.2"}));
   EXPECT_EQ(texts(plan.runs[1])[0], "adaptive");
   EXPECT_EQ(texts(plan.runs[2])[0], "fixed");
+}
+
+// A value's kind is how the scenario reads it (scenarios::scalar_number, read_number's rules):
+// a plain number is a number however it is written, an integer when written as a whole int64;
+// anything read_number refuses as not a (finite) number is a text.
+TEST(RunPlan, ASweptValueIsStoredAsTheNumberOrTextTheRunReads) {
+  const Campaign c = load("grid:\n  attacks[0].end: [34.0, 3.5e1, 36E0, 37.5, 1e2, 34, 007, -0, -0.0, .5, 9223372036854775808,"
+                          " \"34\", '35', !!str 36, +5, 1e400, nan, .inf, fixed, [1, 2]]\n");
+  using K = SweptValue::Kind;
+  const std::vector<SweptValue> expected = {
+      {K::real, "34"},    {K::real, "35"},   {K::real, "36"},   {K::real, "37.5"},  {K::real, "100"},
+      {K::integer, "34"}, {K::integer, "7"}, {K::integer, "0"}, {K::real, "-0"},    {K::real, "0.5"},
+      {K::real, "9223372036854775808"},     {K::text, "34"},   {K::text, "35"},    {K::text, "36"},
+      {K::text, "+5"},    {K::text, "1e400"}, {K::text, "nan"}, {K::text, ".inf"}, {K::text, "fixed"},
+      {K::text, "[1, 2]"}};
+  ASSERT_EQ(c.grid[0].values.size(), expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(swept_value(c.grid[0].values[i]), expected[i]) << i;
+  // The plan's assignments carry it; a drawn number is written in its shortest form, so a
+  // whole draw is an integer (as it always was) and any other a real.
+  EXPECT_EQ(make_plan(c).runs[1].assignments[0].stored, expected[1]);
 }
 
 TEST(RunPlan, GridTimesZipTimesReplicatesInOrder) {

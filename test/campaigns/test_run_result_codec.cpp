@@ -16,7 +16,8 @@ RunResult sample() {
   r.run.point = 3;
   r.run.sample = 7;
   r.run.seed = 18446744073709551615ull;
-  r.run.values = {"34", "\"radio:3\"", "[0.5, 0.5]"};
+  r.run.values = {{SweptValue::Kind::integer, "34"}, {SweptValue::Kind::real, "0.5"}, {SweptValue::Kind::text, "34"},
+                  {SweptValue::Kind::text, "radio:3"}, {SweptValue::Kind::text, "[0.5, 0.5]"}};
   r.run.status = RunStatus::diverged;
   r.run.error = "diverged at 45.3 s";
   r.run.outcome = OutcomeClass::severe;
@@ -60,6 +61,7 @@ TEST(RunResultCodec, RoundTripIsExact) {
   EXPECT_EQ(out.trains[0].numbers.detector.detection_delays_s, (std::vector<double>{0.05, 0.1}));
   EXPECT_EQ(out.attacks[0].numbers.cut_off, (std::vector<std::uint32_t>{3}));
   EXPECT_EQ(out.run.seed, in.run.seed);
+  EXPECT_EQ(out.run.values, in.run.values);  // the kinds too: rank 0 stores what the worker's run read
   EXPECT_EQ(out.run.wall_time_s, in.run.wall_time_s);
 }
 

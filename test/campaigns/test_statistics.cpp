@@ -82,7 +82,8 @@ RunRow run(std::uint64_t run_id, std::uint32_t point, std::uint32_t sample, std:
   r.point = point;
   r.sample = sample;
   r.seed = 1;
-  r.values = {std::move(end), std::move(gamma)};
+  // Statistics read the values' texts only.
+  r.values = {{SweptValue::Kind::text, std::move(end)}, {SweptValue::Kind::text, std::move(gamma)}};
   r.status = status;
   r.outcome = outcome;
   if (status == RunStatus::failed) r.error = "validation: attacks[0].end < start";
