@@ -263,11 +263,45 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
 
   heading(html, md, "condition31", "Attack-rate condition (31)");
   const Condition31& c31 = record.condition31;
-  const std::string c31_text = "Largest number of fixed-period attempts of a follower under attack: " + count(c31.max_attempts) +
-                               ", i.e. " + f(c31.rate_per_s) + " per second against the bound (ε − σ)/((ε + Λ)ϑ) = " +
-                               f(c31.bound_per_s) + " per second: " + (c31.holds ? "holds." : "violated.");
-  html << "<p" << (c31.holds ? "" : " class=\"warning\"") << ">" << html_escape(c31_text) << "</p>\n";
-  md << c31_text << "\n\n";
+  if (record.platoons.empty()) {
+    const std::string c31_text = "Largest number of fixed-period attempts of a follower under attack: " + count(c31.max_attempts) +
+                                 ", i.e. " + f(c31.rate_per_s) + " per second against the bound (ε − σ)/((ε + Λ)ϑ) = " +
+                                 f(c31.bound_per_s) + " per second: " + (c31.holds ? "holds." : "violated.");
+    html << "<p" << (c31.holds ? "" : " class=\"warning\"") << ">" << html_escape(c31_text) << "</p>\n";
+    md << c31_text << "\n\n";
+  } else {
+    // Each platoon against its own ϑ, consecutive platoons with the same numbers in one row (as
+    // the gains table); folders written before it existed have only the aggregate.
+    std::string which;  // the platoon whose numbers the aggregate is
+    for (const PlatoonNumbers& p : record.platoons) {
+      if (p.condition31 && p.condition31->max_attempts == c31.max_attempts && p.condition31->bound_per_s == c31.bound_per_s) {
+        which = " (platoon '" + p.name + "')";
+        break;
+      }
+    }
+    const std::string worst = "Each platoon's followers against the bound (ε − σ)/((ε + Λ)ϑ) with its own ϑ. Furthest from its bound" +
+                              which + ": " + count(c31.max_attempts) + " attempts, i.e. " + f(c31.rate_per_s) +
+                              " per second against " + f(c31.bound_per_s) + " per second: " +
+                              (c31.holds ? "holds, so every platoon does." : "violated.");
+    html << "<p" << (c31.holds ? "" : " class=\"warning\"") << ">" << html_escape(worst) << "</p>\n";
+    md << worst << "\n\n";
+    ReportTable rows{{"platoons", "trains", "largest attempts", "rate [1/s]", "bound [1/s]", "holds"}, {}};
+    auto same = [](const std::optional<Condition31>& a, const std::optional<Condition31>& b) {
+      return a.has_value() == b.has_value() &&
+             (!a || (a->max_attempts == b->max_attempts && a->bound_per_s == b->bound_per_s && a->holds == b->holds));
+    };
+    const auto& ps = record.platoons;
+    for (std::size_t a = 0, b = 0; a < ps.size(); a = b) {
+      for (b = a + 1; b < ps.size() && same(ps[b].condition31, ps[a].condition31);) ++b;
+      const PlatoonNumbers& last = ps[b - 1];
+      const std::optional<Condition31>& c = ps[a].condition31;
+      rows.rows.push_back({b - a == 1 ? ps[a].name : ps[a].name + " … " + last.name + " (" + std::to_string(b - a) + ")",
+                           std::to_string(ps[a].leader) + "–" + std::to_string(last.leader + last.followers),
+                           c ? count(c->max_attempts) : "-", c ? f(c->rate_per_s) : "-", c ? f(c->bound_per_s) : "-",
+                           c ? yes_no(c->holds) : "-"});
+    }
+    table(html, md, rows, "platoon_condition31");
+  }
 
   heading(html, md, "timeline", "Timeline actions");
   if (record.timeline.empty()) {

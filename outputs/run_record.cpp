@@ -43,6 +43,10 @@ Json drops_json(const DropCounts& d) {
 
 Json finite_or_null(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
+Json condition31_json(const Condition31& c) {
+  return {{"max_attempts", c.max_attempts}, {"rate_per_s", c.rate_per_s}, {"bound_per_s", c.bound_per_s}, {"holds", c.holds}};
+}
+
 // The checks in verify's order: data conditions, gain conditions, closed-loop eigenvalues (no
 // margin; an informational one holds).
 GainsVerification gains_verification(const synthesis::VerifyResult& v) {
@@ -57,6 +61,14 @@ GainsVerification gains_verification(const synthesis::VerifyResult& v) {
     g.checks.push_back({e.name, e.hurwitz || !e.required, std::numeric_limits<double>::quiet_NaN()});
   }
   return g;
+}
+
+// Condition (31) of one platoon whose followers made at most `attempts` fixed-period attempts
+// under attack, triggering with period ϑ = attack_period: (ε − σ)/((ε + Λ) ϑ).
+Condition31 condition31_of(const scenarios::Scenario& s, double attack_period, std::uint64_t attempts) {
+  const double bound = (s.lmi.epsilon - s.lmi.sigma) / ((s.lmi.epsilon + s.lmi.lambda) * attack_period);
+  const double rate = static_cast<double>(attempts) / s.simulation.duration_s;
+  return {attempts, rate, bound, rate <= bound};
 }
 
 }  // namespace
@@ -369,11 +381,24 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
     r.link_drops.push_back({"(none)", {all.attack - on_links.attack, all.loss - on_links.loss,
                                        all.queue - on_links.queue, all.failure - on_links.failure}});
   }
-  std::uint64_t attempts = 0;
-  for (const auto& f : fs.followers) attempts = std::max(attempts, f.attempts);
-  const double bound = (s.lmi.epsilon - s.lmi.sigma) / ((s.lmi.epsilon + s.lmi.lambda) * s.amets.attack_period_s);
-  const double rate = static_cast<double>(attempts) / s.simulation.duration_s;
-  r.condition31 = {attempts, rate, bound, rate <= bound};
+  // Condition (31) per platoon: its own followers (train ids leader + 1 .. leader + N) against
+  // its own ϑ. The bound of one platoon says nothing about another's attempts (the first
+  // platoon's ϑ against every follower hid a violation).
+  std::vector<std::uint64_t> attempts(leaders.size(), 0);
+  for (const trains::FollowerSummary& f : fs.followers) {
+    const auto p = static_cast<std::size_t>(std::upper_bound(leaders.begin(), leaders.end(), f.train) - leaders.begin()) - 1;
+    attempts[p] = std::max(attempts[p], f.attempts);
+  }
+  std::vector<Condition31> c31;
+  for (std::size_t p = 0; p < leaders.size(); ++p) {
+    c31.push_back(condition31_of(s, s.platoons.empty() ? s.amets.attack_period_s : s.platoons[p].amets.attack_period_s,
+                                 attempts[p]));
+  }
+  // The platoon furthest from its bound (every bound > 0: the loader keeps σ < ε, ϑ > 0).
+  r.condition31 = c31.front();
+  for (const Condition31& c : c31) {
+    if (c.rate_per_s / c.bound_per_s > r.condition31.rate_per_s / r.condition31.bound_per_s) r.condition31 = c;
+  }
   const trains::ControlGains& g = sim.fleet_config().gains;
   r.gains.L = {g.l[0], g.l[1]};
   r.gains.K = {g.k[0], g.k[1]};
@@ -386,7 +411,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
   for (std::size_t p = 0; p < s.platoons.size(); ++p) {
     const trains::ControlGains& pg = sim.fleet(p).config().gains;
     r.platoons.push_back({s.platoons[p].name, leaders[p], static_cast<std::uint32_t>(s.platoons[p].followers.size()),
-                          {pg.l[0], pg.l[1]}, {pg.k[0], pg.k[1]}, s.platoons[p].gains.synthesize});
+                          {pg.l[0], pg.l[1]}, {pg.k[0], pg.k[1]}, s.platoons[p].gains.synthesize, c31[p]});
   }
   r.packets = packet_accounting(log);
   r.warnings = warnings_of(r);
@@ -400,7 +425,30 @@ std::vector<Warning> warnings_of(const RunRecord& r) {
                                    " s: a position error exceeded the divergence limit of " +
                                    short_num(r.divergence_limit_m) + " m and the fleet stopped."});
   }
-  if (!r.condition31.holds) {
+  // With platoons each violating platoon is named with its own bound (a record without them,
+  // none make_run_record makes, has only the aggregate).
+  std::vector<const PlatoonNumbers*> violating;
+  for (const PlatoonNumbers& p : r.platoons) {
+    if (p.condition31 && !p.condition31->holds) violating.push_back(&p);
+  }
+  if (violating.size() == 1) {
+    const Condition31& c = *violating.front()->condition31;
+    out.push_back({"condition31_violated", "Condition (31) is violated in platoon '" + violating.front()->name + "': " +
+                                               std::to_string(c.max_attempts) + " attempts under attack (" +
+                                               short_num(c.rate_per_s) + " per s) exceed its bound of " +
+                                               short_num(c.bound_per_s) + " per s, so Theorem 1 does not guarantee tracking in it."});
+  } else if (!violating.empty()) {
+    std::string list;
+    for (const PlatoonNumbers* p : violating) {
+      const Condition31& c = *p->condition31;
+      list += (list.empty() ? "'" : ", '") + p->name + "' " + std::to_string(c.max_attempts) + " attempts (" +
+              short_num(c.rate_per_s) + " > " + short_num(c.bound_per_s) + " per s)";
+    }
+    out.push_back({"condition31_violated", "Condition (31) is violated in " + std::to_string(violating.size()) + " of " +
+                                               std::to_string(r.platoons.size()) +
+                                               " platoons, each against its own bound (attempts under attack, their rate > "
+                                               "the bound): " + list + ", so Theorem 1 does not guarantee tracking in them."});
+  } else if (!r.condition31.holds) {
     out.push_back({"condition31_violated",
                    "Condition (31) is violated: " + std::to_string(r.condition31.max_attempts) +
                        " attempts under attack (" + short_num(r.condition31.rate_per_s) + " per s) exceed the bound of " +
@@ -525,10 +573,7 @@ void write_summary(const RunRecord& r, JsonSink& out) {
   out.begin_array("timeline");
   for (const TimelineEntry& e : r.timeline) out.value(nullptr, {{"t_s", e.at_s}, {"action", e.action}, {"detail", e.detail}});
   out.end();
-  out.value("condition31", {{"max_attempts", r.condition31.max_attempts},
-                            {"rate_per_s", r.condition31.rate_per_s},
-                            {"bound_per_s", r.condition31.bound_per_s},
-                            {"holds", r.condition31.holds}});
+  out.value("condition31", condition31_json(r.condition31));
   out.value("outcome", to_string(r.outcome));
   out.value("leader", {{"packets_sent", r.leader.packets_sent},
                        {"identification_sent", r.leader.identification_sent},
@@ -564,8 +609,10 @@ void write_summary(const RunRecord& r, JsonSink& out) {
   if (!r.platoons.empty()) {  // only with platoons: the files of other runs keep their bytes
     Json platoons = Json::array();
     for (const PlatoonNumbers& p : r.platoons) {
-      platoons.push_back({{"name", p.name}, {"leader", p.leader}, {"followers", p.followers},
-                          {"gains", {{"L", p.L}, {"K", p.K}, {"synthesized", p.synthesized}}}});
+      Json o = {{"name", p.name}, {"leader", p.leader}, {"followers", p.followers},
+                {"gains", {{"L", p.L}, {"K", p.K}, {"synthesized", p.synthesized}}}};
+      if (p.condition31) o["condition31"] = condition31_json(*p.condition31);
+      platoons.push_back(std::move(o));
     }
     out.value("platoons", platoons);
   }
@@ -706,6 +753,16 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
       get(*g, "L", n.L, at + "gains.");
       get(*g, "K", n.K, at + "gains.");
       get(*g, "synthesized", n.synthesized, at + "gains.");
+    }
+    // Absent in older folders; when there, whole (the report and the warning state each key).
+    if (const nlohmann::json* c = object_member(p, "condition31", at)) {
+      const std::string here = at + "condition31.";
+      Condition31 c31;
+      need(*c, "max_attempts", c31.max_attempts, here);
+      need(*c, "rate_per_s", c31.rate_per_s, here);
+      need(*c, "bound_per_s", c31.bound_per_s, here);
+      need(*c, "holds", c31.holds, here);
+      n.condition31 = c31;
     }
     return n;
   });

@@ -96,7 +96,9 @@ struct LinkDrops {
   DropCounts dropped;
 };
 
-// Condition (31): attempts under attack per second against (ε − σ)/((ε + Λ) ϑ).
+// Condition (31): attempts under attack per second against (ε − σ)/((ε + Λ) ϑ). With platoons
+// each platoon is judged on its own followers against its own ϑ (amets.attack_period; the lmi
+// scalars are shared); RunRecord::condition31 is then the platoon furthest from its bound.
 struct Condition31 {
   std::uint64_t max_attempts = 0;
   double rate_per_s = 0.0, bound_per_s = 0.0;
@@ -144,6 +146,9 @@ struct PlatoonNumbers {
   std::uint32_t followers = 0;
   std::vector<double> L, K;     // as in GainsUsed
   bool synthesized = false;
+  // Its own condition (31): its followers' largest attempt count against its ϑ. Absent in
+  // folders written before it existed.
+  std::optional<Condition31> condition31;
 };
 
 // One action of the scenario's timeline, as the report lists it.
@@ -173,6 +178,8 @@ struct RunRecord {
   // by link, by cause, with latency percentiles (outputs/packet_accounting.h); empty in folders
   // written before it existed.
   std::optional<PacketAccounting> packets;
+  // With platoons: the platoon's whose rate is the largest share of its bound (the first on a
+  // tie), so `holds` is false when any platoon violates its own bound.
   Condition31 condition31;
   GainsUsed gains;
   std::vector<PlatoonNumbers> platoons;  // empty without `platoons` (and in folders written before it existed)

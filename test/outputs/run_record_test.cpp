@@ -498,7 +498,7 @@ TEST(Warnings, ACleanRunHasNone) {
 // two kinds; the leaders' own numbers are only there), the leaders summed in `leader`.
 RunRecord two_platoons(const std::vector<std::pair<std::uint64_t, std::uint64_t>>& copies_queue) {
   RunRecord r;
-  r.platoons = {{"a", 0, 1, {}, {}, false}, {"b", 2, 2, {}, {}, false}};
+  r.platoons = {{"a", 0, 1, {}, {}, false, {}}, {"b", 2, 2, {}, {}, false, {}}};
   PacketAccounting p;
   for (std::uint32_t id = 0; id < copies_queue.size(); ++id) {
     const auto [copies, queue] = copies_queue[id];
