@@ -30,7 +30,7 @@ const fs::path kSource(RAILCOSIM_SOURCE_DIR);
 // realistic-gsmr (overloaded radio FIFOs, interference, the attack on radio:3 at 30-34 s) plus a
 // failure of the relay 2 -> 3 at 10-20 s and jamming of cell 0 at 5-8 s (channel losses: the
 // interference periods alone lose no copy in this run), cut to 40 s (the full run diverges at
-// 45.3 s).
+// 59.47 s).
 Scenario mixed_scenario() {
   Scenario s = load_scenario((kSource / "scenarios/what-if/realistic-gsmr.yaml").string());
   s.simulation.duration_s = 40.0;
