@@ -11,6 +11,7 @@
 #include "core/record_table.h"
 #include "core/scheduler.h"
 #include "outputs/run.h"
+#include "scenarios/overrides.h"
 #include "scenarios/run_estimate.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/sha256.h"
@@ -118,6 +119,19 @@ GoldenRun run_golden(const scenarios::YamlNode& tree, const std::string& id, std
   return g;
 }
 
+// The run's seed as its scenario's simulation.seed: the seed that runs is the one in the run's
+// resolved scenario, so that a kept run's scenario.yaml reruns it (docs/campaigns.md). A
+// `simulation` that is not a mapping is left as it is, for the reader to refuse as before.
+void put_seed(scenarios::YamlNode& tree, std::uint64_t seed) {
+  scenarios::YamlNode* simulation = tree.is_map() ? tree.find("simulation") : nullptr;
+  if (!simulation || !simulation->is_map()) return;
+  scenarios::YamlNode value;
+  value.kind = scenarios::YamlNode::Kind::scalar;
+  value.mark = simulation->mark;
+  value.scalar = std::to_string(seed);
+  scenarios::apply_override(tree, "simulation.seed", value, simulation->mark);
+}
+
 // The run's scenario with the output files the campaign keeps (none unless keep: asks).
 scenarios::Scenario with_kept_outputs(scenarios::Scenario s, const KeepSpec& keep) {
   s.outputs.timeseries = keep.timeseries;
@@ -171,9 +185,14 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
   };
 
   scenarios::YamlNode tree = context.base_tree;
+  scenarios::YamlNode golden_tree;
   scenarios::Scenario scenario;
   try {
     apply_assignments(tree, run.assignments);  // errors about a value point into the campaign file
+    // Taken before the seed is put in: a golden id (the SHA-256 of this tree and the seed) stays
+    // what earlier versions recorded, so that a resume or a merge with their folders finds them.
+    golden_tree = without_attacks(tree);
+    put_seed(tree, run.seed);
     scenario = scenarios::scenario_from_tree(tree);
     // The budget of `railcosim run` (scenarios/run_estimate.h), per run: an oversized point is a
     // failed run with the estimate and how to shrink it, not a machine out of memory or disk.
@@ -186,7 +205,6 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
     return done();
   }
 
-  const scenarios::YamlNode golden_tree = without_attacks(tree);
   row.golden_id = scenarios::sha256_hex(scenarios::emit_yaml(golden_tree) + "\nseed: " + std::to_string(run.seed));
   const std::shared_ptr<const GoldenRun> golden =
       goldens.get(row.golden_id, [&] { return run_golden(golden_tree, row.golden_id, run.seed, gains); });
@@ -199,13 +217,12 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
     if (keep.any()) {
       scenarios::Scenario kept = with_kept_outputs(scenario, keep);
       // summary.json scenario_sha256: the run has no file chain of its own (the base with the
-      // run's assignments), so the hash is of the resolved scenario, the folder's scenario.yaml.
-      // A function of the tree alone: the same at any thread count and on any rank.
+      // run's assignments and seed), so the hash is of the resolved scenario, the folder's
+      // scenario.yaml. A function of the tree alone: the same at any thread count and on any rank.
       kept.sha256 = scenarios::sha256_hex(kept.resolved_yaml);
       scenarios::RunOptions options;
       options.out_dir = kept_run_dir(context.out_dir, run.run_id);
       options.force = true;  // a folder left by an interrupted attempt at this very run
-      options.seed = run.seed;
       options.write_report = keep.report;
       outputs::RunHooks hooks;
       hooks.series_observer = &comparator;

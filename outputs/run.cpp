@@ -244,7 +244,7 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
     // and summary.json are written: a large fleet's peak memory is then the larger of the two.
     if (hooks.on_started) hooks.on_started(out.string(), tmp.string());
     auto simulation = std::make_unique<scenarios::Simulation>(
-        scenario, options.seed.value_or(scenario.simulation.seed), hooks.gains, hooks.simulation);
+        scenario, scenario.simulation.seed, hooks.gains, hooks.simulation);
     std::optional<ReportSeries> series;  // the report's plots, kept after the simulation is gone
     {
       // The CSV files stream into tmp while the run goes (their temporary names are removed by

@@ -1,6 +1,8 @@
 #pragma once
 // What a caller (the CLI, a test, a campaign) asks of one run. The library never parses argv:
-// tools/railcosim maps its options onto this struct.
+// tools/railcosim maps its options onto this struct. The seed is not one of them: a run uses its
+// scenario's simulation.seed, so that the run folder's scenario.yaml reruns it (`run --seed N` is
+// the override simulation.seed=N; a campaign puts each run's seed into the run's scenario).
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -27,7 +29,6 @@ inline constexpr std::uint64_t kMostHandedPacketRows = std::uint64_t{1} << 15;
 struct RunOptions {
   std::string out_dir;                 // required: the folder the results go to
   bool force = false;                  // replace an existing out_dir
-  std::optional<std::uint64_t> seed;   // overrides simulation.seed
   bool write_report = true;            // also write report.html and report.md
   // Called every progress_interval_s of simulated time (0: never) with (now, duration) [s].
   std::function<void(double, double)> progress;

@@ -15,6 +15,7 @@
 #include <tuple>
 #include <vector>
 
+#include <nlohmann/json.hpp>
 #include <sqlite3.h>
 
 #include <gmock/gmock.h>
@@ -29,6 +30,8 @@
 #include "core/random_stream.h"
 #include "outputs/buffered_file.h"
 #include "outputs/csv_reader.h"
+#include "outputs/run.h"
+#include "scenarios/scenario_loader.h"
 #include "scenarios/sha256.h"
 
 namespace railcosim::campaigns {
@@ -362,30 +365,81 @@ TEST(CampaignRunner, KeptRunFoldersHoldTheFilesAndChangeNoRow) {
   EXPECT_EQ(deterministic_rows(read(dir / "plain")), deterministic_rows(read(dir / "kept")));
 }
 
-// A kept run has no scenario file of its own (the base with the run's assignments): its
-// summary.json scenario_sha256 is that of its scenario.yaml, the resolved scenario. The same for
-// the replicates of a point (they differ in the seed only, which summary.json gives apart),
-// different between points, and the same at any thread count.
+// A kept run has no scenario file of its own (the base with the run's assignments and seed): its
+// summary.json scenario_sha256 is that of its scenario.yaml, the resolved scenario. The same at
+// any thread count; different for every run, the replicates of a point too (scenario.yaml holds
+// each one's seed: they shared a hash while it did not).
 TEST(CampaignRunner, AKeptRunsScenarioSha256IsThatOfItsResolvedScenario) {
   const fs::path dir = fresh_dir("runner-keep-sha256");
   const std::string file = small_campaign(dir, "keep: [timeseries]\n");
   run_campaign(file, options_for(dir / "j2", 2));
   run_campaign(file, options_for(dir / "j1", 1));
-  std::map<std::uint64_t, std::set<std::string>> by_point;
+  std::map<std::uint32_t, std::set<std::uint64_t>> seeds_by_point;
   std::set<std::string> all;
-  for (const RunRow& r : read(dir / "j2").runs) {
+  const std::vector<RunRow> runs = read(dir / "j2").runs;
+  for (const RunRow& r : runs) {
     const fs::path run = fs::path(kept_run_dir((dir / "j2").string(), r.run_id));
     const nlohmann::json j = nlohmann::json::parse(file_text(run / "summary.json"));
     const std::string sha = j.at("scenario_sha256").get<std::string>();
     EXPECT_EQ(sha, scenarios::sha256_hex(file_text(run / "scenario.yaml"))) << run;
     const fs::path same = fs::path(kept_run_dir((dir / "j1").string(), r.run_id));
     EXPECT_EQ(nlohmann::json::parse(file_text(same / "summary.json")).at("scenario_sha256"), sha) << same;
-    by_point[r.point].insert(sha);
+    seeds_by_point[r.point].insert(r.seed);
     all.insert(sha);
   }
-  ASSERT_EQ(by_point.size(), 4u);
-  for (const auto& [point, shas] : by_point) EXPECT_EQ(shas.size(), 1u) << "point " << point;
-  EXPECT_EQ(all.size(), 4u);
+  ASSERT_EQ(seeds_by_point.size(), 4u);
+  for (const auto& [point, seeds] : seeds_by_point) EXPECT_EQ(seeds.size(), 2u) << "point " << point;
+  EXPECT_EQ(runs.size(), 8u);
+  EXPECT_EQ(all.size(), 8u) << "two runs share a scenario.yaml";
+}
+
+// A kept run's scenario.yaml is the scenario that ran, its seed included: a copy of the folder is
+// an ordinary run folder (docs/campaigns.md), and running its scenario.yaml writes the same files.
+// It said the base's seed (1) whatever seed the run had, so that the rerun of seed 7 ran seed 1.
+TEST(CampaignRunner, AKeptRunsScenarioYamlHoldsItsSeedAndRerunsTheRun) {
+  const fs::path dir = fresh_dir("runner-keep-rerun");
+  const std::string file =
+      write_file(dir / "campaign.yaml", "name: rerun\nbase: " + std::string(RAILCOSIM_SOURCE_DIR) +
+                                            "/scenarios/what-if/realistic-gsmr.yaml\n"
+                                            "grid:\n  simulation.duration: [35]\nseeds: [1, 7]\n"
+                                            "keep: [timeseries, packets]\n");
+  run_campaign(file, options_for(dir / "c", 2));
+  const std::vector<RunRow> runs = read(dir / "c").runs;
+  ASSERT_EQ(runs.size(), 2u);
+  std::set<std::string> packets;
+  for (const RunRow& r : runs) {
+    const fs::path kept = kept_run_dir((dir / "c").string(), r.run_id);
+    SCOPED_TRACE(kept.string());
+    EXPECT_THAT(file_text(kept / "scenario.yaml"), HasSubstr("\n  seed: " + std::to_string(r.seed) + "\n"));
+    const fs::path copy = dir / ("copy-" + std::to_string(r.run_id) + ".yaml");
+    fs::copy_file(kept / "scenario.yaml", copy);
+    const scenarios::Scenario s = scenarios::load_scenario(copy.string());
+    EXPECT_EQ(s.simulation.seed, r.seed);
+    scenarios::RunOptions o;
+    o.out_dir = (dir / ("again-" + std::to_string(r.run_id))).string();
+    o.write_report = false;
+    outputs::run_scenario(s, o);
+    for (const char* f : {"timeseries.csv", "packets.csv", "scenario.yaml"}) {
+      EXPECT_TRUE(file_text(fs::path(o.out_dir) / f) == file_text(kept / f)) << f << " differs from the kept run's";
+    }
+    EXPECT_EQ(nlohmann::json::parse(file_text(fs::path(o.out_dir) / "summary.json")).at("seed"), r.seed);
+    packets.insert(file_text(kept / "packets.csv"));
+  }
+  EXPECT_EQ(packets.size(), 2u) << "the seeds ran the same packets: the rerun checks nothing";
+}
+
+// The golden ids a campaign records are those of folders written before the runs' seeds were put
+// into their scenarios (9ac03b7): a resume or a merge with such a folder finds its golden runs.
+TEST(CampaignRunner, GoldenIdsAreThoseEarlierVersionsRecorded) {
+  const fs::path dir = fresh_dir("runner-golden-ids");
+  run_campaign(small_campaign(dir, "keep: [timeseries]\n"), options_for(dir / "c", 2));
+  std::set<std::string> ids;
+  for (const GoldenRow& g : read(dir / "c").goldens) ids.insert(g.golden_id);
+  // Recorded by railcosim 9ac03b7 for this campaign (`railcosim campaign`, goldens.golden_id).
+  EXPECT_EQ(ids, (std::set<std::string>{"347ad1633eb273155244e141f3298d40804e36811f596496e6dfb643caa6027c",
+                                        "3b036a7ce7e8a4dd56e1208539a58e1b6a2ea597316f5775a44ea83ab71f05ed",
+                                        "874dbdc10c91848bad81d23eb1c1f7fdd3149d900795c6d6881798ec02543931",
+                                        "be0f941c5df95a7aff73040270ce36381f5f492bdc2dc5b518a23b2c2adfc586"}));
 }
 
 TEST(ParseShard, TakesExactlyTwoDecimalNumbersAroundASlashWithOneAtMostN) {

@@ -60,17 +60,18 @@ fs::path fresh(const std::string& name) {
   return dir;
 }
 
-Scenario small(double duration = 5) {
+// A short run whose folder says which one wrote it: its seed (summary.json "seed").
+Scenario seeded(std::uint64_t seed, double duration = 5) {
   Scenario s = load_scenario((kSource / "scenarios/paper/attack-train3.yaml").string());
   s.simulation.duration_s = duration;
+  s.simulation.seed = seed;
   return s;
 }
 
-RunOptions options(const fs::path& out, std::uint64_t seed, bool force = true) {
+RunOptions options(const fs::path& out, bool force = true) {
   RunOptions o;
   o.out_dir = out.string();
   o.force = force;
-  o.seed = seed;
   return o;
 }
 
@@ -113,11 +114,11 @@ int in_child(const std::function<void()>& child, const fs::path& message_file = 
 
 TEST(RunFolderMarker, EveryRunFolderHasTheMarkerAndForceReplacesIt) {
   const fs::path dir = fresh("marker");
-  run_scenario(small(), options(dir / "run", 1));
+  run_scenario(seeded(1), options(dir / "run"));
   const std::string marker = slurp(dir / "run/.railcosim-run");
   EXPECT_EQ(marker.rfind("railcosim run folder", 0), 0u) << marker;
   EXPECT_EQ(complete_run_seed(dir / "run"), 1u);
-  run_scenario(small(), options(dir / "run", 2));
+  run_scenario(seeded(2), options(dir / "run"));
   EXPECT_EQ(complete_run_seed(dir / "run"), 2u);
   // Nothing is left beside it but the lock file.
   EXPECT_EQ(listing(dir), (std::set<std::string>{"run", ".run.lock"}));
@@ -126,7 +127,7 @@ TEST(RunFolderMarker, EveryRunFolderHasTheMarkerAndForceReplacesIt) {
 TEST(RunFolderMarker, ForceReplacesAnEmptyFolder) {
   const fs::path dir = fresh("empty");
   fs::create_directory(dir / "run");
-  run_scenario(small(), options(dir / "run", 3));
+  run_scenario(seeded(3), options(dir / "run"));
   EXPECT_EQ(complete_run_seed(dir / "run"), 3u);
 }
 
@@ -134,7 +135,7 @@ TEST(RunFolderMarker, ForceReplacesAnEmptyFolder) {
 void expect_refused(const fs::path& dir, const fs::path& out, const std::string& says) {
   const std::set<std::string> before = listing(dir);
   try {
-    run_scenario(small(), options(out, 1));
+    run_scenario(seeded(1), options(out));
     ADD_FAILURE() << "--force replaced " << out;
   } catch (const OutputExistsError& e) {
     const std::string m = e.what();
@@ -173,7 +174,7 @@ TEST(RunFolderMarker, ForceRefusesADeviceNodeAndAFifo) {
 
 TEST(RunFolderMarker, ForceRefusesASymbolicLink) {
   const fs::path dir = fresh("symlink");
-  run_scenario(small(), options(dir / "run", 1));
+  run_scenario(seeded(1), options(dir / "run"));
   fs::create_directory_symlink("run", dir / "link");
   expect_refused(dir, dir / "link", "symbolic link");
   EXPECT_EQ(complete_run_seed(dir / "run"), 1u);
@@ -196,14 +197,14 @@ TEST(RunFolderMarker, ACampaignsKeptRunFolderIsNeverReplacedOrCreatedByARun) {
   std::ofstream(dir / "study/campaign.sqlite") << "SQLite format 3";
   RunHooks campaign;
   campaign.campaign_run = true;
-  run_scenario(small(), options(dir / "study/runs/000042", 1), campaign);
+  run_scenario(seeded(1), options(dir / "study/runs/000042"), campaign);
   EXPECT_EQ(slurp(dir / "study/runs/000042/.railcosim-run").rfind("railcosim run folder, kept by a campaign", 0), 0u);
   const std::set<std::string> runs = listing(dir / "study/runs");
   fs::create_directory_symlink(dir / "study/runs", dir / "link");
   for (const fs::path& out : {dir / "study/runs/000042", dir / "study/runs/000042/", dir / "link/000042",
                               dir / "study/runs/../runs/000042"}) {
     try {
-      run_scenario(small(), options(out, 2));
+      run_scenario(seeded(2), options(out));
       ADD_FAILURE() << "--force replaced the kept run folder " << out;
     } catch (const OutputExistsError& e) {
       const std::string m = e.what();
@@ -215,7 +216,7 @@ TEST(RunFolderMarker, ACampaignsKeptRunFolderIsNeverReplacedOrCreatedByARun) {
   // A run the campaign has not kept yet, and the runs/ folder itself: not created.
   for (const fs::path& out : {dir / "study/runs/000043", dir / "study/runs", dir / "study/runs/000042/sub"}) {
     try {
-      run_scenario(small(), options(out, 2, false));
+      run_scenario(seeded(2), options(out, false));
       ADD_FAILURE() << "a run wrote " << out;
     } catch (const OutputExistsError& e) {
       EXPECT_NE(std::string(e.what()).find("campaign in " + (dir / "study").string()), std::string::npos) << e.what();
@@ -224,11 +225,11 @@ TEST(RunFolderMarker, ACampaignsKeptRunFolderIsNeverReplacedOrCreatedByARun) {
   EXPECT_EQ(listing(dir / "study/runs"), runs);
   EXPECT_EQ(listing(dir / "study/runs/000042").count("sub"), 0u);
   // The campaign itself replaces a folder of its own (an attempt at a run it did not record).
-  run_scenario(small(), options(dir / "study/runs/000042", 3), campaign);
+  run_scenario(seeded(3), options(dir / "study/runs/000042"), campaign);
   EXPECT_EQ(complete_run_seed(dir / "study/runs/000042"), 3u);
   // A copy elsewhere is an ordinary run folder: --force replaces it.
   fs::copy(dir / "study/runs/000042", dir / "copy", fs::copy_options::recursive);
-  run_scenario(small(), options(dir / "copy", 4));
+  run_scenario(seeded(4), options(dir / "copy"));
   EXPECT_EQ(complete_run_seed(dir / "copy"), 4u);
 }
 
@@ -237,13 +238,13 @@ TEST(RunFolderMarker, ACampaignsKeptRunFolderIsNeverReplacedOrCreatedByARun) {
 TEST(RunFolderMarker, ForceRefusesARunFolderHoldingWhatRailcosimDoesNotWrite) {
   const fs::path dir = fresh("foreign-entries");
   const fs::path out = dir / "q1";
-  run_scenario(small(), options(out, 1));
+  run_scenario(seeded(1), options(out));
   std::ofstream(out / "mynotes.txt") << "mine\n";
   fs::create_directory(out / "analysis");
   std::ofstream(out / "analysis/nb.ipynb") << "x\n";
   const std::set<std::string> before = listing(out);
   try {
-    run_scenario(small(), options(out, 2));
+    run_scenario(seeded(2), options(out));
     ADD_FAILURE() << "--force replaced a run folder holding the user's files";
   } catch (const OutputExistsError& e) {
     const std::string m = e.what();
@@ -259,9 +260,9 @@ TEST(RunFolderMarker, ForceRefusesARunFolderHoldingWhatRailcosimDoesNotWrite) {
   // An empty folder of the user's is the user's too; once it is moved out, --force replaces.
   fs::remove(out / "mynotes.txt");
   fs::remove(out / "analysis/nb.ipynb");
-  EXPECT_THROW(run_scenario(small(), options(out, 2)), OutputExistsError);
+  EXPECT_THROW(run_scenario(seeded(2), options(out)), OutputExistsError);
   fs::remove(out / "analysis");
-  run_scenario(small(), options(out, 2));
+  run_scenario(seeded(2), options(out));
   EXPECT_EQ(complete_run_seed(out), 2u);
 }
 
@@ -270,15 +271,15 @@ TEST(RunFolderMarker, ForceRefusesARunFolderHoldingWhatRailcosimDoesNotWrite) {
 TEST(RunFolderMarker, ForceRefusesAFolderOrALinkUnderTheNameOfAnOutputFile) {
   const fs::path dir = fresh("foreign-kinds");
   const fs::path out = dir / "run";
-  RunOptions o = options(out, 1);
+  RunOptions o = options(out);
   o.write_report = false;
-  run_scenario(small(), o);
+  run_scenario(seeded(1), o);
   fs::remove(out / "timeseries.csv");
   fs::create_directory(out / "timeseries.csv");
   std::ofstream(out / "timeseries.csv/mine.txt") << "mine\n";
   fs::create_symlink("summary.json", out / "report.md");
   try {
-    run_scenario(small(), options(out, 2));
+    run_scenario(seeded(2), options(out));
     ADD_FAILURE() << "--force replaced it";
   } catch (const OutputExistsError& e) {
     const std::string m = e.what();
@@ -291,10 +292,10 @@ TEST(RunFolderMarker, ForceRefusesAFolderOrALinkUnderTheNameOfAnOutputFile) {
 TEST(RunFolderMarker, TheRefusalNamesAFewOfTheEntriesInTheWayAndCountsTheRest) {
   const fs::path dir = fresh("foreign-many");
   const fs::path out = dir / "run";
-  run_scenario(small(), options(out, 1));
+  run_scenario(seeded(1), options(out));
   for (const char* name : {"e.txt", "a.txt", "d.txt", "c.txt", "b.txt", "notes.tmp"}) std::ofstream(out / name) << name;
   try {
-    run_scenario(small(), options(out, 2));
+    run_scenario(seeded(2), options(out));
     ADD_FAILURE() << "--force replaced it";
   } catch (const OutputExistsError& e) {
     EXPECT_NE(std::string(e.what()).find(" holds a.txt, b.txt, c.txt and 3 more, which railcosim does not write"),
@@ -310,10 +311,10 @@ TEST(RunFolderMarker, TheRefusalNamesAFewOfTheEntriesInTheWayAndCountsTheRest) {
 TEST(RunFolderMarker, ForceReplacesARunFolderHoldingOnlyWhatRailcosimWrites) {
   const fs::path dir = fresh("ours-only");
   const fs::path out = dir / "run";
-  Scenario s = small();
+  Scenario s = seeded(1);
   s.outputs.pcap = true;
   s.outputs.mat = true;
-  run_scenario(s, options(out, 1));
+  run_scenario(s, options(out));
   for (const char* f : {"timeseries.csv", "packets.csv", "events.csv", "packets.pcap", "results.mat", "scenario.yaml",
                         "summary.json", "report.html", "report.md"}) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
@@ -321,7 +322,7 @@ TEST(RunFolderMarker, ForceReplacesARunFolderHoldingOnlyWhatRailcosimWrites) {
   std::ofstream(out / "report.html.tmp") << "<html>cut";
   write_figures(out.string(), (out / "fig").string());
   ASSERT_TRUE(fs::exists(out / "fig/.railcosim-figures"));
-  run_scenario(small(), options(out, 2));
+  run_scenario(seeded(2), options(out));
   EXPECT_EQ(complete_run_seed(out), 2u);
   EXPECT_FALSE(fs::exists(out / "fig"));
   EXPECT_FALSE(fs::exists(out / "report.html.tmp"));
@@ -329,15 +330,15 @@ TEST(RunFolderMarker, ForceReplacesARunFolderHoldingOnlyWhatRailcosimWrites) {
   // A figures folder with a file of the user's beside the figures is no longer ours.
   write_figures(out.string(), (out / "fig").string());
   std::ofstream(out / "fig/caption.txt") << "mine\n";
-  EXPECT_THROW(run_scenario(small(), options(out, 3)), OutputExistsError);
+  EXPECT_THROW(run_scenario(seeded(3), options(out)), OutputExistsError);
   EXPECT_EQ(slurp(out / "fig/caption.txt"), "mine\n");
   EXPECT_EQ(complete_run_seed(out), 2u);
 }
 
 TEST(RunFolderMarker, WithoutForceAnExistingFolderIsRefusedAndKept) {
   const fs::path dir = fresh("no-force");
-  run_scenario(small(), options(dir / "run", 1));
-  EXPECT_THROW(run_scenario(small(), options(dir / "run", 2, false)), OutputExistsError);
+  run_scenario(seeded(1), options(dir / "run"));
+  EXPECT_THROW(run_scenario(seeded(2), options(dir / "run", false)), OutputExistsError);
   EXPECT_EQ(complete_run_seed(dir / "run"), 1u);
 }
 
@@ -349,11 +350,11 @@ TEST(RunFolderLock, ASecondConcurrentRunIntoTheSameFolderFailsAtOnce) {
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid == 0) {  // a slow run: each 0.1 s simulated takes 50 ms
-    RunOptions o = options(out, 1);
+    RunOptions o = options(out);
     o.progress_interval_s = 0.1;
     o.progress = [](double, double) { ::usleep(50000); };
     try {
-      run_scenario(small(20), o);
+      run_scenario(seeded(1, 20), o);
     } catch (...) {
       ::_exit(1);
     }
@@ -368,7 +369,7 @@ TEST(RunFolderLock, ASecondConcurrentRunIntoTheSameFolderFailsAtOnce) {
   const auto t1 = std::chrono::steady_clock::now();
   std::string message;
   try {
-    run_scenario(small(), options(out, 2));
+    run_scenario(seeded(2), options(out));
   } catch (const RunBusyError& e) {
     message = e.what();
   } catch (const std::exception& e) {
@@ -382,7 +383,7 @@ TEST(RunFolderLock, ASecondConcurrentRunIntoTheSameFolderFailsAtOnce) {
   int status = 0;
   ::waitpid(pid, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status));
-  run_scenario(small(), options(out, 3));
+  run_scenario(seeded(3), options(out));
   EXPECT_EQ(complete_run_seed(out), 3u);
   EXPECT_FALSE(fs::exists(dir / ".run.partial"));
 }
@@ -394,11 +395,11 @@ TEST(RunFolderCommit, AKillAtEveryStepLeavesTheOldOrTheNewFolder) {
     SCOPED_TRACE("killed at commit step " + std::to_string(step));
     const fs::path dir = fresh("commit-kill-" + std::to_string(step));
     const fs::path out = dir / "run";
-    run_scenario(small(), options(out, 1));  // the old folder
+    run_scenario(seeded(1), options(out));  // the old folder
     const int status = in_child([&] {
-      RunOptions o = options(out, 2);
+      RunOptions o = options(out);
       o.kill_at_commit_step = step;
-      run_scenario(small(), o);
+      run_scenario(seeded(2), o);
     });
     ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << status;
     if (step == 2) {
@@ -409,12 +410,12 @@ TEST(RunFolderCommit, AKillAtEveryStepLeavesTheOldOrTheNewFolder) {
       EXPECT_EQ(complete_run_seed(out), step == 1 ? 1u : 2u);
     }
     // ...and the next run (here one that fails) restores it first and never deletes it.
-    RunOptions failing = options(out, 3);
+    RunOptions failing = options(out);
     failing.fail_at_s = 1.0;
-    EXPECT_ANY_THROW(run_scenario(small(), failing));
+    EXPECT_ANY_THROW(run_scenario(seeded(3), failing));
     EXPECT_EQ(complete_run_seed(out), step == 1 || step == 2 ? 1u : 2u);
     // A run that goes through replaces it and leaves nothing hidden beside it.
-    run_scenario(small(), options(out, 4));
+    run_scenario(seeded(4), options(out));
     EXPECT_EQ(complete_run_seed(out), 4u);
     EXPECT_EQ(listing(dir), (std::set<std::string>{"run", ".run.lock"}));
   }
@@ -423,16 +424,16 @@ TEST(RunFolderCommit, AKillAtEveryStepLeavesTheOldOrTheNewFolder) {
 TEST(RunFolderCommit, AKillBetweenTheRenamesIsRestoredByARunWithoutForce) {
   const fs::path dir = fresh("commit-restore");
   const fs::path out = dir / "run";
-  run_scenario(small(), options(out, 1));
+  run_scenario(seeded(1), options(out));
   const int status = in_child([&] {
-    RunOptions o = options(out, 2);
+    RunOptions o = options(out);
     o.kill_at_commit_step = 2;
-    run_scenario(small(), o);
+    run_scenario(seeded(2), o);
   });
   ASSERT_TRUE(WIFSIGNALED(status));
   ASSERT_FALSE(fs::exists(out));
   try {
-    run_scenario(small(), options(out, 3, false));
+    run_scenario(seeded(3), options(out, false));
     ADD_FAILURE() << "the restored folder was replaced without --force";
   } catch (const OutputExistsError& e) {
     EXPECT_NE(std::string(e.what()).find("restored"), std::string::npos) << e.what();
@@ -445,7 +446,7 @@ TEST(RunFolderCommit, AHiddenFolderThatRailcosimDidNotWriteIsNeverDeleted) {
   const fs::path dir = fresh("foreign-partial");
   fs::create_directory(dir / ".run.partial");
   std::ofstream(dir / ".run.partial/mine.txt") << "not railcosim's\n";
-  EXPECT_THROW(run_scenario(small(), options(dir / "run", 1)), OutputExistsError);
+  EXPECT_THROW(run_scenario(seeded(1), options(dir / "run")), OutputExistsError);
   EXPECT_EQ(slurp(dir / ".run.partial/mine.txt"), "not railcosim's\n");
   EXPECT_FALSE(fs::exists(dir / "run"));
 }
@@ -455,11 +456,11 @@ TEST(RunFolderCommit, AHiddenLeftoverWithTheMarkerAndAFileOfTheUsersIsNeverDelet
   for (const char* hidden : {".run.partial", ".run.old"}) {
     SCOPED_TRACE(hidden);
     const fs::path dir = fresh("foreign-leftover");
-    run_scenario(small(), options(dir / "run", 1));
+    run_scenario(seeded(1), options(dir / "run"));
     fs::copy(dir / "run", dir / hidden, fs::copy_options::recursive);
     std::ofstream(dir / hidden / "mine.txt") << "not railcosim's\n";
     try {
-      run_scenario(small(), options(dir / "run", 2));
+      run_scenario(seeded(2), options(dir / "run"));
       ADD_FAILURE() << "the run went through";
     } catch (const OutputExistsError& e) {
       const std::string m = e.what();
@@ -489,9 +490,9 @@ int with_file_size_limit(std::size_t bytes, const std::function<void()>& body, c
 TEST(RunWriteErrors, AFileSizeLimitEndsTheRunWithThePathAndTheReasonAndKeepsTheOldFolder) {
   const fs::path dir = fresh("fsize");
   const fs::path out = dir / "run";
-  run_scenario(small(), options(out, 1));
+  run_scenario(seeded(1), options(out));
   const std::string old_summary = slurp(out / "summary.json");
-  const int status = with_file_size_limit(64 * 1024, [&] { run_scenario(small(30), options(out, 2)); },
+  const int status = with_file_size_limit(64 * 1024, [&] { run_scenario(seeded(2, 30), options(out)); },
                                           dir / "message");
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 1);
@@ -510,9 +511,9 @@ TEST(RunWriteErrors, EveryWriterReportsAFailedWrite) {
     std::function<void()> write;
   };
   const fs::path run = dir / "run";
-  RunOptions o = options(run, 1);
+  RunOptions o = options(run);
   o.write_report = false;
-  const RunRecord record = run_scenario(small(30), o);
+  const RunRecord record = run_scenario(seeded(1, 30), o);
   const Case cases[] = {
       {"buffered", [&] {
          BufferedFile f((dir / "buffered.csv").string());
@@ -559,13 +560,13 @@ TEST(RunWriteErrors, AFullDiskEndsTheRunWithThePathAndTheReasonAndKeepsTheOldFol
   const fs::path out = mnt / "run";
   std::string message;
   {
-    RunOptions o = options(out, 1);
+    RunOptions o = options(out);
     o.write_report = false;
-    Scenario s = small(2);
+    Scenario s = seeded(1, 2);
     s.outputs.packets = false;
     run_scenario(s, o);
     try {
-      run_scenario(small(60), options(out, 2));
+      run_scenario(seeded(2, 60), options(out));
     } catch (const WriteError& e) {
       message = e.what();
     } catch (const std::exception& e) {
@@ -586,13 +587,13 @@ TEST(RunUnwritableOut, IsRefusedBeforeTheSimulationStarts) {
   for (const fs::path& out : {dir / "file/run", dir / std::string(250, 'n'), dir / "file/deeper/run"}) {
     SCOPED_TRACE(out.string());
     bool simulated = false;
-    RunOptions o = options(out, 1);
+    RunOptions o = options(out);
     o.progress_interval_s = 0.1;
     o.progress = [&](double, double) { simulated = true; };
     const auto t0 = std::chrono::steady_clock::now();
     std::string message;
     try {
-      run_scenario(small(20), o);
+      run_scenario(seeded(1, 20), o);
     } catch (const WriteError& e) {
       message = e.what();
     } catch (const std::exception& e) {

@@ -285,8 +285,9 @@ TEST(Provenance, TheVersionIsTheBuildsGitDescriptionNotAFixedString) {
 TEST(Provenance, TheCommandLineSeedAndScenarioHashAreRecorded) {
   RunOptions o;
   o.command_line = {"railcosim", "run", "x.yaml", "--seed", "7"};
-  o.seed = 7;
-  const RunRecord r = run_into(scenario("paper/no-attack.yaml", 2), "provenance", o);
+  Scenario s = scenario("paper/no-attack.yaml", 2);
+  s.simulation.seed = 7;  // what --seed 7 does (the override simulation.seed=7)
+  const RunRecord r = run_into(s, "provenance", o);
   const nlohmann::json j = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
   EXPECT_EQ(j["command_line"], nlohmann::json(o.command_line));
   EXPECT_EQ(j["seed"], 7);

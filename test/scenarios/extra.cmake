@@ -31,6 +31,16 @@ add_test(NAME cli_params_prints_the_declared_tables
 add_test(NAME cli_params_update_writes_whole_or_not_at_all_and_refuses_bad_markers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/cli_params_update_check.sh $<TARGET_FILE:railcosim>
           ${PROJECT_SOURCE_DIR}/docs/scenarios.md ${PROJECT_BINARY_DIR}/test-cli-params-update)
+# A run folder's scenario.yaml is the scenario that ran, its seed included (it said the file's
+# seed, so that rerunning it ran another one): --seed is in it, after any --set of the seed, also
+# where the file gives no seed; and the rerun of a copy writes the same files.
+set(SEED_RERUN bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/cli_seed_rerun_check.sh)
+add_test(NAME cli_run_seed_is_in_scenario_yaml_and_its_rerun_writes_the_same_files
+  COMMAND ${SEED_RERUN} ${SET_OUT}/seed-rerun 2 $<TARGET_FILE:railcosim>
+          ${PROJECT_SOURCE_DIR}/scenarios/what-if/realistic-gsmr.yaml --seed 2 --set simulation.seed=3
+          --set simulation.duration=35)
+add_test(NAME cli_run_seed_of_a_scenario_without_one_is_in_scenario_yaml
+  COMMAND sh -c "mkdir -p ${SET_OUT} && sed '/^  seed:/d' ${NO_ATTACK} > ${SET_OUT}/no-seed.yaml && ! grep -q seed ${SET_OUT}/no-seed.yaml && bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/cli_seed_rerun_check.sh ${SET_OUT}/seed-created 5 $<TARGET_FILE:railcosim> ${SET_OUT}/no-seed.yaml --seed 5 --set simulation.duration=3")
 # --seed takes a whole number in [0, 2^64 - 1]: -1 wrapped to 2^64 - 1 before (issue 10).
 add_test(NAME cli_run_negative_seed_exits_2_and_writes_nothing
   COMMAND ${SET_CHECK} 2 "--seed: -1 is not a seed; expected a whole number in [0, 18446744073709551615]"

@@ -439,7 +439,8 @@ int main(int argc, char** argv) {
     options.out_dir = out_dir;
     options.force = force;
     options.write_report = !no_report;
-    if (*seed_opt) options.seed = seed;
+    // In the scenario, not beside it: the run folder's scenario.yaml then reruns the run.
+    if (*seed_opt) overrides.push_back("simulation.seed=" + std::to_string(seed));
     options.command_line.assign(argv, argv + argc);  // recorded in summary.json
     return do_run(scenario, overrides, options, budget, run_figures_dir);
   } catch (const railcosim::scenarios::ValidationError& e) {
