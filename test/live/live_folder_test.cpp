@@ -11,6 +11,7 @@
 #include <string>
 
 #include "live/live_run.h"
+#include "live/live_scenario.h"
 #include "outputs/run.h"
 #include "scenarios/scenario_loader.h"
 #include "temp_dir.h"
@@ -34,10 +35,13 @@ LiveResult live_run(const fs::path& out, std::optional<std::uint32_t> external =
   o.out_dir = out.string();
   o.write_report = false;
   o.force = true;
+  // As `railcosim live no-attack.yaml --duration 1 [--external N]` (LiveOptions has no duration
+  // of its own; the external controller needs controller.hold: sampled, which this sets).
+  LiveScenario s = load_live_scenario((kSource / "scenarios/paper/no-attack.yaml").string(), {}, 1.0, external);
   LiveOptions l;
-  l.duration_s = 1.0;
   l.external = external;
-  return run_live(scenarios::load_scenario((kSource / "scenarios/paper/no-attack.yaml").string()), o, l);
+  l.notes = s.notes;
+  return run_live(std::move(s.scenario), o, l);
 }
 
 TEST(LiveFolder, LiveForceReplacesALiveRunFolderButNotOneHoldingAFileOfTheUsers) {
