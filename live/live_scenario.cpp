@@ -2,9 +2,7 @@
 
 #include <charconv>
 
-#include "scenarios/overrides.h"
 #include "scenarios/scenario_loader.h"
-#include "scenarios/validation_error.h"
 
 namespace railcosim::live {
 namespace {
@@ -16,43 +14,21 @@ std::string shortest(double v) {
   return std::string(text, ec == std::errc() ? end : text);
 }
 
-struct Assignment {
-  std::string set;     // key.path=value, as --set takes it
-  std::string option;  // the option that asked for it, as messages name it
-};
-
-scenarios::Scenario load(const std::string& path, std::vector<std::string> overrides,
-                         const std::vector<Assignment>& options) {
-  for (const Assignment& a : options) overrides.push_back(a.set);
-  try {
-    return scenarios::load_scenario(path, overrides);
-  } catch (const scenarios::ValidationError& e) {
-    // The loader marks a message about an assignment with the assignment ("--set '...'"); one of
-    // ours is the option's.
-    for (const Assignment& a : options) {
-      if (e.where().file == scenarios::override_mark(a.set).file) {
-        throw scenarios::ValidationError(scenarios::SourceMark{a.option, 0, 0}, e.problem(), e.expected());
-      }
-    }
-    throw;
-  }
-}
-
 }  // namespace
 
 LiveScenario load_live_scenario(const std::string& path, const std::vector<std::string>& overrides,
                                 std::optional<double> duration_s, std::optional<std::uint32_t> external) {
-  std::vector<Assignment> options;
+  std::vector<scenarios::OptionOverride> options;
   if (duration_s) {
     const std::string d = shortest(*duration_s);
     options.push_back({"simulation.duration=" + d, "--duration " + d});
   }
-  LiveScenario out{load(path, overrides, options), {}};
+  LiveScenario out{scenarios::load_scenario(path, overrides, options), {}};
   if (external && out.scenario.controller.hold != "sampled") {
     // Read again with the hold set (rather than changed after validation), so that it is checked
     // and in scenario.yaml.
     options.push_back({"controller.hold=sampled", "--external " + std::to_string(*external)});
-    out.scenario = load(path, overrides, options);
+    out.scenario = scenarios::load_scenario(path, overrides, options);
     out.notes.push_back("controller.hold set to sampled: an external controller answers at sampling instants");
   }
   return out;

@@ -1236,6 +1236,22 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   return s;
 }
 
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                       const std::vector<OptionOverride>& options) {
+  std::vector<std::string> all = overrides;
+  for (const OptionOverride& o : options) all.push_back(o.set);
+  try {
+    return load_scenario(path, all);
+  } catch (const ValidationError& e) {
+    // The loader marks a message about an assignment with the assignment ("--set '...'"); one of
+    // the options' is the option's.
+    for (const OptionOverride& o : options) {
+      if (e.where().file == override_mark(o.set).file) throw ValidationError(SourceMark{o.option, 0, 0}, e.problem(), e.expected());
+    }
+    throw;
+  }
+}
+
 Scenario load_scenario_text(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
   std::vector<std::string> stack{file};
   Scenario s;

@@ -23,6 +23,17 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario load_scenario_text(const std::string& text, const std::string& file,
                             const std::vector<std::string>& overrides = {});
 
+// An override that a command-line option stands for (`run --seed N`: simulation.seed=N; `live
+// --duration T`: simulation.duration=T): applied after the --set ones (it wins over them),
+// checked like them, and a message about it names the option ("--seed 1.5: error: ...") rather
+// than a --set the user did not write.
+struct OptionOverride {
+  std::string set;     // key.path=value, as --set takes it
+  std::string option;  // the option as messages name it: "--seed 1.5"
+};
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides,
+                       const std::vector<OptionOverride>& options);
+
 // The merged tree of `path` and its base chain (`base` removed), plus the files read in order.
 YamlNode load_scenario_tree(const std::string& path, std::vector<std::string>* sources = nullptr);
 // Typed reading and cross-checks of a merged tree (Scenario::resolved_yaml = emit_yaml(root)).

@@ -122,10 +122,13 @@ std::int64_t read_integer(const YamlNode& node, const std::string& path, std::in
   const std::string& s = node.scalar;
   std::int64_t value = 0;
   auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  if (s.empty() || node.quoted || ptr != s.data() + s.size() || ec != std::errc()) {
+  if (s.empty() || node.quoted || ptr != s.data() + s.size() || (ec != std::errc() && ec != std::errc::result_out_of_range)) {
     fail(node.mark, path + " = '" + s + "' is not an integer", expected);
   }
-  if (value < lo || value > hi) fail(node.mark, path + " = " + s + " is out of range", expected);
+  // Digits past 64 bits are an integer too, out of the range (it said "not an integer").
+  if (ec == std::errc::result_out_of_range || value < lo || value > hi) {
+    fail(node.mark, path + " = " + s + " is out of range", expected);
+  }
   return value;
 }
 

@@ -20,7 +20,7 @@ add_test(NAME cli_validate_accepts_repeated_sets
 # (it said "3 followers" and "1 attack interval(s)", the first platoon's and the entries as written).
 set(LINE_200KM ${PROJECT_SOURCE_DIR}/scenarios/what-if/line-200km-rbc-attack.yaml)
 add_test(NAME cli_validate_counts_every_platoon_and_every_expanded_interval
-  COMMAND ${SET_CHECK} 0 "ok (60 followers in 20 platoons, 600 s, 4 attack interval(s), 0 timeline action(s))" -
+  COMMAND ${SET_CHECK} 0 "ok (60 followers in 20 platoons, 600 s, 4 attack interval(s), 0 timeline action(s), seed 1)" -
           $<TARGET_FILE:railcosim> validate ${LINE_200KM} --set "attacks[0].target=platoon:p2")
 add_test(NAME cli_run_set_changes_the_run
   COMMAND ${SET_CHECK} 0 "${SET_OUT}/short" ${SET_OUT}/short
@@ -41,13 +41,30 @@ add_test(NAME cli_run_seed_is_in_scenario_yaml_and_its_rerun_writes_the_same_fil
           --set simulation.duration=35)
 add_test(NAME cli_run_seed_of_a_scenario_without_one_is_in_scenario_yaml
   COMMAND sh -c "mkdir -p ${SET_OUT} && sed '/^  seed:/d' ${NO_ATTACK} > ${SET_OUT}/no-seed.yaml && ! grep -q seed ${SET_OUT}/no-seed.yaml && bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/cli_seed_rerun_check.sh ${SET_OUT}/seed-created 5 $<TARGET_FILE:railcosim> ${SET_OUT}/no-seed.yaml --seed 5 --set simulation.duration=3")
-# --seed takes a whole number in [0, 2^64 - 1]: -1 wrapped to 2^64 - 1 before (issue 10).
+# --seed N is --set simulation.seed=N (given last): the file's reader, range and messages, naming
+# the option. It was CLI11's own: 017 ran seed 15 (octal), 08 was "Could not convert: --seed = 08",
+# and it took up to 2^64 - 1 where the file and a campaign's seeds stop at 2^63 - 1.
+set(SEED_RANGE "expected an integer in [0, 9223372036854775807]")
 add_test(NAME cli_run_negative_seed_exits_2_and_writes_nothing
-  COMMAND ${SET_CHECK} 2 "--seed: -1 is not a seed; expected a whole number in [0, 18446744073709551615]"
+  COMMAND ${SET_CHECK} 2 "--seed -1: error: simulation.seed = -1 is out of range; ${SEED_RANGE}"
           ${SET_OUT}/seed-negative $<TARGET_FILE:railcosim> run ${NO_ATTACK} --seed -1 --out ${SET_OUT}/seed-negative)
 add_test(NAME cli_run_non_integer_seed_exits_2_and_writes_nothing
-  COMMAND ${SET_CHECK} 2 "--seed: 1.5 is not a seed; expected a whole number in [0, 18446744073709551615]"
+  COMMAND ${SET_CHECK} 2 "--seed 1.5: error: simulation.seed = '1.5' is not an integer; ${SEED_RANGE}"
           ${SET_OUT}/seed-fraction $<TARGET_FILE:railcosim> run ${NO_ATTACK} --seed 1.5 --out ${SET_OUT}/seed-fraction)
+foreach(seed 9223372036854775808 18446744073709551615 18446744073709551616)
+  add_test(NAME cli_run_seed_${seed}_past_2_63_minus_1_exits_2_and_writes_nothing
+    COMMAND ${SET_CHECK} 2 "--seed ${seed}: error: simulation.seed = ${seed} is out of range; ${SEED_RANGE}"
+            ${SET_OUT}/seed-${seed} $<TARGET_FILE:railcosim> run ${NO_ATTACK} --seed ${seed} --out ${SET_OUT}/seed-${seed})
+endforeach()
+foreach(pair 017=17 08=8 0=0 9223372036854775807=9223372036854775807)
+  string(REPLACE "=" ";" pair ${pair})
+  list(GET pair 0 given)
+  list(GET pair 1 seed)
+  add_test(NAME cli_validate_seed_${given}_is_seed_${seed}
+    COMMAND ${SET_CHECK} 0 "0 timeline action(s), seed ${seed})" - $<TARGET_FILE:railcosim> validate ${NO_ATTACK} --seed ${given})
+endforeach()
+add_test(NAME cli_run_seed_with_leading_zeros_runs_that_decimal_seed
+  COMMAND sh -c "rm -rf ${SET_OUT}/seed-017 ${SET_OUT}/set-17 && $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/what-if/realistic-gsmr.yaml --set simulation.duration=35 --no-report --seed 017 --out ${SET_OUT}/seed-017 > /dev/null 2>&1 && $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/what-if/realistic-gsmr.yaml --set simulation.duration=35 --no-report --set simulation.seed=17 --out ${SET_OUT}/set-17 > /dev/null 2>&1 && grep -qx '  \"seed\": 17,' ${SET_OUT}/seed-017/summary.json && cmp ${SET_OUT}/seed-017/packets.csv ${SET_OUT}/set-17/packets.csv")
 # The run-size estimate (scenarios/run_estimate.h) against real runs of shipped scenarios
 # (test/scenarios/run_size_check.sh): each file within a factor 3 of the estimate, never above the bound.
 set(SIZE_CHECK bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/run_size_check.sh 3 ${PROJECT_BINARY_DIR}/test-run-size)

@@ -2,8 +2,11 @@
 // reported like the same mistake in a file, naming the argument.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
+#include <unistd.h>
 
 #include "scenarios/scenario_loader.h"
 #include "scenarios/validation_error.h"
@@ -153,6 +156,41 @@ TEST(Overrides, AMalformedAssignmentIsRejected) {
 TEST(Overrides, AValueThatIsNotYamlIsRejected) {
   const std::string e = error_of({"amets.weights=[0.5, 0.5"});
   EXPECT_EQ(e.rfind("--set 'amets.weights=[0.5, 0.5': error: YAML syntax: ", 0), 0u) << e;
+}
+
+// An option that stands for an override (`run --seed N`): applied after the --set ones, read by
+// the file's reader (decimal, [0, 2^63 - 1]), in the resolved scenario, and a message about it
+// names the option.
+TEST(Overrides, AnOptionsOverrideComesLastAndItsMessagesNameTheOption) {
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("railcosim-option-override-" + std::to_string(::getpid()) + ".yaml");
+  std::ofstream(file) << kScenario;
+  auto seed_option = [](const std::string& n) { return OptionOverride{"simulation.seed=" + n, "--seed " + n}; };
+  const Scenario s = load_scenario(file.string(), {"simulation.seed=3"}, {seed_option("08")});
+  EXPECT_EQ(s.simulation.seed, 8u);
+  EXPECT_NE(s.resolved_yaml.find("\n  seed: 08\n"), std::string::npos) << s.resolved_yaml;
+  EXPECT_EQ(load_scenario(file.string(), {}, {seed_option("017")}).simulation.seed, 17u);
+  auto message = [&](const std::string& n) {
+    try {
+      load_scenario(file.string(), {"simulation.seed=3"}, {seed_option(n)});
+    } catch (const ValidationError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string in_range = "; expected an integer in [0, 9223372036854775807]";
+  EXPECT_EQ(message("1.5"), "--seed 1.5: error: simulation.seed = '1.5' is not an integer" + in_range);
+  EXPECT_EQ(message("-1"), "--seed -1: error: simulation.seed = -1 is out of range" + in_range);
+  EXPECT_EQ(message("9223372036854775808"),
+            "--seed 9223372036854775808: error: simulation.seed = 9223372036854775808 is out of range" + in_range);
+  // A --set's own message still names the --set.
+  try {
+    load_scenario(file.string(), {"amets.rho_max=2"}, {seed_option("5")});
+    ADD_FAILURE() << "rho_max = 2 accepted";
+  } catch (const ValidationError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("--set 'amets.rho_max=2': error: ", 0), 0u) << e.what();
+  }
+  std::filesystem::remove(file);
 }
 
 }  // namespace

@@ -67,6 +67,25 @@ TEST(ScenarioValidation, AnOutOfRangeNumberIsRejected) {
             "bad.yaml:2:13: error: simulation.duration = -5 is out of range; expected a number in (0, 1e+07] (s)");
 }
 
+// An integer past 64 bits is out of the range, not "not an integer" (which it said); leading
+// zeros are decimal (the rule `run --seed` now shares).
+TEST(ScenarioValidation, AnIntegerIsDecimalAndOneTooLargeIsOutOfRange) {
+  const std::string in_range = "expected an integer in [0, 9223372036854775807]";
+  EXPECT_EQ(error_of("simulation:\n  duration: 10\n  seed: 9223372036854775808\n"),
+            "bad.yaml:3:9: error: simulation.seed = 9223372036854775808 is out of range; " + in_range);
+  EXPECT_EQ(error_of("simulation:\n  duration: 10\n  seed: 18446744073709551616\n"),
+            "bad.yaml:3:9: error: simulation.seed = 18446744073709551616 is out of range; " + in_range);
+  EXPECT_EQ(error_of("simulation:\n  duration: 10\n  seed: -99999999999999999999\n"),
+            "bad.yaml:3:9: error: simulation.seed = -99999999999999999999 is out of range; " + in_range);
+  EXPECT_EQ(error_of("simulation:\n  duration: 10\n  seed: 0x10\n"),
+            "bad.yaml:3:9: error: simulation.seed = '0x10' is not an integer; " + in_range);
+  const std::string seeded = "simulation:\n  duration: 10\n  seed: ";
+  const std::string rest = kMinimal.substr(kMinimal.find("trains:"));
+  EXPECT_EQ(load_scenario_text(seeded + "017\n" + rest, "ok.yaml").simulation.seed, 17u);
+  EXPECT_EQ(load_scenario_text(seeded + "08\n" + rest, "ok.yaml").simulation.seed, 8u);
+  EXPECT_EQ(load_scenario_text(seeded + "9223372036854775807\n" + rest, "ok.yaml").simulation.seed, 9223372036854775807u);
+}
+
 TEST(ScenarioValidation, ANonFiniteNumberIsRejected) {
   EXPECT_EQ(error_of("simulation:\n  duration: .nan\n"),
             "bad.yaml:2:13: error: simulation.duration = .nan is not a finite number; expected a number in (0, 1e+07] (s)");

@@ -17,7 +17,6 @@
 #include <charconv>
 #include <csignal>
 #include <chrono>
-#include <limits>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -71,8 +70,9 @@ const char* const kExitCodes =
     "--figures holds files --figures did not write.";
 
 int do_validate(const std::string& path, const std::vector<std::string>& overrides,
+                const std::vector<railcosim::scenarios::OptionOverride>& options,
                 const railcosim::scenarios::RunBudget& budget) {
-  const auto s = railcosim::scenarios::load_scenario(path, overrides);
+  const auto s = railcosim::scenarios::load_scenario(path, overrides, options);
   const railcosim::scenarios::RunEstimate estimate = railcosim::scenarios::estimate_run(s);
   std::cout << estimate.to_text();
   railcosim::scenarios::check_run_budget(s, estimate, budget);
@@ -84,7 +84,7 @@ int do_validate(const std::string& path, const std::vector<std::string>& overrid
   std::cout << path << ": ok (" << railcosim::scenarios::total_trains(s) - platoons << " followers";
   if (!s.platoons.empty()) std::cout << " in " << platoons << " platoons";
   std::cout << ", " << s.simulation.duration_s << " s, " << attack_intervals << " attack interval(s), "
-            << s.timeline.size() << " timeline action(s))\n";
+            << s.timeline.size() << " timeline action(s), seed " << s.simulation.seed << ")\n";
   return kOk;
 }
 
@@ -139,10 +139,12 @@ int do_gains(const std::string& path, const std::vector<std::string>& overrides,
 
 int do_figures(const std::string& dir, const std::string& out_dir);
 
-int do_run(const std::string& path, const std::vector<std::string>& overrides, railcosim::scenarios::RunOptions options,
-           const railcosim::scenarios::RunBudget& budget, const std::string& figures_dir) {
+int do_run(const std::string& path, const std::vector<std::string>& overrides,
+           const std::vector<railcosim::scenarios::OptionOverride>& option_overrides,
+           railcosim::scenarios::RunOptions options, const railcosim::scenarios::RunBudget& budget,
+           const std::string& figures_dir) {
   using namespace railcosim;
-  const scenarios::Scenario s = scenarios::load_scenario(path, overrides);
+  const scenarios::Scenario s = scenarios::load_scenario(path, overrides, option_overrides);
   scenarios::check_run_budget(s, scenarios::estimate_run(s, options.slice_s, options.slice_rows, options.write_report), budget);  // before anything is written
   if (!figures_dir.empty()) outputs::check_figures_folder(figures_dir, options.out_dir);  // before the run, not after
   // Whether a progress line is open on stderr (an error message must start on a line of its own).
@@ -296,7 +298,7 @@ int main(int argc, char** argv) {
       "override one scenario key after base: (repeatable), e.g. --set amets.rho_max=0.2 --set attacks[0].end=40; "
       "checked like the file";
   bool force = false, no_report = false, gains_json = false;
-  std::uint64_t seed = 0;
+  std::string seed;
   std::string max_output = std::to_string(railcosim::scenarios::kDefaultMaxOutputBytes >> 30) + "G";
   std::string max_memory = std::to_string(railcosim::scenarios::kDefaultMaxMemoryBytes >> 30) + "G";
   const char* const max_output_help =
@@ -307,19 +309,11 @@ int main(int argc, char** argv) {
   run->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
   run->add_option("--out,-o", out_dir, "output folder (must not exist unless --force)")->required();
   run->add_flag("--force,-f", force, "replace an existing output folder");
-  // A whole number in [0, 2^64 - 1], digits only: CLI11's own conversion let "-1" wrap to 2^64 - 1.
-  const CLI::Validator seed_check(
-      [](std::string& text) -> std::string {
-        std::uint64_t value = 0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (text.empty() || ec != std::errc() || end != text.data() + text.size()) {
-          return text + " is not a seed; expected a whole number in [0, " +
-                 std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
-        }
-        return {};
-      },
-      "SEED");
-  auto* seed_opt = run->add_option("--seed", seed, "override simulation.seed (a whole number >= 0)")->check(seed_check);
+  // --seed N is --set simulation.seed=N, given last: one reader, one range, one message for the
+  // file, --set and --seed (CLI11's own conversion read 017 as octal 15 and refused 08).
+  const char* const seed_help =
+      "the seed: --set simulation.seed=N, applied after every --set and checked like it (decimal, 0 to 2^63 - 1)";
+  auto* seed_opt = run->add_option("--seed", seed, seed_help)->type_name("N");
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
   run->add_option("--figures", run_figures_dir,
                   "also write the run's plots as figure files (as `report DIR --figures`) into this folder: new, "
@@ -362,6 +356,7 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "Check a scenario strictly without running it; writes nothing");
   validate->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
   validate->add_option("--set", overrides, set_help)->allow_extra_args(false);
+  auto* validate_seed_opt = validate->add_option("--seed", seed, seed_help)->type_name("N");
   validate->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
   validate->add_option("--max-memory", max_memory, max_memory_help)->check(check_byte_size);
   validate->footer(kExitCodes);
@@ -424,7 +419,10 @@ int main(int argc, char** argv) {
                                                *railcosim::scenarios::parse_byte_size(max_memory)};
   try {
     if (*params) return do_params(params_update);
-    if (*validate) return do_validate(scenario, overrides, budget);
+    // --seed N: simulation.seed=N, as a --set whose messages name the option.
+    std::vector<railcosim::scenarios::OptionOverride> option_overrides;
+    if (*seed_opt || *validate_seed_opt) option_overrides.push_back({"simulation.seed=" + seed, "--seed " + seed});
+    if (*validate) return do_validate(scenario, overrides, option_overrides, budget);
     if (*gains) return do_gains(scenario, overrides, gains_json);
     if (*report) return *figures_opt ? do_figures(report_dir, figures_dir) : do_report(report_dir);
     if (*merge) return railcosim::cli::do_merge(merge_out, merge_inputs);
@@ -439,10 +437,9 @@ int main(int argc, char** argv) {
     options.out_dir = out_dir;
     options.force = force;
     options.write_report = !no_report;
-    // In the scenario, not beside it: the run folder's scenario.yaml then reruns the run.
-    if (*seed_opt) overrides.push_back("simulation.seed=" + std::to_string(seed));
     options.command_line.assign(argv, argv + argc);  // recorded in summary.json
-    return do_run(scenario, overrides, options, budget, run_figures_dir);
+    // The seed in the scenario, not beside it: the run folder's scenario.yaml then reruns the run.
+    return do_run(scenario, overrides, option_overrides, options, budget, run_figures_dir);
   } catch (const railcosim::scenarios::ValidationError& e) {
     std::cerr << e.what() << "\n";
     return kInvalid;
