@@ -35,10 +35,12 @@ LiveResult live_run(const fs::path& out, std::optional<std::uint32_t> external =
   o.out_dir = out.string();
   o.write_report = false;
   o.force = true;
+  // As `railcosim live no-attack.yaml --duration 1 [--external N]` (LiveOptions has no duration
+  // of its own; the external controller needs controller.hold: sampled, which this sets).
   LiveScenario s = load_live_scenario((kSource / "scenarios/paper/no-attack.yaml").string(), {}, 1.0, external);
   LiveOptions l;
   l.external = external;
-  l.notes = std::move(s.notes);
+  l.notes = s.notes;
   return run_live(std::move(s.scenario), o, l);
 }
 
