@@ -453,7 +453,7 @@ RunFolder read_run_folder(const std::string& dir_text) {
   ReportSeries& data = folder.series;
   data = ReportSeries(trains_of(record));
   const fs::path ts = dir / "timeseries.csv", ev = dir / "events.csv", pk = dir / "packets.csv";
-  // A file summary.json lists must be there (a folder written before `files` lists none).
+  // A file summary.json lists in `files` must be there.
   for (const std::string& f : record.files) {
     if (f != "timeseries.csv" && f != "events.csv" && f != "packets.csv") continue;
     std::error_code ec;

@@ -33,8 +33,6 @@ namespace railcosim::outputs {
 namespace {
 namespace fs = std::filesystem;
 
-constexpr const char* kMarker = kRunFolderMarker;
-
 // What is at a path, without following a symbolic link. Throws WriteError if it cannot be told.
 fs::file_status status_of(const fs::path& p) {
   std::error_code ec;
@@ -49,8 +47,6 @@ bool is_empty_folder(const fs::path& p) {
   std::error_code ec;
   return fs::is_empty(p, ec) && !ec;
 }
-
-bool has_marker(const fs::path& dir) { return has_run_folder_marker(dir); }
 
 const char* kind_of(const fs::file_status& s) {
   switch (s.type()) {
@@ -70,7 +66,7 @@ void check_replaceable(const fs::path& out, bool force, const std::string& note,
   if (!fs::exists(s)) return;
   if (!force) throw OutputExistsError(note + "output folder " + out.string() + " already exists; use --force to replace it");
   const std::string only = "; --force replaces only a folder written by railcosim run (one holding " +
-                           std::string(kMarker) + ")";
+                           std::string(kRunFolderMarker) + ")";
   if (fs::is_symlink(s)) {
     throw OutputExistsError(out.string() + " is a symbolic link" + only + "; give --out the folder itself");
   }
@@ -80,8 +76,8 @@ void check_replaceable(const fs::path& out, bool force, const std::string& note,
     throw OutputExistsError(out.string() + " is a campaign folder (it holds campaign.sqlite), not a run folder" + only);
   }
   if (is_empty_folder(out)) return;
-  if (!has_marker(out)) {
-    throw OutputExistsError(out.string() + " exists and is not a run folder (no " + kMarker + " in it)" + only +
+  if (!has_run_folder_marker(out)) {
+    throw OutputExistsError(out.string() + " exists and is not a run folder (no " + kRunFolderMarker + " in it)" + only +
                             "; remove it yourself or choose another --out");
   }
   // The folder is replaced as a whole: what the user added to it would go with it.
@@ -127,7 +123,7 @@ void check_not_campaign_run(const fs::path& out) {
 void remove_leftover(const fs::path& p) {
   const fs::file_status s = status_of(p);
   if (!fs::exists(s)) return;
-  if (!fs::is_directory(s) || !(has_marker(p) || is_empty_folder(p))) {
+  if (!fs::is_directory(s) || !(has_run_folder_marker(p) || is_empty_folder(p))) {
     throw OutputExistsError(p.string() + " is in the way and was not written by railcosim run; remove it yourself");
   }
   std::error_code ec;
@@ -230,7 +226,7 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
   RunRecord record;
   try {
     try {
-      write_file_atomically((tmp / kMarker).string(),
+      write_file_atomically((tmp / kRunFolderMarker).string(),
                             hooks.campaign_run
                                 ? std::string("railcosim run folder, kept by a campaign, written by railcosim ") +
                                       railcosim_version() +
