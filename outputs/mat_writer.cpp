@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -25,8 +26,16 @@ namespace fs = std::filesystem;
 
 // matio reports through a process-wide log function (stderr by default); ours keeps the last
 // message of this thread for the WriteError instead. Installed once (the pointer never changes).
+// While a file is read back (verify), every error or warning is kept as well: matio's reader
+// goes on past a damaged variable and says so only there.
 thread_local std::string matio_message;
-void capture_matio_log(int, char* message) { matio_message = message ? message : ""; }
+thread_local std::string* matio_complaints = nullptr;
+void capture_matio_log(int level, char* message) {
+  matio_message = message ? message : "";
+  if (matio_complaints != nullptr && level <= MATIO_LOG_LEVEL_WARNING && matio_complaints->empty()) {
+    *matio_complaints = matio_message;
+  }
+}
 void install_matio_log() {
   static std::once_flag once;
   std::call_once(once, [] { matio().LogInitFunc("railcosim", capture_matio_log); });
@@ -290,17 +299,66 @@ class MatFile {
   int written_ = 0;
 };
 
-// Reads the file's variable list back: a write that failed without telling (a short write
-// matio did not check) shows as a damaged or short file here.
+// MAT v5's layout, walked by hand: after the 128-byte header, one tagged element per variable
+// (miCOMPRESSED: type 15, then its size in bytes; the zlib stream follows, unpadded), ending
+// exactly at the end of the file. matio does not check every write (its element sizes are filled
+// in by a seek back, its stdio buffers flushed unchecked) nor, when reading, that an element ends
+// inside the file: a file cut short by a full disk or a file size limit can still open, list its
+// variables and even read them, matio only logging the damage. Returns what is wrong, or "".
+std::string layout_problem(const std::string& path, int variables) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return std::strerror(errno);
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(f, std::fclose);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (ec) return ec.message();
+  char header[128];
+  if (std::fread(header, 1, sizeof header, f) != sizeof header) return "shorter than its 128-byte header";
+  if (header[126] != 'I' || header[127] != 'M') return "not a MAT v5 file of this byte order";
+  std::uintmax_t at = sizeof header;
+  int elements = 0;
+  while (at < size) {
+    std::uint32_t tag[2];
+    if (size - at < sizeof tag || std::fseek(f, static_cast<long>(at), SEEK_SET) != 0 ||
+        std::fread(tag, 1, sizeof tag, f) != sizeof tag) {
+      return "a variable's tag is cut off at byte " + std::to_string(at);
+    }
+    if (tag[0] != 15 || tag[1] == 0) {
+      return "variable " + std::to_string(elements + 1) + " at byte " + std::to_string(at) +
+             " is not a non-empty compressed element (type " + std::to_string(tag[0]) + ", " + std::to_string(tag[1]) + " bytes)";
+    }
+    if (tag[1] > size - at - sizeof tag) {
+      return "variable " + std::to_string(elements + 1) + " ends past the end of the file (" + std::to_string(size) + " bytes)";
+    }
+    at += sizeof tag + tag[1];
+    ++elements;
+  }
+  if (elements != variables) {
+    return std::to_string(elements) + " of " + std::to_string(variables) + " variables read back";
+  }
+  return "";
+}
+
+// Reads the file back: its layout (above), then every variable in full (inflated), so that a
+// write that failed without telling shows here.
 void verify(const std::string& path, int variables) {
+  if (const std::string problem = layout_problem(path, variables); !problem.empty()) {
+    throw WriteError("cannot write " + path + ": it does not read back whole (a write failed that libmatio did not report): " + problem);
+  }
+  std::string complaint;
+  matio_complaints = &complaint;
+  struct Reset {
+    ~Reset() { matio_complaints = nullptr; }
+  } reset;
   mat_t* mat = matio().Open(path.c_str(), MAT_ACC_RDONLY);
   if (!mat) throw WriteError("cannot write " + path + ": it cannot be read back");
   int n = 0;
-  while (matvar_t* v = matio().VarReadNextInfo(mat)) {
+  while (matvar_t* v = matio().VarReadNext(mat)) {
     matio().VarFree(v);
     ++n;
   }
   matio().Close(mat);
+  if (!complaint.empty()) throw WriteError("cannot write " + path + ": it does not read back whole (a write failed that libmatio did not report): " + complaint);
   if (n != variables) {
     throw WriteError("cannot write " + path + ": " + std::to_string(n) + " of " + std::to_string(variables) +
                      " variables read back");

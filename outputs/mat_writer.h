@@ -26,8 +26,9 @@
 // DETERMINISM. A fixed header text (no date), so the same run gives the same bytes (summary's
 // wall_time_s and command_line aside, as in summary.json).
 //
-// ERRORS. Written as results.mat.tmp and renamed; any failure (matio's message included) throws
-// WriteError naming the file and leaves no results.mat or .tmp behind.
+// ERRORS. Written as results.mat.tmp, read back whole (its element layout, then every variable
+// inflated: matio does not check all its writes) and renamed; any failure (matio's message
+// included) throws WriteError naming the file and leaves no results.mat or .tmp behind.
 #include <string>
 
 #include <nlohmann/json.hpp>

@@ -21,7 +21,7 @@ MatioLibrary load() {
   library.resolve(m.VarSetStructFieldByIndex, "Mat_VarSetStructFieldByIndex");
   library.resolve(m.VarSetCell, "Mat_VarSetCell");
   library.resolve(m.VarWrite, "Mat_VarWrite");
-  library.resolve(m.VarReadNextInfo, "Mat_VarReadNextInfo");
+  library.resolve(m.VarReadNext, "Mat_VarReadNext");
   library.resolve(m.VarFree, "Mat_VarFree");
   return m;
 }

@@ -18,7 +18,7 @@ struct MatioLibrary {
   decltype(&Mat_VarSetStructFieldByIndex) VarSetStructFieldByIndex;
   decltype(&Mat_VarSetCell) VarSetCell;
   decltype(&Mat_VarWrite) VarWrite;
-  decltype(&Mat_VarReadNextInfo) VarReadNextInfo;
+  decltype(&Mat_VarReadNext) VarReadNext;
   decltype(&Mat_VarFree) VarFree;
 };
 

@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 #include <matio.h>
 #include <pcap/pcap.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -500,6 +503,86 @@ TEST(MatExport, AWriteErrorIsAWriteErrorNamingTheFileAndLeavesNothing) {
   }
   EXPECT_FALSE(fs::exists(fs::symlink_status(dir / "results.mat.tmp")));
   EXPECT_FALSE(fs::exists(dir / "results.mat"));
+}
+
+// Every variable of a .mat file read in full (inflated), with matio's complaints while reading.
+struct MatReadBack {
+  int variables = 0;
+  std::string complaints;
+};
+thread_local std::string* mat_complaints = nullptr;
+MatReadBack read_mat_fully(const fs::path& path) {
+  MatReadBack r;
+  Mat_LogInitFunc("exports_test", [](int level, char* message) {
+    if (mat_complaints != nullptr && level <= MATIO_LOG_LEVEL_WARNING) *mat_complaints += std::string(message) + "\n";
+  });
+  mat_complaints = &r.complaints;
+  if (mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY)) {
+    while (matvar_t* v = Mat_VarReadNext(mat)) {
+      Mat_VarFree(v);
+      ++r.variables;
+    }
+    Mat_Close(mat);
+  } else {
+    r.complaints += "cannot open\n";
+  }
+  mat_complaints = nullptr;
+  return r;
+}
+
+// A file size limit anywhere in the file: the write fails (exit 1, nothing left) or results.mat is
+// whole. matio does not check every write: with the limit inside its last compressed variable, a
+// 4096-byte file whose element size was never filled in was committed with exit 0 (the check read
+// only the variables' headers).
+TEST(MatExport, AFileSizeLimitAnywhereGivesAnErrorOrAWholeFile) {
+  const fs::path dir = kWork / "mat-fsize";
+  const nlohmann::ordered_json summary = nlohmann::ordered_json::parse(slurp(shared_run() / "summary.json"));
+  std::uintmax_t whole = 0;
+  {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    write_results_mat(dir.string(), summary);
+    whole = fs::file_size(dir / "results.mat");
+  }
+  ASSERT_GT(whole, 4096u);
+  int failed = 0;
+  for (std::uintmax_t limit = 512; limit <= whole + 512; limit += 256) {
+    SCOPED_TRACE("limit " + std::to_string(limit) + " of " + std::to_string(whole) + " bytes");
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::fflush(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      ::signal(SIGXFSZ, SIG_IGN);
+      const rlimit l{limit, limit};
+      int code = ::setrlimit(RLIMIT_FSIZE, &l) == 0 ? 0 : 3;
+      try {
+        if (code == 0) write_results_mat(dir.string(), summary);
+      } catch (const WriteError& e) {
+        std::ofstream(dir / "message") << e.what();
+        code = 1;
+      } catch (...) {
+        code = 2;
+      }
+      ::_exit(code);
+    }
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status)) << status;
+    if (WEXITSTATUS(status) == 1) {
+      ++failed;
+      EXPECT_NE(slurp(dir / "message").find((dir / "results.mat").string()), std::string::npos);
+      EXPECT_FALSE(fs::exists(dir / "results.mat"));
+      EXPECT_FALSE(fs::exists(dir / "results.mat.tmp"));
+      continue;
+    }
+    ASSERT_EQ(WEXITSTATUS(status), 0);
+    const MatReadBack back = read_mat_fully(dir / "results.mat");
+    EXPECT_EQ(back.variables, 1);
+    EXPECT_EQ(back.complaints, "");
+    EXPECT_EQ(fs::file_size(dir / "results.mat"), whole);
+  }
+  EXPECT_GT(failed, 0);
 }
 
 TEST(MatExport, KeysThatAreNotMatlabNamesAreMadeOne) {
