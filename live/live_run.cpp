@@ -16,6 +16,7 @@
 #include "live/live_network.h"
 #include "live/pacer.h"
 #include "outputs/output_writer.h"
+#include "outputs/run_folder_marker.h"
 #include "scenarios/simulation.h"
 
 namespace railcosim::live {
@@ -351,7 +352,22 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
       fl->finish();
     }
     std::error_code e;
-    if (created_out) fs::remove_all(out_dir, e);  // only what this run created
+    // Only what this run created: a file the user put into DIR meanwhile (the commit refuses
+    // then) stays, and so does DIR with it.
+    if (created_out) {
+      const std::vector<std::string> theirs = outputs::foreign_entries(out_dir, e);
+      if (!e && theirs.empty()) {
+        fs::remove_all(out_dir, e);
+      } else if (!e) {
+        std::vector<fs::path> ours;
+        for (fs::directory_iterator it(out_dir, e), end; !e && it != end; it.increment(e)) {
+          std::string name = it->path().filename().string();
+          if (fs::is_directory(it->symlink_status(e))) name += "/";  // as foreign_entries names a folder
+          if (std::find(theirs.begin(), theirs.end(), name) == theirs.end()) ours.push_back(it->path());
+        }
+        for (const fs::path& p : ours) fs::remove_all(p, e);
+      }
+    }
     rethrow_interruption(std::current_exception());
     throw;
   }

@@ -59,6 +59,15 @@ const char* kind_of(const fs::file_status& s) {
   }
 }
 
+// The refusal of a run folder `out` holding `foreign` (foreign_entries).
+OutputExistsError holds_foreign(const fs::path& out, const std::vector<std::string>& foreign, bool campaign_run) {
+  return OutputExistsError(out.string() + " holds " + few_of(foreign) + ", which railcosim does not write; " +
+                           (campaign_run ? "the campaign replaces the folder of a run it has not recorded as a whole "
+                                           "and would delete them: move them out of " + out.string()
+                                         : "--force replaces a run folder as a whole and would delete them: move "
+                                           "them out of " + out.string() + ", or choose another --out"));
+}
+
 // Throws OutputExistsError unless `out` is absent, or (with force) an empty folder or one railcosim
 // run wrote holding nothing but railcosim's own entries (foreign_entries). Nothing is touched.
 void check_replaceable(const fs::path& out, bool force, const std::string& note, bool campaign_run) {
@@ -83,13 +92,7 @@ void check_replaceable(const fs::path& out, bool force, const std::string& note,
   // The folder is replaced as a whole: what the user added to it would go with it.
   const std::vector<std::string> foreign = foreign_entries(out, ec);
   if (ec) throw WriteError("cannot read the output folder " + out.string() + ": " + ec.message());
-  if (!foreign.empty()) {
-    throw OutputExistsError(out.string() + " holds " + few_of(foreign) + ", which railcosim does not write; " +
-                            (campaign_run ? "the campaign replaces the folder of a run it has not recorded as a whole "
-                                            "and would delete them: move them out of " + out.string()
-                                          : "--force replaces a run folder as a whole and would delete them: move "
-                                            "them out of " + out.string() + ", or choose another --out"));
-  }
+  if (!foreign.empty()) throw holds_foreign(out, foreign, campaign_run);
 }
 
 // Throws OutputExistsError if `out` is, or is inside, the runs/ folder of a campaign: DIR/runs
@@ -282,9 +285,22 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
     // 4. The commit (docs/outputs.md): at every moment a complete folder is at out, or at old
     // with nothing at out (then the next run puts it back, step 3).
     auto step = [&](int k) {
+      if (hooks.commit_step) hooks.commit_step(k);
       if (options.kill_at_commit_step == k) std::raise(SIGKILL);
     };
+    // The folder at out may have changed while the run went (a file of the user's put into it, a
+    // folder made where there was none): checked again, so that nothing of theirs is replaced.
+    // What is there now is replaced only if --force could replace it (with or without --force:
+    // `live` makes out early, marked, when it is new).
+    auto changed_meanwhile = [&](const OutputExistsError& e) {
+      return OutputExistsError(std::string(e.what()) + " (found when the run had finished: its results were not written)");
+    };
     step(1);
+    try {
+      check_replaceable(out, true, "", hooks.campaign_run);
+    } catch (const OutputExistsError& e) {
+      throw changed_meanwhile(e);
+    }
     const bool replacing = fs::exists(status_of(out));
     if (replacing) rename_or_throw(out, old);
     step(2);
@@ -295,7 +311,18 @@ RunRecord run_scenario(const scenarios::Scenario& scenario, const scenarios::Run
       throw WriteError("cannot rename " + tmp.string() + " to " + out.string() + ": " + ec.message());
     }
     step(3);
-    if (replacing) fs::remove_all(old, ec);  // a failure leaves garbage the next run removes
+    if (replacing) {
+      // Once more right before the removal (a shell whose working folder was out writes into old
+      // now): anything of the user's there puts the old folder back, whole, and the new one goes.
+      const std::vector<std::string> foreign = foreign_entries(old, ec);
+      if (ec || !foreign.empty()) {
+        rename_or_throw(out, tmp);  // a kill between these two renames: the next run restores old
+        rename_or_throw(old, out);
+        if (ec) throw WriteError("cannot read the output folder " + old.string() + ": " + ec.message());
+        throw changed_meanwhile(holds_foreign(out, foreign, hooks.campaign_run));
+      }
+      fs::remove_all(old, ec);  // a failure leaves garbage the next run removes
+    }
     step(4);
   } catch (...) {
     std::error_code ec;

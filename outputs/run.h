@@ -19,7 +19,8 @@ namespace railcosim::outputs {
 
 // out_dir exists and RunOptions::force is not set, or it is not a folder --force may replace (not
 // a run folder, or one holding entries railcosim does not write: outputs/run_folder_marker.h).
-// Thrown before anything runs.
+// Thrown before anything runs, and again at the commit if out_dir changed so meanwhile (a file
+// put into it during the run): then the old folder stays as it is and the new one is removed.
 class OutputExistsError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -49,6 +50,10 @@ struct RunHooks {
   // Called after the simulation, before the report and summary.json: may write files into
   // tmp_dir, add their names to record.files and fill record.live.
   std::function<void(const std::string& tmp_dir, RunRecord& record)> before_commit;
+  // Tests: called at each step k = 1..4 of the final commit (docs/outputs.md "Commit"), before
+  // RunOptions::kill_at_commit_step's kill: 1 before out is checked again and renamed, 3 after the
+  // new folder is in place and before the old one is checked again and removed.
+  std::function<void(int step)> commit_step;
   // Set by a campaign for the runs it keeps (DIR/runs/NNNNNN). A campaign's database refers to
   // its run folders by their place, so any other --out at or under DIR/runs/ (DIR holding
   // campaign.sqlite), existing or not, is refused with OutputExistsError, --force or not.

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -74,6 +75,33 @@ TEST(LiveFolder, LiveForceReplacesALiveRunFolderButNotOneHoldingAFileOfTheUsers)
   EXPECT_EQ(slurp(out / "notes.txt"), "mine\n");
   EXPECT_EQ(slurp(out / "live.json"), live_json);
   EXPECT_FALSE(fs::exists(d / ".live.partial"));
+}
+
+// A new DIR is made as the live run starts (endpoints.json in it): a file the user puts there
+// meanwhile makes the commit refuse, and the run removes only its own files, not the user's.
+TEST(LiveFolder, AFileTheUserPutsIntoANewLiveFolderDuringTheRunStays) {
+  const TempDir d("railcosim-live-folder-");
+  const fs::path out = d / "live";
+  scenarios::RunOptions o;
+  o.out_dir = out.string();
+  o.write_report = false;
+  LiveScenario s = load_live_scenario((kSource / "scenarios/paper/no-attack.yaml").string(), {}, 1.0, {});
+  LiveOptions l;
+  l.notes = s.notes;
+  l.on_endpoints = [&](const std::string&) { std::ofstream(out / "notes.txt") << "mine\n"; };
+  try {
+    run_live(std::move(s.scenario), o, l);
+    ADD_FAILURE() << "the live run replaced a folder holding the user's notes.txt";
+  } catch (const outputs::OutputExistsError& e) {
+    EXPECT_NE(std::string(e.what()).find(out.string() + " holds notes.txt, which railcosim does not write"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(slurp(out / "notes.txt"), "mine\n");
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(d.path)) names.insert(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(out)) names.insert("live/" + e.path().filename().string());
+  EXPECT_EQ(names, (std::set<std::string>{"live", ".live.lock", "live/notes.txt"}));
 }
 
 }  // namespace

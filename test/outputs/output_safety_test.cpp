@@ -442,6 +442,49 @@ TEST(RunFolderCommit, AKillBetweenTheRenamesIsRestoredByARunWithoutForce) {
   EXPECT_FALSE(fs::exists(dir / ".run.old"));
 }
 
+// What the user puts at --out while the run goes, after the check before it, is never deleted:
+// the commit checks again, before the folder there is renamed away (step 1) and before the old
+// folder is removed (step 3, into .DIR.old: a shell whose working folder is DIR). Refused as
+// before the run (exit 3), the old folder whole and back in place, nothing of the new one left.
+TEST(RunFolderCommit, WhatTheUserPutsAtOutDuringTheRunIsNeverDeleted) {
+  struct Case {
+    const char* name;
+    int step;
+    bool force;
+    const char* says;
+  };
+  for (const Case c : {Case{"a file in the run folder", 1, true, " holds mine.txt, which railcosim does not write"},
+                       Case{"a file in the old folder", 3, true, " holds mine.txt, which railcosim does not write"},
+                       Case{"a folder of the user's made at a new --out", 1, false,
+                            " exists and is not a run folder (no .railcosim-run in it)"}}) {
+    SCOPED_TRACE(c.name);
+    const fs::path dir = fresh("commit-check-again");
+    const fs::path out = dir / "run";
+    if (c.force) run_scenario(seeded(1), options(out));  // the old folder
+    RunHooks hooks;
+    hooks.commit_step = [&](int k) {
+      if (k != c.step) return;
+      if (!c.force) fs::create_directory(out);
+      std::ofstream(k == 3 ? dir / ".run.old" / "mine.txt" : out / "mine.txt") << "not railcosim's\n";
+    };
+    try {
+      run_scenario(seeded(2), options(out, c.force), hooks);
+      ADD_FAILURE() << "the run replaced " << out;
+    } catch (const OutputExistsError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(out.string() + c.says), std::string::npos) << m;
+      EXPECT_NE(m.find("(found when the run had finished: its results were not written)"), std::string::npos) << m;
+    }
+    EXPECT_EQ(slurp(out / "mine.txt"), "not railcosim's\n");
+    if (c.force) {
+      EXPECT_EQ(complete_run_seed(out), 1u);
+    } else {
+      EXPECT_EQ(listing(out), (std::set<std::string>{"mine.txt"}));
+    }
+    EXPECT_EQ(listing(dir), (std::set<std::string>{"run", ".run.lock"}));
+  }
+}
+
 TEST(RunFolderCommit, AHiddenFolderThatRailcosimDidNotWriteIsNeverDeleted) {
   const fs::path dir = fresh("foreign-partial");
   fs::create_directory(dir / ".run.partial");
