@@ -1,6 +1,7 @@
 #include "outputs/buffered_file.h"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -81,6 +82,10 @@ void BufferedFile::FdBuf::close() {
   if (::close(fd) != 0) throw_write_error("write", path_, errno);  // e.g. a deferred error of NFS
 }
 
+void BufferedFile::FdBuf::set_permissions(std::filesystem::perms mode) {
+  if (::fchmod(fd_, static_cast<mode_t>(mode)) != 0) throw_write_error("set the mode of", path_, errno);
+}
+
 BufferedFile::BufferedFile(std::string path, std::size_t buffer_bytes)
     : path_(std::move(path)), tmp_(path_ + ".tmp"), buf_(tmp_, buffer_bytes), out_(&buf_) {
   // The streambuf throws WriteError; with badbit in the mask the stream rethrows it unchanged.
@@ -92,6 +97,8 @@ BufferedFile::~BufferedFile() {
   std::error_code ec;
   std::filesystem::remove(tmp_, ec);
 }
+
+void BufferedFile::set_permissions(std::filesystem::perms mode) { buf_.set_permissions(mode); }
 
 void BufferedFile::commit() {
   buf_.close();

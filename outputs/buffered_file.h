@@ -4,6 +4,7 @@
 // Every write is checked: the first one that fails (disk full, file size limit — the CLI ignores
 // SIGXFSZ so that it is an EFBIG error, not a kill —, I/O error) throws a WriteError naming the
 // file and the reason, out of whatever `stream() << ...` was writing.
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -32,6 +33,9 @@ class BufferedFile {
 
   // Writes that fail throw WriteError (the stream's exceptions() include badbit).
   std::ostream& stream() { return out_; }
+  // Gives the temporary file exactly `mode` (fchmod(2) on the open file, no umask), so that the
+  // rename of commit() stays the last step. Throws WriteError.
+  void set_permissions(std::filesystem::perms mode);
   // Flushes, closes (both checked) and renames. Throws WriteError.
   void commit();
   const std::string& path() const { return path_; }
@@ -43,6 +47,7 @@ class BufferedFile {
     FdBuf(const std::string& path, std::size_t buffer_bytes);
     ~FdBuf() override;
     void close();  // flush and close, checked
+    void set_permissions(std::filesystem::perms mode);  // fchmod, checked
    protected:
     int_type overflow(int_type c) override;
     int sync() override;

@@ -40,10 +40,12 @@ void write_events_csv(const scenarios::Simulation& sim, std::ostream& out) {
   csv.finish();
 }
 
-void write_file_atomically(const std::string& path, const std::string& text) {
+void write_file_atomically(const std::string& path, const std::string& text,
+                           std::optional<std::filesystem::perms> mode) {
   // BufferedFile checks every write and the close, and removes path.tmp if anything fails.
   BufferedFile file(path, std::min<std::size_t>(text.size() + 1, std::size_t{1} << 16));
   file.stream() << text;
+  if (mode) file.set_permissions(*mode);
   file.commit();
 }
 

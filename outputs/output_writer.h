@@ -8,7 +8,9 @@
 // A normal run streams the CSV files while it goes (outputs/run_streams.h). These functions write
 // them from a Simulation that kept its tables in memory (run() without after_slice), through the
 // same formatting code (outputs/csv_streams.h): tests and golden traces use them.
+#include <filesystem>
 #include <iosfwd>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -25,7 +27,9 @@ void write_packets_csv(const scenarios::Simulation& simulation, std::ostream& ou
 void write_events_csv(const scenarios::Simulation& simulation, std::ostream& out);
 
 // Writes `text` to `path` atomically (path.tmp, then rename; path.tmp is removed if anything
-// fails). Throws WriteError naming the file and the reason.
-void write_file_atomically(const std::string& path, const std::string& text);
+// fails). Throws WriteError naming the file and the reason. With `mode`, the file gets exactly
+// that mode, set on path.tmp before the rename: a failure to set it leaves `path` as it was.
+void write_file_atomically(const std::string& path, const std::string& text,
+                           std::optional<std::filesystem::perms> mode = std::nullopt);
 
 }  // namespace railcosim::outputs

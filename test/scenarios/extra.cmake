@@ -28,9 +28,12 @@ add_test(NAME cli_run_set_changes_the_run
           --no-report --out ${SET_OUT}/short)
 add_test(NAME cli_params_prints_the_declared_tables
   COMMAND ${SET_CHECK} 0 "| `rho_max` | – | `0.3` | (0, 1] |" - $<TARGET_FILE:railcosim> params --markdown)
+# no_chmod runs a command with mode changes failing (a seccomp filter), as some file systems do.
+add_executable(no_chmod ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/no_chmod/no_chmod.cpp)
+target_link_libraries(no_chmod PRIVATE railcosim_warnings)
 add_test(NAME cli_params_update_writes_whole_or_not_at_all_and_refuses_bad_markers
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/cli_params_update_check.sh $<TARGET_FILE:railcosim>
-          ${PROJECT_SOURCE_DIR}/docs/scenarios.md ${PROJECT_BINARY_DIR}/test-cli-params-update)
+          ${PROJECT_SOURCE_DIR}/docs/scenarios.md ${PROJECT_BINARY_DIR}/test-cli-params-update $<TARGET_FILE:no_chmod>)
 # A run folder's scenario.yaml is the scenario that ran, its seed included (it said the file's
 # seed, so that rerunning it ran another one): --seed is in it, after any --set of the seed, also
 # where the file gives no seed; and the rerun of a copy writes the same files.

@@ -225,12 +225,11 @@ int do_params(const std::string& update_file) {
   if (!problems.empty()) return kInvalid;  // nothing written
   const std::string updated = railcosim::scenarios::update_parameter_tables(text.str());
   if (updated != text.str()) {
-    // Through a symbolic link to its file, written whole and renamed (a failure leaves the
-    // document as it was), with the document's permissions.
+    // Through a symbolic link to its file, written whole with the document's permissions (set
+    // on the temporary) and renamed last: a failure leaves the document as it was.
     const std::filesystem::path target = std::filesystem::canonical(update_file);
     const std::filesystem::perms mode = std::filesystem::status(target).permissions();
-    railcosim::outputs::write_file_atomically(target.string(), updated);
-    std::filesystem::permissions(target, mode);
+    railcosim::outputs::write_file_atomically(target.string(), updated, mode);
   }
   std::cout << update_file << (updated == text.str() ? ": up to date\n" : ": tables updated\n");
   return kOk;
