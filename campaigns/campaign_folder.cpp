@@ -98,7 +98,8 @@ CampaignFolder::CampaignFolder(const std::string& dir) : dir_(dir) {
 bool is_campaign_folder_locked(const std::string& dir) {
   const int fd = ::open((fs::path(dir) / kLock).c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return false;
-  const bool locked = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  // Exclusive: refused by any other holder, a reader's shared lock (a merge) as a writer's.
+  const bool locked = ::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK;
   ::close(fd);  // drops the probe's own lock, if it got one
   return locked;
 }

@@ -58,8 +58,8 @@ class CampaignFolderLock {
 // from run folders by it).
 bool is_campaign_folder(const std::string& dir);
 
-// True if another process holds DIR/.lock (a campaign or a report writing DIR, a merge reading
-// it). Creates nothing: false if DIR/.lock does not exist.
+// True if another process holds DIR/.lock, exclusively or shared (a campaign or a report writing
+// DIR, a merge reading it). Creates nothing: false if DIR/.lock does not exist.
 bool is_campaign_folder_locked(const std::string& dir);
 
 }  // namespace railcosim::campaigns

@@ -185,7 +185,7 @@ if command -v flock >/dev/null; then
   contains "names the shard" "$T/out" "railcosim: another railcosim process is writing $T/s2 ($T/s2/.lock is locked); merge it when it has finished"
   ls -a "$T" | grep -q 'm3' && { echo "FAIL: a refused merge left $(ls -a "$T" | grep m3)"; fail=1; }
   "$R" merge "$T/s2" "$T/s1" >"$T/out" 2>&1; expect "merge into a campaign folder in use" 3 $?
-  contains "says OUT is in use" "$T/out" "railcosim: another railcosim process is writing $T/s2 ($T/s2/.lock is locked); merge writes a new folder"
+  contains "says OUT is in use" "$T/out" "railcosim: another railcosim process is using $T/s2 ($T/s2/.lock is locked); merge writes a new folder"
   kill $holder; wait $holder 2>/dev/null
   # Readers share: a merge holds its shards' .lock shared (here: another merge), so a second merge
   # of the same shards goes on, while a campaign cannot start on one meanwhile.
@@ -193,6 +193,9 @@ if command -v flock >/dev/null; then
   until ! flock -n "$T/s2/.lock" true; do sleep 0.05; done
   "$R" merge "$T/m3" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge of a shard another merge reads" 0 $?
   "$R" campaign "$T/c.yaml" --out "$T/s2" --shard 2/2 >"$T/out" 2>&1; expect "campaign on a shard a reader holds" 3 $?
+  # An OUT that a merge reads is in use as well (a shared probe took it for a folder that merely exists).
+  "$R" merge "$T/s2" "$T/s1" >"$T/out" 2>&1; expect "merge into a campaign folder a reader holds" 3 $?
+  contains "says OUT is in use" "$T/out" "railcosim: another railcosim process is using $T/s2 ($T/s2/.lock is locked); merge writes a new folder"
   kill $holder; wait $holder 2>/dev/null
 fi
 

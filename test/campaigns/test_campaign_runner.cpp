@@ -1,6 +1,8 @@
 // The campaign runner end to end: determinism across thread counts and shards, failed points,
 // resume, refusals, kill -9 at random moments, shared gain syntheses.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -188,6 +190,31 @@ TEST(CampaignRunner, RefusesAFolderThatIsNotACampaignsAndOneInUse) {
   EXPECT_THROW(run_campaign(file, options_for(dir / "campaign.yaml", 1)), NotACampaignFolderError);
   const CampaignFolder held((dir / "busy").string());
   EXPECT_THROW(run_campaign(file, options_for(dir / "busy", 1)), CampaignBusyError);
+}
+
+// DIR is in use while any other holder has DIR/.lock: a campaign or a report writing it
+// (exclusive), or a merge reading it (shared), which the probe, itself shared, took for none.
+TEST(CampaignFolderLock, IsLockedWhileAnotherHolderHasTheLockSharedOrExclusive) {
+  const fs::path dir = fresh_dir("folder-locked");
+  EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
+  EXPECT_FALSE(fs::exists(dir / ".lock"));  // the probe creates nothing
+  write_file(dir / ".lock", "");
+  EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
+  for (const int how : {LOCK_SH, LOCK_EX}) {
+    SCOPED_TRACE(how == LOCK_SH ? "shared" : "exclusive");
+    // Another open file description: to flock(2), another holder, as another process would be.
+    const int fd = ::open((dir / ".lock").c_str(), O_RDONLY | O_CLOEXEC);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, how | LOCK_NB), 0);
+    EXPECT_TRUE(is_campaign_folder_locked(dir.string()));
+    ::close(fd);
+    EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
+  }
+  {
+    const CampaignFolderLock reader(dir.string(), "busy", CampaignFolderLock::Mode::shared);  // as merge holds an input
+    EXPECT_TRUE(is_campaign_folder_locked(dir.string()));
+  }
+  EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
 }
 
 // A campaign.sqlite that is not a campaign database or is damaged makes DIR not a campaign

@@ -141,7 +141,8 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
   if (!target.has_filename() && target.has_parent_path()) target = target.parent_path();  // "out/"
   auto refuse_existing_out = [&] {
     if (campaigns::is_campaign_folder(target.string()) && campaigns::is_campaign_folder_locked(target.string())) {
-      throw campaigns::CampaignBusyError("another railcosim process is writing " + out_dir + " (" +
+      // Held by a writer (campaign, report) or a reader (another merge): in use either way.
+      throw campaigns::CampaignBusyError("another railcosim process is using " + out_dir + " (" +
                                          (target / ".lock").string() +
                                          " is locked); merge writes a new folder: choose another OUT");
     }
