@@ -2,7 +2,8 @@
 // The folder of one campaign, held by one process at a time. Opening it creates it if absent and
 // refuses a folder that exists but is not a campaign folder (one with campaign.sqlite, a file of
 // its own and not a symbolic link, or empty; a campaign.sqlite of 0 bytes only with nothing else
-// but .lock and campaign.sqlite-journal, what a campaign killed as it started leaves),
+// but .lock and campaign.sqlite-journal, what a campaign killed as it started leaves; a table-less
+// one of more bytes is someone's: open_database refuses it),
 // so that a mistyped --out never writes into someone else's files; then takes an exclusive
 // flock(2) on DIR/.lock for the object's lifetime (the kernel drops it if the process dies, so a
 // kill -9 never leaves a stale lock).

@@ -238,13 +238,31 @@ auto blaming_the_file(const Connection& db, Body body) -> decltype(body()) {
   }
 }
 
+// The size of the database file now (once SQLite has read it: a hot -journal rolled back).
+std::uintmax_t file_bytes(const Connection& db) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(db.path(), ec);
+  return ec ? std::uintmax_t{1} : bytes;  // not known: not taken for empty
+}
+
+// Why a database without any table is not a campaign's. Railcosim's own holds the meta table
+// from its first commit on; before it (a campaign killed as it started) the file has 0 bytes (a
+// killed first commit's -journal rolls it back to that). A table-less file of some bytes
+// (`sqlite3 f 'pragma user_version=1'`, an emptied database VACUUMed) is someone's.
+std::string why_no_table(const Connection& db) {
+  const std::uintmax_t bytes = file_bytes(db);
+  if (bytes == 0)
+    return "it is empty: no table at all; a campaign killed as it started leaves such a file, and the same "
+           "railcosim campaign command starts it again";
+  return "it is an SQLite database of " + std::to_string(bytes) + " bytes without any table, which railcosim never "
+         "writes: a campaign's holds its meta table, and one killed as it started leaves an empty file (0 bytes)";
+}
+
 // The campaign's identity from meta, or a NotACampaignDatabaseError saying why this is not a
 // campaign database this build can read.
 CampaignIdentity read_identity(const Connection& db) {
   const std::string& path = db.path();
-  if (!db.query_text("SELECT name FROM sqlite_master"))
-    not_a_campaign_database(path, "it is empty: no table at all; a campaign killed as it started leaves such a file, "
-                                  "and the same railcosim campaign command starts it again");
+  if (!db.query_text("SELECT name FROM sqlite_master")) not_a_campaign_database(path, why_no_table(db));
   if (!db.query_text("SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'meta'"))
     not_a_campaign_database(path, "it has no meta table");
   std::map<std::string, std::string> meta;
@@ -348,6 +366,8 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
       // IMMEDIATE: two processes opening one new file cannot both create the schema.
       db.exec("BEGIN IMMEDIATE");
       if (!db.query_text("SELECT name FROM sqlite_master")) {
+        // A new database only in a file of 0 bytes (the new one, or one a killed start left).
+        if (file_bytes(db) != 0) not_a_campaign_database(path, why_no_table(db));
         db.exec(schema_sql(identity.columns));
         Statement meta = db.prepare("INSERT INTO meta(key, value) VALUES (?, ?)");
         auto put_text = [&](const char* key, const std::string& value) {

@@ -45,8 +45,9 @@ class CampaignMismatchError : public std::runtime_error {
 };
 
 // The file is not a campaign database, or is damaged: not SQLite (random bytes, a symbolic link
-// to some other file), truncated or corrupt (SQLITE_NOTADB, SQLITE_CORRUPT), no meta table or
-// meta without a key, a schema version this build cannot read. The text is `PATH: error: why`.
+// to some other file), truncated or corrupt (SQLITE_NOTADB, SQLITE_CORRUPT), no table at all
+// (create_or_open takes only a file of 0 bytes for a new database), no meta table or meta
+// without a key, a schema version this build cannot read. The text is `PATH: error: why`.
 // A DamagedInputError, so `report` and `merge` exit 2 with it; `campaign` refuses such a folder
 // as not a campaign folder (CampaignFolder::open_database, exit 3).
 class NotACampaignDatabaseError : public outputs::DamagedInputError {

@@ -319,6 +319,54 @@ TEST(CampaignRunner, AnEmptyDatabaseBesideOtherFilesIsRefusedAndTheFolderLeftAsI
   }
 }
 
+// An SQLite file without any table but not empty is no campaign's (ours holds the meta table
+// from its first commit; a killed start leaves 0 bytes): someone's file, refused as one (exit 3,
+// the file named and left byte for byte), where it was taken for a new campaign and written into.
+TEST(CampaignRunner, ATablelessSQLiteFileThatIsNotEmptyIsRefusedAndLeftAsItWas) {
+  const fs::path dir = fresh_dir("runner-tableless-db");
+  const std::string file = small_campaign(dir);
+  for (const std::string how : {"user_version", "vacuumed"}) {
+    SCOPED_TRACE(how);
+    const fs::path folder = dir / how;
+    fs::create_directories(folder);
+    const fs::path db = folder / "campaign.sqlite";
+    if (how == "user_version") {
+      sql(db, "PRAGMA user_version = 1");
+    } else {
+      sql(db, "CREATE TABLE notes(x)");
+      sql(db, "DROP TABLE notes");
+      sql(db, "VACUUM");
+    }
+    const std::string before = file_text(db);
+    ASSERT_GT(before.size(), 0u);
+    for (bool mpi_rank_0 : {false, true}) {
+      try {
+        if (mpi_rank_0) {
+          CampaignFolder((folder).string()).open_database(CampaignIdentity{});  // as the MPI root opens it
+        } else {
+          run_campaign(file, options_for(folder, 1));
+        }
+        ADD_FAILURE() << "a table-less SQLite file was taken for a new campaign";
+      } catch (const NotACampaignFolderError& e) {
+        EXPECT_THAT(e.what(), HasSubstr(folder.string() + " is not a campaign folder: " + db.string() +
+                                        ": error: not a campaign database, or a damaged one (it is an SQLite "
+                                        "database of 4096 bytes without any table, which railcosim never writes"));
+      }
+    }
+    EXPECT_EQ(file_text(db), before);
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(folder)) names.insert(e.path().filename().string());
+    EXPECT_EQ(names, (std::set<std::string>{"campaign.sqlite", ".lock"}));
+    // report and merge read it as damaged, saying what it is (not "a campaign killed as it started").
+    try {
+      ResultsDb::open_read_only(db.string());
+      ADD_FAILURE() << "a table-less SQLite file read as a campaign database";
+    } catch (const NotACampaignDatabaseError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("without any table, which railcosim never writes"));
+    }
+  }
+}
+
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const fs::path dir = fresh_dir("runner-kill");
   // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go.
