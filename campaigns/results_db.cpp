@@ -312,6 +312,25 @@ CampaignIdentity read_identity(const Connection& db) {
   return id;
 }
 
+// file: URI of a path for reading it and creating nothing beside it ('%', '?', '#' escaped).
+// mode=ro; and immutable=1 when the file alone is the database (no -wal, no -journal beside it):
+// then SQLite takes no lock and makes no -shm or -wal, which a read-only connection to a WAL
+// database otherwise creates and leaves behind. Right only while no writer starts meanwhile:
+// the callers hold DIR/.lock (report exclusively, merge shared; a campaign holds its own).
+std::string read_only_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (char c : std::filesystem::absolute(path).string()) {
+    if (c == '%') uri += "%25";
+    else if (c == '?') uri += "%3f";
+    else if (c == '#') uri += "%23";
+    else uri += c;
+  }
+  std::error_code ec;
+  const bool beside = std::filesystem::exists(std::filesystem::symlink_status(path + "-wal", ec)) ||
+                      std::filesystem::exists(std::filesystem::symlink_status(path + "-journal", ec));
+  return uri + (beside ? "?mode=ro" : "?mode=ro&immutable=1");
+}
+
 // ROLLBACK if a transaction is open; for the error paths (the first error is the one to report).
 void rollback_quietly(const Connection& db) {
   if (db.in_transaction()) sqlite3_exec(db.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
@@ -432,11 +451,10 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
   return ResultsDb(std::make_unique<Impl>(std::move(db), std::move(stored), false));
 }
 
-// A WAL database opened read-only needs its -shm file, or a folder it may create it in: fine
-// for a campaign folder whose writer has exited (it removed both files) as long as the folder
-// is writable by the reader.
+// Through read_only_uri: a folder whose writer has exited (and removed -wal and -shm) is left
+// without them; one with a -wal (a writer open, or killed) is read through it.
 ResultsDb ResultsDb::open_read_only(const std::string& path) {
-  Connection db(path, SQLITE_OPEN_READONLY);
+  Connection db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, read_only_uri(path));
   configure(db, true);
   CampaignIdentity identity = blaming_the_file(db, [&] { return read_identity(db); });
   return ResultsDb(std::make_unique<Impl>(std::move(db), std::move(identity), true));
@@ -673,18 +691,6 @@ std::string csv_real(double v) { return std::isfinite(v) ? shortest(v) : std::st
 void remove_database_files(const std::string& path) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path + suffix, ec);
-}
-
-// file: URI of a path, so that ATTACH can ask for mode=ro ('%', '?', '#' escaped).
-std::string read_only_uri(const std::string& path) {
-  std::string uri = "file:";
-  for (char c : std::filesystem::absolute(path).string()) {
-    if (c == '%') uri += "%25";
-    else if (c == '?') uri += "%3f";
-    else if (c == '#') uri += "%23";
-    else uri += c;
-  }
-  return uri + "?mode=ro";
 }
 
 }  // namespace

@@ -93,9 +93,11 @@ class ResultsDb {
   // as it was), std::runtime_error with SQLite's message (and the path) if it cannot be opened.
   static ResultsDb create_or_open(const std::string& path, const CampaignIdentity& identity);
   // An existing database, read-only (report, merge). Throws NotACampaignDatabaseError, or
-  // std::runtime_error (cannot open). Works while a
-  // writer runs and after it exited; SQLite then needs to create DIR/campaign.sqlite-shm, so
-  // the folder must be writable by the reader (or the -shm file present).
+  // std::runtime_error (cannot open). Creates nothing beside it: a file with no -wal or
+  // -journal beside it (its writer exited) is the whole database and is opened immutable (no
+  // locks, no -shm or -wal, which SQLite's read-only access to a WAL file leaves behind), so no
+  // writer may start while it is open: the caller holds DIR/.lock. One with a -wal (a writer
+  // still open, or killed) is read through it and its -shm.
   static ResultsDb open_read_only(const std::string& path);
 
   ResultsDb(ResultsDb&&) noexcept;
@@ -146,7 +148,8 @@ void write_runs_csv(const CampaignData& data, const std::string& path);
 // deterministic fields (all but wall_time_s, the run's train/attack/packet rows included) differ,
 // throws std::runtime_error naming the run and both files. planned_runs: the largest. Built as
 // OUT.tmp and renamed, so OUT is complete or absent; OUT has a rollback journal until the next
-// create_or_open turns it back to WAL.
+// create_or_open turns it back to WAL. The inputs are read as open_read_only reads (nothing
+// created beside them; the caller holds their DIR/.lock).
 void merge_databases(const std::string& out_path, const std::vector<std::string>& input_paths);
 
 }  // namespace railcosim::campaigns

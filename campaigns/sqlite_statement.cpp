@@ -114,8 +114,8 @@ std::string Statement::column_text(int column) const {
   return text ? std::string(text, static_cast<std::size_t>(bytes)) : std::string();
 }
 
-Connection::Connection(const std::string& path, int flags) : path_(path) {
-  const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
+Connection::Connection(const std::string& path, int flags, const std::string& uri) : path_(path) {
+  const int rc = sqlite3_open_v2(uri.empty() ? path.c_str() : uri.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
     sqlite3_close_v2(db_);

@@ -61,8 +61,9 @@ class Statement {
 
 class Connection {
  public:
-  // flags: SQLITE_OPEN_* as for sqlite3_open_v2.
-  Connection(const std::string& path, int flags);
+  // flags: SQLITE_OPEN_* as for sqlite3_open_v2. `uri` (with SQLITE_OPEN_URI), if given, is what
+  // is opened: a file: URI of `path` with parameters; messages name `path`.
+  Connection(const std::string& path, int flags, const std::string& uri = {});
   Connection(Connection&& other) noexcept;
   Connection& operator=(Connection&& other) noexcept;
   Connection(const Connection&) = delete;

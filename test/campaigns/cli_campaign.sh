@@ -73,6 +73,18 @@ contains "plain progress lines off a terminal" "$T/out" "railcosim: 6/6 runs rec
 
 "$R" campaign "$T/c.yaml" --out "$T/j1" -j 2 >"$T/out" 2>&1; expect "rerun resumes" 0 $?
 contains "rerun runs nothing" "$T/out" "(0 now, 6 before)"
+# A campaign, and then report, leave the folder's entries as they found them: the files report
+# rewrites, nothing more (SQLite's read-only access to a WAL database left campaign.sqlite-shm and
+# -wal behind).
+same_entries() {  # same_entries DESCRIPTION BEFORE AFTER
+  if cmp -s "$2" "$3"; then echo "ok: $1"; else echo "FAIL: $1: $(diff "$2" "$3" | tr '\n' ' ')"; fail=1; fi
+}
+printf '.lock\ncampaign.sqlite\nreport.html\nruns.csv\nsummary.json\n' >"$T/listing.expected"
+ls -A "$T/j1" | LC_ALL=C sort >"$T/listing.before"
+same_entries "a campaign leaves its folder without SQLite's side files" "$T/listing.expected" "$T/listing.before"
+"$R" report "$T/j1" >"$T/out" 2>&1; expect "report of a campaign folder" 0 $?
+ls -A "$T/j1" | LC_ALL=C sort >"$T/listing.after"
+same_entries "report leaves the folder's entries as it found them" "$T/listing.before" "$T/listing.after"
 
 mkdir -p "$T/mine" && echo precious >"$T/mine/notes.txt"
 "$R" campaign "$T/c.yaml" --out "$T/mine" >"$T/out" 2>&1; expect "not a campaign folder" 3 $?
@@ -113,8 +125,14 @@ for shard in "1/ 2" "+1/2" "1/2/3" "0/2"; do
   contains "says what a shard is" "$T/out" "railcosim: --shard '$shard': expected i/n, two whole numbers in decimal digits only"
 done
 [[ -e "$T/s3" ]] && { echo "FAIL: a refused shard wrote $T/s3"; fail=1; }
+ls -A "$T/s1" "$T/s2" >"$T/listing.before"
 "$R" merge "$T/m" "$T/s1" "$T/s2" >"$T/out" 2>&1; expect "merge" 0 $?
 contains "merge counts" "$T/out" "6 of 6 runs"
+ls -A "$T/s1" "$T/s2" >"$T/listing.after"
+same_entries "merge leaves its inputs' entries as it found them" "$T/listing.before" "$T/listing.after"
+ls -A "$T/m" | LC_ALL=C sort >"$T/listing.after"
+printf 'campaign.sqlite\nreport.html\nruns.csv\nsummary.json\n' >"$T/listing.expected"
+same_entries "merge writes OUT without SQLite's side files" "$T/listing.expected" "$T/listing.after"
 cmp -s "$T/j1/summary.json" "$T/m/summary.json" || { echo "FAIL: merged summary.json differs"; fail=1; }
 diff <(strip_wall "$T/j1/runs.csv") <(strip_wall "$T/m/runs.csv") >/dev/null || { echo "FAIL: merged runs.csv differs"; fail=1; }
 

@@ -25,6 +25,7 @@
 
 #include "campaign_test_support.h"
 #include "campaigns/campaign_folder.h"
+#include "campaigns/campaign_report.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
@@ -365,6 +366,36 @@ TEST(CampaignRunner, ATablelessSQLiteFileThatIsNotEmptyIsRefusedAndLeftAsItWas) 
       EXPECT_THAT(e.what(), HasSubstr("without any table, which railcosim never writes"));
     }
   }
+}
+
+// A campaign, then report (write_campaign_outputs) and merge, leave a campaign folder's entries
+// as they found them: SQLite's read-only access to a WAL database created campaign.sqlite-shm and
+// -wal and left them behind.
+TEST(CampaignRunner, ReportAndMergeLeaveTheFolderAsTheyFoundIt) {
+  const fs::path dir = fresh_dir("runner-side-files");
+  const std::string file = write_file(dir / "one.yaml", "base: " + paper("attack-train3.yaml") +
+                                                            "\ngrid:\n  simulation.duration: [35]\n"
+                                                            "  simulation.sampling_period: [0.01]\n");
+  const fs::path folder = dir / "c";
+  run_campaign(file, options_for(folder, 1));
+  auto entries = [&] {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(folder)) names.insert(e.path().filename().string());
+    return names;
+  };
+  const std::set<std::string> before = entries();
+  EXPECT_EQ(before, (std::set<std::string>{".lock", "campaign.sqlite", "report.html", "runs.csv", "summary.json"}));
+  {
+    const CampaignFolderLock held(folder.string(), "busy");  // as `railcosim report DIR` holds it
+    write_campaign_outputs(folder.string());
+  }
+  EXPECT_EQ(entries(), before);
+  {
+    const CampaignFolderLock held(folder.string(), "busy", CampaignFolderLock::Mode::shared);  // as merge holds it
+    merge_databases((dir / "merged.sqlite").string(), {(folder / "campaign.sqlite").string()});
+  }
+  EXPECT_EQ(read(folder).runs.size(), 1u);  // what the tests read through, too
+  EXPECT_EQ(entries(), before);
 }
 
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {

@@ -174,6 +174,7 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
   if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a folder next to " + out_dir + ": " + std::strerror(errno));
   const fs::path tmp = pattern;
   std::error_code ec;
+  campaigns::CampaignData data;
   try {
     campaigns::merge_databases((tmp / "campaign.sqlite").string(), databases);
     // Kept run folders (keep:) come along; a run present in two shards is the same run.
@@ -189,6 +190,8 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
       }
     }
     campaigns::write_campaign_outputs(tmp.string());
+    // The counts for the message, read while OUT is still ours alone (once renamed, a campaign may start on it).
+    data = campaigns::ResultsDb::open_read_only((tmp / "campaign.sqlite").string()).read_all();
     // Never over a folder that appeared meanwhile (a campaign started on OUT): rename(2) would
     // replace an empty one silently.
     if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) != 0) {
@@ -202,7 +205,6 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
     fs::remove_all(tmp, ec);
     throw;
   }
-  const campaigns::CampaignData data = campaigns::ResultsDb::open_read_only((target / "campaign.sqlite").string()).read_all();
   std::cout << "merged:  " << inputs.size() << " folder(s), " << data.runs.size() << " of " << data.planned_runs
             << " runs\nresults: " << out_dir << "/ (campaign.sqlite, runs.csv, summary.json, report.html)\n";
   return 0;
