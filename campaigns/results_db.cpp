@@ -238,13 +238,31 @@ auto blaming_the_file(const Connection& db, Body body) -> decltype(body()) {
   }
 }
 
+// The size of the database file now (once SQLite has read it: a hot -journal rolled back).
+std::uintmax_t file_bytes(const Connection& db) {
+  std::error_code ec;
+  const std::uintmax_t bytes = std::filesystem::file_size(db.path(), ec);
+  return ec ? std::uintmax_t{1} : bytes;  // not known: not taken for empty
+}
+
+// Why a database without any table is not a campaign's. Railcosim's own holds the meta table
+// from its first commit on; before it (a campaign killed as it started) the file has 0 bytes (a
+// killed first commit's -journal rolls it back to that). A table-less file of some bytes
+// (`sqlite3 f 'pragma user_version=1'`, an emptied database VACUUMed) is someone's.
+std::string why_no_table(const Connection& db) {
+  const std::uintmax_t bytes = file_bytes(db);
+  if (bytes == 0)
+    return "it is empty: no table at all; a campaign killed as it started leaves such a file, and the same "
+           "railcosim campaign command starts it again";
+  return "it is an SQLite database of " + std::to_string(bytes) + " bytes without any table, which railcosim never "
+         "writes: a campaign's holds its meta table, and one killed as it started leaves an empty file (0 bytes)";
+}
+
 // The campaign's identity from meta, or a NotACampaignDatabaseError saying why this is not a
 // campaign database this build can read.
 CampaignIdentity read_identity(const Connection& db) {
   const std::string& path = db.path();
-  if (!db.query_text("SELECT name FROM sqlite_master"))
-    not_a_campaign_database(path, "it is empty: no table at all; a campaign killed as it started leaves such a file, "
-                                  "and the same railcosim campaign command starts it again");
+  if (!db.query_text("SELECT name FROM sqlite_master")) not_a_campaign_database(path, why_no_table(db));
   if (!db.query_text("SELECT name FROM sqlite_master WHERE type = 'table' AND name = 'meta'"))
     not_a_campaign_database(path, "it has no meta table");
   std::map<std::string, std::string> meta;
@@ -292,6 +310,25 @@ CampaignIdentity read_identity(const Connection& db) {
   if (ec != std::errc() || end != planned.data() + planned.size())
     throw std::runtime_error(path + ": meta planned_runs is '" + planned + "', not a count");
   return id;
+}
+
+// file: URI of a path for reading it and creating nothing beside it ('%', '?', '#' escaped).
+// mode=ro; and immutable=1 when the file alone is the database (no -wal, no -journal beside it):
+// then SQLite takes no lock and makes no -shm or -wal, which a read-only connection to a WAL
+// database otherwise creates and leaves behind. Right only while no writer starts meanwhile:
+// the callers hold DIR/.lock (report exclusively, merge shared; a campaign holds its own).
+std::string read_only_uri(const std::string& path) {
+  std::string uri = "file:";
+  for (char c : std::filesystem::absolute(path).string()) {
+    if (c == '%') uri += "%25";
+    else if (c == '?') uri += "%3f";
+    else if (c == '#') uri += "%23";
+    else uri += c;
+  }
+  std::error_code ec;
+  const bool beside = std::filesystem::exists(std::filesystem::symlink_status(path + "-wal", ec)) ||
+                      std::filesystem::exists(std::filesystem::symlink_status(path + "-journal", ec));
+  return uri + (beside ? "?mode=ro" : "?mode=ro&immutable=1");
 }
 
 // ROLLBACK if a transaction is open; for the error paths (the first error is the one to report).
@@ -348,6 +385,8 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
       // IMMEDIATE: two processes opening one new file cannot both create the schema.
       db.exec("BEGIN IMMEDIATE");
       if (!db.query_text("SELECT name FROM sqlite_master")) {
+        // A new database only in a file of 0 bytes (the new one, or one a killed start left).
+        if (file_bytes(db) != 0) not_a_campaign_database(path, why_no_table(db));
         db.exec(schema_sql(identity.columns));
         Statement meta = db.prepare("INSERT INTO meta(key, value) VALUES (?, ?)");
         auto put_text = [&](const char* key, const std::string& value) {
@@ -412,11 +451,10 @@ ResultsDb ResultsDb::create_or_open(const std::string& path, const CampaignIdent
   return ResultsDb(std::make_unique<Impl>(std::move(db), std::move(stored), false));
 }
 
-// A WAL database opened read-only needs its -shm file, or a folder it may create it in: fine
-// for a campaign folder whose writer has exited (it removed both files) as long as the folder
-// is writable by the reader.
+// Through read_only_uri: a folder whose writer has exited (and removed -wal and -shm) is left
+// without them; one with a -wal (a writer open, or killed) is read through it.
 ResultsDb ResultsDb::open_read_only(const std::string& path) {
-  Connection db(path, SQLITE_OPEN_READONLY);
+  Connection db(path, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, read_only_uri(path));
   configure(db, true);
   CampaignIdentity identity = blaming_the_file(db, [&] { return read_identity(db); });
   return ResultsDb(std::make_unique<Impl>(std::move(db), std::move(identity), true));
@@ -653,18 +691,6 @@ std::string csv_real(double v) { return std::isfinite(v) ? shortest(v) : std::st
 void remove_database_files(const std::string& path) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path + suffix, ec);
-}
-
-// file: URI of a path, so that ATTACH can ask for mode=ro ('%', '?', '#' escaped).
-std::string read_only_uri(const std::string& path) {
-  std::string uri = "file:";
-  for (char c : std::filesystem::absolute(path).string()) {
-    if (c == '%') uri += "%25";
-    else if (c == '?') uri += "%3f";
-    else if (c == '#') uri += "%23";
-    else uri += c;
-  }
-  return uri + "?mode=ro";
 }
 
 }  // namespace

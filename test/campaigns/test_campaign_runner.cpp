@@ -1,6 +1,8 @@
 // The campaign runner end to end: determinism across thread counts and shards, failed points,
 // resume, refusals, kill -9 at random moments, shared gain syntheses.
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,6 +25,7 @@
 
 #include "campaign_test_support.h"
 #include "campaigns/campaign_folder.h"
+#include "campaigns/campaign_report.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
@@ -190,6 +193,31 @@ TEST(CampaignRunner, RefusesAFolderThatIsNotACampaignsAndOneInUse) {
   EXPECT_THROW(run_campaign(file, options_for(dir / "busy", 1)), CampaignBusyError);
 }
 
+// DIR is in use while any other holder has DIR/.lock: a campaign or a report writing it
+// (exclusive), or a merge reading it (shared), which the probe, itself shared, took for none.
+TEST(CampaignFolderLock, IsLockedWhileAnotherHolderHasTheLockSharedOrExclusive) {
+  const fs::path dir = fresh_dir("folder-locked");
+  EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
+  EXPECT_FALSE(fs::exists(dir / ".lock"));  // the probe creates nothing
+  write_file(dir / ".lock", "");
+  EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
+  for (const int how : {LOCK_SH, LOCK_EX}) {
+    SCOPED_TRACE(how == LOCK_SH ? "shared" : "exclusive");
+    // Another open file description: to flock(2), another holder, as another process would be.
+    const int fd = ::open((dir / ".lock").c_str(), O_RDONLY | O_CLOEXEC);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, how | LOCK_NB), 0);
+    EXPECT_TRUE(is_campaign_folder_locked(dir.string()));
+    ::close(fd);
+    EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
+  }
+  {
+    const CampaignFolderLock reader(dir.string(), "busy", CampaignFolderLock::Mode::shared);  // as merge holds an input
+    EXPECT_TRUE(is_campaign_folder_locked(dir.string()));
+  }
+  EXPECT_FALSE(is_campaign_folder_locked(dir.string()));
+}
+
 // A campaign.sqlite that is not a campaign database or is damaged makes DIR not a campaign
 // folder (exit 3), with the file named, and the file is left as it was; report refuses it as a
 // damaged input (exit 2, outputs::DamagedInputError).
@@ -290,6 +318,84 @@ TEST(CampaignRunner, AnEmptyDatabaseBesideOtherFilesIsRefusedAndTheFolderLeftAsI
   } catch (const NotACampaignDatabaseError& e) {
     EXPECT_THAT(e.what(), HasSubstr("it is empty: no table at all; a campaign killed as it started leaves such a file"));
   }
+}
+
+// An SQLite file without any table but not empty is no campaign's (ours holds the meta table
+// from its first commit; a killed start leaves 0 bytes): someone's file, refused as one (exit 3,
+// the file named and left byte for byte), where it was taken for a new campaign and written into.
+TEST(CampaignRunner, ATablelessSQLiteFileThatIsNotEmptyIsRefusedAndLeftAsItWas) {
+  const fs::path dir = fresh_dir("runner-tableless-db");
+  const std::string file = small_campaign(dir);
+  for (const std::string how : {"user_version", "vacuumed"}) {
+    SCOPED_TRACE(how);
+    const fs::path folder = dir / how;
+    fs::create_directories(folder);
+    const fs::path db = folder / "campaign.sqlite";
+    if (how == "user_version") {
+      sql(db, "PRAGMA user_version = 1");
+    } else {
+      sql(db, "CREATE TABLE notes(x)");
+      sql(db, "DROP TABLE notes");
+      sql(db, "VACUUM");
+    }
+    const std::string before = file_text(db);
+    ASSERT_GT(before.size(), 0u);
+    for (bool mpi_rank_0 : {false, true}) {
+      try {
+        if (mpi_rank_0) {
+          CampaignFolder((folder).string()).open_database(CampaignIdentity{});  // as the MPI root opens it
+        } else {
+          run_campaign(file, options_for(folder, 1));
+        }
+        ADD_FAILURE() << "a table-less SQLite file was taken for a new campaign";
+      } catch (const NotACampaignFolderError& e) {
+        EXPECT_THAT(e.what(), HasSubstr(folder.string() + " is not a campaign folder: " + db.string() +
+                                        ": error: not a campaign database, or a damaged one (it is an SQLite "
+                                        "database of 4096 bytes without any table, which railcosim never writes"));
+      }
+    }
+    EXPECT_EQ(file_text(db), before);
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(folder)) names.insert(e.path().filename().string());
+    EXPECT_EQ(names, (std::set<std::string>{"campaign.sqlite", ".lock"}));
+    // report and merge read it as damaged, saying what it is (not "a campaign killed as it started").
+    try {
+      ResultsDb::open_read_only(db.string());
+      ADD_FAILURE() << "a table-less SQLite file read as a campaign database";
+    } catch (const NotACampaignDatabaseError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("without any table, which railcosim never writes"));
+    }
+  }
+}
+
+// A campaign, then report (write_campaign_outputs) and merge, leave a campaign folder's entries
+// as they found them: SQLite's read-only access to a WAL database created campaign.sqlite-shm and
+// -wal and left them behind.
+TEST(CampaignRunner, ReportAndMergeLeaveTheFolderAsTheyFoundIt) {
+  const fs::path dir = fresh_dir("runner-side-files");
+  const std::string file = write_file(dir / "one.yaml", "base: " + paper("attack-train3.yaml") +
+                                                            "\ngrid:\n  simulation.duration: [35]\n"
+                                                            "  simulation.sampling_period: [0.01]\n");
+  const fs::path folder = dir / "c";
+  run_campaign(file, options_for(folder, 1));
+  auto entries = [&] {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(folder)) names.insert(e.path().filename().string());
+    return names;
+  };
+  const std::set<std::string> before = entries();
+  EXPECT_EQ(before, (std::set<std::string>{".lock", "campaign.sqlite", "report.html", "runs.csv", "summary.json"}));
+  {
+    const CampaignFolderLock held(folder.string(), "busy");  // as `railcosim report DIR` holds it
+    write_campaign_outputs(folder.string());
+  }
+  EXPECT_EQ(entries(), before);
+  {
+    const CampaignFolderLock held(folder.string(), "busy", CampaignFolderLock::Mode::shared);  // as merge holds it
+    merge_databases((dir / "merged.sqlite").string(), {(folder / "campaign.sqlite").string()});
+  }
+  EXPECT_EQ(read(folder).runs.size(), 1u);  // what the tests read through, too
+  EXPECT_EQ(entries(), before);
 }
 
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
