@@ -2,13 +2,38 @@
 
 #include <sqlite3.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <utility>
 
+#include "outputs/buffered_file.h"
+
 namespace railcosim::campaigns::sqlite {
+namespace {
+
+// A write SQLite could not do (a full disk, the file size limit, an I/O error on write) is the
+// machine's, as for every file railcosim writes: an outputs::WriteError "cannot write PATH:
+// REASON", which the campaign turns into its "the campaign stopped ... the same command resumes
+// it" message. The reason: the system's error if SQLite kept one, else errno as the failed call
+// left it when it is a write error (SQLite 3.40 keeps none for a write to the -wal and says "disk
+// I/O error" for EFBIG), else SQLite's message. `error` is errno on entry to the failing call's
+// handler, before anything else can change it.
+void throw_if_write_failure(sqlite3* db, const std::string& path, int error) {
+  if (db == nullptr) return;
+  const int code = sqlite3_extended_errcode(db);
+  const bool write = (code & 0xff) == SQLITE_FULL ||
+                     ((code & 0xff) == SQLITE_IOERR && code != SQLITE_IOERR_READ && code != SQLITE_IOERR_SHORT_READ);
+  if (!write) return;
+  if (const int system = sqlite3_system_errno(db); system != 0) error = system;
+  const bool write_errno = error == ENOSPC || error == EFBIG || error == EIO || error == EDQUOT || error == EROFS;
+  throw outputs::WriteError("cannot write " + path + ": " + (write_errno ? std::strerror(error) : sqlite3_errmsg(db)));
+}
+
+}  // namespace
 
 Statement::Statement(Statement&& other) noexcept
     : stmt_(std::exchange(other.stmt_, nullptr)), path_(std::move(other.path_)) {}
@@ -25,6 +50,7 @@ Statement& Statement::operator=(Statement&& other) noexcept {
 Statement::~Statement() { sqlite3_finalize(stmt_); }
 
 void Statement::fail(const std::string& what) const {
+  throw_if_write_failure(sqlite3_db_handle(stmt_), path_, errno);
   throw std::runtime_error(path_ + ": \"" + sqlite3_sql(stmt_) + "\": " + what);
 }
 
@@ -161,6 +187,7 @@ std::optional<std::string> Connection::query_text(const std::string& sql) const 
 bool Connection::in_transaction() const { return sqlite3_get_autocommit(db_) == 0; }
 
 void Connection::fail(const std::string& what) const {
+  throw_if_write_failure(db_, path_, errno);
   throw std::runtime_error(path_ + ": " + what + ": " + sqlite3_errmsg(db_));
 }
 

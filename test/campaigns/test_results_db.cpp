@@ -865,5 +865,44 @@ TEST_F(ResultsDbTest, RunsCsvThatCannotBeWrittenIsAWriteErrorAndLeavesTheOldFile
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(old)), {}), "the runs.csv before\n");
 }
 
+// The database is written like a kept file: a write SQLite cannot do (the file size limit, as on
+// a full disk) is an outputs::WriteError "cannot write PATH: REASON" with the system's reason,
+// which the campaign turns into its "stopped with R of T runs recorded" message. It was a plain
+// error saying `"COMMIT": disk I/O error`. Every run committed before stays readable.
+TEST_F(ResultsDbTest, ADatabaseWriteThatFailsIsAWriteErrorWithTheReason) {
+  const std::string file = path("full.sqlite");
+  { auto db = ResultsDb::create_or_open(file, identity()); }
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{64 * 1024, 64 * 1024};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(4);
+    try {
+      auto db = ResultsDb::create_or_open(file, identity());
+      record_random(db, 5, 2000);
+    } catch (const outputs::WriteError& e) {
+      std::ofstream(path("message")) << e.what();
+      ::_exit(10);
+    } catch (const std::exception& e) {
+      std::ofstream(path("message")) << e.what();
+      ::_exit(3);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  std::ifstream in(path("message"));
+  const std::string message((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_EQ(WEXITSTATUS(status), 10) << "not a WriteError: " << message;
+  EXPECT_EQ(message.rfind("cannot write " + file, 0), 0u) << message;
+  EXPECT_NE(message.find(std::strerror(EFBIG)), std::string::npos) << message;
+  const auto db = ResultsDb::open_read_only(file);
+  EXPECT_GT(db.recorded_run_ids().size(), 0u);
+  EXPECT_LT(db.recorded_run_ids().size(), 2000u);
+}
+
 }  // namespace
 }  // namespace railcosim::campaigns
