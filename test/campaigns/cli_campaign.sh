@@ -108,7 +108,8 @@ sed -i '$d' "$T/c.yaml"
 "$R" campaign "$T/c.yaml" --out "$T/s1" --shard 1/2 >/dev/null 2>&1; expect "shard 1/2" 0 $?
 "$R" campaign "$T/c.yaml" --out "$T/s2" --shard 2/2 >/dev/null 2>&1; expect "shard 2/2" 0 $?
 "$R" campaign "$T/c.yaml" --out "$T/s3" --shard 3/2 >"$T/out" 2>&1; expect "bad shard" 2 $?
-for shard in "1/ 2" "+1/2" "1/2/3" "0/2"; do
+# An empty --shard '' is a malformed one too (it ran the whole campaign, as if no --shard was given).
+for shard in "1/ 2" "+1/2" "1/2/3" "0/2" "/8" ""; do
   "$R" campaign "$T/c.yaml" --out "$T/s3" --shard "$shard" >"$T/out" 2>&1; expect "malformed shard '$shard'" 2 $?
   contains "says what a shard is" "$T/out" "railcosim: --shard '$shard': expected i/n, two whole numbers in decimal digits only"
 done

@@ -95,9 +95,9 @@ int do_campaign(const CampaignArgs& args, int argc, char** argv, campaigns::MpiT
   campaigns::CampaignOptions options;
   options.out_dir = args.out_dir;
   options.jobs = args.jobs;
-  if (!args.shard.empty()) {
+  if (args.shard) {
     try {
-      options.shard = campaigns::parse_shard(args.shard);
+      options.shard = campaigns::parse_shard(*args.shard);
     } catch (const std::invalid_argument& e) {
       std::cerr << "railcosim: " << e.what() << "\n";
       return 2;

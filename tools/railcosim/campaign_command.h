@@ -1,6 +1,7 @@
 #pragma once
 // The campaign subcommands of the railcosim command: campaign, merge, and report of a campaign
 // folder. Options in, exit status out; all work is in campaigns/.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,8 @@ class MpiTransport;
 namespace railcosim::cli {
 
 struct CampaignArgs {
-  std::string file, out_dir, shard;
+  std::string file, out_dir;
+  std::optional<std::string> shard;  // as given (an empty one included: refused like any bad i/n)
   unsigned jobs = 1;
   bool mpi = false;
   bool dry_run = false;

@@ -374,7 +374,8 @@ int main(int argc, char** argv) {
   campaign->add_option("--out,-o", campaign_args.out_dir,
                        "campaign folder: new, or this campaign's (resumes; runs already recorded are kept)")->required();
   campaign->add_option("-j,--jobs", campaign_args.jobs, "runs in parallel (threads)")->check(CLI::Range(1u, 1024u));
-  campaign->add_option("--shard", campaign_args.shard, "i/n: run only the i-th of n deterministic shares (job arrays; "
+  std::string shard;
+  auto* shard_opt = campaign->add_option("--shard", shard, "i/n: run only the i-th of n deterministic shares (job arrays; "
                                                        "combine the folders with `railcosim merge`)");
   campaign->add_flag("--mpi", campaign_args.mpi, "under mpirun: rank 0 records, the other ranks run");
   campaign->add_flag("--dry-run", campaign_args.dry_run, "check the campaign file and print the number of runs; writes nothing");
@@ -451,6 +452,7 @@ int main(int argc, char** argv) {
     return kInvalid;
   } catch (const railcosim::scenarios::RunTooLargeError& e) {
     std::cerr << e.what() << "\n";
+      if (*shard_opt) campaign_args.shard = shard;  // given, even as '' (not the whole campaign)
     return kInvalid;
   } catch (const railcosim::campaigns::CampaignMismatchError& e) {
     std::cerr << "railcosim: " << e.what() << "\n";
