@@ -97,3 +97,7 @@ add_test(NAME cli_validate_prints_the_run_size_estimate
 add_test(NAME cli_validate_refuses_a_bad_size
   COMMAND ${SET_CHECK} 2 "'12Q' is not a size; expected e.g. 500M, 2G or 4294967296" - $<TARGET_FILE:railcosim> validate
           ${NO_ATTACK} --max-output-size 12Q)
+# A path-valued option or argument of any subcommand (and live --external) given as '': exit 2 at
+# parsing, naming the option (--figures '', --keys '' and --update '' were ignored, --out '' exit 1).
+add_test(NAME cli_empty_path_values_exit_2_naming_the_option
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/cli_empty_values_check.sh $<TARGET_FILE:railcosim> ${PROJECT_SOURCE_DIR})

@@ -94,6 +94,18 @@ std::string check_byte_size(const std::string& text) {
                                                      : "'" + text + "' is not a size; expected e.g. 500M, 2G or 4294967296";
 }
 
+// A path (or number) given as '' (an empty string) is a usage error naming the option, at
+// parsing: CLI11 takes it as a value, and the command went on without it (run --figures '',
+// live --keys '' or --external '', params --update '') or failed later with a message naming no
+// option (--out '': exit 1).
+CLI::Validator not_empty(const char* expected) {
+  return CLI::Validator(
+      [expected](std::string& text) { return text.empty() ? std::string("an empty value; expected ") + expected : std::string(); },
+      "");
+}
+const CLI::Validator kFilePath = not_empty("a file path");
+const CLI::Validator kFolderPath = not_empty("a folder path");
+
 void print_matrix(const char* name, const Eigen::MatrixXd& m) {
   std::cout << name << " = [";
   for (Eigen::Index i = 0; i < m.rows(); ++i) {
@@ -306,8 +318,8 @@ int main(int argc, char** argv) {
   const char* const max_memory_help = "refuse a run whose estimated peak memory exceeds this (default 8G)";
 
   auto* run = app.add_subcommand("run", "Validate and run a scenario; write the results and the report to --out");
-  run->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
-  run->add_option("--out,-o", out_dir, "output folder (must not exist unless --force)")->required();
+  run->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required()->check(kFilePath);
+  run->add_option("--out,-o", out_dir, "output folder (must not exist unless --force)")->required()->check(kFolderPath);
   run->add_flag("--force,-f", force, "replace an existing output folder");
   // --seed N is --set simulation.seed=N, given last: one reader, one range, one message for the
   // file, --set and --seed (CLI11's own conversion read 017 as octal 15 and refused 08).
@@ -317,7 +329,8 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
   run->add_option("--figures", run_figures_dir,
                   "also write the run's plots as figure files (as `report DIR --figures`) into this folder: new, "
-                  "empty, or one --figures wrote; checked before the run");
+                  "empty, or one --figures wrote; checked before the run")
+      ->check(kFolderPath);
   run->add_option("--set", overrides, set_help)->allow_extra_args(false);
   run->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
   run->add_option("--max-memory", max_memory, max_memory_help)->check(check_byte_size);
@@ -326,9 +339,11 @@ int main(int argc, char** argv) {
   railcosim::cli::LiveArgs live_args;
   auto* live = app.add_subcommand("live", "Run a scenario as a live co-simulation: every node a UDP endpoint on "
                                           "127.0.0.1, paced to the wall clock (docs/live.md)");
-  live->add_option("SCENARIO", live_args.scenario, "scenario file (.yaml)")->required();
+  live->add_option("SCENARIO", live_args.scenario, "scenario file (.yaml)")->required()->check(kFilePath);
   live->add_option("--out,-o", live_args.out_dir, "output folder (must not exist unless --force); DIR/endpoints.json "
-                                                  "appears as soon as the sockets are bound")->required();
+                                                  "appears as soon as the sockets are bound")
+      ->required()
+      ->check(kFolderPath);
   live->add_flag("--force,-f", live_args.force, "replace an existing output folder");
   const CLI::Validator positive(
       [](std::string& text) -> std::string {
@@ -345,16 +360,18 @@ int main(int argc, char** argv) {
   live->add_option("--duration", live_args.duration_s,
                    "simulated seconds to run: --set simulation.duration=T, checked like it (default: the scenario's)")
       ->check(positive);
-  live->add_option("--keys", live_args.keys, "key file (NAME HEX per line, mode 0600; default: generate DIR/live.keys)");
+  live->add_option("--keys", live_args.keys, "key file (NAME HEX per line, mode 0600; default: generate DIR/live.keys)")
+      ->check(kFilePath);
   live->add_option("--external", live_args.external,
                    "hand this follower's controller to an external process over UDP, in lock step (sets "
-                   "controller.hold: sampled; tools/examples/external_controller.py)");
+                   "controller.hold: sampled; tools/examples/external_controller.py)")
+      ->check(not_empty("a follower number"));
   live->add_flag("--no-report", live_args.no_report, "do not write report.html / report.md");
   live->add_option("--set", live_args.overrides, set_help)->allow_extra_args(false);
   live->footer(kExitCodes);
 
   auto* validate = app.add_subcommand("validate", "Check a scenario strictly without running it; writes nothing");
-  validate->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
+  validate->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required()->check(kFilePath);
   validate->add_option("--set", overrides, set_help)->allow_extra_args(false);
   auto* validate_seed_opt = validate->add_option("--seed", seed, seed_help)->type_name("N");
   validate->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
@@ -362,7 +379,7 @@ int main(int argc, char** argv) {
   validate->footer(kExitCodes);
 
   auto* gains = app.add_subcommand("gains", "Solve the LMIs of Theorem 2, synthesise if asked, print the gains and their check");
-  gains->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required();
+  gains->add_option("SCENARIO", scenario, "scenario file (.yaml)")->required()->check(kFilePath);
   gains->add_option("--set", overrides, set_help)->allow_extra_args(false);
   gains->add_flag("--json", gains_json, "print the results as one JSON document (keys: docs/model.md, 3.4)");
   gains->footer(kExitCodes);
@@ -370,9 +387,11 @@ int main(int argc, char** argv) {
   railcosim::cli::CampaignArgs campaign_args;
   auto* campaign = app.add_subcommand("campaign",
       "Run a campaign file (sweeps, replicates, Monte Carlo; docs/campaigns.md) into --out, resuming what is there");
-  campaign->add_option("CAMPAIGN", campaign_args.file, "campaign file (.yaml)")->required();
+  campaign->add_option("CAMPAIGN", campaign_args.file, "campaign file (.yaml)")->required()->check(kFilePath);
   campaign->add_option("--out,-o", campaign_args.out_dir,
-                       "campaign folder: new, or this campaign's (resumes; runs already recorded are kept)")->required();
+                       "campaign folder: new, or this campaign's (resumes; runs already recorded are kept)")
+      ->required()
+      ->check(kFolderPath);
   campaign->add_option("-j,--jobs", campaign_args.jobs, "runs in parallel (threads)")->check(CLI::Range(1u, 1024u));
   std::string shard;
   auto* shard_opt = campaign->add_option("--shard", shard, "i/n: run only the i-th of n deterministic shares (job arrays; "
@@ -384,24 +403,29 @@ int main(int argc, char** argv) {
   std::string merge_out;
   std::vector<std::string> merge_inputs;
   auto* merge = app.add_subcommand("merge", "Combine campaign folders (shards of one campaign) into a new folder");
-  merge->add_option("OUT", merge_out, "the new campaign folder")->required();
-  merge->add_option("DIR", merge_inputs, "campaign folders of the same campaign")->required();
+  merge->add_option("OUT", merge_out, "the new campaign folder")->required()->check(kFolderPath);
+  merge->add_option("DIR", merge_inputs, "campaign folders of the same campaign")->required()->check(kFolderPath);
   merge->footer(kExitCodes);
 
   auto* report = app.add_subcommand("report", "Write report.html and report.md for a finished run folder (or the "
                                               "report, summary.json and runs.csv of a campaign folder); with "
                                               "--figures, the run's plots as files instead");
-  report->add_option("DIR", report_dir, "a folder written by `railcosim run` or `railcosim campaign`")->required();
+  report->add_option("DIR", report_dir, "a folder written by `railcosim run` or `railcosim campaign`")
+      ->required()
+      ->check(kFolderPath);
   auto* figures_opt = report->add_option("--figures", figures_dir,
                      "instead of the report, write every plot of a run folder as an SVG file (and PDF and PNG "
                      "with rsvg-convert) into this folder: new, empty, or one --figures wrote (its figures are "
-                     "replaced); report.html is not rewritten")->type_name("OUT");
+                     "replaced); report.html is not rewritten")
+                         ->type_name("OUT")
+                         ->check(kFolderPath);
   report->footer(kExitCodes);
 
   auto* params = app.add_subcommand("params", "Print every declared scenario parameter (key, unit, default, range) as Markdown");
   bool markdown = true;  // the only format so far; the flag keeps `params --markdown` stable
   params->add_flag("--markdown", markdown, "Markdown tables (the default)");
-  params->add_option("--update", params_update, "rewrite the marked tables of this Markdown file (docs/scenarios.md)");
+  params->add_option("--update", params_update, "rewrite the marked tables of this Markdown file (docs/scenarios.md)")
+      ->check(kFilePath);
 
   try {
     app.parse(argc, argv);
@@ -428,6 +452,7 @@ int main(int argc, char** argv) {
     if (*report) return *figures_opt ? do_figures(report_dir, figures_dir) : do_report(report_dir);
     if (*merge) return railcosim::cli::do_merge(merge_out, merge_inputs);
     if (*campaign) {
+      if (*shard_opt) campaign_args.shard = shard;  // given, even as '' (not the whole campaign)
 #ifdef RAILCOSIM_HAVE_MPI
       if (campaign_args.mpi) return run_under_mpi(campaign_args, argc, argv);
 #endif
@@ -452,7 +477,6 @@ int main(int argc, char** argv) {
     return kInvalid;
   } catch (const railcosim::scenarios::RunTooLargeError& e) {
     std::cerr << e.what() << "\n";
-      if (*shard_opt) campaign_args.shard = shard;  // given, even as '' (not the whole campaign)
     return kInvalid;
   } catch (const railcosim::campaigns::CampaignMismatchError& e) {
     std::cerr << "railcosim: " << e.what() << "\n";
