@@ -153,6 +153,22 @@ n=$(ls "$T/km/runs" 2>/dev/null | wc -l)
 [[ "$n" == 6 && -s "$T/km/runs/000002/timeseries.csv" ]] && echo "ok: merged folder holds the 6 kept runs" || {
   echo "FAIL: merged folder holds $n kept runs"; fail=1; }
 
+# A run in two inputs must have the same kept folder in both, as it must have the same rows: one
+# whose timeseries.csv differs is refused (exit 2), in either order, with nothing written (both
+# merges exited 0 and gave different OUTs). Its summary.json's wall_time_s may differ (as the
+# row's wall_time_s): that is the same run.
+cp -r "$T/k1" "$T/k1mod" && echo "1,2,3" >>"$T/k1mod/runs/000001/timeseries.csv"
+"$R" merge "$T/kd1" "$T/k1" "$T/k1mod" >"$T/out" 2>&1; expect "merge of shards whose kept folders of a run differ" 2 $?
+contains "names the run, both folders and the file" "$T/out" \
+  "railcosim: run 1 is kept in $T/k1/runs/000001 and in $T/k1mod/runs/000001 with different files (timeseries.csv differs)"
+"$R" merge "$T/kd2" "$T/k1mod" "$T/k1" >"$T/out" 2>&1; expect "the same, the other way round" 2 $?
+ls -a "$T" | grep -q '^\.\?kd[12]' && { echo "FAIL: a refused merge left $(ls -a "$T" | grep kd)"; fail=1; }
+rm -rf "$T/k1mod" && cp -r "$T/k1" "$T/k1wall"
+sed -i 's/^  "wall_time_s": [^,]*,$/  "wall_time_s": 12.5,/' "$T/k1wall/runs/000001/summary.json"
+cmp -s "$T/k1/runs/000001/summary.json" "$T/k1wall/runs/000001/summary.json" && { echo "FAIL: wall time not changed"; fail=1; }
+"$R" merge "$T/kw" "$T/k1" "$T/k1wall" >"$T/out" 2>&1; expect "merge of a run kept twice, its wall times apart" 0 $?
+
+
 # A kept run folder belongs to its campaign (the database refers to it by place): `railcosim run`
 # never replaces it, --force or not, nor writes a new one into the campaign's runs/.
 cp "$T/k1/runs/000001/timeseries.csv" "$T/kept.before"

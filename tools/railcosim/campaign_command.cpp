@@ -19,6 +19,7 @@
 #include "campaigns/campaign_loader.h"
 #include "campaigns/campaign_report.h"
 #include "campaigns/campaign_runner.h"
+#include "campaigns/kept_runs_merge.h"
 #include "campaigns/mpi_campaign.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_plan.h"
@@ -176,17 +177,7 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
   try {
     campaigns::merge_databases((tmp / "campaign.sqlite").string(), databases);
     // Kept run folders (keep:) come along; a run present in two shards is the same run.
-    for (const std::string& dir : inputs) {
-      const fs::path runs = fs::path(dir) / "runs";
-      if (!fs::is_directory(runs)) continue;
-      fs::create_directories(tmp / "runs");
-      for (const auto& entry : fs::directory_iterator(runs)) {
-        const std::string name = entry.path().filename().string();
-        if (!entry.is_directory() || name.front() == '.') continue;  // a .partial of an interrupted run
-        const fs::path to = tmp / "runs" / name;
-        if (!fs::exists(to)) fs::copy(entry.path(), to, fs::copy_options::recursive);
-      }
-    }
+    campaigns::merge_kept_runs(tmp.string(), inputs);
     campaigns::write_campaign_outputs(tmp.string());
     // Never over a folder that appeared meanwhile (a campaign started on OUT): rename(2) would
     // replace an empty one silently.

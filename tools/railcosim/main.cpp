@@ -6,7 +6,8 @@
 //      full, file size limit, unwritable --out: the message names the path and the reason; the
 //      previous output folder is unchanged)
 //   2  invalid input or usage: a scenario error (file:line:col: error: ...), a bad option, a
-//      damaged run folder given to `report` (FILE:LINE: error: ...)
+//      damaged run folder given to `report` (FILE:LINE: error: ...), merge folders that differ
+//      (another campaign, a run kept with different files)
 //   3  the output folder exists (use --force), is not a folder railcosim wrote (--force replaces
 //      only those), holds files or folders railcosim does not write, is a campaign's run folder
 //      (under DIR/runs/ of a campaign), is not a campaign folder, or is in use by another
@@ -63,8 +64,9 @@ constexpr int kOk = 0, kRunFailed = 1, kInvalid = 2, kOutputExists = 3;
 const char* const kExitCodes =
     "Exit status: 0 success; 1 the run, gain synthesis or report failed, or an output could not be written (disk "
     "full, file size limit, unwritable --out; the previous output folder is kept); 2 invalid scenario, campaign or "
-    "usage, a damaged run or campaign folder given to report or merge (FILE:LINE: error), or a campaign folder "
-    "recorded with another campaign file; 3 output folder exists (use --force), is not a folder railcosim run wrote "
+    "usage, a damaged run or campaign folder given to report or merge (FILE:LINE: error), a campaign folder "
+    "recorded with another campaign file, or merge folders of different campaigns or with a run kept with different "
+    "files; 3 output folder exists (use --force), is not a folder railcosim run wrote "
     "(--force replaces only those) or holds files railcosim does not write, is a campaign's run folder (under its runs/), is not a campaign folder (its campaign.sqlite not a campaign database, damaged "
     "or a symbolic link included), or is in use by another railcosim process, or the folder of report "
     "--figures holds files --figures did not write.";
