@@ -168,6 +168,52 @@ sed -i 's/^  "wall_time_s": [^,]*,$/  "wall_time_s": 12.5,/' "$T/k1wall/runs/000
 cmp -s "$T/k1/runs/000001/summary.json" "$T/k1wall/runs/000001/summary.json" && { echo "FAIL: wall time not changed"; fail=1; }
 "$R" merge "$T/kw" "$T/k1" "$T/k1wall" >"$T/out" 2>&1; expect "merge of a run kept twice, its wall times apart" 0 $?
 
+# A merge killed (kill -9) leaves its hidden .OUT.merge-XXXXXX next to OUT: the next merge into
+# OUT removes it (it stayed forever) — only a folder of that exact name, with a .lock no process
+# holds, and nothing in it but what merge writes. Others are named and left as they are.
+for attempt in $(seq 1 50); do
+  rm -rf "$T/kk"
+  "$R" merge "$T/kk" "$T/k1" "$T/k2" >/dev/null 2>&1 & pid=$!
+  while kill -0 $pid 2>/dev/null && ! compgen -G "$T/.kk.merge-*/runs" >/dev/null; do :; done
+  kill -9 $pid 2>/dev/null; wait $pid 2>/dev/null
+  compgen -G "$T/.kk.merge-*" >/dev/null && break
+done
+killed=$(compgen -G "$T/.kk.merge-*")
+[[ -n "$killed" && ! -e "$T/kk" ]] && echo "ok: a merge killed -9 left $killed" || { echo "FAIL: no merge killed in time"; fail=1; }
+mkdir -p "$T/.kk.merge-EMPTY0" "$T/.kk.merge-NOTES0/runs/000001" "$T/.kk.merge-abc" "$T/.kk.merge-ABCDEF.old" \
+  "$T/.kkx.merge-ABCDEF" "$T/elsewhere"
+touch "$T/.kk.merge-NOTES0/.lock" "$T/.kk.merge-NOTES0/campaign.sqlite" && echo mine >"$T/.kk.merge-NOTES0/runs/000001/notes.txt"
+echo mine >"$T/elsewhere/notes.txt" && ln -s "$T/elsewhere" "$T/.kk.merge-LINK00"
+for d in abc ABCDEF.old; do touch "$T/.kk.merge-$d/.lock"; done && touch "$T/.kkx.merge-ABCDEF/.lock"
+busy=""
+if command -v flock >/dev/null; then
+  mkdir -p "$T/.kk.merge-BUSY00" && touch "$T/.kk.merge-BUSY00/campaign.sqlite.tmp"
+  bash -c 'exec 9>>"$1"; flock 9; exec sleep 30' _ "$T/.kk.merge-BUSY00/.lock" & holder=$!
+  until ! flock -n "$T/.kk.merge-BUSY00/.lock" true; do sleep 0.05; done
+  busy=1
+fi
+rm -rf "$T/kk"
+"$R" merge "$T/kk" "$T/k1" "$T/k2" >"$T/out" 2>"$T/err"; expect "merge after a killed one" 0 $?
+contains "says it removed the killed merge's folder" "$T/out" "removed: $killed (left by an interrupted merge into $T/kk)"
+contains "and the empty one" "$T/out" "removed: $T/.kk.merge-EMPTY0 (left by an interrupted merge into $T/kk)"
+[[ -e "$killed" || -e "$T/.kk.merge-EMPTY0" ]] && { echo "FAIL: $killed or .kk.merge-EMPTY0 still there"; fail=1; }
+contains "names one holding a file merge does not write" "$T/err" \
+  "railcosim: warning: $T/.kk.merge-NOTES0 is named like the folder of a merge into $T/kk but is left as it is: it holds runs/000001/notes.txt, which merge does not write"
+contains "names a link" "$T/err" "$T/.kk.merge-LINK00 is named like the folder of a merge into $T/kk but is left as it is: it is not a folder"
+contains "the file kept" "$T/.kk.merge-NOTES0/runs/000001/notes.txt" "mine"
+contains "the link's folder kept" "$T/elsewhere/notes.txt" "mine"
+[[ -L "$T/.kk.merge-LINK00" ]] || { echo "FAIL: the link .kk.merge-LINK00 removed"; fail=1; }
+for d in .kk.merge-abc .kk.merge-ABCDEF.old .kkx.merge-ABCDEF; do  # not named like a merge's folder
+  [[ -e "$T/$d/.lock" ]] || { echo "FAIL: $d touched"; fail=1; }
+  grep -qF "$T/$d " "$T/out" "$T/err" && { echo "FAIL: $d named"; fail=1; }
+done
+if [[ -n "$busy" ]]; then
+  contains "names one a merge still holds" "$T/err" \
+    "$T/.kk.merge-BUSY00 is named like the folder of a merge into $T/kk but is left as it is: a merge still running holds its .lock"
+  [[ -e "$T/.kk.merge-BUSY00/campaign.sqlite.tmp" ]] || { echo "FAIL: the busy folder was touched"; fail=1; }
+  kill $holder; wait $holder 2>/dev/null
+fi
+same_rows "the merge after a killed one: the same rows as its shards' first merge" "$T/km" "$T/kk"
 
 # A kept run folder belongs to its campaign (the database refers to it by place): `railcosim run`
 # never replaces it, --force or not, nor writes a new one into the campaign's runs/.

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -20,6 +19,7 @@
 #include "campaigns/campaign_report.h"
 #include "campaigns/campaign_runner.h"
 #include "campaigns/kept_runs_merge.h"
+#include "campaigns/merge_staging.h"
 #include "campaigns/mpi_campaign.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_plan.h"
@@ -163,35 +163,32 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
         campaigns::CampaignFolderLock::Mode::shared));
     databases.push_back((fs::path(dir) / "campaign.sqlite").string());
   }
-  // Built in a fresh folder of our own next to OUT (mkdtemp: never a name someone else uses) and
-  // renamed when complete, so OUT is whole or absent and nothing else is ever removed.
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  fs::create_directories(parent);
-  std::string name = ".";  // appended, not operator+: GCC 12's false -Wrestrict (bug 105329)
-  name += target.filename().string();
-  name += ".merge-XXXXXX";
-  std::string pattern = (parent / name).string();
-  if (!::mkdtemp(pattern.data())) throw std::runtime_error("cannot create a folder next to " + out_dir + ": " + std::strerror(errno));
-  const fs::path tmp = pattern;
-  std::error_code ec;
-  try {
-    campaigns::merge_databases((tmp / "campaign.sqlite").string(), databases);
-    // Kept run folders (keep:) come along; a run present in two shards is the same run.
-    campaigns::merge_kept_runs(tmp.string(), inputs);
-    campaigns::write_campaign_outputs(tmp.string());
-    // Never over a folder that appeared meanwhile (a campaign started on OUT): rename(2) would
-    // replace an empty one silently.
-    if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) != 0) {
-      const int error = errno;
-      if (error == EEXIST) refuse_existing_out();
-      if (error != EINVAL) throw std::runtime_error("cannot rename " + tmp.string() + " to " + out_dir + ": " + std::strerror(error));
-      if (fs::exists(fs::symlink_status(target))) refuse_existing_out();  // a file system without RENAME_NOREPLACE
-      fs::rename(tmp, target);
-    }
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
+  // A folder a merge into OUT left when it was killed (kill -9, a power cut) is removed if it is
+  // surely one (campaigns/merge_staging.h), else named.
+  for (const campaigns::MergeLeftover& l : campaigns::remove_merge_leftovers(target)) {
+    if (l.removed) std::cout << "removed: " << l.path.string() << " (left by an interrupted merge into " << out_dir << ")\n";
+    else std::cerr << "railcosim: warning: " << l.path.string() << " is named like the folder of a merge into " << out_dir
+                   << " but is left as it is: " << l.why_left << "\n";
   }
+  // Built in a fresh folder of our own next to OUT (never a name someone else uses) and renamed
+  // when complete, so OUT is whole or absent and nothing else is ever removed.
+  campaigns::MergeStaging staging(target);
+  const fs::path& tmp = staging.dir();
+  campaigns::merge_databases((tmp / "campaign.sqlite").string(), databases);
+  // Kept run folders (keep:) come along; a run present in two shards is the same run.
+  campaigns::merge_kept_runs(tmp.string(), inputs);
+  campaigns::write_campaign_outputs(tmp.string());
+  staging.release();
+  // Never over a folder that appeared meanwhile (a campaign started on OUT): rename(2) would
+  // replace an empty one silently.
+  if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) != 0) {
+    const int error = errno;
+    if (error == EEXIST) refuse_existing_out();
+    if (error != EINVAL) throw std::runtime_error("cannot rename " + tmp.string() + " to " + out_dir + ": " + std::strerror(error));
+    if (fs::exists(fs::symlink_status(target))) refuse_existing_out();  // a file system without RENAME_NOREPLACE
+    fs::rename(tmp, target);
+  }
+  staging.renamed();
   const campaigns::CampaignData data = campaigns::ResultsDb::open_read_only((target / "campaign.sqlite").string()).read_all();
   std::cout << "merged:  " << inputs.size() << " folder(s), " << data.runs.size() << " of " << data.planned_runs
             << " runs\nresults: " << out_dir << "/ (campaign.sqlite, runs.csv, summary.json, report.html)\n";
