@@ -14,6 +14,7 @@
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_loader.h"
 #include "campaigns/campaign_report.h"
+#include "campaigns/golden_order.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
 #include "outputs/buffered_file.h"
@@ -163,9 +164,10 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
   progress.failed = count_failed(db, runs);
 
   const unsigned jobs = std::max(1u, options.jobs);
-  // Within a point the samples cycle over the seeds: room for every seed's golden run, so that
-  // none is recomputed there, plus what the workers have in flight.
-  GoldenCache goldens(2 * jobs + 8 + campaign.seeds.size());
+  // The runs sharing a golden run started together (golden_order.h), so that each golden run is
+  // computed once with room in the cache for what the threads have in flight.
+  const std::vector<std::size_t> order = interleaved(golden_groups(context, todo), jobs);
+  GoldenCache goldens(2 * jobs + 8);
   scenarios::GainCache gains;
   std::mutex db_mutex;  // the one connection, one run's transaction at a time
   std::mutex fatal_mutex;
@@ -173,8 +175,8 @@ CampaignOutcome run_campaign(const Campaign& campaign, const CampaignOptions& op
   std::atomic<bool> stop{false};
   {
     boost::asio::thread_pool pool(jobs);
-    for (const PlannedRun* run : todo) {
-      boost::asio::post(pool, [&, run] {
+    for (const std::size_t i : order) {
+      boost::asio::post(pool, [&, run = todo[i]] {
         // Nothing may escape a pool task (it would end the process): a failure of the executor
         // is the run's, a failure to record or to write a kept file is the campaign's.
         try {

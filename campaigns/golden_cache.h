@@ -3,7 +3,8 @@
 // attack variant of a point and seed has the same golden run). The first caller computes a golden
 // run while others asking for the same id wait; at most `capacity` finished ones are kept, the
 // least recently used dropped first (a dropped one is recomputed if asked again: a golden run is a
-// deterministic function of its id, so this changes no result, only time). Thread-safe.
+// deterministic function of its id, so this changes no result, only time). A campaign starts the
+// runs sharing a golden run together (golden_order.h), so that a few suffice. Thread-safe.
 #include <cstddef>
 #include <cstdint>
 #include <functional>

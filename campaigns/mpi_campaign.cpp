@@ -10,6 +10,7 @@
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_loader.h"
 #include "campaigns/campaign_report.h"
+#include "campaigns/golden_order.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
 #include "campaigns/run_result_codec.h"
@@ -60,7 +61,8 @@ void worker(MpiTransport& mpi) {
     throw std::runtime_error(file + " changed while the job started (rank 0 read sha256 " + sha256 + ", this rank " +
                              context.campaign.sha256 + ")");
   }
-  GoldenCache goldens(8 + context.campaign.seeds.size());  // as campaign_runner.cpp
+  // Rank 0 hands this worker the runs of one golden run after another (golden_order.h).
+  GoldenCache goldens(8);
   scenarios::GainCache gains;
   mpi.send(0, kReady, {});
   for (;;) {
@@ -129,7 +131,10 @@ CampaignOutcome run_campaign_mpi(MpiTransport& mpi, const std::string& campaign_
   mpi.broadcast(sha256);
   outcome.database = folder->database();
 
-  std::size_t next = 0;
+  // The runs of one golden run to one worker (its cache is its own), one golden run after another.
+  std::vector<const PlannedRun*> todo_runs;
+  for (const std::size_t i : todo) todo_runs.push_back(&context->plan.runs[i]);
+  GoldenDispatcher dispatcher(golden_groups(*context, todo_runs));
   int active = size - 1;
   std::exception_ptr fatal;
   while (active > 0) {
@@ -146,8 +151,8 @@ CampaignOutcome run_campaign_mpi(MpiTransport& mpi, const std::string& campaign_
       }
     }
     if (m.tag == kWriteError && !fatal) fatal = std::make_exception_ptr(outputs::WriteError(m.bytes));
-    if (next < todo.size() && !fatal) {
-      mpi.send(m.source, kWork, u64s({todo[next++]}));
+    if (const std::optional<std::size_t> next = fatal ? std::nullopt : dispatcher.next(m.source)) {
+      mpi.send(m.source, kWork, u64s({todo[*next]}));
     } else {
       mpi.send(m.source, kStop, u64s({0}));
       const MpiTransport::Message counts = mpi.receive(m.source, kCounts);

@@ -78,8 +78,7 @@ double peak_position_error(const outputs::RunRecord& r) {
 
 std::string divergence_text(const outputs::RunRecord& r) { return "diverged at " + shortest_decimal(r.diverged_at_s) + " s"; }
 
-// The golden run's scenario: the run's tree without its attacks (the attacks list and the
-// timeline's attack_start/attack_end actions); link failures, gusts and everything else stay.
+// The golden run's scenario: the run's tree without its attacks (golden_tree_of).
 scenarios::YamlNode without_attacks(scenarios::YamlNode tree) {
   tree.erase("attacks");
   if (scenarios::YamlNode* timeline = tree.find("timeline"); timeline && timeline->kind == scenarios::YamlNode::Kind::sequence) {
@@ -157,6 +156,16 @@ std::string kept_run_dir(const std::string& out_dir, std::uint64_t run_id) {
   return (std::filesystem::path(out_dir) / "runs" / name).string();
 }
 
+scenarios::YamlNode golden_tree_of(const CampaignContext& context, const PlannedRun& run) {
+  scenarios::YamlNode tree = context.base_tree;
+  apply_assignments(tree, run.assignments);
+  return without_attacks(std::move(tree));
+}
+
+std::string golden_id(const std::string& golden_yaml, std::uint64_t seed) {
+  return scenarios::sha256_hex(golden_yaml + "\nseed: " + std::to_string(seed));
+}
+
 RunResult failed_run(const PlannedRun& run, std::string error) {
   RunResult result;
   result.run.run_id = run.run_id;
@@ -205,7 +214,7 @@ RunResult execute_run(const CampaignContext& context, const PlannedRun& run, Gol
     return done();
   }
 
-  row.golden_id = scenarios::sha256_hex(scenarios::emit_yaml(golden_tree) + "\nseed: " + std::to_string(run.seed));
+  row.golden_id = golden_id(scenarios::emit_yaml(golden_tree), run.seed);
   const std::shared_ptr<const GoldenRun> golden =
       goldens.get(row.golden_id, [&] { return run_golden(golden_tree, row.golden_id, run.seed, gains); });
   result.golden = golden->row;

@@ -7,6 +7,7 @@
 // run's problem but the environment's (disk full, file size limit, I/O error): execute_run throws
 // that outputs::WriteError, the temporary run folder already removed. Shares nothing mutable
 // with other runs but the two thread-safe caches.
+#include <cstdint>
 #include <string>
 
 #include "campaigns/campaign.h"
@@ -30,6 +31,15 @@ CampaignContext make_campaign_context(Campaign campaign, std::string out_dir);
 
 RunResult execute_run(const CampaignContext& context, const PlannedRun& run, GoldenCache& goldens,
                       scenarios::GainCache& gains);
+
+// The scenario of a run's golden run: the base tree with the run's assignments, without its
+// attacks (the attacks list and the timeline's attack_start/attack_end actions; link failures,
+// gusts and everything else stay), before its seed is put in. Throws scenarios::ValidationError
+// if an assignment does not apply (the run fails without a golden run).
+scenarios::YamlNode golden_tree_of(const CampaignContext& context, const PlannedRun& run);
+// The golden run's id: the SHA-256 of that tree as YAML (scenarios::emit_yaml) and the seed, as
+// earlier versions recorded it. Runs with the same id share one golden run.
+std::string golden_id(const std::string& golden_yaml, std::uint64_t seed);
 
 // The result of a run that could not even be attempted properly (the executor itself threw, e.g.
 // out of memory): status failed with `error`, nothing else.

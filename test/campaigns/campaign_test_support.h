@@ -67,4 +67,19 @@ inline std::string deterministic_rows(const CampaignData& d) {
   return out;
 }
 
+// The attack on train 3 for 3 s at h = 10 ms, swept over 4 attack ends and the 2 threshold laws
+// with 12 replicates: 96 runs, 24 golden runs (threshold law x seed). With the attack key first
+// (swept slower), in plan order each point's 12 seeds' golden runs come back only a point later,
+// and 24 of them did not fit the cache (2 * jobs + 8 + seeds): every run recomputed its golden
+// run (96), whereas the other key order computed 24 (campaigns/golden_order.h).
+inline std::string golden_order_campaign(const std::filesystem::path& dir, bool attack_key_first) {
+  const std::string base = write_file(dir / "base.yaml", "base: " + paper("attack-train3.yaml") +
+                                                             "\nsimulation: {duration: 3, sampling_period: 0.01}\n"
+                                                             "attacks: [{target: \"radio:3\", start: 1, end: 2}]\n");
+  const std::string ends = "  attacks[0].end: [1.5, 2, 2.5, 2.9]\n", laws = "  amets.threshold: [adaptive, fixed]\n";
+  return write_file(dir / (attack_key_first ? "ends-first.yaml" : "laws-first.yaml"),
+                    "name: golden-order\nbase: " + base + "\ngrid:\n" + (attack_key_first ? ends + laws : laws + ends) +
+                        "replicates: 12\n");
+}
+
 }  // namespace railcosim::campaigns::campaign_testing

@@ -770,5 +770,26 @@ TEST(CampaignRunner, SynthesisesEachDistinctGainProblemOnce) {
   EXPECT_EQ(o.syntheses, 1u);  // four runs, golden runs included, one gain problem
 }
 
+// Each distinct golden run computed once (golden_order_campaign: the key order that recomputed
+// every run's golden run, 96 for 96 runs, and the other, 24), at -j 1 and -j 2, with the same
+// rows at both.
+TEST(CampaignRunner, EachDistinctGoldenRunIsComputedOnceWhateverTheOrderOfTheKeys) {
+  const fs::path dir = fresh_dir("runner-golden-order");
+  for (const bool attack_key_first : {true, false}) {
+    const std::string file = golden_order_campaign(dir, attack_key_first);
+    const std::string name = attack_key_first ? "ends-first" : "laws-first";
+    for (const unsigned jobs : {1u, 2u}) {
+      SCOPED_TRACE(name + " at -j " + std::to_string(jobs));
+      const CampaignOutcome o = run_campaign(file, options_for(dir / (name + std::to_string(jobs)), jobs));
+      EXPECT_EQ(o.ran, 96u);
+      EXPECT_EQ(o.progress.failed, 0u);
+      EXPECT_EQ(o.golden_runs, 24u);  // (threshold law, seed)
+    }
+    const CampaignData one = read(dir / (name + "1"));
+    EXPECT_EQ(one.goldens.size(), 24u);
+    EXPECT_EQ(deterministic_rows(one), deterministic_rows(read(dir / (name + "2"))));
+  }
+}
+
 }  // namespace
 }  // namespace railcosim::campaigns

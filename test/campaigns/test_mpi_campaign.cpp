@@ -169,6 +169,22 @@ TEST(MpiCampaign, ThreeRanksRecordTheRowsOfOneThread) {
   EXPECT_EQ(again[0].outcome.progress.resumed, 6u);
 }
 
+// Rank 0 hands a worker the runs of one golden run after another (campaigns/golden_order.h): in
+// the key order that made every run recompute its golden run (each worker's cache held 8 + 12 of
+// the 24), each is computed once, but for one a worker took over when no golden run was left to
+// start; the rows are those of one thread.
+TEST(MpiCampaign, EachGoldenRunOnOneWorkerWhateverTheOrderOfTheKeys) {
+  const fs::path dir = fresh_dir("mpi-golden-order");
+  const std::string file = golden_order_campaign(dir, true);
+  run_campaign(file, options_for(dir / "j1"));
+  const std::vector<RankResult> job = run_job(3, file, options_for(dir / "mpi"));
+  for (const RankResult& r : job) ASSERT_FALSE(r.error);
+  EXPECT_EQ(job[0].outcome.ran, 96u);
+  EXPECT_GE(job[0].outcome.golden_runs, 24u);
+  EXPECT_LE(job[0].outcome.golden_runs, 25u);  // 2 workers: at most one taken over
+  EXPECT_EQ(deterministic_rows(read(dir / "j1")), deterministic_rows(read(dir / "mpi")));
+}
+
 // A worker's kept file that cannot be written (the file size limit, EFBIG) stops the job as on a
 // thread: rank 0 throws the WriteError, the workers end normally, no run is recorded, and a
 // resumed job runs them all.
