@@ -4,7 +4,8 @@
 //   0  success
 //   1  the run (or gain synthesis, or report) failed, or an output could not be written (disk
 //      full, file size limit, unwritable --out: the message names the path and the reason; the
-//      previous output folder is unchanged)
+//      previous output folder is unchanged), or merge found a run recorded with different
+//      results in two folders (merge_databases throws a plain std::runtime_error)
 //   2  invalid input or usage: a scenario error (file:line:col: error: ...), a bad option, a
 //      damaged run folder given to `report` (FILE:LINE: error: ...), merge folders that differ
 //      (another campaign, a run kept with different files)
@@ -63,7 +64,8 @@ constexpr int kOk = 0, kRunFailed = 1, kInvalid = 2, kOutputExists = 3;
 
 const char* const kExitCodes =
     "Exit status: 0 success; 1 the run, gain synthesis or report failed, or an output could not be written (disk "
-    "full, file size limit, unwritable --out; the previous output folder is kept); 2 invalid scenario, campaign or "
+    "full, file size limit, unwritable --out; the previous output folder is kept), or merge found a run recorded "
+    "with different results in two folders; 2 invalid scenario, campaign or "
     "usage, a damaged run or campaign folder given to report or merge (FILE:LINE: error), a campaign folder "
     "recorded with another campaign file, or merge folders of different campaigns or with a run kept with different "
     "files; 3 output folder exists (use --force), is not a folder railcosim run wrote "
