@@ -94,7 +94,34 @@ std::string join(const std::vector<std::string>& words, std::string_view separat
 
 namespace {
 
-enum class NumberText { number, not_a_number, not_finite };
+enum class NumberText { number, not_a_number, not_finite, too_small, too_large };
+
+// Whether a number that from_chars found out of range underflows (rounds to 0) rather than
+// overflows: the power of ten of its first non-zero digit, exponent included, is negative (out of
+// range is below ~2.5e-324 or above ~1.8e308 in magnitude, so the sign decides).
+bool underflows(std::string_view s) {
+  long long power = 0;  // of the first non-zero digit of the digits before the exponent
+  bool found = false, point = false;
+  std::size_t i = s.starts_with('-') ? 1 : 0;
+  for (; i < s.size() && s[i] != 'e' && s[i] != 'E'; ++i) {
+    if (s[i] == '.') {
+      point = true;
+    } else if (!found && s[i] != '0') {
+      found = true;
+      power = point ? power - 1 : 0;
+    } else if (found) {
+      if (!point) ++power;
+    } else if (point) {
+      --power;  // a zero between the point and the first non-zero digit
+    }
+  }
+  long long exponent = 0;
+  const bool negative = i + 1 < s.size() && s[i + 1] == '-';
+  for (std::size_t j = i + 1; j < s.size(); ++j) {
+    if (s[j] >= '0' && s[j] <= '9') exponent = std::min(exponent * 10 + (s[j] - '0'), 1'000'000'000'000LL);
+  }
+  return power + (negative ? -exponent : exponent) < 0;
+}
 
 // The number grammar of read_number, in one place (scalar_number shares it).
 NumberText parse_number_text(const YamlNode& node, double& value) {
@@ -110,7 +137,8 @@ NumberText parse_number_text(const YamlNode& node, double& value) {
       (ec != std::errc() && ec != std::errc::result_out_of_range)) {
     return NumberText::not_a_number;
   }
-  if (ec == std::errc::result_out_of_range || !std::isfinite(value)) return NumberText::not_finite;
+  if (ec == std::errc::result_out_of_range) return underflows(s) ? NumberText::too_small : NumberText::too_large;
+  if (!std::isfinite(value)) return NumberText::not_finite;
   return NumberText::number;
 }
 
@@ -123,6 +151,10 @@ double read_number(const YamlNode& node, const std::string& path, Range range, s
   double value = 0.0;
   switch (parse_number_text(node, value)) {
     case NumberText::not_finite: fail(node.mark, path + " = " + s + " is not a finite number", expected);
+    case NumberText::too_small:
+      fail(node.mark, path + " = " + s + " is too small in magnitude: it rounds to 0 in double precision", expected);
+    case NumberText::too_large:
+      fail(node.mark, path + " = " + s + " is too large in magnitude: it rounds to infinity in double precision", expected);
     case NumberText::not_a_number: fail(node.mark, path + " = '" + s + "' is not a number", expected);
     case NumberText::number: break;
   }

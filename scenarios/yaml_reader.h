@@ -32,8 +32,9 @@ double read_number(const YamlNode& node, const std::string& path, Range range,
 std::int64_t read_integer(const YamlNode& node, const std::string& path, std::int64_t lo,
                           std::int64_t hi);
 // The finite number a plain scalar is, by read_number's rules (any range), or nullopt where
-// read_number would say "not a number" or "not a finite number" (a quoted or !!str scalar, a
-// word, nan, inf, a list). Campaigns store a swept value so (docs/campaigns.md).
+// read_number would say "not a number", "not a finite number" or "too small/large in magnitude"
+// (a quoted or !!str scalar, a word, nan, inf, 1e-400, 1e400, a list). Campaigns store a swept
+// value so (docs/campaigns.md).
 std::optional<double> scalar_number(const YamlNode& node);
 bool read_bool(const YamlNode& node, const std::string& path);
 std::string read_string(const YamlNode& node, const std::string& path);

@@ -93,6 +93,26 @@ TEST(ScenarioValidation, ANonFiniteNumberIsRejected) {
             "bad.yaml:2:13: error: simulation.duration = .inf is not a finite number; expected a number in (0, 1e+07] (s)");
 }
 
+// A number finite in the text but beyond double precision said "is not a finite number". It is
+// still refused, saying which way it rounds; a subnormal stays a number.
+TEST(ScenarioValidation, ANumberBeyondDoublePrecisionSaysItRoundsTo0OrToInfinity) {
+  const std::string rho = "amets:\n  rho_max: ";
+  const std::string in_range = "; expected a number in (0, 1]";
+  const std::string small = " is too small in magnitude: it rounds to 0 in double precision" + in_range;
+  EXPECT_EQ(error_of(kMinimal + rho + "1e-400\n"), "bad.yaml:10:12: error: amets.rho_max = 1e-400" + small);
+  EXPECT_EQ(error_of(kMinimal + rho + "-2.4E-324\n"), "bad.yaml:10:12: error: amets.rho_max = -2.4E-324" + small);
+  EXPECT_EQ(error_of(kMinimal + rho + "0.0000001e-320\n"), "bad.yaml:10:12: error: amets.rho_max = 0.0000001e-320" + small);
+  EXPECT_EQ(error_of(kMinimal + rho + "1e-99999999999999999999\n"),
+            "bad.yaml:10:12: error: amets.rho_max = 1e-99999999999999999999" + small);
+  const std::string large = " is too large in magnitude: it rounds to infinity in double precision" + in_range;
+  EXPECT_EQ(error_of(kMinimal + rho + "1e400\n"), "bad.yaml:10:12: error: amets.rho_max = 1e400" + large);
+  EXPECT_EQ(error_of(kMinimal + rho + "-12345.6e+305\n"), "bad.yaml:10:12: error: amets.rho_max = -12345.6e+305" + large);
+  EXPECT_EQ(error_of(kMinimal + rho + "0.01e311\n"), "bad.yaml:10:12: error: amets.rho_max = 0.01e311" + large);
+  EXPECT_EQ(load_scenario_text(kMinimal + "amets:\n  rho_min: 1e-310\n", "ok.yaml").amets.rho_min, 1e-310);
+  EXPECT_EQ(load_scenario_text(kMinimal + "controller:\n  max_sample_age: 0.000e-400\n", "ok.yaml").controller.max_sample_age_s.value_or(-1),
+            0.0);
+}
+
 TEST(ScenarioValidation, ADuplicateKeyIsRejectedAtItsSecondOccurrence) {
   EXPECT_EQ(error_of("simulation:\n  duration: 10\n  seed: 1\n  duration: 20\n"),
             "bad.yaml:4:3: error: duplicate key 'duration' (first given at line 2, column 3); expected each key at "
