@@ -15,7 +15,8 @@
 
 namespace railcosim::campaigns {
 
-// completed: ran to the end; diverged: the fleet stopped (a position error beyond the limit);
+// completed: ran to the end; diverged: the fleet stopped (a position error beyond the limit, or a
+// follower's state became non-finite);
 // failed: the point was refused (validation) or the run threw (error holds the message).
 enum class RunStatus { completed, diverged, failed };
 const char* to_string(RunStatus status);
@@ -46,7 +47,8 @@ struct RunRow {
   std::uint64_t seed = 0;
   std::vector<SweptValue> values;   // one per RunPlan::columns entry
   RunStatus status = RunStatus::failed;
-  std::string error;                // failed: the message; diverged: "diverged at 45.3 s"
+  std::string error;                // failed: the message; diverged: "diverged at 45.3 s", + " (the
+                                    // state of train 2 became non-finite)" if so
   std::optional<OutcomeClass> outcome;  // unset when failed (or its golden run failed)
   std::string severe_reason;        // severe: spacing | diverged | missed_detection (comma-separated)
   std::string golden_id;            // the golden run compared with; empty when none

@@ -76,7 +76,10 @@ double peak_position_error(const outputs::RunRecord& r) {
   return m;
 }
 
-std::string divergence_text(const outputs::RunRecord& r) { return "diverged at " + shortest_decimal(r.diverged_at_s) + " s"; }
+std::string divergence_text(const outputs::RunRecord& r) {
+  const std::string at = "diverged at " + shortest_decimal(r.diverged_at_s) + " s";
+  return r.non_finite_train ? at + " (the state of train " + std::to_string(*r.non_finite_train) + " became non-finite)" : at;
+}
 
 // The golden run's scenario: the run's tree without its attacks (the attacks list and the
 // timeline's attack_start/attack_end actions); link failures, gusts and everything else stay.

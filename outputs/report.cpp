@@ -193,9 +193,13 @@ void write_report(const RunRecord& record, const ReportSeries& data, const std::
   html << "<p id=\"run\">" << html_escape(facts.str()) << "</p>\n";
   md << facts.str() << " Plots: see report.html.\n\n";
   if (record.diverged()) {
-    const std::string diverged = "The run diverged at t = " + f(record.diverged_at_s) +
-                                 " s: a position error exceeded the divergence limit of " + f(record.divergence_limit_m) +
-                                 " m and the fleet stopped (the plots end there).";
+    const std::string why =
+        record.non_finite_train
+            ? "the state of train " + std::to_string(*record.non_finite_train) +
+                  " became non-finite (NaN or infinite: a numerical blow-up)"
+            : "a position error exceeded the divergence limit of " + f(record.divergence_limit_m) + " m";
+    const std::string diverged =
+        "The run diverged at t = " + f(record.diverged_at_s) + " s: " + why + " and the fleet stopped (the plots end there).";
     html << "<p><strong id=\"diverged\">" << html_escape(diverged) << "</strong></p>\n";
     md << "**" << diverged << "**\n\n";
   }

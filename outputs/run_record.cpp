@@ -322,6 +322,7 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
   r.outcome = fs.diverged ? Outcome::diverged : Outcome::completed;
   r.diverged_at_s = fs.diverged ? fs.diverged_at : 0.0;
   r.divergence_limit_m = sim.fleet_config().effective_divergence_limit();
+  if (fs.diverged && fs.non_finite_train) r.non_finite_train = *fs.non_finite_train;
   r.detector_enabled = s.detector.enabled;
   for (const trains::FollowerSummary& f : fs.followers) {
     const net::Counts c = log.train(f.train);
@@ -419,13 +420,24 @@ RunRecord make_run_record(const scenarios::Simulation& sim, std::optional<GainsV
   return r;
 }
 
+namespace {
+
+// Why the run stopped, without the final period.
+std::string divergence_sentence(const RunRecord& r) {
+  const std::string at = "The run diverged at t = " + short_num(r.diverged_at_s) + " s: ";
+  if (r.non_finite_train) {
+    return at + "the state of train " + std::to_string(*r.non_finite_train) +
+           " became non-finite (NaN or infinite: a numerical blow-up) and the fleet stopped";
+  }
+  return at + "a position error exceeded the divergence limit of " + short_num(r.divergence_limit_m) +
+         " m and the fleet stopped";
+}
+
+}  // namespace
+
 std::vector<Warning> warnings_of(const RunRecord& r) {
   std::vector<Warning> out;
-  if (r.diverged()) {
-    out.push_back({"diverged", "The run diverged at t = " + short_num(r.diverged_at_s) +
-                                   " s: a position error exceeded the divergence limit of " +
-                                   short_num(r.divergence_limit_m) + " m and the fleet stopped."});
-  }
+  if (r.diverged()) out.push_back({"diverged", divergence_sentence(r) + "."});
   // With platoons each violating platoon is named with its own bound (a record without them,
   // none make_run_record makes, has only the aggregate).
   std::vector<const PlatoonNumbers*> violating;
@@ -528,6 +540,7 @@ void write_summary(const RunRecord& r, JsonSink& out) {
   out.value("diverged", r.diverged());
   out.value("diverged_at_s", r.diverged() ? Json(r.diverged_at_s) : Json(nullptr));
   out.value("divergence_limit_m", r.divergence_limit_m);
+  if (r.non_finite_train) out.value("non_finite_train", *r.non_finite_train);
   out.begin_array("trains");
   for (const TrainNumbers& f : r.trains) {
     Json t;
@@ -672,6 +685,11 @@ RunRecord run_record_from_json(const nlohmann::json& j) {
   r.outcome = diverged ? Outcome::diverged : Outcome::completed;
   if (diverged) get(j, "diverged_at_s", r.diverged_at_s, "");
   get(j, "divergence_limit_m", r.divergence_limit_m, "");
+  if (diverged && member(j, "non_finite_train") != nullptr) {
+    std::uint32_t train = 0;
+    get(j, "non_finite_train", train, "");
+    r.non_finite_train = train;
+  }
   r.trains = read_list<TrainNumbers>(array_at(j, "trains"), "trains", [](const nlohmann::json& t, const std::string& at) {
     TrainNumbers n;
     if (member(t, "id") == nullptr) missing(at + "id");

@@ -170,6 +170,9 @@ struct RunRecord {
   Outcome outcome = Outcome::completed;
   double diverged_at_s = 0.0;  // when outcome == diverged
   double divergence_limit_m = 0.0;
+  // Diverged because this train's state became non-finite (NaN or ±inf); unset: by a position
+  // error above divergence_limit_m (summary.json has the key only when set).
+  std::optional<std::uint32_t> non_finite_train;
   std::vector<TrainNumbers> trains;
   LeaderNumbers leader;
   std::vector<AttackNumbers> attacks;

@@ -456,7 +456,10 @@ struct Simulation::Impl {
       }
       out.leader_sent += one.leader_sent;
       out.identification_sent += one.identification_sent;
-      if (one.diverged && (!out.diverged || one.diverged_at < out.diverged_at)) out.diverged_at = one.diverged_at;
+      if (one.diverged && (!out.diverged || one.diverged_at < out.diverged_at)) {  // the first platoon to stop
+        out.diverged_at = one.diverged_at;
+        out.non_finite_train = one.non_finite_train ? std::optional(*one.non_finite_train + offsets[p]) : std::nullopt;
+      }
       out.diverged = out.diverged || one.diverged;
       out.end_time = std::max(out.end_time, one.end_time);
     }

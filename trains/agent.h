@@ -60,7 +60,8 @@ class Agent {
   void inform(core::Time t, std::size_t index, const SourceValue& value);
   // Tracking statistics against the leader's true kinematics at this instant; `ahead` is the
   // position S_{i-1} of the train ahead and becomes this train's S_i. Returns false if the state
-  // is not finite or |S_i + i s - S_0| > divergence_limit (then nothing is recorded).
+  // is not finite or |S_i + i s - S_0| > divergence_limit (then nothing is recorded; the fleet
+  // tells the two apart for FleetSummary::non_finite_train).
   bool observe(const LeaderKinematics& leader, double& ahead, double divergence_limit);
   // Whether decide() at this instant evaluates the detector (and so needs the ground truth).
   bool evaluates_detector() const;

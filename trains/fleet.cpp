@@ -8,6 +8,7 @@
 
 #include "core/periodic_process.h"
 #include "net/identification_node.h"
+#include "trains/all_finite.h"
 #include "trains/outbox.h"
 
 namespace railcosim::trains {
@@ -243,6 +244,7 @@ struct Fleet::Impl {
   std::uint64_t ident_sent = 0;
   bool diverged = false;
   double diverged_at = 0.0;
+  std::optional<net::NodeId> non_finite_train;  // FleetSummary's
   core::Time last_tick;
   bool ticked = false;
   core::RecordTable* series_table = nullptr;  // owned by ctx.recorder; references are stable
@@ -379,9 +381,11 @@ struct Fleet::Impl {
     for (Agent& ag : agents) ag.apply_amets(amets);
   }
 
-  void stop(core::Time t) {
+  // `non_finite`: the follower whose state is not finite (else a position error was too large).
+  void stop(core::Time t, std::optional<net::NodeId> non_finite) {
     diverged = true;
     diverged_at = (t - start).seconds();
+    non_finite_train = non_finite;
     sampler->cancel();
     if (recorder) recorder->cancel();
   }
@@ -421,7 +425,8 @@ struct Fleet::Impl {
       Agent& ag = agents[j];
       ask_ahead(j, 1);
       if (!ag.observe(lk, ahead, limit)) {
-        stop(t);
+        const Eigen::VectorXd& z = ag.state().z;
+        stop(t, all_finite(z.data(), static_cast<std::size_t>(z.size())) ? std::nullopt : std::optional(ag.id()));
         outbox().flush(t, network, *log, cfg.train_id_offset);  // the leader's broadcast of this instant
         return;
       }
@@ -595,6 +600,7 @@ FleetSummary Fleet::summary() const {
   out.identification_sent = im.ident_sent;
   out.diverged = im.diverged;
   out.diverged_at = im.diverged_at;
+  out.non_finite_train = im.non_finite_train;
   out.end_time = im.ticked ? (im.last_tick - im.start).seconds() : 0.0;
   return out;
 }

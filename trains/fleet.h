@@ -38,6 +38,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -189,6 +190,10 @@ struct FleetSummary {
   std::uint64_t identification_sent = 0;  // leader emissions and follower relays
   bool diverged = false;
   double diverged_at = 0.0;  // s
+  // Set when the fleet diverged because this follower's state became non-finite (NaN or ±inf: a
+  // numerical blow-up, e.g. a gain or gust beyond double range); unset when it diverged by a
+  // |position error| above the limit. A follower id of this fleet (no train_id_offset).
+  std::optional<net::NodeId> non_finite_train;
   double end_time = 0.0;     // s, the last sampling instant processed
 };
 

@@ -141,6 +141,24 @@ TEST(CampaignRunner, APointThatFailsValidationIsAFailedRunAndTheOthersComplete) 
   EXPECT_TRUE(d.runs[1].outcome.has_value());
 }
 
+// A run stopped by a non-finite state (a gain beyond double range) says so in its error; one
+// stopped by the position error limit keeps "diverged at T s".
+TEST(CampaignRunner, ADivergedRunsErrorSaysWhenAStateBecameNonFinite) {
+  const fs::path dir = fresh_dir("runner-non-finite");
+  const std::string file = write_file(dir / "c.yaml", "base: " + paper("no-attack.yaml") +
+                                                          "\ngrid:\n  simulation.duration: [1]\n"
+                                                          "  gains.K: [[1e308, 1e308], [0.25, 1.0]]\n"
+                                                          "  trains.followers[2].position: [0, -4001]\n");
+  run_campaign(file, options_for(dir / "out", 1));
+  const CampaignData d = read(dir / "out");
+  ASSERT_EQ(d.runs.size(), 4u);
+  EXPECT_EQ(d.runs[0].status, RunStatus::diverged);
+  EXPECT_EQ(d.runs[0].error, "diverged at 0.001 s (the state of train 1 became non-finite)");
+  EXPECT_EQ(d.runs[2].status, RunStatus::completed);
+  EXPECT_EQ(d.runs[3].status, RunStatus::diverged);
+  EXPECT_EQ(d.runs[3].error, "diverged at 0 s");
+}
+
 TEST(CampaignRunner, APointOverTheRunBudgetIsAFailedRunWithTheEstimate) {
   const fs::path dir = fresh_dir("runner-budget");
   // 10^5 s at h = 0.1 ms: the estimate's memory alone is far beyond the default budget.

@@ -492,7 +492,9 @@ TEST(Warnings, ADivergedOverloadedRunThatBreaksCondition31SaysSoButSucceeds) {
   const nlohmann::json j = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
   EXPECT_EQ(j["outcome"], "diverged");
   ASSERT_EQ(j["warnings"].size(), 3u);
-  EXPECT_NE(j["warnings"][0]["message"].get<std::string>().find("diverged at t = "), std::string::npos);
+  EXPECT_EQ(j["warnings"][0]["message"], "The run diverged at t = 59.47 s: a position error exceeded the divergence limit "
+                                         "of 4000 m and the fleet stopped.");
+  EXPECT_FALSE(j.contains("non_finite_train"));  // by the limit: summary.json as before
   const std::string html = slurp(fs::path(r.out_dir) / "report.html");
   EXPECT_NE(html.find("id=\"warnings\""), std::string::npos);
   EXPECT_NE(html.find("condition31_violated"), std::string::npos);
@@ -508,6 +510,48 @@ TEST(Warnings, ARunThatDivergesAtOnceStillGetsItsSummaryAndReport) {
   EXPECT_EQ(r.diverged_at_s, 0.0);
   EXPECT_TRUE(fs::exists(fs::path(r.out_dir) / "report.html"));
   write_report(r.out_dir);  // and read back from the folder
+}
+
+// A gain beyond double range makes train 1's state infinite in the first step. The warning, the
+// report and summary.json said "a position error exceeded the divergence limit" (the check
+// stops on either); they now say which happened, also in a report read back from the folder.
+TEST(Warnings, ARunWhoseStateBecomesNonFiniteSaysSoRatherThanThatItPassedTheLimit) {
+  Scenario s = scenario("paper/no-attack.yaml", 1);
+  s.gains.k = {1e308, 1e308};
+  const RunRecord r = run_into(s, "non-finite");
+  ASSERT_TRUE(r.diverged());
+  EXPECT_EQ(r.non_finite_train, std::optional<std::uint32_t>(1));
+  const std::string sentence = "The run diverged at t = 0.001 s: the state of train 1 became non-finite (NaN or infinite: "
+                               "a numerical blow-up) and the fleet stopped";
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_EQ(r.warnings[0].code, "diverged");
+  EXPECT_EQ(r.warnings[0].message, sentence + ".");
+  const nlohmann::json j = nlohmann::json::parse(slurp(fs::path(r.out_dir) / "summary.json"));
+  EXPECT_EQ(j["non_finite_train"], 1);
+  EXPECT_EQ(j["warnings"][0]["message"], sentence + ".");
+  const std::string report = "**" + sentence + " (the plots end there).**";
+  EXPECT_NE(slurp(fs::path(r.out_dir) / "report.md").find(report), std::string::npos);
+  fs::remove(fs::path(r.out_dir) / "report.md");
+  write_report(r.out_dir);  // from summary.json
+  EXPECT_NE(slurp(fs::path(r.out_dir) / "report.md").find(report), std::string::npos);
+  EXPECT_EQ(run_record_from_json(j).non_finite_train, std::optional<std::uint32_t>(1));
+}
+
+// With platoons the train is named by its global id: platoon b's first follower is train 3.
+TEST(Warnings, WithPlatoonsTheNonFiniteTrainIsNamedByItsGlobalId) {
+  const Scenario s = load_scenario_text(R"(simulation: {duration: 1}
+platoons:
+  - name: a
+    trains: {spacing: 8000, leader: {position: 100000, velocity: 60}, followers: [{position: 92000, velocity: 60}]}
+  - name: b
+    gains: {K: [1e308, 1e308], L: [40.5, 27.0]}
+    trains: {spacing: 8000, leader: {position: 24000, velocity: 60}, followers: [{position: 16000, velocity: 55}, {position: 8000, velocity: 65}]}
+)",
+                                        "p.yaml");
+  const RunRecord r = record_of(s);
+  ASSERT_TRUE(r.diverged());
+  EXPECT_EQ(r.non_finite_train, std::optional<std::uint32_t>(3));
+  EXPECT_NE(r.warnings[0].message.find("the state of train 3 became non-finite"), std::string::npos);
 }
 
 TEST(Warnings, ACleanRunHasNone) {

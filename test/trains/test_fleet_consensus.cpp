@@ -47,8 +47,21 @@ TEST(FleetConsensus, ATrainHalfASpacingOffItsSlotMarksTheRunDiverged) {
   const FleetSummary s = run_example(config);
   EXPECT_TRUE(s.diverged);
   EXPECT_DOUBLE_EQ(s.diverged_at, 0.0);
+  EXPECT_FALSE(s.non_finite_train.has_value());  // by the limit, not a blow-up
   config.divergence_limit = 1e5;  // an explicit limit replaces s/2
   EXPECT_FALSE(run_example(config).diverged);
+}
+
+// A gain beyond double range makes u = -K x infinite in the first step: the run stops as
+// diverged, and says it was train 1's non-finite state (it said only "diverged", as if by the limit).
+TEST(FleetConsensus, AStateThatBecomesNonFiniteStopsTheRunNamingTheTrain) {
+  FleetConfig config = FleetConfig::paper_example();
+  config.duration = core::whole_seconds(1);
+  config.gains.k = {1e308, 1e308};
+  const FleetSummary s = run_example(config);
+  EXPECT_TRUE(s.diverged);
+  EXPECT_DOUBLE_EQ(s.diverged_at, 0.001);
+  EXPECT_EQ(s.non_finite_train, std::optional<net::NodeId>(1));
 }
 
 }  // namespace
