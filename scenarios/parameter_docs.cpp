@@ -134,6 +134,22 @@ class RowArchive {
   std::vector<ParameterRow>& rows_;
 };
 
+// A key whose value is a list of `info.choices` (no archive reads one): `defaults` the words of an
+// absent key.
+ParameterRow word_list_row(const std::string& section, const core::ParamInfo& info,
+                           const std::vector<std::string_view>& defaults) {
+  ParameterRow row;
+  row.section = section;
+  row.key = std::string(info.key);
+  row.unit = std::string(info.unit);
+  row.default_text = "[";
+  for (std::size_t i = 0; i < defaults.size(); ++i) row.default_text += (i ? ", " : "") + std::string(defaults[i]);
+  row.default_text += "]";
+  row.range_text = "a list of " + words(info);
+  row.help = escape_cell(info.help);
+  return row;
+}
+
 }  // namespace
 
 std::vector<ParameterRow> parameter_rows() {
@@ -161,6 +177,7 @@ std::vector<ParameterRow> parameter_rows() {
   NetworkSpec gsmr_spec;
   section("network", [&](auto& a) { describe(a, gsmr_spec); });
   section("outputs", [&](auto& a) { describe(a, s.outputs); });
+  rows.push_back(word_list_row("outputs", scenario_param::output_files, output_files_of(s.outputs)));
   return rows;
 }
 

@@ -878,8 +878,9 @@ void read_outputs(const YamlNode& node, Scenario& s) {
     s.outputs.timeseries = s.outputs.packets = s.outputs.events = false;
     const auto& items = read_list(*files, "outputs.files");
     for (std::size_t i = 0; i < items.size(); ++i) {
+      const auto& words = scenario_param::kOutputFiles;
       const std::string name = read_choice(items[i], "outputs.files[" + std::to_string(i) + "]",
-                                           {"timeseries", "packets", "events"});
+                                           {std::begin(words), std::end(words)});
       (name == "timeseries" ? s.outputs.timeseries : name == "packets" ? s.outputs.packets : s.outputs.events) = true;
     }
   }

@@ -4,9 +4,12 @@
 // reader (scenarios/parameter_archives.h), the documentation (`railcosim params --markdown`,
 // docs/scenarios.md) and `--set` paths all come from these lists. Keys whose value is structure
 // rather than one parameter (trains.leader, trains.followers, line, gusts, topology, the
-// controller matrices, network.cells, attacks, timeline, outputs.files) are read by
-// scenarios/scenario_loader.cpp and documented in prose.
+// controller matrices, network.cells, attacks, timeline) are read by
+// scenarios/scenario_loader.cpp and documented in prose. outputs.files, a list of words, is read
+// there too but declared here (output_files), so that `railcosim params` lists it.
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "core/parameter.h"
 #include "net/gsmr_parameters.h"
@@ -170,9 +173,27 @@ inline constexpr core::ParamInfo output_pcap{
 inline constexpr core::ParamInfo output_mat{
     .key = "mat", .unit = "", .range = {},
     .help = "also write results.mat (MAT v5): the CSV files' columns and the summary (docs/outputs.md)"};
+// A list of these words (any order, [] = none); not in describe(OutputSpec): no archive reads lists of words.
+inline constexpr std::string_view kOutputFiles[] = {"timeseries", "packets", "events"};
+inline constexpr core::ParamInfo output_files{
+    .key = "files", .unit = "", .range = {},
+    .help = "which of timeseries.csv, packets.csv, events.csv to write ([] = none); summary.json and scenario.yaml "
+            "are always written",
+    .choices = kOutputFiles};
 }  // namespace scenario_param
 
-// The scalar keys of `outputs` (files is a list).
+// The outputs.files words `o` selects, in kOutputFiles order.
+inline std::vector<std::string_view> output_files_of(const OutputSpec& o) {
+  std::vector<std::string_view> out;
+  for (const auto& [word, on] : {std::pair{scenario_param::kOutputFiles[0], o.timeseries},
+                                 std::pair{scenario_param::kOutputFiles[1], o.packets},
+                                 std::pair{scenario_param::kOutputFiles[2], o.events}}) {
+    if (on) out.push_back(word);
+  }
+  return out;
+}
+
+// The scalar keys of `outputs` (files is a list: output_files above).
 template <class Archive>
 void describe(Archive& a, OutputSpec& o) {
   a(trains::fleet_param::record_period, o.record_period_s);

@@ -89,6 +89,24 @@ TEST(ParameterDocs, ANewlyExposedKeyShowsTheModelsDefault) {
   EXPECT_EQ(default_of("detector", "guard"), "`simulation.sampling_period`");
 }
 
+// outputs.files, a list, was described only in prose: `railcosim params` did not list it. Its row
+// gives the words and the default, and the default is what an absent key means.
+TEST(ParameterDocs, OutputsFilesIsListedWithItsWordsAndDefault) {
+  const std::string table = parameter_table_markdown("outputs");
+  EXPECT_NE(table.find("| `files` | – | `[timeseries, packets, events]` | a list of `timeseries` \\| `packets` \\| "
+                       "`events` | which of timeseries.csv, packets.csv, events.csv to write ([] = none); "
+                       "summary.json and scenario.yaml are always written |\n"),
+            std::string::npos)
+      << table;
+  const std::string minimal =
+      "simulation: {duration: 10}\ntrains:\n  leader: {position: 24000, velocity: 60}\n"
+      "  followers: [{position: 16000, velocity: 55}]\n";
+  const Scenario absent = load_scenario_text(minimal, "d.yaml");
+  EXPECT_TRUE(absent.outputs.timeseries && absent.outputs.packets && absent.outputs.events);
+  const Scenario none = load_scenario_text(minimal + "outputs: {files: []}\n", "d.yaml");
+  EXPECT_FALSE(none.outputs.timeseries || none.outputs.packets || none.outputs.events);
+}
+
 TEST(ParameterDocs, AbsentKeysMeanTheDocumentedDefaults) {
   const Scenario s = load_scenario_text(
       "simulation: {duration: 10}\n"
