@@ -31,10 +31,22 @@ namespace fs = std::filesystem;
 constexpr const char* kMarker = kFiguresFolderMarker;
 constexpr const char* kMarkerText = kFiguresFolderMarkerText;
 
-// OUT as a folder path: absolute, without "." or a trailing "/" (its name is what gets renamed).
-fs::path folder_path(const std::string& text) {
+// OUT as named: absolute, without "." or a trailing "/".
+fs::path named_path(const std::string& text) {
   fs::path p = fs::absolute(fs::path(text)).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
+  return p;
+}
+
+// The folder the figures go into (its name is what gets renamed): OUT, or the folder a symbolic
+// link OUT points to (renaming the link itself would replace it with a folder; the link stays).
+fs::path folder_path(const std::string& text) {
+  const fs::path p = named_path(text);
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(p, ec)) && fs::is_directory(fs::status(p, ec))) {
+    const fs::path target = fs::canonical(p, ec);
+    if (!ec) return target;
+  }
   return p;
 }
 
@@ -97,6 +109,12 @@ void check_figures_folder(const std::string& out_text, const std::string& run_di
   }
   const fs::file_status st = fs::symlink_status(out, ec);
   if (!fs::exists(st)) return;
+  if (fs::is_symlink(st)) {  // to no folder (folder_path follows one to a folder)
+    const fs::path target = fs::read_symlink(out, ec);
+    throw OutputExistsError(out_text + " is a symbolic link to " + target.string() + ", which " +
+                            (fs::exists(fs::status(out, ec)) ? "is not a folder" : "does not exist") +
+                            "; give a new folder for the figures, or a link to one");
+  }
   if (!fs::is_directory(st)) {
     throw OutputExistsError(out_text + " exists and is not a folder; give a new folder for the figures");
   }
@@ -154,7 +172,7 @@ FigureFiles write_figures(const std::string& run_dir, const std::string& out_tex
       throw;
     }
     if (!old.empty()) fs::remove_all(old, ec);
-    for (const std::string& n : names) result.written.push_back((out / n).string());
+    for (const std::string& n : names) result.written.push_back((named_path(out_text) / n).string());  // as named
   } catch (...) {
     fs::remove_all(tmp, ec);
     throw;

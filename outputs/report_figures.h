@@ -17,8 +17,10 @@ struct FigureFiles {
 // anything is written) and writes the figures into `out_dir`. `out_dir` may not exist yet, be
 // an empty folder, or a folder railcosim wrote figures into before (it holds the marker
 // `.railcosim-figures` and nothing but .svg/.pdf/.png files), whose figures are then replaced;
-// anything else is refused with OutputExistsError and left as it is. The folder is built beside
-// it and renamed when complete. `note` also says which plots a folder without timeseries.csv or
+// anything else is refused with OutputExistsError and left as it is. A symbolic link to such a
+// folder stands for the folder: the figures go into its target and the link stays (a link to
+// nothing or to a file is refused, saying so). The folder is built beside it (the target) and
+// renamed when complete; `written` names the files as `out_dir` does (through the link). `note` also says which plots a folder without timeseries.csv or
 // events.csv cannot have.
 FigureFiles write_figures(const std::string& run_dir, const std::string& out_dir);
 

@@ -44,6 +44,11 @@ if(TARGET railcosim)
   add_test(NAME cli_report_figures_lists_the_files_and_leaves_the_report
     COMMAND sh -c "rm -rf ${_rc_out}/figures-run ${_rc_out}/figures && cp -r ${_rc_out}/attack-train3 ${_rc_out}/figures-run && cp ${_rc_out}/figures-run/report.html ${_rc_out}-figures-report.html && $<TARGET_FILE:railcosim> report ${_rc_out}/figures-run --figures ${_rc_out}/figures > ${_rc_out}-figures.out && grep -q '^figure:  ${_rc_out}/figures/.*[.]svg$' ${_rc_out}-figures.out && for f in $(sed -n 's/^figure:  //p' ${_rc_out}-figures.out); do test -s $f || exit 1; done && cmp -s ${_rc_out}-figures-report.html ${_rc_out}/figures-run/report.html")
   set_tests_properties(cli_report_figures_lists_the_files_and_leaves_the_report PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
+  # `report DIR --figures LINK`, LINK a symbolic link to a folder, was refused as "exists and is not
+  # a folder" (exit 3); it writes into the link's target, the link kept, as `report DIR` does.
+  add_test(NAME cli_report_figures_writes_through_a_link_to_a_folder
+    COMMAND sh -c "rm -rf ${_rc_out}/fig-link-run ${_rc_out}/fig-link-target ${_rc_out}/fig-link && cp -r ${_rc_out}/attack-train3 ${_rc_out}/fig-link-run && mkdir ${_rc_out}/fig-link-target && ln -s fig-link-target ${_rc_out}/fig-link && $<TARGET_FILE:railcosim> report ${_rc_out}/fig-link-run --figures ${_rc_out}/fig-link > ${_rc_out}-fig-link.out && test -L ${_rc_out}/fig-link && test -s ${_rc_out}/fig-link-target/fig10-position-error.svg && grep -qx 'figure:  ${_rc_out}/fig-link/fig10-position-error.svg' ${_rc_out}-fig-link.out")
+  set_tests_properties(cli_report_figures_writes_through_a_link_to_a_folder PROPERTIES FIXTURES_REQUIRED rc_attack_train3)
   # One command for the paper's figure set of a scenario: `run --figures`; a folder that is not
   # ours is refused before the run (exit 3, no run folder, the folder untouched).
   add_test(NAME cli_run_figures_writes_the_papers_figure_set_in_one_command

@@ -296,6 +296,52 @@ TEST(ReportFigures, AFiguresFolderWithAFileOfTheUsersIsNotOursToReplace) {
   EXPECT_TRUE(fs::exists(out / "sub"));
 }
 
+// A link to a folder was refused as "exists and is not a folder". It stands for its target now
+// (as `report DIR` writes through a link to a run folder): the figures go there, the link stays.
+// A link to nothing or to a file is refused as a link, and left as it is.
+TEST(ReportFigures, ALinkToAFolderIsWrittenThroughAndALinkToNothingIsRefusedAsALink) {
+  const fs::path target = kWork / "figures-link-target", link = kWork / "figures-link";
+  fs::remove_all(target);
+  fs::remove(link);
+  fs::create_directories(target);
+  fs::create_directory_symlink(target, link);
+  const FigureFiles files = write_figures(attack_run().out_dir, link.string());
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(fs::exists(target / ".railcosim-figures"));
+  EXPECT_TRUE(fs::exists(target / "fig10-position-error.svg"));
+  ASSERT_FALSE(files.written.empty());
+  EXPECT_EQ(fs::path(files.written.front()).parent_path(), link);
+  write_figures(attack_run().out_dir, link.string() + "/");  // ours now: replaced, through the link
+  EXPECT_TRUE(fs::is_symlink(link));
+  EXPECT_TRUE(fs::exists(target / "fig10-position-error.svg"));
+  check_figures_folder(link.string());
+
+  const fs::path dangling = kWork / "figures-link-to-nothing";
+  fs::remove(dangling);
+  fs::create_directory_symlink(kWork / "no-such-folder", dangling);
+  try {
+    write_figures(attack_run().out_dir, dangling.string());
+    ADD_FAILURE() << "a link to nothing was accepted";
+  } catch (const OutputExistsError& e) {
+    EXPECT_EQ(std::string(e.what()), dangling.string() + " is a symbolic link to " + (kWork / "no-such-folder").string() +
+                                         ", which does not exist; give a new folder for the figures, or a link to one");
+  }
+  EXPECT_TRUE(fs::is_symlink(dangling));
+  EXPECT_FALSE(fs::exists(kWork / "no-such-folder"));
+  const fs::path file = kWork / "figures-a-file", to_file = kWork / "figures-link-to-file";
+  std::ofstream(file) << "x";
+  fs::remove(to_file);
+  fs::create_symlink(file, to_file);
+  try {
+    check_figures_folder(to_file.string());
+    ADD_FAILURE() << "a link to a file was accepted";
+  } catch (const OutputExistsError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a symbolic link to " + file.string() + ", which is not a folder"),
+              std::string::npos) << e.what();
+  }
+  EXPECT_EQ(slurp(file), "x");
+}
+
 TEST(ReportFigures, AFolderNamedWithATrailingSlashIsTheFolder) {
   const fs::path out = kWork / "figures-slash";
   fs::remove_all(out);

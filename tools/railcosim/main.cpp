@@ -317,7 +317,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
   run->add_option("--figures", run_figures_dir,
                   "also write the run's plots as figure files (as `report DIR --figures`) into this folder: new, "
-                  "empty, or one --figures wrote; checked before the run");
+                  "empty, or one --figures wrote (or a symbolic link to such a folder); checked before the run");
   run->add_option("--set", overrides, set_help)->allow_extra_args(false);
   run->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
   run->add_option("--max-memory", max_memory, max_memory_help)->check(check_byte_size);
@@ -394,7 +394,7 @@ int main(int argc, char** argv) {
   auto* figures_opt = report->add_option("--figures", figures_dir,
                      "instead of the report, write every plot of a run folder as an SVG file (and PDF and PNG "
                      "with rsvg-convert) into this folder: new, empty, or one --figures wrote (its figures are "
-                     "replaced); report.html is not rewritten")->type_name("OUT");
+                     "replaced), or a symbolic link to such a folder; report.html is not rewritten")->type_name("OUT");
   report->footer(kExitCodes);
 
   auto* params = app.add_subcommand("params", "Print every declared scenario parameter (key, unit, default, range) as Markdown");
