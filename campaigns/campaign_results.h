@@ -35,8 +35,11 @@ inline constexpr OutcomeClass kOutcomeClasses[] = {OutcomeClass::non_effective, 
 struct SweptValue {
   enum class Kind { text, integer, real };
   Kind kind = Kind::text;
-  // integer: std::to_string of the number; real: shortest_decimal of it (-0 stays -0);
-  // text: as above. The one form every value is written and compared in.
+  // integer: std::to_string of the number; real: shortest_decimal of it; text: as above. The one
+  // form every value is written and compared in. Zero's sign survives only in a real: -0.0 is
+  // the real "-0" (kept in the database too: swept columns have no type affinity), but the text
+  // -0, a whole number, is the integer "0", and so is a Monte-Carlo draw of -0.0 (its scenario
+  // text is shortest_decimal's "-0").
   std::string text;
   friend bool operator==(const SweptValue&, const SweptValue&) = default;
 };
