@@ -8,10 +8,11 @@
 // listeners):
 //   sampling instants  K = floor(D / h) + 1;  τ_I ticks  T = floor(D / τ_I) + 1 (0 without detector)
 //   timeseries rows    (floor(D / r) + 1) (N + 1)                                    exact
-//   broadcasts / train expected min(1/h, kTriggerRate) per second (AMETS triggers stay at or below 18
-//                      per second and train in the shipped scenarios), min(1/h, max(kTriggerRate,
-//                      1/ϑ)) inside attack and failure windows (the attempts under β = 1); at most
-//                      K (one per sampling instant)
+//   broadcasts / train expected min(1/h, kTriggerRate) per second (24.5: the broadcast rate of
+//                      what-if/realistic-gsmr.yaml, the most of the three-follower scenarios; a long
+//                      chain makes more), min(1/h, max(kTriggerRate, 1/ϑ)) inside attack and
+//                      failure windows (the attempts under β = 1); at most K (one per sampling
+//                      instant)
 //   packets rows       T E + broadcasts (out_0 + 2 (E - out_0))  (a follower sends a state sample
 //                      and an estimate to each listener, the leader its state)
 //   events rows        N broadcasts + 2 (attacks + failures) + timeline actions; the bound adds a
@@ -46,9 +47,18 @@
 
 namespace railcosim::scenarios {
 
-// Expected broadcasts per train and second of simulated time outside attacks (the largest rate
-// measured on the shipped scenarios, what-if/realistic-gsmr.yaml: 18 per s).
-inline constexpr double kTriggerRate = 18.0;
+// Expected broadcasts (hello, triggers, attempts, heartbeats) per train and second of simulated
+// time outside attacks: what-if/realistic-gsmr.yaml's 24.5 per s, the largest of the scenarios
+// with three followers (4 368 broadcasts by its 3 followers in the 59.47 s before it diverges,
+// nearly all fixed-period attempts: under β = 1, or for a sample older than max_sample_age).
+// The paper cases make 15.6 (no-attack-no-dob) to 23.2 (fixed-threshold) per s and follower. A
+// long chain makes more: what-if/fifty-trains.yaml 65.5 per s (its packets.csv and events.csv
+// 2.2x and 2.6x the estimate). Measured 2026-12-25 (the former 18 per s was measured before issue
+// 14 added the attempts for a sample older than controller.max_sample_age):
+//   railcosim run scenarios/what-if/realistic-gsmr.yaml --out o
+//   awk -F, '$3 ~ /^(hello|trigger|heartbeat|attempt)$/ {n++} END {print n / 3 / 59.47}' o/events.csv
+// (3 followers; 59.47 s is summary.json's diverged_at_s, duration_s for a run that completes).
+inline constexpr double kTriggerRate = 24.5;
 // Bytes per CSV row, measured on the shipped scenarios (expected) and the longest row (bound).
 inline constexpr double kTimeseriesRowBytes = 190, kTimeseriesRowBytesMax = 400;
 inline constexpr double kPacketsRowBytes = 55, kPacketsRowBytesMax = 110;

@@ -10,6 +10,7 @@
 #include "scenarios/run_estimate.h"
 #include "scenarios/run_options.h"
 #include "scenarios/scenario_loader.h"
+#include "scenarios/simulation.h"
 
 namespace railcosim::scenarios {
 namespace {
@@ -77,6 +78,22 @@ TEST(RunEstimate, TheExportsAreEstimatedAndWritingResultsMatRaisesThePeakMemory)
   const Scenario no_packets = load_scenario(kPaper, {"simulation.duration=60", "outputs.mat=true", "outputs.files=[timeseries, events]"});
   EXPECT_DOUBLE_EQ(file(estimate_run(no_packets), "results.mat").rows,
                    file(b, "timeseries.csv").rows + file(b, "events.csv").rows);
+}
+
+// kTriggerRate is the broadcast rate of what-if/realistic-gsmr.yaml (scenarios/run_estimate.h):
+// the expected broadcasts per follower are within 5 % of a real run's. At the former 18 per s
+// they were 25 % below (the scenario now makes 24.5 per s).
+TEST(RunEstimate, TheExpectedBroadcastsPerFollowerAreThoseMeasuredOnRealisticGsmr) {
+  const Scenario s = load_scenario(std::string(RAILCOSIM_SOURCE_DIR) + "/scenarios/what-if/realistic-gsmr.yaml",
+                                   {"simulation.duration=59"});  // it diverges at 59.47 s
+  Simulation sim(s, s.simulation.seed);
+  sim.run(RunOptions{});
+  ASSERT_FALSE(sim.summary().diverged);
+  double sent = 0.0;
+  for (const trains::FollowerSummary& f : sim.summary().followers) sent += static_cast<double>(f.sent);
+  const double measured = sent / static_cast<double>(s.followers.size());
+  const double expected = estimate_run(s).broadcasts / static_cast<double>(s.followers.size() + 1);  // + the leader
+  EXPECT_NEAR(expected / measured, 1.0, 0.05) << expected << " expected, " << measured << " measured";
 }
 
 TEST(RunEstimate, ALongRunAtTinyRecordPeriodIsRefusedWithTheEstimateAndHowToShrinkIt) {
