@@ -192,7 +192,8 @@ struct FleetSummary {
   double diverged_at = 0.0;  // s
   // Set when the fleet diverged because this follower's state became non-finite (NaN or ±inf: a
   // numerical blow-up, e.g. a gain or gust beyond double range); unset when it diverged by a
-  // |position error| above the limit. A follower id of this fleet (no train_id_offset).
+  // |position error| above the limit. Numbered as FollowerSummary::train (within this fleet;
+  // scenarios::Simulation's summary of several platoons makes both global).
   std::optional<net::NodeId> non_finite_train;
   double end_time = 0.0;     // s, the last sampling instant processed
 };
