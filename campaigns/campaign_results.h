@@ -15,7 +15,8 @@
 
 namespace railcosim::campaigns {
 
-// completed: ran to the end; diverged: the fleet stopped (a position error beyond the limit);
+// completed: ran to the end; diverged: the fleet stopped (a position error beyond the limit, or a
+// follower's state became non-finite);
 // failed: the point was refused (validation) or the run threw (error holds the message).
 enum class RunStatus { completed, diverged, failed };
 const char* to_string(RunStatus status);
@@ -34,8 +35,11 @@ inline constexpr OutcomeClass kOutcomeClasses[] = {OutcomeClass::non_effective, 
 struct SweptValue {
   enum class Kind { text, integer, real };
   Kind kind = Kind::text;
-  // integer: std::to_string of the number; real: shortest_decimal of it (-0 stays -0);
-  // text: as above. The one form every value is written and compared in.
+  // integer: std::to_string of the number; real: shortest_decimal of it; text: as above. The one
+  // form every value is written and compared in. Zero's sign survives only in a real: -0.0 is
+  // the real "-0" (kept in the database too: swept columns have no type affinity), but the text
+  // -0, a whole number, is the integer "0", and so is a Monte-Carlo draw of -0.0 (its scenario
+  // text is shortest_decimal's "-0").
   std::string text;
   friend bool operator==(const SweptValue&, const SweptValue&) = default;
 };
@@ -46,7 +50,8 @@ struct RunRow {
   std::uint64_t seed = 0;
   std::vector<SweptValue> values;   // one per RunPlan::columns entry
   RunStatus status = RunStatus::failed;
-  std::string error;                // failed: the message; diverged: "diverged at 45.3 s"
+  std::string error;                // failed: the message; diverged: "diverged at 45.3 s", + " (the
+                                    // state of train 2 became non-finite)" if so
   std::optional<OutcomeClass> outcome;  // unset when failed (or its golden run failed)
   std::string severe_reason;        // severe: spacing | diverged | missed_detection (comma-separated)
   std::string golden_id;            // the golden run compared with; empty when none

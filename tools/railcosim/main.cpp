@@ -332,7 +332,7 @@ int main(int argc, char** argv) {
   run->add_flag("--no-report", no_report, "do not write report.html / report.md");
   run->add_option("--figures", run_figures_dir,
                   "also write the run's plots as figure files (as `report DIR --figures`) into this folder: new, "
-                  "empty, or one --figures wrote; checked before the run")
+                  "empty, or one --figures wrote (or a symbolic link to such a folder); checked before the run")
       ->check(kFolderPath);
   run->add_option("--set", overrides, set_help)->allow_extra_args(false);
   run->add_option("--max-output-size", max_output, max_output_help)->check(check_byte_size);
@@ -419,7 +419,7 @@ int main(int argc, char** argv) {
   auto* figures_opt = report->add_option("--figures", figures_dir,
                      "instead of the report, write every plot of a run folder as an SVG file (and PDF and PNG "
                      "with rsvg-convert) into this folder: new, empty, or one --figures wrote (its figures are "
-                     "replaced); report.html is not rewritten")
+                     "replaced), or a symbolic link to such a folder; report.html is not rewritten")
                          ->type_name("OUT")
                          ->check(kFolderPath);
   report->footer(kExitCodes);
