@@ -106,8 +106,9 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
   if (!(live.speed > 0.0) || live.speed > 1e9) throw std::invalid_argument("--speed must be in (0, 1e9]");
   if (!scenario.platoons.empty() || scenario.network.line.enabled) {
     // The endpoints relay by a fixed topology and RBC map; several platoons and RBC handovers by
-    // position would need both to change during the run.
-    throw std::invalid_argument("railcosim live runs one platoon on a fixed RBC map: this scenario has " +
+    // position would need both to change during the run. (load_live_scenario refuses such a
+    // scenario at its key first; this guards other callers.)
+    throw std::invalid_argument("a live run has one platoon on a fixed RBC map: this scenario has " +
                                 (scenario.platoons.empty() ? std::string("network.line (handovers by position)")
                                                            : std::to_string(scenario.platoons.size()) + " platoons"));
   }

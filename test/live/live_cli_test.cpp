@@ -33,6 +33,7 @@ using testing::TempDir;
 const fs::path kSource(RAILCOSIM_SOURCE_DIR);
 const std::string kPaper = (kSource / "scenarios/paper/no-attack.yaml").string();
 const std::string kAttack = (kSource / "scenarios/paper/attack-train3.yaml").string();
+const std::string kPlatoons = (kSource / "scenarios/what-if/line-200km-rbc-attack.yaml").string();
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -200,6 +201,17 @@ TEST(LiveCli, TheFoldersScenarioYamlHasTheDurationThatRan) {
   ASSERT_TRUE(c.exited(0)) << c.how();
   EXPECT_EQ(scenarios::load_scenario((d / "l" / "scenario.yaml").string()).simulation.duration_s, 0.5);
   EXPECT_NE(slurp(d / "l" / "summary.json").find("\"duration_s\": 0.5,"), std::string::npos);
+}
+
+TEST(LiveCli, AScenarioOfSeveralPlatoonsIsRefusedAtItsPlatoonsKeyWithOnePrefix) {
+  const TempDir d("railcosim-live-cli-");
+  Cli c(d, {"live", kPlatoons, "--out", (d / "l").string()});
+  c.wait();
+  EXPECT_TRUE(c.exited(2)) << c.how();
+  // The whole of stderr: a scenario error like any other, before the run is announced.
+  EXPECT_EQ(slurp(c.err), kPlatoons + ":37:1: error: railcosim live runs one platoon on a fixed RBC map; this scenario "
+                                      "has 20 platoons; expected a scenario without platoons (railcosim run runs this one)\n");
+  EXPECT_FALSE(fs::exists(d / "l"));
 }
 
 }  // namespace

@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "live/live_scenario.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/validation_error.h"
+#include "temp_dir.h"
 
 namespace railcosim::live {
 namespace {
@@ -16,6 +18,7 @@ namespace fs = std::filesystem;
 const fs::path kSource(RAILCOSIM_SOURCE_DIR);
 const std::string kPaper = (kSource / "scenarios/paper/no-attack.yaml").string();
 const std::string kAttack = (kSource / "scenarios/paper/attack-train3.yaml").string();
+const std::string kPlatoons = (kSource / "scenarios/what-if/line-200km-rbc-attack.yaml").string();
 
 std::string error_of(const std::string& file, std::optional<double> duration, std::vector<std::string> overrides = {}) {
   try {
@@ -73,6 +76,27 @@ TEST(LiveScenario, AnExternalControllerSetsTheSampledHoldBeforeValidationWithANo
   EXPECT_TRUE(load_live_scenario(kPaper, {"controller.hold=sampled"}, std::nullopt, 2u).notes.empty());
   // The hold wins over the file's and --set's continuous.
   EXPECT_EQ(load_live_scenario(kPaper, {"controller.hold=continuous"}, 1.0, 2u).scenario.controller.hold, "sampled");
+}
+
+TEST(LiveScenario, SeveralPlatoonsOrALineAreRefusedAtTheirKeyLikeAScenarioError) {
+  // `platoons:` is at line 37, column 1 of the what-if scenario.
+  const std::string expected =
+      ":37:1: error: railcosim live runs one platoon on a fixed RBC map; this scenario has 20 platoons; expected a "
+      "scenario without platoons (railcosim run runs this one)";
+  EXPECT_EQ(error_of(kPlatoons, std::nullopt), kPlatoons + expected);
+  // Inherited from a base file: that file's position; given by --set: the assignment.
+  const testing::TempDir d("railcosim-live-scenario-");
+  const std::string child = (d / "child.yaml").string();
+  std::ofstream(child) << "base: " << kPlatoons << "\nname: child\n";
+  EXPECT_EQ(error_of(child, 300.0), kPlatoons + expected);
+  EXPECT_EQ(error_of(kPaper, std::nullopt, {"network.model=gsmr", "network.line={length: 200000, cell_spacing: 4000}"}),
+            "--set 'network.line={length: 200000, cell_spacing: 4000}': error: railcosim live runs one platoon on a "
+            "fixed RBC map; network.line hands the trains over between RBCs by position; expected a scenario without "
+            "network.line (railcosim run runs this one)");
+  const std::string line = (d / "line.yaml").string();
+  std::ofstream(line) << "base: " << kPaper << "\nnetwork:\n  model: gsmr\n  line: {length: 200000, cell_spacing: 4000}\n";
+  EXPECT_EQ(error_of(line, std::nullopt).rfind(line + ":4:3: error: railcosim live runs one platoon", 0), 0u)
+      << error_of(line, std::nullopt);
 }
 
 }  // namespace
