@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -270,9 +271,15 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
         !endpoints.wait_client(*live.external,
                                WallClock::now() + std::chrono::duration_cast<WallClock::duration>(
                                                       std::chrono::duration<double>(spec.external_wait_s)))) {
+      // The folder with endpoints.json goes with the failed run: the message names the port itself.
+      const EndpointId train = train_endpoint(*live.external);
+      char wait[32];
+      std::snprintf(wait, sizeof wait, "%g", spec.external_wait_s);
       throw std::runtime_error("no external controller registered for train " + std::to_string(*live.external) +
-                               " within live.external_wait (" + std::to_string(spec.external_wait_s) +
-                               " s); start it with the ports in " + (folder / "endpoints.json").string());
+                               " at 127.0.0.1:" + std::to_string(endpoints.port(train)) + " (" + endpoint_name(train) +
+                               ") within live.external_wait (" + wait +
+                               " s); start the controller while the run waits, with the endpoints.json it names "
+                               "(\"railcosim: endpoints: PATH\"), which goes with the run");
     }
   };
   nlohmann::json result;

@@ -294,12 +294,33 @@ TEST(LiveRun, ValidDatagramsResentToAnotherEndpointAreRefused) {
 
 TEST(LiveRun, WithoutTheExternalControllerTheRunStopsAndLeavesNothing) {
   const TempDir d("railcosim-live-");
+  LiveScenario s = load_live_scenario(kPaper, {"live.external_wait=0.3"}, 1.0, 2u);
+  scenarios::RunOptions o;
+  o.out_dir = (d / "live").string();
+  o.write_report = false;
+  LiveOptions l;
+  l.external = 2;
+  std::string endpoints_json, port;
+  l.on_endpoints = [&](const std::string& path) {
+    endpoints_json = path;
+    const nlohmann::json j = nlohmann::json::parse(slurp(path));
+    for (const auto& e : j["endpoints"]) {
+      if (e["name"] == "train:2") port = std::to_string(e["port"].get<int>());
+    }
+  };
   try {
-    live_run(kPaper, {"live.external_wait=0.3"}, d / "live", 1.0, 2);
+    run_live(std::move(s.scenario), o, l);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("no external controller registered for train 2"), std::string::npos) << e.what();
+    // The port waited at, not a file that is gone with the run.
+    ASSERT_FALSE(port.empty());
+    EXPECT_EQ(std::string(e.what()), "no external controller registered for train 2 at 127.0.0.1:" + port +
+                                         " (train:2) within live.external_wait (0.3 s); start the controller while "
+                                         "the run waits, with the endpoints.json it names (\"railcosim: endpoints: "
+                                         "PATH\"), which goes with the run");
+    EXPECT_EQ(std::string(e.what()).find(endpoints_json), std::string::npos) << e.what();
   }
+  EXPECT_FALSE(fs::exists(endpoints_json));
   EXPECT_FALSE(fs::exists(d / "live"));
   EXPECT_FALSE(fs::exists(d / ".live.partial"));
 }
