@@ -78,18 +78,17 @@ Opened open(std::span<const std::uint8_t> b, const KeyRing& keys) {
     o.rejection = r;
     return o;
   };
+  // The sizes first, then the header's fields in the order they identify the datagram: the magic
+  // (this protocol), the version (before the other fields: another version may lay them out
+  // differently), the type, then the length it says against the bytes that came.
   if (b.size() > kMaxDatagram) return refuse(Rejection::oversize);
-  if (b.size() < kDatagramHeaderBytes + kMacBytes) {
-    // Too short for anything; a cut header with the right magic is a truncation, anything else junk.
-    const bool magic = b.size() >= 4 && std::memcmp(b.data(), kMagic, 4) == 0;
-    return refuse(magic ? Rejection::truncated : Rejection::malformed);
-  }
+  if (b.size() < kDatagramHeaderBytes + kMacBytes) return refuse(Rejection::truncated);  // empty included
   if (std::memcmp(b.data(), kMagic, 4) != 0) return refuse(Rejection::malformed);
   if (b[4] != kLiveWireVersion) return refuse(Rejection::wrong_version);
   const std::uint8_t type = b[5];
   if (type < 1 || type > 4) return refuse(Rejection::malformed);
+  // A length above kMaxPayload says more bytes than any datagram that got here has: truncated.
   const std::size_t length = get(b, 6, 2);
-  if (length > kMaxPayload) return refuse(Rejection::malformed);
   const std::size_t total = kDatagramHeaderBytes + length + kMacBytes;
   if (b.size() < total) return refuse(Rejection::truncated);
   if (b.size() > total) return refuse(Rejection::malformed);

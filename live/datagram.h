@@ -43,12 +43,14 @@ inline constexpr std::size_t kReceiveBuffer = 65536;
 
 enum class DatagramType : std::uint8_t { message = 1, control_request = 2, control_reply = 3, register_client = 4 };
 
-// Why a receiver refused a datagram, in the order the checks run.
+// Why a receiver refused a datagram (open() and the endpoint check in the order of docs/live.md,
+// "Checks, in order"; a reason may come at more than one step).
 enum class Rejection : std::uint8_t {
   oversize,        // longer than kMaxDatagram
-  truncated,       // shorter than a header and a MAC, or than its payload length says
+  truncated,       // shorter than a header and a MAC (whatever its bytes), or than its payload
+                   // length says (a length above kMaxPayload included)
   malformed,       // wrong magic, unknown type, bytes after the MAC, a payload the codec refuses
-  wrong_version,   // version byte != kLiveWireVersion
+  wrong_version,   // version byte != kLiveWireVersion (checked before the type and the length)
   unknown_sender,  // no key for the sender id (or a sender this endpoint does not talk to)
   bad_mac,         // the MAC does not match the sender's key
   replayed,        // a sequence number already accepted (inside the replay window), or a valid
@@ -81,8 +83,10 @@ struct Opened {
   bool ok() const { return !rejection; }
 };
 
-// Every check but receiver, session and the replay window (the receiver's state): size, magic,
-// version, type, length, key (mac_key_of), MAC (constant-time comparison).
+// Every check but receiver, session and the replay window (the receiver's state), in this order:
+// size (oversize, then truncated below header + MAC), magic (malformed), version (wrong_version),
+// type (malformed), length (truncated if more than came, malformed if less), key (mac_key_of:
+// unknown_sender), MAC (bad_mac; constant-time comparison).
 Opened open(std::span<const std::uint8_t> bytes, const KeyRing& keys);
 
 }  // namespace railcosim::live

@@ -47,8 +47,8 @@ std::vector<std::uint8_t> Flood::junk(std::uint64_t seed, std::uint64_t i, const
     return seal(h, payload, key);
   };
   switch (i % 6) {
-    case 0: {  // random bytes; forced not to start with the magic
-      std::vector<std::uint8_t> b = random_bytes(1 + next() % 512);
+    case 0: {  // random bytes, at least header + MAC (shorter is truncated); forced not to start with the magic
+      std::vector<std::uint8_t> b = random_bytes(kDatagramHeaderBytes + kMacBytes + next() % (512 - 71));
       b[0] = 'X';
       expected = Rejection::malformed;
       return b;

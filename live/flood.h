@@ -2,8 +2,8 @@
 // A real flood: a thread with its own Boost.Asio socket on 127.0.0.1 sending datagrams to one
 // endpoint's port at a given rate over a window of wall time, bounded in count and time.
 //   junk    a deterministic (seeded) mix, one class per datagram in turn, each of which the
-//           endpoint must refuse for a known reason: random bytes (malformed), a cut header
-//           (truncated), an oversize datagram, a wrong version, an unknown sender, and a
+//           endpoint must refuse for a known reason: random bytes, 72 or more (malformed), a cut
+//           header (truncated), an oversize datagram, a wrong version, an unknown sender, and a
 //           well-formed datagram from a real sender id with a MAC made without its key (bad MAC);
 //   replay  valid datagrams the endpoint accepted earlier (its capture), sent again unchanged:
 //           every one must be refused as replayed or too old.

@@ -3,9 +3,12 @@
 // one changed bit anywhere makes it fail.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <vector>
 
 #include "live/datagram.h"
+#include "live/flood.h"
 #include "live/replay_window.h"
 
 namespace railcosim::live {
@@ -89,6 +92,61 @@ TEST(LiveDatagram, EachRejectionHasItsCause) {
       seal(DatagramHeader{DatagramType::message, train_endpoint(1), 0, 0, 1, 0}, std::vector<std::uint8_t>{1},
            *k.find(rbc_endpoint(0)));
   EXPECT_EQ(reason(wrong_key), Rejection::bad_mac);
+}
+
+// docs/live.md "Checks, in order": the sizes first (anything shorter than header + MAC is
+// truncated, whatever its bytes), then magic, version (before the type and the length: another
+// version may lay them out differently), type, the length field against the bytes that came.
+TEST(LiveDatagram, TheChecksRunInTheDocumentedOrder) {
+  const KeyRing k = ring();
+  const std::vector<std::uint8_t> d = sample(k);
+  auto reason = [&](const std::vector<std::uint8_t>& x) { return *open(x, k).rejection; };
+  EXPECT_EQ(reason({}), Rejection::truncated);
+  EXPECT_EQ(reason({'R'}), Rejection::truncated);
+  EXPECT_EQ(reason(std::vector<std::uint8_t>(kDatagramHeaderBytes + kMacBytes - 1, 'X')), Rejection::truncated);
+  EXPECT_EQ(reason(std::vector<std::uint8_t>(kDatagramHeaderBytes + kMacBytes, 'X')), Rejection::malformed);
+  // 108 bytes whose length field says 0xFFFF: shorter than it says.
+  std::vector<std::uint8_t> long_length(d.begin(), d.end());
+  long_length.resize(108, 0);
+  long_length[6] = long_length[7] = 0xff;
+  EXPECT_EQ(reason(long_length), Rejection::truncated);
+  // A length above the limit that still fits the bytes cannot happen (they would be oversize);
+  // one byte more than the limit allows says more than came.
+  std::vector<std::uint8_t> at_limit(kMaxDatagram, 0);
+  std::copy(d.begin(), d.begin() + 8, at_limit.begin());
+  at_limit[6] = static_cast<std::uint8_t>((kMaxPayload + 1) & 0xff);
+  at_limit[7] = static_cast<std::uint8_t>((kMaxPayload + 1) >> 8);
+  EXPECT_EQ(reason(at_limit), Rejection::truncated);
+  // Version 2 with type 0: the version decides.
+  std::vector<std::uint8_t> v2 = d;
+  v2[4] = 2;
+  v2[5] = 0;
+  EXPECT_EQ(reason(v2), Rejection::wrong_version);
+  // Version 2 with a length the bytes do not have: still the version.
+  v2[6] = v2[7] = 0xff;
+  EXPECT_EQ(reason(v2), Rejection::wrong_version);
+  // Wrong magic before the version.
+  v2[0] = 'X';
+  EXPECT_EQ(reason(v2), Rejection::malformed);
+}
+
+TEST(LiveDatagram, EveryJunkDatagramOfAFloodGetsTheRejectionItWasMadeFor) {
+  const KeyRing k = ring();
+  const std::vector<EndpointId> senders{train_endpoint(1), rbc_endpoint(0)};
+  std::array<std::size_t, kRejections> seen{};
+  for (std::uint64_t i = 0; i < 600; ++i) {
+    Rejection expected{};
+    const std::vector<std::uint8_t> b = Flood::junk(42, i, senders, expected);
+    const Opened o = open(b, k);
+    ASSERT_FALSE(o.ok()) << i;
+    EXPECT_EQ(*o.rejection, expected) << "junk " << i << " (" << b.size() << " bytes): " << to_string(*o.rejection)
+                                      << ", made for " << to_string(expected);
+    ++seen[static_cast<std::size_t>(expected)];
+  }
+  for (Rejection r : {Rejection::malformed, Rejection::truncated, Rejection::oversize, Rejection::wrong_version,
+                      Rejection::unknown_sender, Rejection::bad_mac}) {
+    EXPECT_EQ(seen[static_cast<std::size_t>(r)], 100u) << to_string(r);
+  }
 }
 
 TEST(LiveDatagram, TheControllerLinkHasAKeyOfItsOwnInBothDirections) {
