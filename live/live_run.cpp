@@ -104,7 +104,7 @@ std::vector<EndpointId> all_endpoints(const scenarios::Scenario& s, const std::o
 }  // namespace
 
 LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options, const LiveOptions& live) {
-  if (!(live.speed > 0.0) || live.speed > 1e9) throw std::invalid_argument("--speed must be in (0, 1e9]");
+  if (const std::string p = speed_problem(live.speed, scenario.simulation.duration_s); !p.empty()) throw std::invalid_argument(p);
   if (!scenario.platoons.empty() || scenario.network.line.enabled) {
     // The endpoints relay by a fixed topology and RBC map; several platoons and RBC handovers by
     // position would need both to change during the run. (load_live_scenario refuses such a

@@ -48,10 +48,11 @@ struct LiveResult {
 };
 
 // Throws what run_scenario throws, Interrupted (interrupted.h) for a stop signal, KeyFileError for
-// a bad key file, std::invalid_argument for bad options (speed, the external train, an external
-// controller without controller.hold: sampled) and for a scenario with platoons or network.line
-// (load_live_scenario refuses those first, at their key), std::runtime_error if a socket cannot be bound or
-// the external controller did not register within live.external_wait.
+// a bad key file, std::invalid_argument for bad options (a speed speed_problem refuses, pacer.h;
+// the external train; an external controller without controller.hold: sampled) and for a
+// scenario with platoons or network.line (load_live_scenario refuses those first, at their key),
+// std::runtime_error if a socket cannot be bound or the external controller did not register
+// within live.external_wait.
 LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options, const LiveOptions& live);
 
 }  // namespace railcosim::live

@@ -1,9 +1,26 @@
 #include "live/pacer.h"
 
+#include <cstdio>
 #include <stdexcept>
 #include <thread>
 
 namespace railcosim::live {
+
+std::string speed_problem(double speed, double duration_s) {
+  char text[320];
+  if (!(speed >= kMinSpeed && speed <= kMaxSpeed)) {
+    std::snprintf(text, sizeof text, "--speed %g: expected a speed in %s", speed, kSpeedRange);
+    return text;
+  }
+  if (duration_s / speed > kMaxWallSeconds) {
+    std::snprintf(text, sizeof text,
+                  "--speed %g: %g s simulated would take %g s of wall-clock time; expected a speed >= %g for "
+                  "this duration (a live run takes at most 1e7 s)",
+                  speed, duration_s, duration_s / speed, duration_s / kMaxWallSeconds);
+    return text;
+  }
+  return "";
+}
 
 Pacer::Pacer(double speed, double overrun_after_s, Endpoints* endpoints)
     : speed_(speed), overrun_after_s_(overrun_after_s), endpoints_(endpoints) {

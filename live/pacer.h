@@ -7,12 +7,24 @@
 // percentiles within 0.2 %, the maximum exact.
 #include <chrono>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "live/endpoints.h"
 #include "net/packet_latency.h"
 
 namespace railcosim::live {
+
+// The speeds a live run takes (docs/live.md): at least kMinSpeed (a simulated second in under 17
+// minutes; slower is a typo, not a run), at most kMaxSpeed, and a run of duration_s may take at
+// most kMaxWallSeconds of wall-clock time (as long as the longest simulated run: at speed 1 every
+// duration fits), which also keeps every due time within the nanosecond clock.
+inline constexpr double kMinSpeed = 1e-3;
+inline constexpr double kMaxSpeed = 1e9;
+inline constexpr double kMaxWallSeconds = 1e7;
+inline constexpr const char* kSpeedRange = "[0.001, 1e9]";  // as messages write it
+// Why `speed` does not suit a run of duration_s ("--speed X: ..."), or "" if it does.
+std::string speed_problem(double speed, double duration_s);
 
 class Pacer {
  public:

@@ -214,6 +214,45 @@ TEST(LiveCli, AScenarioOfSeveralPlatoonsIsRefusedAtItsPlatoonsKeyWithOnePrefix) 
   EXPECT_FALSE(fs::exists(d / "l"));
 }
 
+TEST(LiveCli, ASpeedOutsideItsRangeOrTooSlowForTheDurationIsAUsageError) {
+  const TempDir d("railcosim-live-cli-");
+  // Below 0.001 (1e-300 was taken, and the run then waited for ever): at parsing.
+  Cli tiny(d, {"live", kPaper, "--out", (d / "l").string(), "--speed", "1e-300"});
+  ASSERT_TRUE(tiny.wait_for(std::chrono::seconds(20))) << "--speed 1e-300 still running";
+  EXPECT_TRUE(tiny.exited(2)) << tiny.how();
+  EXPECT_EQ(slurp(tiny.err), "--speed: 1e-300 is not a number in [0.001, 1e9]\nRun with --help for more information.\n");
+  // In range, but 20000 s at 0.001 would take 2e7 s of wall-clock time: before the run is announced.
+  Cli slow(d, {"live", kPaper, "--out", (d / "l").string(), "--speed", "0.001", "--duration", "20000"});
+  ASSERT_TRUE(slow.wait_for(std::chrono::seconds(20))) << "--speed 0.001 --duration 20000 still running";
+  EXPECT_TRUE(slow.exited(2)) << slow.how();
+  EXPECT_EQ(slurp(slow.err), "railcosim: --speed 0.001: 20000 s simulated would take 2e+07 s of wall-clock time; "
+                             "expected a speed >= 0.002 for this duration (a live run takes at most 1e7 s)\n");
+  EXPECT_FALSE(fs::exists(d / "l"));
+}
+
+TEST(LiveCli, DurationsRangeIsTheScenariosAsTheDocsAndHelpSay) {
+  const TempDir d("railcosim-live-cli-");
+  // docs/live.md's example: the value checked as simulation.duration, the message naming the option.
+  Cli big(d, {"live", kPaper, "--out", (d / "l").string(), "--duration", "1e12"});
+  big.wait();
+  EXPECT_TRUE(big.exited(2)) << big.how();
+  EXPECT_EQ(slurp(big.err),
+            "--duration 1e+12: error: simulation.duration = 1e+12 is out of range; expected a number in (0, 1e+07] (s)\n");
+  Cli text(d, {"live", kPaper, "--out", (d / "l").string(), "--duration", "abc"});
+  text.wait();
+  EXPECT_TRUE(text.exited(2)) << text.how();
+  EXPECT_EQ(slurp(text.err).rfind("--duration: abc is not a number\n", 0), 0u) << text.how();
+  EXPECT_FALSE(fs::exists(d / "l"));
+  // --help says what the options take.
+  Cli help(d, {"live", "--help"});
+  ASSERT_TRUE(help.wait().exited(0)) << help.how();
+  const std::string h = slurp(help.out);
+  EXPECT_NE(h.find("--speed FLOAT:X in [0.001, 1e9]"), std::string::npos) << h;
+  EXPECT_NE(h.find("at most 1e7 s of wall-clock time"), std::string::npos) << h;
+  EXPECT_NE(h.find("--duration FLOAT "), std::string::npos) << h;
+  EXPECT_EQ(h.find("X > 0"), std::string::npos) << h;
+}
+
 }  // namespace
 }  // namespace railcosim::live
 #endif

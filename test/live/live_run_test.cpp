@@ -18,6 +18,7 @@
 #include "live/datagram.h"
 #include "live/live_run.h"
 #include "live/live_scenario.h"
+#include "live/pacer.h"
 #include "outputs/run.h"
 #include "scenarios/scenario_loader.h"
 #include "temp_dir.h"
@@ -290,6 +291,23 @@ TEST(LiveRun, ValidDatagramsResentToAnotherEndpointAreRefused) {
   EXPECT_EQ(endpoint(j, "rbc:0")["rejected"]["replayed"].get<std::uint64_t>(), to_rbc);
   EXPECT_EQ(endpoint(j, "rbc:0")["rejected_total"].get<std::uint64_t>(), to_rbc);
   expect_same_csv(d / "des", d / "live");
+}
+
+TEST(LiveRun, ASpeedThatWouldTakeTooLongIsRefusedBeforeAnythingIsBound) {
+  EXPECT_EQ(speed_problem(1.0, 1e7), "");
+  EXPECT_EQ(speed_problem(0.001, 1e4), "");
+  EXPECT_EQ(speed_problem(1e-300, 1.0), "--speed 1e-300: expected a speed in [0.001, 1e9]");
+  EXPECT_EQ(speed_problem(2e9, 1.0), "--speed 2e+09: expected a speed in [0.001, 1e9]");
+  EXPECT_EQ(speed_problem(0.5, 1e7), "--speed 0.5: 1e+07 s simulated would take 2e+07 s of wall-clock time; expected "
+                                     "a speed >= 1 for this duration (a live run takes at most 1e7 s)");
+  const TempDir d("railcosim-live-");
+  LiveScenario s = load_live_scenario(kPaper, {}, 20.0, std::nullopt);
+  scenarios::RunOptions o;
+  o.out_dir = (d / "live").string();
+  LiveOptions l;
+  l.speed = 1e-300;
+  EXPECT_THROW(run_live(std::move(s.scenario), o, l), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(d / "live"));
 }
 
 TEST(LiveRun, WithoutTheExternalControllerTheRunStopsAndLeavesNothing) {

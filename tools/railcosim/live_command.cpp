@@ -2,6 +2,7 @@
 
 #include <signal.h>
 
+#include <charconv>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 
 #include "live/live_run.h"
 #include "live/live_scenario.h"
+#include "live/pacer.h"
 #include "outputs/run_result_text.h"
 
 namespace railcosim::cli {
@@ -38,7 +40,23 @@ std::vector<int> stop_signals() {
   std::_Exit(128 + signal);  // if it did not end the process (blocked)
 }
 
+// The whole text as a double (std::from_chars: no locale, no hex, no trailing bytes).
+std::optional<double> number(const std::string& text) {
+  double v = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
 }  // namespace
+
+std::string check_speed_text(const std::string& text) {
+  const std::optional<double> v = number(text);
+  if (v && *v >= live::kMinSpeed && *v <= live::kMaxSpeed) return {};
+  return text + " is not a number in " + live::kSpeedRange;
+}
+
+std::string check_duration_text(const std::string& text) { return number(text) ? "" : text + " is not a number"; }
 
 int do_live(const LiveArgs& args, int argc, char** argv) {
   // --duration and the hold of --external are applied like --set, before validation.
@@ -60,6 +78,8 @@ int do_live(const LiveArgs& args, int argc, char** argv) {
               << s.followers.size() << ")\n";
     return 2;
   }
+  // The wall-clock time the run would take, now that the duration is known (before the run is announced).
+  if (const std::string p = live::speed_problem(args.speed, s.simulation.duration_s); !p.empty()) throw UsageError(p);
   std::fprintf(stderr, "railcosim: live run of %s at speed %g (%g s simulated)\n", args.scenario.c_str(), args.speed,
                s.simulation.duration_s);
   lo.on_endpoints = [](const std::string& path) { std::fprintf(stderr, "railcosim: endpoints: %s\n", path.c_str()); };

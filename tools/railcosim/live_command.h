@@ -23,6 +23,13 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The text of --speed and --duration, for main.cpp's option checks (CLI11 validators): "" if it
+// will do, else what is wrong. --speed: a number in [live::kMinSpeed, live::kMaxSpeed] (the
+// bound on the wall-clock time needs the scenario: do_live checks it). --duration: a number; its
+// range is simulation.duration's, checked with the scenario ("--duration T: error: ...").
+std::string check_speed_text(const std::string& text);
+std::string check_duration_text(const std::string& text);
+
 // Runs it and prints the result; throws what run_live throws (main maps it to an exit status).
 int do_live(const LiveArgs& args, int argc, char** argv);
 

@@ -348,21 +348,13 @@ int main(int argc, char** argv) {
       ->required()
       ->check(kFolderPath);
   live->add_flag("--force,-f", live_args.force, "replace an existing output folder");
-  const CLI::Validator positive(
-      [](std::string& text) -> std::string {
-        double v = 0.0;
-        const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
-        if (ec != std::errc() || end != text.data() + text.size() || !(v > 0.0) || v > 1e9) {
-          return text + " is not a number > 0 (and <= 1e9)";
-        }
-        return {};
-      },
-      "X > 0");
-  live->add_option("--speed", live_args.speed, "simulated seconds per wall-clock second (default 1: real time)")
-      ->check(positive);
+  live->add_option("--speed", live_args.speed,
+                   "simulated seconds per wall-clock second (default 1: real time); the run may take at most 1e7 s "
+                   "of wall-clock time (duration / speed)")
+      ->check(CLI::Validator(railcosim::cli::check_speed_text, "X in [0.001, 1e9]"));
   live->add_option("--duration", live_args.duration_s,
                    "simulated seconds to run: --set simulation.duration=T, checked like it (default: the scenario's)")
-      ->check(positive);
+      ->check(CLI::Validator(railcosim::cli::check_duration_text, ""));
   live->add_option("--keys", live_args.keys, "key file (NAME HEX per line, mode 0600; default: generate DIR/live.keys)")
       ->check(kFilePath);
   live->add_option("--external", live_args.external,
