@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -103,11 +104,12 @@ std::vector<EndpointId> all_endpoints(const scenarios::Scenario& s, const std::o
 }  // namespace
 
 LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options, const LiveOptions& live) {
-  if (!(live.speed > 0.0) || live.speed > 1e9) throw std::invalid_argument("--speed must be in (0, 1e9]");
+  if (const std::string p = speed_problem(live.speed, scenario.simulation.duration_s); !p.empty()) throw std::invalid_argument(p);
   if (!scenario.platoons.empty() || scenario.network.line.enabled) {
     // The endpoints relay by a fixed topology and RBC map; several platoons and RBC handovers by
-    // position would need both to change during the run.
-    throw std::invalid_argument("railcosim live runs one platoon on a fixed RBC map: this scenario has " +
+    // position would need both to change during the run. (load_live_scenario refuses such a
+    // scenario at its key first; this guards other callers.)
+    throw std::invalid_argument("a live run has one platoon on a fixed RBC map: this scenario has " +
                                 (scenario.platoons.empty() ? std::string("network.line (handovers by position)")
                                                            : std::to_string(scenario.platoons.size()) + " platoons"));
   }
@@ -269,9 +271,15 @@ LiveResult run_live(scenarios::Scenario scenario, scenarios::RunOptions options,
         !endpoints.wait_client(*live.external,
                                WallClock::now() + std::chrono::duration_cast<WallClock::duration>(
                                                       std::chrono::duration<double>(spec.external_wait_s)))) {
+      // The folder with endpoints.json goes with the failed run: the message names the port itself.
+      const EndpointId train = train_endpoint(*live.external);
+      char wait[32];
+      std::snprintf(wait, sizeof wait, "%g", spec.external_wait_s);
       throw std::runtime_error("no external controller registered for train " + std::to_string(*live.external) +
-                               " within live.external_wait (" + std::to_string(spec.external_wait_s) +
-                               " s); start it with the ports in " + (folder / "endpoints.json").string());
+                               " at 127.0.0.1:" + std::to_string(endpoints.port(train)) + " (" + endpoint_name(train) +
+                               ") within live.external_wait (" + wait +
+                               " s); start the controller while the run waits, with the endpoints.json it names "
+                               "(\"railcosim: endpoints: PATH\"), which goes with the run");
     }
   };
   nlohmann::json result;
