@@ -927,6 +927,10 @@ void read_live(const YamlNode& node, Scenario& s) {
     }
     fl.rate = e.required_number("rate", Range::open_closed(0.0, 1e6), "datagrams/s");
     fl.start_s = e.required_number("start", kTime, "s");
+    // As for attacks: a flood that would begin after the run's end is a mistake, not a no-op.
+    if (fl.start_s > s.simulation.duration_s) {
+      fail(e.key_mark("start"), path + " starts after the end of the run", "expected start <= simulation.duration");
+    }
     fl.duration_s = e.required_number("duration", Range::open_closed(0.0, 3600.0), "s");
     if (const YamlNode* m = e.get("max_datagrams")) {
       fl.max_datagrams = static_cast<std::uint64_t>(read_integer(*m, path + ".max_datagrams", 0, 100'000'000));

@@ -66,5 +66,29 @@ TEST(LiveSection, ABadFloodIsNamedAtItsLineAndColumn) {
   EXPECT_NE(m.find("live.floods[0].duration"), std::string::npos) << m;
 }
 
+TEST(LiveSection, AFloodThatStartsAfterTheEndOfTheRunIsRefusedAtItsStartKey) {
+  // The paper scenario runs 100 s; as for attacks, start == duration is the last start allowed.
+  const ScenarioFile f("live:\n  floods:\n    - {target: train:2, rate: 10, start: 100, duration: 1}\n"
+                       "    - {target: train:2, rate: 10,\n       start: 150, duration: 1}\n");
+  std::string m;
+  try {
+    load_scenario(f.path.string());
+  } catch (const ValidationError& e) {
+    m = e.what();
+  }
+  EXPECT_EQ(m, f.path.string() + ":6:8: error: live.floods[1] starts after the end of the run; expected start <= "
+                                 "simulation.duration");
+  // A shorter run given by --set: the flood's position still, as for an attack.
+  m = "";
+  try {
+    load_scenario(f.path.string(), {"live.floods[1].start=50", "simulation.duration=60"});
+  } catch (const ValidationError& e) {
+    m = e.what();
+  }
+  EXPECT_EQ(m, f.path.string() + ":4:35: error: live.floods[0] starts after the end of the run; expected start <= "
+                                 "simulation.duration");
+  EXPECT_NO_THROW(load_scenario(f.path.string(), {"live.floods[1].start=100"}));
+}
+
 }  // namespace
 }  // namespace railcosim::scenarios
