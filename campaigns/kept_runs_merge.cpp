@@ -48,6 +48,10 @@ std::string without_wall_time(std::string text) {
 
 bool same_bytes(const fs::path& a, const fs::path& b) {
   if (a.filename() == "summary.json") return without_wall_time(file_text(a)) == without_wall_time(file_text(b));
+  // results.mat holds summary.json as a zlib-compressed struct, its wall time included: two
+  // executions of one run never give the same bytes (tools/check-output-identity.sh skips it
+  // too). What it holds is compared through summary.json and the CSVs it is made from.
+  if (a.filename() == "results.mat") return true;
   if (fs::file_size(a) != fs::file_size(b)) return false;
   std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
   std::string ba(1 << 16, '\0'), bb(1 << 16, '\0');

@@ -3,7 +3,9 @@
 // OUT/runs. A run kept in several inputs is one run, so its folders must be the same: the same
 // entries, and every file the same bytes but for the value of summary.json's "wall_time_s" (the
 // one thing two executions of a run may differ in, as the wall_time_s its database row is merged
-// without). The first input's copy is taken, as merge_databases takes the first's rows.
+// without) and results.mat, compared by presence only (it holds that wall time compressed, and
+// nothing summary.json and the CSVs do not). The first input's copy is taken, as merge_databases
+// takes the first's rows.
 #include <string>
 #include <vector>
 

@@ -27,6 +27,7 @@
 #include "campaigns/campaign_folder.h"
 #include "campaigns/campaign_report.h"
 #include "campaigns/campaign_runner.h"
+#include "campaigns/kept_runs_merge.h"
 #include "campaigns/results_db.h"
 #include "campaigns/run_executor.h"
 #include "campaigns/statistics.h"
@@ -912,6 +913,34 @@ TEST(CampaignRunner, EachDistinctGoldenRunIsComputedOnceWhateverTheOrderOfTheKey
     const CampaignData one = read(dir / (name + "1"));
     EXPECT_EQ(one.goldens.size(), 24u);
     EXPECT_EQ(deterministic_rows(one), deterministic_rows(read(dir / (name + "2"))));
+  }
+}
+
+// A run kept in two shards (one run again into another folder): results.mat holds the run's wall
+// time (in its compressed summary), so its bytes always differ; merge refused every such pair
+// with outputs.mat (exit 2, "results.mat differs"). It is compared by presence; the CSVs are not.
+TEST(KeptRunsMerge, ResultsMatIsComparedByPresenceAndACsvByItsBytes) {
+  const fs::path dir = fresh_dir("kept-merge-mat");
+  for (const char* shard : {"a", "b"}) {
+    fs::create_directories(dir / shard / "runs/000001");
+    std::ofstream(dir / shard / "runs/000001/events.csv") << "t_s,train,event,value,detail\n";
+    std::ofstream(dir / shard / "runs/000001/results.mat") << "compressed, with wall time " << shard;
+  }
+  EXPECT_NO_THROW(merge_kept_runs((dir / "out1").string(), {(dir / "a").string(), (dir / "b").string()}));
+  EXPECT_TRUE(fs::exists(dir / "out1/runs/000001/results.mat"));
+  std::ofstream(dir / "b/runs/000001/events.csv", std::ios::app) << "1,1,trigger,0.1,\n";
+  try {
+    merge_kept_runs((dir / "out2").string(), {(dir / "a").string(), (dir / "b").string()});
+    ADD_FAILURE() << "merged";
+  } catch (const CampaignMismatchError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("(events.csv differs)"));
+  }
+  fs::remove(dir / "b/runs/000001/results.mat");
+  try {
+    merge_kept_runs((dir / "out3").string(), {(dir / "a").string(), (dir / "a").string(), (dir / "b").string()});
+    ADD_FAILURE() << "merged";
+  } catch (const CampaignMismatchError& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("results.mat is only in"));
   }
 }
 
