@@ -23,10 +23,12 @@ namespace {
 // I/O error" for EFBIG), else SQLite's message. `error` is errno on entry to the failing call's
 // handler, before anything else can change it.
 void throw_if_write_failure(sqlite3* db, const std::string& path, int error) {
-  if (db == nullptr) return;
+  // A read-only connection (report, merge's inputs) writes nothing; a lock, fstat or shm error is
+  // not a write either (and no resume would help).
+  if (db == nullptr || sqlite3_db_readonly(db, "main") == 1) return;
   const int code = sqlite3_extended_errcode(db);
-  const bool write = (code & 0xff) == SQLITE_FULL ||
-                     ((code & 0xff) == SQLITE_IOERR && code != SQLITE_IOERR_READ && code != SQLITE_IOERR_SHORT_READ);
+  const bool write = code == SQLITE_FULL || code == SQLITE_IOERR_WRITE || code == SQLITE_IOERR_FSYNC ||
+                     code == SQLITE_IOERR_DIR_FSYNC || code == SQLITE_IOERR_TRUNCATE;
   if (!write) return;
   if (const int system = sqlite3_system_errno(db); system != 0) error = system;
   const bool write_errno = error == ENOSPC || error == EFBIG || error == EIO || error == EDQUOT || error == EROFS;
