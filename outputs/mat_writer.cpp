@@ -300,8 +300,8 @@ class MatFile {
 };
 
 // MAT v5's layout, walked by hand: after the 128-byte header, one tagged element per variable
-// (miCOMPRESSED: type 15, then its size in bytes; the zlib stream follows, unpadded), ending
-// exactly at the end of the file. matio does not check every write (its element sizes are filled
+// (miCOMPRESSED: type 15, then its size in bytes; the zlib stream follows, unpadded; miMATRIX,
+// type 14, where libmatio has no zlib), ending exactly at the end of the file. matio does not check every write (its element sizes are filled
 // in by a seek back, its stdio buffers flushed unchecked) nor, when reading, that an element ends
 // inside the file: a file cut short by a full disk or a file size limit can still open, list its
 // variables and even read them, matio only logging the damage. Returns what is wrong, or "".
@@ -314,7 +314,10 @@ std::string layout_problem(const std::string& path, int variables) {
   if (ec) return ec.message();
   char header[128];
   if (std::fread(header, 1, sizeof header, f) != sizeof header) return "shorter than its 128-byte header";
-  if (header[126] != 'I' || header[127] != 'M') return "not a MAT v5 file of this byte order";
+  // Written on this machine: its tags are in this machine's byte order, whichever it is.
+  if (!(header[126] == 'I' && header[127] == 'M') && !(header[126] == 'M' && header[127] == 'I')) {
+    return "not a MAT v5 file (no byte-order mark)";
+  }
   std::uintmax_t at = sizeof header;
   int elements = 0;
   while (at < size) {
@@ -323,14 +326,18 @@ std::string layout_problem(const std::string& path, int variables) {
         std::fread(tag, 1, sizeof tag, f) != sizeof tag) {
       return "a variable's tag is cut off at byte " + std::to_string(at);
     }
-    if (tag[0] != 15 || tag[1] == 0) {
+    // miCOMPRESSED (15): the zlib stream, unpadded; miMATRIX (14, a libmatio without zlib): padded
+    // to 8 bytes.
+    const bool compressed = tag[0] == 15, matrix = tag[0] == 14;
+    if ((!compressed && !matrix) || tag[1] == 0) {
       return "variable " + std::to_string(elements + 1) + " at byte " + std::to_string(at) +
-             " is not a non-empty compressed element (type " + std::to_string(tag[0]) + ", " + std::to_string(tag[1]) + " bytes)";
+             " is not a non-empty variable (type " + std::to_string(tag[0]) + ", " + std::to_string(tag[1]) + " bytes)";
     }
-    if (tag[1] > size - at - sizeof tag) {
+    const std::uintmax_t bytes = matrix ? (std::uintmax_t{tag[1]} + 7) / 8 * 8 : tag[1];
+    if (bytes > size - at - sizeof tag) {
       return "variable " + std::to_string(elements + 1) + " ends past the end of the file (" + std::to_string(size) + " bytes)";
     }
-    at += sizeof tag + tag[1];
+    at += sizeof tag + bytes;
     ++elements;
   }
   if (elements != variables) {
