@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <map>
 #include <random>
@@ -824,6 +825,32 @@ TEST_F(ResultsDbTest, RunsCsvJoinsRunsAndTrains) {
   EXPECT_EQ(csv, expected_csv);
 }
 
+// Runs `body` in a fork()ed child with every file limited to `bytes` (SIGXFSZ ignored, as the CLI
+// does: EFBIG, not a kill), so that the limit stays there. Returns the child's wait status: exit
+// 10 for an outputs::WriteError, 3 for another exception (its text in `message_path`), 0.
+int with_file_size_limit(rlim_t bytes, const std::function<void()>& body, const std::string& message_path) {
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, bytes};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(4);
+    try {
+      body();
+    } catch (const outputs::WriteError& e) {
+      std::ofstream(message_path) << e.what();
+      ::_exit(10);
+    } catch (const std::exception& e) {
+      std::ofstream(message_path) << e.what();
+      ::_exit(3);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  if (child > 0) ::waitpid(child, &status, 0);
+  return child > 0 ? status : -1;
+}
+
 // runs.csv is a kept file like the others: a write that fails (here the file size limit, EFBIG,
 // as on a full disk) is an outputs::WriteError naming the file and why; nothing half-written is
 // left and the runs.csv before stays. In a fork()ed child, so that the limit stays there.
@@ -835,26 +862,7 @@ TEST_F(ResultsDbTest, RunsCsvThatCannotBeWrittenIsAWriteErrorAndLeavesTheOldFile
     data.runs.push_back(r);
   }
   std::ofstream(path("runs.csv"), std::ios::binary) << "the runs.csv before\n";
-  std::fflush(nullptr);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);  // as the CLI: EFBIG, not a kill
-    const rlimit limit{4096, 4096};
-    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(4);
-    try {
-      write_runs_csv(data, path("runs.csv"));
-    } catch (const outputs::WriteError& e) {
-      std::ofstream(path("message")) << e.what();
-      ::_exit(10);
-    } catch (const std::exception& e) {
-      std::ofstream(path("message")) << e.what();
-      ::_exit(3);
-    }
-    ::_exit(0);
-  }
-  int status = 0;
-  ::waitpid(child, &status, 0);
+  const int status = with_file_size_limit(4096, [&] { write_runs_csv(data, path("runs.csv")); }, path("message"));
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   std::ifstream in(path("message"));
   const std::string message((std::istreambuf_iterator<char>(in)), {});
@@ -872,27 +880,10 @@ TEST_F(ResultsDbTest, RunsCsvThatCannotBeWrittenIsAWriteErrorAndLeavesTheOldFile
 TEST_F(ResultsDbTest, ADatabaseWriteThatFailsIsAWriteErrorWithTheReason) {
   const std::string file = path("full.sqlite");
   { auto db = ResultsDb::create_or_open(file, identity()); }
-  std::fflush(nullptr);
-  const pid_t child = ::fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{64 * 1024, 64 * 1024};
-    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(4);
-    try {
-      auto db = ResultsDb::create_or_open(file, identity());
-      record_random(db, 5, 2000);
-    } catch (const outputs::WriteError& e) {
-      std::ofstream(path("message")) << e.what();
-      ::_exit(10);
-    } catch (const std::exception& e) {
-      std::ofstream(path("message")) << e.what();
-      ::_exit(3);
-    }
-    ::_exit(0);
-  }
-  int status = 0;
-  ::waitpid(child, &status, 0);
+  const int status = with_file_size_limit(64 * 1024, [&] {
+    auto db = ResultsDb::create_or_open(file, identity());
+    record_random(db, 5, 2000);
+  }, path("message"));
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   std::ifstream in(path("message"));
   const std::string message((std::istreambuf_iterator<char>(in)), {});
