@@ -110,8 +110,7 @@ std::optional<MergeLeftover> clean(const fs::path& path) {
         return l;
       }
       if (errno == ENOENT) return std::nullopt;
-      l.why_left = "it holds no .lock (a merge renaming it to its OUT, or one killed at that instant), so whether a "
-                   "merge still uses it cannot be told";
+      l.why_left = "it holds no .lock (a merge always makes one first), so whether a merge still uses it cannot be told";
       return l;
     }
     l.why_left = "its .lock cannot be opened: " + std::string(std::strerror(error));
@@ -184,8 +183,8 @@ MergeStaging::~MergeStaging() {
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
-void MergeStaging::release() {
-  ::unlink((dir_ / kLock).c_str());
+void MergeStaging::renamed() {
+  dir_.clear();
   ::close(lock_fd_);
   lock_fd_ = -1;
 }

@@ -1,9 +1,11 @@
 #pragma once
 // The hidden folder next to OUT in which `railcosim merge` builds OUT, renamed to OUT when
-// complete: .NAME.merge-XXXXXX (mkdtemp: never a name someone else uses). From its creation until
-// just before the rename it holds a .lock that the merge holds (flock, dropped by the kernel when
-// the process dies), so that a later merge into the same OUT can tell the folder of a merge that
-// was killed from that of one still running, and remove it.
+// complete: .NAME.merge-XXXXXX (mkdtemp: never a name someone else uses). From its creation it holds
+// a .lock that the merge holds (flock, dropped by the kernel when the process dies), so that a later
+// merge into the same OUT can tell the folder of a merge that was killed from that of one still
+// running, and remove it. The .lock is renamed along and stays as OUT's own (every campaign folder
+// has one, campaign_folder.h): removing it first left a folder without it, which no later merge
+// may remove, whenever a merge was killed between that and the rename.
 //
 // A later merge removes such a leftover only if all of this holds: its name is exactly
 // .NAME.merge-XXXXXX (six of mkdtemp's letters and digits), it is a folder (not a link) of this
@@ -24,16 +26,14 @@ class MergeStaging {
   // Creates and locks the folder next to `target` (OUT, normalised: a file name, no trailing
   // '/'). Throws std::runtime_error naming OUT if it cannot.
   explicit MergeStaging(const std::filesystem::path& target);
-  // Removes the folder unless release() was called and it was renamed.
+  // Removes the folder unless renamed() was called.
   ~MergeStaging();
   MergeStaging(const MergeStaging&) = delete;
   MergeStaging& operator=(const MergeStaging&) = delete;
 
   const std::filesystem::path& dir() const { return dir_; }
-  // Before the rename to OUT: removes .lock (OUT holds only the merge's files) and drops the lock.
-  void release();
-  // After a successful rename: nothing left to remove.
-  void renamed() { dir_.clear(); }
+  // After a successful rename to OUT: nothing left to remove; drops the lock (OUT/.lock stays).
+  void renamed();
 
  private:
   std::filesystem::path dir_;

@@ -28,6 +28,7 @@ optional=(
   chromium                            # headless check of report.html
   librsvg2-bin                        # rsvg-convert: PDF and PNG of the report figures (report --figures)
   tshark                              # packets.pcap through tools/wireshark/railcosim.lua (a test)
+  strace                              # a test kills `railcosim merge` at its rename (syscall fault injection)
 )
 
 packages=("${required[@]}")

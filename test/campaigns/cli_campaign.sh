@@ -132,8 +132,8 @@ contains "merge counts" "$T/out" "6 of 6 runs"
 ls -A "$T/s1" "$T/s2" >"$T/listing.after"
 same_entries "merge leaves its inputs' entries as it found them" "$T/listing.before" "$T/listing.after"
 ls -A "$T/m" | LC_ALL=C sort >"$T/listing.after"
-printf 'campaign.sqlite\nreport.html\nruns.csv\nsummary.json\n' >"$T/listing.expected"
-same_entries "merge writes OUT without SQLite's side files" "$T/listing.expected" "$T/listing.after"
+printf '.lock\ncampaign.sqlite\nreport.html\nruns.csv\nsummary.json\n' >"$T/listing.expected"
+same_entries "merge writes OUT without SQLite's side files, its .lock as a campaign's" "$T/listing.expected" "$T/listing.after"
 cmp -s "$T/j1/summary.json" "$T/m/summary.json" || { echo "FAIL: merged summary.json differs"; fail=1; }
 diff <(strip_wall "$T/j1/runs.csv") <(strip_wall "$T/m/runs.csv") >/dev/null || { echo "FAIL: merged runs.csv differs"; fail=1; }
 
@@ -198,6 +198,22 @@ for attempt in $(seq 1 50); do
 done
 killed=$(compgen -G "$T/.kk.merge-*")
 [[ -n "$killed" && ! -e "$T/kk" ]] && echo "ok: a merge killed -9 left $killed" || { echo "FAIL: no merge killed in time"; fail=1; }
+# Killed at the rename itself (strace makes renameat2 deliver SIGKILL; a loop like the one above
+# hit that instant under load only): the folder is complete, with its .lock, and so removed too.
+# It used to remove its .lock just before the rename, leaving a folder no later merge may remove.
+if command -v strace >/dev/null && strace -qq -o /dev/null true 2>/dev/null; then
+  rm -rf "$T/kr"
+  (strace -f -qq -o /dev/null -e trace=renameat2 -e inject=renameat2:signal=KILL "$R" merge "$T/kr" "$T/k1" "$T/k2" >/dev/null 2>&1; exit $?) 2>/dev/null
+  expect "a merge killed at its rename" 137 $?
+  at_rename=$(compgen -G "$T/.kr.merge-*")
+  [[ -n "$at_rename" && -e "$at_rename/report.html" && -e "$at_rename/.lock" && ! -e "$T/kr" ]] \
+    && echo "ok: it left its complete folder with its .lock" || { echo "FAIL: no complete folder with a .lock left: $at_rename"; ls -A "$at_rename"; fail=1; }
+  "$R" merge "$T/kr" "$T/k1" "$T/k2" >"$T/out" 2>&1; expect "merge after one killed at its rename" 0 $?
+  contains "says it removed that folder" "$T/out" "removed: $at_rename (left by an interrupted merge into $T/kr)"
+  [[ -e "$at_rename" ]] && { echo "FAIL: $at_rename still there"; fail=1; }
+else
+  echo "skip: a merge killed at its rename (strace not installed, or ptrace not allowed)"
+fi
 mkdir -p "$T/.kk.merge-EMPTY0" "$T/.kk.merge-NOTES0/runs/000001" "$T/.kk.merge-abc" "$T/.kk.merge-ABCDEF.old" \
   "$T/.kkx.merge-ABCDEF" "$T/elsewhere"
 touch "$T/.kk.merge-NOTES0/.lock" "$T/.kk.merge-NOTES0/campaign.sqlite" && echo mine >"$T/.kk.merge-NOTES0/runs/000001/notes.txt"

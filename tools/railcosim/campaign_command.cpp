@@ -181,7 +181,8 @@ int do_merge(const std::string& out_dir, const std::vector<std::string>& inputs)
   campaigns::write_campaign_outputs(tmp.string());
   // The counts for the message, read while OUT is still ours alone (once renamed, a campaign may start on it).
   const campaigns::CampaignData data = campaigns::ResultsDb::open_read_only((tmp / "campaign.sqlite").string()).read_all();
-  staging.release();
+  // Renamed with its .lock still held (it becomes OUT/.lock, as a campaign leaves one): killed at
+  // any instant before, the folder is a leftover the next merge removes.
   // Never over a folder that appeared meanwhile (a campaign started on OUT): rename(2) would
   // replace an empty one silently.
   if (::renameat2(AT_FDCWD, tmp.c_str(), AT_FDCWD, target.c_str(), RENAME_NOREPLACE) != 0) {
