@@ -37,6 +37,7 @@
 #include "outputs/run.h"
 #include "scenarios/scenario_loader.h"
 #include "scenarios/sha256.h"
+#include "test/sanitized_build.h"
 
 namespace railcosim::campaigns {
 namespace {
@@ -419,9 +420,11 @@ TEST(CampaignRunner, ReportAndMergeLeaveTheFolderAsTheyFoundIt) {
 
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const fs::path dir = fresh_dir("runner-kill");
-  // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go.
+  // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go;
+  // at h = 10 ms in the sanitizer build, where a run at 1 ms takes about 4 s.
   const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
-                                                          "\ngrid:\n  attacks[0].end: [31, 32, 33, 34, 35, 36, 37, 38]\n"
+                                                          "\ngrid:\n  attacks[0].end: [31, 32, 33, 34, 35, 36, 37, 38]\n" +
+                                                          (test::kSanitizedBuild ? "  simulation.sampling_period: [0.01]\n" : "") +
                                                           "replicates: 4\n");
   CampaignOptions whole = options_for(dir / "reference", 2);
   whole.write_outputs = false;  // as the killed campaign below

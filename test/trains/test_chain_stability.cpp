@@ -27,6 +27,7 @@
 #include "trains/amets.h"
 #include "trains/fleet.h"
 #include "trains/follower_dynamics.h"
+#include "test/sanitized_build.h"
 
 namespace railcosim::trains {
 namespace {
@@ -242,11 +243,7 @@ class ChainModel {
 };
 
 // Under the sanitizers (Debug) each model evaluation takes seconds: fewer cases there.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = test::kSanitizedBuild;
 
 constexpr double kH = 0.1;      // the scale benchmark's platoons
 constexpr double kSlow = 0.1;   // Hz: the consensus modes, not the period-2T modes of large T

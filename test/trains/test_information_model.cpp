@@ -16,6 +16,7 @@
 #include "net/gsmr_network.h"
 #include "net/ideal_network.h"
 #include "trains/fleet.h"
+#include "test/sanitized_build.h"
 
 namespace railcosim::trains {
 namespace {
@@ -155,11 +156,7 @@ ReferenceResult reference_loop(const FleetConfig& c, double duration_s) {
 
 // The reference loop is plain Eigen: in the Debug + AddressSanitizer build it takes about 3 s per
 // simulated second, so there it runs 10 s instead of the full example.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
+constexpr bool kSanitized = test::kSanitizedBuild;
 
 FleetConfig example(InformationModel information, double duration_s) {
   FleetConfig c = FleetConfig::paper_example();
