@@ -75,7 +75,11 @@ if(TARGET railcosim)
     add_test(NAME report_renders_in_headless_chromium
       COMMAND ${PROJECT_SOURCE_DIR}/tools/check-report.sh ${_rc_out}/attack-train3/report.html)
     set_tests_properties(report_renders_in_headless_chromium PROPERTIES FIXTURES_REQUIRED rc_attack_train3 TIMEOUT 300)
-    # The report of 50 trains (scenarios/what-if/fifty-trains.yaml) must fit the page as well.
+  endif()
+  # The report of 50 trains (scenarios/what-if/fifty-trains.yaml) must fit the page as well. Not
+  # in the sanitizer build: a check of the page, and the run alone took a minute there
+  # (ShippedScenarios runs fifty-trains under the sanitizers too).
+  if(RAILCOSIM_CHROMIUM AND NOT RAILCOSIM_SANITIZE)
     add_test(NAME cli_run_fifty_trains
       COMMAND $<TARGET_FILE:railcosim> run ${PROJECT_SOURCE_DIR}/scenarios/what-if/fifty-trains.yaml --out ${_rc_out}/fifty-trains --force)
     set_tests_properties(cli_run_fifty_trains PROPERTIES FIXTURES_SETUP rc_fifty_trains TIMEOUT 300)
