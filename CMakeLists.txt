@@ -83,7 +83,8 @@ if(RAILCOSIM_SANITIZE)
   # The libraries at -O1, as AddressSanitizer's documentation advises for speed: at Debug's -O0 the
   # tests that run simulations took 40-80 times as long as in Release, and the sanitizer suite most
   # of CI's time (926 s; 251 s with everything at -O1, whose build took 22 min instead of 13). The
-  # tests and tools, half the build and little of the run time, stay at -O0. Debug's assertions
+  # tests and tools, half the build and little of the run time, stay at -O0 (344 s, a 16.6-min
+  # build). Debug's assertions
   # stay. GCC 12 warns maybe-uninitialized falsely under ASan at -O1 (inside <regex>,
   # <functional>); that warning stays an error in the Release build.
   foreach(_lib core net trains synthesis scenarios outputs campaigns live)

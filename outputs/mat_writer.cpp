@@ -301,10 +301,11 @@ class MatFile {
 
 // MAT v5's layout, walked by hand: after the 128-byte header, one tagged element per variable
 // (miCOMPRESSED: type 15, then its size in bytes; the zlib stream follows, unpadded; miMATRIX,
-// type 14, where libmatio has no zlib), ending exactly at the end of the file. matio does not check every write (its element sizes are filled
-// in by a seek back, its stdio buffers flushed unchecked) nor, when reading, that an element ends
-// inside the file: a file cut short by a full disk or a file size limit can still open, list its
-// variables and even read them, matio only logging the damage. Returns what is wrong, or "".
+// type 14, where libmatio has no zlib), ending exactly at the end of the file. matio does not
+// check every write (its element sizes are filled in by a seek back, its stdio buffers flushed
+// unchecked) nor, when reading, that an element ends inside the file: a file cut short by a full
+// disk or a file size limit can still open, list its variables and even read them, matio only
+// logging the damage. Returns what is wrong, or "".
 std::string layout_problem(const std::string& path, int variables) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (f == nullptr) return std::strerror(errno);

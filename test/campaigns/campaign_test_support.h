@@ -1,11 +1,17 @@
 #pragma once
 // Shared by the campaign tests: temporary folders, small campaign files over the paper's
-// scenarios, and row comparison that ignores wall times (the only field that may differ).
+// scenarios, row comparison that ignores wall times (the only field that may differ), and a
+// fork()ed child under a file size limit.
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <ostream>
 #include <string>
 
@@ -13,6 +19,7 @@
 
 #include "campaigns/campaign_results.h"
 #include "campaigns/run_result_codec.h"
+#include "outputs/buffered_file.h"
 
 namespace railcosim::campaigns {
 
@@ -80,6 +87,33 @@ inline std::string golden_order_campaign(const std::filesystem::path& dir, bool 
   return write_file(dir / (attack_key_first ? "ends-first.yaml" : "laws-first.yaml"),
                     "name: golden-order\nbase: " + base + "\ngrid:\n" + (attack_key_first ? ends + laws : laws + ends) +
                         "replicates: 12\n");
+}
+
+// Runs `body` in a fork()ed child with every file limited to `bytes` (SIGXFSZ ignored, as the CLI
+// does: EFBIG, not a kill), so that the limit stays there. Returns the child's wait status: exit
+// 10 for an outputs::WriteError (its text in `message_path`), 3 for another exception (its text
+// too), 0 when `body` returned; -1, which is no exit, if fork() failed.
+inline int with_file_size_limit(rlim_t bytes, const std::function<void()>& body, const std::string& message_path) {
+  std::fflush(nullptr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::signal(SIGXFSZ, SIG_IGN);
+    const rlimit limit{bytes, bytes};
+    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(4);
+    try {
+      body();
+    } catch (const outputs::WriteError& e) {
+      std::ofstream(message_path) << e.what();
+      ::_exit(10);
+    } catch (const std::exception& e) {
+      std::ofstream(message_path) << e.what();
+      ::_exit(3);
+    }
+    ::_exit(0);
+  }
+  int status = 0;
+  if (child > 0) ::waitpid(child, &status, 0);
+  return child > 0 ? status : -1;
 }
 
 }  // namespace railcosim::campaigns::campaign_testing

@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -421,7 +420,7 @@ TEST(CampaignRunner, ReportAndMergeLeaveTheFolderAsTheyFoundIt) {
 TEST(CampaignRunner, EveryRunOnceAndUnchangedAfterRepeatedKillNine) {
   const fs::path dir = fresh_dir("runner-kill");
   // 32 runs of the paper case (100 s at h = 1 ms, ~0.1 s each), so that kills land while runs go;
-  // at h = 10 ms in the sanitizer build, where a run at 1 ms takes about 4 s.
+  // at h = 10 ms in the sanitizer build (at 1 ms the test took 232 s there, libraries at -O0).
   const std::string file = write_file(dir / "c.yaml", "base: " + paper("attack-train3.yaml") +
                                                           "\ngrid:\n  attacks[0].end: [31, 32, 33, 34, 35, 36, 37, 38]\n" +
                                                           (test::kSanitizedBuild ? "  simulation.sampling_period: [0.01]\n" : "") +
@@ -653,24 +652,7 @@ TEST(CampaignRunner, AKeptFileThatCannotBeWrittenStopsTheCampaignAndAResumeRedoe
                                                           "\ngrid:\n  attacks[0].end: [31, 36]\n"
                                                           "replicates: 3\nkeep: [packets]\n");
   const fs::path out = dir / "out";
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);  // as the CLI: EFBIG, not a kill
-    const rlimit limit{512 * 1024, 512 * 1024};
-    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(4);
-    try {
-      run_campaign(file, options_for(out, 2));
-    } catch (const outputs::WriteError& e) {
-      std::ofstream(dir / "message") << e.what();
-      _exit(10);
-    } catch (...) {
-      _exit(3);
-    }
-    _exit(0);
-  }
-  int status = 0;
-  ::waitpid(child, &status, 0);
+  const int status = with_file_size_limit(512 * 1024, [&] { run_campaign(file, options_for(out, 2)); }, (dir / "message").string());
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   ASSERT_EQ(WEXITSTATUS(status), 10) << "the campaign did not stop with a WriteError";
   std::ifstream in(dir / "message");

@@ -2,8 +2,6 @@
 // exchanging messages through one hub, so that rank 0's hand-out loop, the workers and the
 // start-up verdicts are tested without mpirun (test/campaigns/cli_campaign.sh runs the real
 // module under mpirun). And the loader's refusals (campaigns/mpi_transport.h).
-#include <signal.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -194,28 +192,13 @@ TEST(MpiCampaign, AWorkersWriteErrorStopsTheCampaignAndRecordsNothingOfIt) {
   const std::string file = write_file(dir / "campaign.yaml", "name: mpi\nbase: " + paper("attack-train3.yaml") +
                                                                  "\ngrid:\n  attacks[0].end: [31, 36]\n"
                                                                  "replicates: 2\nkeep: [packets]\n");
-  const pid_t child = fork();
-  ASSERT_GE(child, 0);
-  if (child == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{512 * 1024, 512 * 1024};
-    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) _exit(4);
+  const int status = with_file_size_limit(512 * 1024, [&] {
     const std::vector<RankResult> job = run_job(3, file, options_for(dir / "mpi"));
     for (std::size_t r = 1; r < job.size(); ++r) {
       if (job[r].error) _exit(5);  // a worker must end normally
     }
-    if (!job[0].error) _exit(0);
-    try {
-      std::rethrow_exception(job[0].error);
-    } catch (const outputs::WriteError& e) {
-      std::ofstream(dir / "message") << e.what();
-      _exit(10);
-    } catch (...) {
-      _exit(3);
-    }
-  }
-  int status = 0;
-  ::waitpid(child, &status, 0);
+    if (job[0].error) std::rethrow_exception(job[0].error);
+  }, (dir / "message").string());
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   ASSERT_EQ(WEXITSTATUS(status), 10) << "the job did not stop with a WriteError on rank 0";
   EXPECT_THAT(slurp(dir / "message"), HasSubstr(std::strerror(EFBIG)));

@@ -4,7 +4,6 @@
 
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/resource.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,19 +14,20 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <limits>
 #include <map>
 #include <random>
 #include <sstream>
 #include <thread>
 
+#include "campaign_test_support.h"
 #include "outputs/buffered_file.h"
 
 namespace railcosim::campaigns {
 namespace {
 
 namespace fs = std::filesystem;
+using campaign_testing::with_file_size_limit;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
@@ -823,32 +823,6 @@ TEST_F(ResultsDbTest, RunsCsvJoinsRunsAndTrains) {
       "2,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,,0,0,0,[],0\n"
       "2,3,1,18446744073709551615,0.2,,failed,\"bad\nvalue\",,,,,,0.5,,,,,,,,,,,,,,,,,,,,,,,,,\n";
   EXPECT_EQ(csv, expected_csv);
-}
-
-// Runs `body` in a fork()ed child with every file limited to `bytes` (SIGXFSZ ignored, as the CLI
-// does: EFBIG, not a kill), so that the limit stays there. Returns the child's wait status: exit
-// 10 for an outputs::WriteError, 3 for another exception (its text in `message_path`), 0.
-int with_file_size_limit(rlim_t bytes, const std::function<void()>& body, const std::string& message_path) {
-  std::fflush(nullptr);
-  const pid_t child = ::fork();
-  if (child == 0) {
-    ::signal(SIGXFSZ, SIG_IGN);
-    const rlimit limit{bytes, bytes};
-    if (::setrlimit(RLIMIT_FSIZE, &limit) != 0) ::_exit(4);
-    try {
-      body();
-    } catch (const outputs::WriteError& e) {
-      std::ofstream(message_path) << e.what();
-      ::_exit(10);
-    } catch (const std::exception& e) {
-      std::ofstream(message_path) << e.what();
-      ::_exit(3);
-    }
-    ::_exit(0);
-  }
-  int status = 0;
-  if (child > 0) ::waitpid(child, &status, 0);
-  return child > 0 ? status : -1;
 }
 
 // runs.csv is a kept file like the others: a write that fails (here the file size limit, EFBIG,

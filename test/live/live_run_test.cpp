@@ -22,6 +22,7 @@
 #include "outputs/run.h"
 #include "scenarios/scenario_loader.h"
 #include "temp_dir.h"
+#include "test/sanitized_build.h"
 
 namespace railcosim::live {
 namespace {
@@ -98,11 +99,8 @@ void expect_undisturbed(const nlohmann::json& live, const std::string& except = 
   }
 }
 
-#ifdef __SANITIZE_ADDRESS__
-constexpr double kByteIdenticalSeconds = 5.0;  // real time: the sanitized build has the same wall clock
-#else
-constexpr double kByteIdenticalSeconds = 20.0;
-#endif
+// Real time: the sanitized build has the same wall clock.
+constexpr double kByteIdenticalSeconds = test::kSanitizedBuild ? 5.0 : 20.0;
 
 TEST(LiveRun, ThePaperExampleAtSpeedOneGivesTheDesOutputsByteForByte) {
   const TempDir d("railcosim-live-");
@@ -135,10 +133,10 @@ TEST(LiveRun, ThePaperExampleAtSpeedOneGivesTheDesOutputsByteForByte) {
   ASSERT_EQ(::stat((d / "live" / "live.keys").c_str(), &st), 0);
   EXPECT_EQ(st.st_mode & 0777, 0600u);
   EXPECT_GT(j["pacing"]["events"].get<std::uint64_t>(), 5000u);
-#ifndef __SANITIZE_ADDRESS__
   // Pacing: simulated time kept up with the wall clock (a sanitized Debug build may not).
-  EXPECT_LT(j["pacing"]["lag_s"]["p50"].get<double>(), 1e-3);
-#endif
+  if (!test::kSanitizedBuild) {
+    EXPECT_LT(j["pacing"]["lag_s"]["p50"].get<double>(), 1e-3);
+  }
 }
 
 TEST(LiveRun, OverRealisticGsmrWithTwoRbcsTheModelStillDecidesEveryDeliveryAndDrop) {
@@ -165,11 +163,7 @@ TEST(LiveRun, OverRealisticGsmrWithTwoRbcsTheModelStillDecidesEveryDeliveryAndDr
 
 TEST(LiveRun, AJunkFloodIsRefusedInFullAndTouchesNoOtherEndpoint) {
   const TempDir d("railcosim-live-");
-#ifdef __SANITIZE_ADDRESS__
-  const double rate = 10000;  // the sanitized build handles fewer datagrams per second
-#else
-  const double rate = 50000;
-#endif
+  const double rate = test::kSanitizedBuild ? 10000 : 50000;  // the sanitized build handles fewer datagrams per second
   const std::string flood = "live.floods=[{target: train:2, kind: junk, rate: " + std::to_string(rate) +
                             ", start: 1, duration: 5}]";
   des(paper(), d / "des", 7.0);
@@ -218,11 +212,7 @@ TEST(LiveRun, EveryReplayOfACapturedValidDatagramIsRefused) {
 TEST(LiveRun, ThePythonExternalControllerGivesTheInternalControllersTrajectory) {
   ASSERT_EQ(std::system("python3 --version > /dev/null 2>&1"), 0) << "python3 is required (tools/install-deps.sh)";
   const TempDir d("railcosim-live-");
-#ifdef __SANITIZE_ADDRESS__
-  const double seconds = 3.0;
-#else
-  const double seconds = 10.0;
-#endif
+  const double seconds = test::kSanitizedBuild ? 3.0 : 10.0;
   des(paper({"controller.hold=sampled"}), d / "des", seconds);
   const std::string client = "python3 " + (kSource / "tools/examples/external_controller.py").string() + " " +
                              (d / "live").string() + " --train 2 --idle 3 > " + (d / "client.txt").string() + " 2>&1";
